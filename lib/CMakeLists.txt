@@ -1,0 +1,14 @@
+add_library(enrich_lib STATIC
+  scalar.cpp
+  engine_spec.cpp
+  scene.cpp
+  lemmas.cpp
+  runner.cpp
+  report.cpp
+  eval_json.cpp
+  checks/check_result.cpp)
+target_include_directories(enrich_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(enrich_lib PUBLIC
+  Eigen3::Eigen Boost::headers PkgConfig::MPFR PkgConfig::GMP
+  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+set_target_properties(enrich_lib PROPERTIES OUTPUT_NAME enrich)

@@ -1,0 +1,143 @@
+// The result of one check in one engine, and the tallies the checks share.
+#pragma once
+
+#include "../scalar.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+
+namespace enrich {
+
+enum class CheckStatus { pass, fail, not_applicable };
+std::string to_string(CheckStatus s);
+
+struct CheckResult {
+  std::string check, engine;
+  CheckStatus status = CheckStatus::pass;
+  long points = 0;  ///< points at which the check was evaluated
+  long values = 0;  ///< individual identities and bounds tested
+  std::string worst_x, worst_at;  ///< where the figure is worst ("x", "r=2 k=1")
+  /// Largest |residual| of the check's identities (exactly 0 in the exact engine).
+  double residual = 0;
+  /// Floating engines: largest |residual| / (c·ε·A); ≤ 1 where the identity holds.
+  std::optional<double> allowance_ratio;
+  /// Bounds: largest |value| / bound (how sharp the bound is; ≤ 1 holds).
+  std::optional<double> sharpness;
+  std::string sharpness_at;
+  /// Floating engines with a twin: largest normwise forward error in ε.
+  std::optional<double> forward_error_eps;
+  std::string note;
+  nlohmann::json details = nlohmann::json::object();
+
+  nlohmann::json to_json() const;
+};
+
+/// Tracks identities "value == expected" within an allowance.
+template <class S>
+class IdentityTally {
+ public:
+  /// `allowance` is c·ε·A (0 in the exact engine).
+  void add(const S& value, const S& expected, const S& allowance, const std::string& x,
+           const std::string& at) {
+    using std::abs;
+    ++count_;
+    const S res = abs(value - expected);
+    const bool holds = res <= allowance;
+    const double r = to_double(res);
+    const double ratio = allowance > S(0) ? to_double(S(res / allowance)) : (holds ? 0.0 : INFINITY);
+    // The worst point is the one that fails, else the one with the largest
+    // share of its allowance, else the largest residual.
+    const auto key = std::make_tuple(!holds, ratio, r);
+    if (count_ == 1 || key > worst_) {
+      worst_ = key;
+      worst_x_ = x;
+      worst_at_ = at;
+    }
+    if (!holds) ++failures_;
+    max_residual_ = std::max(max_residual_, r);
+    if (allowance > S(0)) max_ratio_ = std::max(max_ratio_, ratio);
+  }
+  void fill(CheckResult& out) const {
+    out.values += count_;
+    out.residual = std::max(out.residual, max_residual_);
+    if (!is_exact_v<S>) out.allowance_ratio = std::max(out.allowance_ratio.value_or(0.0), max_ratio_);
+    if (failures_ > 0) out.status = CheckStatus::fail;
+    if (count_ > 0 && (out.worst_x.empty() || failures_ > 0)) {
+      out.worst_x = worst_x_;
+      out.worst_at = worst_at_;
+    }
+    if (failures_ > 0) out.details["identity_failures"] = failures_;
+  }
+  long failures() const { return failures_; }
+
+ private:
+  long count_ = 0, failures_ = 0;
+  double max_residual_ = 0, max_ratio_ = 0;
+  std::tuple<bool, double, double> worst_{false, 0.0, 0.0};
+  std::string worst_x_, worst_at_;
+};
+
+/// Tracks bounds "|value| ≤ bound" (with a round-off allowance in floating
+/// engines) and their sharpness |value| / bound.
+template <class S>
+class BoundTally {
+ public:
+  void add(const S& value, const S& bound, const S& allowance, const std::string& x,
+           const std::string& at) {
+    using std::abs;
+    ++count_;
+    const S v = abs(value);
+    const bool holds = v <= bound + allowance;
+    const double ratio = to_double(S(v / bound));
+    if (!holds) ++failures_;
+    if (count_ == 1 || std::make_pair(!holds, ratio) > std::make_pair(worst_fail_, sharpness_)) {
+      worst_fail_ = !holds;
+      sharpness_ = ratio;
+      at_ = x + " " + at;
+      worst_x_ = x;
+    }
+  }
+  void fill(CheckResult& out) const {
+    if (count_ == 0) return;
+    out.values += count_;
+    if (!out.sharpness || sharpness_ > *out.sharpness) {
+      out.sharpness = sharpness_;
+      out.sharpness_at = at_;
+    }
+    if (failures_ > 0) {
+      out.status = CheckStatus::fail;
+      out.worst_x = worst_x_;
+      out.details["bound_failures"] = failures_;
+    }
+  }
+
+ private:
+  long count_ = 0, failures_ = 0;
+  bool worst_fail_ = false;
+  double sharpness_ = 0;
+  std::string at_, worst_x_;
+};
+
+/// Normwise forward error of a computed vector against the reference, in
+/// units of ε: max_i |v̂_i − v_i| / (ε max_i |v_i|). Differences are taken
+/// exactly, in rationals. Skips an all-zero reference (returns nullopt).
+template <class S, class VecS, class VecR>
+std::optional<double> normwise_error_eps(const VecS& computed, const VecR& reference) {
+  Rational diff(0), scale(0);
+  for (Eigen::Index i = 0; i < reference.size(); ++i) {
+    const Rational r = reference(i);
+    diff = std::max(diff, Rational(abs(Rational(ScalarTraits<S>::to_rational(computed(i)) - r))));
+    scale = std::max(scale, Rational(abs(r)));
+  }
+  if (scale == 0) return std::nullopt;
+  return to_double(Rational(diff / (scale * ScalarTraits<S>::to_rational(ScalarTraits<S>::epsilon()))));
+}
+
+/// Keeps the largest of several optional figures.
+inline void keep_max(std::optional<double>& into, std::optional<double> v) {
+  if (v && (!into || *v > *into)) into = v;
+}
+
+}  // namespace enrich

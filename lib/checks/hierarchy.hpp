@@ -1,0 +1,46 @@
+// Check `hierarchy`: the particle shape functions vanish at every FE node,
+// N_j^ρ(x_k) = 0 for all j and every global node x_k (Remark 2.4).
+#pragma once
+
+#include "../roundoff.hpp"
+#include "context.hpp"
+
+#include <Eigen/LU>
+
+namespace enrich {
+
+template <class S>
+CheckResult check_hierarchy(const CheckContext<S>& ctx) {
+  using std::abs;
+  CheckResult out = ctx.start("hierarchy");
+  const auto& pb = ctx.problem;
+  IdentityTally<S> tally;
+  for (int node = 0; node < pb.mesh.node_count(); ++node) {
+    const S& x = pb.mesh.node(node);
+    const std::string label = "node " + std::to_string(node) + " (x = " +
+                              rational_string(ScalarTraits<S>::to_rational(x)) + ")";
+    const auto ev = evaluate(pb, x, 0, label);
+    // Allowance: φ_j |P(z_j)|ᵀ |M⁻¹| · c ε T_bound (roundoff::hierarchy).
+    Vector<S> propagated = Vector<S>::Zero(pb.m + 1);
+    if (!is_exact_v<S>) {
+      const Matrix<S> Minv = Eigen::PartialPivLU<Matrix<S>>(ev.gram[0]).inverse();
+      propagated = Minv.cwiseAbs() * ev.T_bound[0];
+    }
+    for (int j = 0; j < ev.N.rows(); ++j) {
+      S allowance(0);
+      if (!is_exact_v<S>) {
+        const S z = (x - pb.particles.position(ev.first_particle + j)) / pb.particles.rho();
+        S phi;
+        pb.window.derivatives(z, 0, &phi);
+        const Matrix<S> P = monomial_derivatives(z, pb.m, 0);
+        allowance = S(roundoff::hierarchy(pb.p(), pb.m)) * ctx.epsilon() * phi * P.col(0).cwiseAbs().dot(propagated);
+      }
+      tally.add(ev.N(j, 0), S(0), allowance, label, "j=" + std::to_string(ev.first_particle + j));
+    }
+    ++out.points;
+  }
+  tally.fill(out);
+  return out;
+}
+
+}  // namespace enrich

@@ -1,0 +1,43 @@
+#include "engine_spec.hpp"
+
+#include <cctype>
+
+namespace enrich {
+
+std::optional<EngineSpec> EngineSpec::parse(const std::string& text) {
+  if (text == "double") return EngineSpec{Kind::double_, 0};
+  if (text == "long-double") return EngineSpec{Kind::long_double, 0};
+  if (text == "exact") return EngineSpec{Kind::exact, 0};
+  if (text.rfind("mpfr:", 0) == 0) {
+    const std::string digits = text.substr(5);
+    if (digits.empty() || digits.size() > 6) return std::nullopt;
+    for (char c : digits)
+      if (!std::isdigit(static_cast<unsigned char>(c))) return std::nullopt;
+    const unsigned bits = static_cast<unsigned>(std::stoul(digits));
+    if (bits < mpfr_min_bits || bits > mpfr_max_bits) return std::nullopt;
+    return EngineSpec{Kind::mpfr, bits};
+  }
+  return std::nullopt;
+}
+
+std::string EngineSpec::name() const {
+  switch (kind) {
+    case Kind::double_: return "double";
+    case Kind::long_double: return "long-double";
+    case Kind::exact: return "exact";
+    case Kind::mpfr: return "mpfr:" + std::to_string(bits);
+  }
+  return "?";
+}
+
+unsigned EngineSpec::precision() const {
+  switch (kind) {
+    case Kind::double_: return 53;
+    case Kind::long_double: return 64;
+    case Kind::exact: return 0;
+    case Kind::mpfr: return bits;
+  }
+  return 0;
+}
+
+}  // namespace enrich

@@ -1,0 +1,84 @@
+// The multiprecision number types and their Eigen traits.
+//
+// Boost 1.74's boost/multiprecision/eigen.hpp does not compile against Eigen
+// 3.4 (its NumTraits lack infinity(), digits(), ...; fixed in Boost 1.80), so
+// the traits are defined here on GenericNumTraits, as Eigen's own
+// test/boostmultiprec.cpp does. Expression templates are off: an `auto` bound
+// to an expression template dangles, and Eigen copies scalars freely.
+#pragma once
+
+#include <boost/multiprecision/gmp.hpp>
+#include <boost/multiprecision/mpfr.hpp>
+
+#include <Eigen/Core>
+
+#include <limits>
+
+namespace enrich {
+
+/// Exact rationals over GMP (mpq_t), always in lowest terms.
+using Rational = boost::multiprecision::number<boost::multiprecision::gmp_rational,
+                                               boost::multiprecision::et_off>;
+/// Arbitrary integers over GMP (mpz_t).
+using Integer = boost::multiprecision::number<boost::multiprecision::gmp_int,
+                                              boost::multiprecision::et_off>;
+/// MPFR binary floats at the precision set by set_mpfr_bits().
+using Mpfr = boost::multiprecision::number<boost::multiprecision::mpfr_float_backend<0>,
+                                           boost::multiprecision::et_off>;
+
+}  // namespace enrich
+
+namespace Eigen {
+
+template <>
+struct NumTraits<enrich::Rational> : GenericNumTraits<enrich::Rational> {
+  using Real = enrich::Rational;
+  using NonInteger = enrich::Rational;
+  using Literal = enrich::Rational;
+  using Nested = enrich::Rational;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = HugeCost,
+    AddCost = HugeCost,
+    MulCost = HugeCost
+  };
+  // Exact arithmetic: no rounding, so every threshold is zero (FullPivLU's
+  // rank is then exactly the rank).
+  static Real epsilon() { return Real(0); }
+  static Real dummy_precision() { return Real(0); }
+  static int digits10() { return 0; }
+  static int digits() { return 0; }
+};
+
+template <>
+struct NumTraits<enrich::Mpfr> : GenericNumTraits<enrich::Mpfr> {
+  using Real = enrich::Mpfr;
+  using NonInteger = enrich::Mpfr;
+  using Literal = enrich::Mpfr;
+  using Nested = enrich::Mpfr;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = HugeCost,
+    AddCost = HugeCost,
+    MulCost = HugeCost
+  };
+  static Real epsilon() { return std::numeric_limits<Real>::epsilon(); }
+  // Eigen's isApprox() default: a thousand ulps at the current precision.
+  static Real dummy_precision() { return Real(1000) * epsilon(); }
+  static Real highest() { return (std::numeric_limits<Real>::max)(); }
+  static Real lowest() { return -(std::numeric_limits<Real>::max)(); }
+  static Real infinity() { return std::numeric_limits<Real>::infinity(); }
+  static Real quiet_NaN() { return std::numeric_limits<Real>::quiet_NaN(); }
+  static int digits10() { return std::numeric_limits<Real>::digits10; }
+  static int digits() { return std::numeric_limits<Real>::digits; }
+  static int min_exponent() { return std::numeric_limits<Real>::min_exponent; }
+  static int max_exponent() { return std::numeric_limits<Real>::max_exponent; }
+};
+
+}  // namespace Eigen

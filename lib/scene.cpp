@@ -1,0 +1,365 @@
+#include "scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace enrich {
+
+const std::vector<std::string>& known_checks() {
+  static const std::vector<std::string> checks{"consistency", "hierarchy",  "lemma-3.3",
+                                               "identity-3.9", "lemma-3.4", "lemma-3.5"};
+  return checks;
+}
+
+namespace {
+
+// Reads typed fields out of one TOML document, naming "table.key" in errors.
+class Reader {
+ public:
+  Reader(const toml::table& root, const std::string& text, std::string origin)
+      : root_(root), origin_(std::move(origin)) {
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines_.push_back(line);
+  }
+
+  [[noreturn]] void fail(const std::string& field, const std::string& value,
+                         const std::string& why) const {
+    throw BadInput(origin_ + ": " + field, value, why);
+  }
+
+  // Unknown tables or keys are errors: a typo must not be silently ignored.
+  void allow(const std::map<std::string, std::set<std::string>>& schema) const {
+    for (const auto& [table_key, node] : root_) {
+      const std::string table(table_key.str());
+      auto it = schema.find(table);
+      if (it == schema.end()) fail(table, "[" + table + "]", "unknown table");
+      if (it->second.empty()) continue;  // a plain top-level value, e.g. description
+      const auto* t = node.as_table();
+      if (!t) fail(table, literal(node), "must be a table [" + table + "]");
+      for (const auto& [key, value] : *t)
+        if (!it->second.count(std::string(key.str())))
+          fail(table + "." + std::string(key.str()), literal(value), "unknown field");
+    }
+  }
+
+  const toml::node* find(const std::string& table, const std::string& key) const {
+    const auto* t = root_[table].as_table();
+    return t ? t->get(key) : nullptr;
+  }
+  bool has(const std::string& table, const std::string& key) const {
+    return find(table, key) != nullptr;
+  }
+  const toml::node& require(const std::string& table, const std::string& key) const {
+    const auto* n = find(table, key);
+    if (!n) fail(table + "." + key, "(missing)", "required field");
+    return *n;
+  }
+
+  // The source text of a node, for error messages and exact floats.
+  std::string literal(const toml::node& n) const {
+    const auto& src = n.source();
+    if (n.is_string()) return "\"" + std::string(*n.value<std::string_view>()) + "\"";
+    if (src.begin.line == src.end.line && src.begin.line >= 1 && src.begin.line <= lines_.size()) {
+      const std::string& line = lines_[src.begin.line - 1];
+      const std::size_t from = src.begin.column - 1, to = src.end.column - 1;
+      if (from < to && to <= line.size()) return line.substr(from, to - from);
+    }
+    std::ostringstream os;
+    os << "(" << n.type() << ")";
+    return os.str();
+  }
+
+  Rational number(const toml::node& n, const std::string& field) const {
+    std::string text;
+    if (n.is_string()) {
+      text = std::string(*n.value<std::string_view>());
+    } else if (n.is_integer() || n.is_floating_point()) {
+      text = literal(n);
+      text.erase(std::remove(text.begin(), text.end(), '_'), text.end());  // TOML 1_000
+    } else {
+      fail(field, literal(n), "must be a number or a string such as \"1/3\"");
+    }
+    auto q = parse_rational(text);
+    if (!q)
+      fail(field, literal(n),
+           "not an exact number (write n, n/d or a decimal d.ddd[e±x], |exponent| ≤ " +
+               std::to_string(max_decimal_exponent) + ")");
+    return *q;
+  }
+
+  std::vector<Rational> numbers(const toml::node& n, const std::string& field,
+                                long max_count) const {
+    const auto* arr = n.as_array();
+    if (!arr) fail(field, literal(n), "must be an array of numbers");
+    if (static_cast<long>(arr->size()) > max_count)
+      fail(field, "[" + std::to_string(arr->size()) + " entries]",
+           "more than the limit of " + std::to_string(max_count));
+    std::vector<Rational> out;
+    for (std::size_t i = 0; i < arr->size(); ++i)
+      out.push_back(number((*arr)[i], field + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  long integer(const toml::node& n, const std::string& field, long lo, long hi) const {
+    const auto v = n.value<int64_t>();
+    if (!n.is_integer() || !v) fail(field, literal(n), "must be an integer");
+    if (*v < lo || *v > hi)
+      fail(field, literal(n), "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+    return static_cast<long>(*v);
+  }
+
+  std::string string(const toml::node& n, const std::string& field) const {
+    if (!n.is_string()) fail(field, literal(n), "must be a string");
+    return std::string(*n.value<std::string_view>());
+  }
+
+  std::vector<std::string> strings(const toml::node& n, const std::string& field) const {
+    const auto* arr = n.as_array();
+    if (!arr) fail(field, literal(n), "must be an array of strings");
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < arr->size(); ++i)
+      out.push_back(string((*arr)[i], field + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  const std::string& origin() const { return origin_; }
+
+ private:
+  const toml::table& root_;
+  std::vector<std::string> lines_;
+  std::string origin_;
+};
+
+std::string show(const Rational& q) { return rational_string(q); }
+
+void require_ascending(const Reader& in, const std::vector<Rational>& v, const std::string& field) {
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (!(v[i] > v[i - 1]))
+      in.fail(field + "[" + std::to_string(i) + "]", show(v[i]),
+              std::string(v[i] == v[i - 1] ? "repeats " : "is below ") + field + "[" +
+                  std::to_string(i - 1) + "] = " + show(v[i - 1]) + " (must be strictly ascending)");
+}
+
+// Remark 2.3 over the whole domain: M(x) is regular iff at least m + 1
+// particles have |x − x_j| < ρ (φ > 0 exactly there; 1D patterns of distinct
+// particles are never degenerate). The count is piecewise constant with
+// jumps at x_j ± ρ, so it is enough to test those points and the midpoints
+// between them. Exact, O(n log n).
+void require_regular_gram(const Reader& in, const SceneSpec& s) {
+  std::vector<Rational> probes{s.a(), s.b()};
+  for (const auto& xj : s.particles)
+    for (const Rational& y : {Rational(xj - s.rho), Rational(xj + s.rho)})
+      if (y > s.a() && y < s.b()) probes.push_back(y);
+  std::sort(probes.begin(), probes.end());
+  probes.erase(std::unique(probes.begin(), probes.end()), probes.end());
+  const std::size_t breakpoints = probes.size();
+  for (std::size_t i = 0; i + 1 < breakpoints; ++i) probes.push_back((probes[i] + probes[i + 1]) / 2);
+  std::sort(probes.begin(), probes.end());
+  for (const auto& x : probes) {
+    auto first = std::upper_bound(s.particles.begin(), s.particles.end(), Rational(x - s.rho));
+    auto last = std::lower_bound(first, s.particles.end(), Rational(x + s.rho));
+    const long count = last - first;
+    if (count < s.m + 1)
+      in.fail("particles", "(at x = " + show(x) + ")",
+              "M(x) is singular: " + std::to_string(count) +
+                  " particle(s) with |x − x_j| < ρ, m + 1 = " + std::to_string(s.m + 1) +
+                  " needed (Remark 2.3 (i)); add particles or raise the dilation");
+  }
+}
+
+}  // namespace
+
+void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine) {
+  if (engine.exact() && !scene.window.is_rational())
+    throw BadInput(scene.path + ": engine", engine.name(),
+                   "the " + scene.window.name() +
+                       " window is not rational, so the exact engine cannot evaluate it");
+}
+
+void check_derivative_order(const SceneSpec& scene, int K, const std::string& field) {
+  if (K > scene.window.smoothness())
+    throw BadInput(field, std::to_string(K),
+                   "the " + scene.window.name() + " window is only C^" +
+                       std::to_string(scene.window.smoothness()) + ", derivatives above order " +
+                       std::to_string(scene.window.smoothness()) + " do not exist");
+  if (K > scene.order)
+    throw BadInput(field, std::to_string(K),
+                   "derivatives of order k ≤ p = " + std::to_string(scene.order) +
+                       " only (Lemma 3.3 and (3.24) need d^k N_i^h with k ≤ p)");
+}
+
+SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const std::string& field) {
+  auto q = parse_rational(text);
+  if (!q) throw BadInput(field, text, "not an exact number (write n, n/d or d.ddd[e±x])");
+  if (*q < scene.a() || *q > scene.b())
+    throw BadInput(field, text,
+                   "outside the domain [" + show(scene.a()) + ", " + show(scene.b()) + "]");
+  return {*q, text};
+}
+
+SceneSpec parse_scene(const std::string& text, const std::string& origin) {
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view(origin));
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    throw BadInput(origin + ":" + std::to_string(where.line) + ":" + std::to_string(where.column),
+                   "(TOML)", std::string(e.description()));
+  }
+  Reader in(root, text, origin);
+  in.allow({{"description", {}},
+            {"mesh", {"domain", "elements", "nodes", "order"}},
+            {"particles", {"spacing", "positions", "dilation", "window"}},
+            {"enrichment", {"consistency"}},
+            {"sample", {"points", "per_element", "derivatives"}},
+            {"checks", {"run", "engines", "R"}}});
+  SceneSpec s;
+  s.path = origin;
+
+  // [mesh]
+  s.order = static_cast<int>(in.integer(in.require("mesh", "order"), "mesh.order", 1, SceneLimits::max_order));
+  if (in.has("mesh", "nodes") == in.has("mesh", "elements"))
+    in.fail("mesh", in.has("mesh", "nodes") ? "(nodes and elements)" : "(neither)",
+            "give exactly one of mesh.elements (uniform, with mesh.domain) or mesh.nodes");
+  if (in.has("mesh", "nodes")) {
+    s.vertices = in.numbers(*in.find("mesh", "nodes"), "mesh.nodes", SceneLimits::max_elements + 1);
+    if (s.vertices.size() < 2) in.fail("mesh.nodes", std::to_string(s.vertices.size()) + " value(s)", "need at least 2 end points");
+    require_ascending(in, s.vertices, "mesh.nodes");
+    if (in.has("mesh", "domain")) {
+      auto d = in.numbers(*in.find("mesh", "domain"), "mesh.domain", 2);
+      if (d.size() != 2 || d[0] != s.vertices.front() || d[1] != s.vertices.back())
+        in.fail("mesh.domain", in.literal(*in.find("mesh", "domain")), "does not match the first and last of mesh.nodes");
+    }
+  } else {
+    const auto& dn = in.require("mesh", "domain");
+    auto d = in.numbers(dn, "mesh.domain", 2);
+    if (d.size() != 2) in.fail("mesh.domain", in.literal(dn), "must be [a, b]");
+    if (!(d[0] < d[1])) in.fail("mesh.domain", in.literal(dn), "needs a < b");
+    const long N = in.integer(*in.find("mesh", "elements"), "mesh.elements", 1, SceneLimits::max_elements);
+    for (long e = 0; e <= N; ++e) s.vertices.push_back(d[0] + (d[1] - d[0]) * Rational(e, N));
+  }
+
+  // [particles]
+  const auto& dil = in.require("particles", "dilation");
+  s.rho = in.number(dil, "particles.dilation");
+  if (s.rho <= 0) in.fail("particles.dilation", in.literal(dil), "the dilation ρ must be > 0");
+  const std::string wname = in.string(in.require("particles", "window"), "particles.window");
+  auto w = Window::parse(wname);
+  if (!w) in.fail("particles.window", "\"" + wname + "\"", "unknown window (cubic-spline, quartic-spline or gaussian)");
+  s.window = *w;
+  if (in.has("particles", "spacing") == in.has("particles", "positions"))
+    in.fail("particles", in.has("particles", "spacing") ? "(spacing and positions)" : "(neither)",
+            "give exactly one of particles.spacing or particles.positions");
+  if (in.has("particles", "spacing")) {
+    const auto& sp = *in.find("particles", "spacing");
+    const Rational d = in.number(sp, "particles.spacing");
+    if (d <= 0) in.fail("particles.spacing", in.literal(sp), "must be > 0");
+    const Rational count = (s.b() - s.a()) / d;
+    if (denominator(count) != 1)
+      in.fail("particles.spacing", in.literal(sp),
+              "does not divide b − a = " + show(s.b() - s.a()) + " (ratio " + show(count) + ")");
+    if (count >= SceneLimits::max_particles)
+      in.fail("particles.spacing", in.literal(sp), "gives more than " + std::to_string(SceneLimits::max_particles) + " particles");
+    const long n = numerator(count).convert_to<long>();
+    for (long j = 0; j <= n; ++j) s.particles.push_back(s.a() + d * j);
+  } else {
+    s.particles = in.numbers(*in.find("particles", "positions"), "particles.positions", SceneLimits::max_particles);
+    if (s.particles.empty()) in.fail("particles.positions", "[]", "needs at least one particle");
+    require_ascending(in, s.particles, "particles.positions");
+  }
+
+  // [enrichment]
+  const auto& mc = in.require("enrichment", "consistency");
+  s.m = static_cast<int>(in.integer(mc, "enrichment.consistency", 0, SceneLimits::max_consistency));
+  if (s.m <= s.order)
+    in.fail("enrichment.consistency", in.literal(mc),
+            "the consistency m must exceed the FE order p = " + std::to_string(s.order) + " (q = m − p > 0, (3.1))");
+
+  // [sample]
+  if (in.has("sample", "derivatives")) {
+    s.K = static_cast<int>(in.integer(*in.find("sample", "derivatives"), "sample.derivatives", 0, SceneLimits::max_order));
+    check_derivative_order(s, s.K, origin + ": sample.derivatives");
+  }
+  if (in.has("sample", "points")) {
+    const auto& pn = *in.find("sample", "points");
+    auto xs = in.numbers(pn, "sample.points", SceneLimits::max_points);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const auto* arr = pn.as_array();
+      std::string text = in.literal((*arr)[i]);
+      if (!text.empty() && text.front() == '"') text = text.substr(1, text.size() - 2);
+      if (xs[i] < s.a() || xs[i] > s.b())
+        in.fail("sample.points[" + std::to_string(i) + "]", text,
+                "outside the domain [" + show(s.a()) + ", " + show(s.b()) + "]");
+      s.points.push_back({xs[i], text});
+    }
+  }
+  if (in.has("sample", "per_element")) {
+    const long n = in.integer(*in.find("sample", "per_element"), "sample.per_element", 0, SceneLimits::max_per_element);
+    if (n * static_cast<long>(s.vertices.size() - 1) > SceneLimits::max_points)
+      in.fail("sample.per_element", std::to_string(n), "gives more than " + std::to_string(SceneLimits::max_points) + " points");
+    // x_e + i h_e / n for i = 0..n−1 in every element, and b.
+    for (std::size_t e = 0; n > 0 && e + 1 < s.vertices.size(); ++e)
+      for (long i = 0; i < n; ++i) {
+        Rational x = s.vertices[e] + (s.vertices[e + 1] - s.vertices[e]) * Rational(i, n);
+        s.points.push_back({x, show(x)});
+      }
+    if (n > 0) s.points.push_back({s.b(), show(s.b())});
+  }
+  std::stable_sort(s.points.begin(), s.points.end(), [](const auto& u, const auto& v) { return u.x < v.x; });
+  s.points.erase(std::unique(s.points.begin(), s.points.end(), [](const auto& u, const auto& v) { return u.x == v.x; }),
+                 s.points.end());
+  if (s.points.size() > static_cast<std::size_t>(SceneLimits::max_points))
+    in.fail("sample", std::to_string(s.points.size()) + " points", "more than the limit of " + std::to_string(SceneLimits::max_points));
+
+  // [checks]
+  if (in.has("checks", "run")) {
+    s.checks = in.strings(*in.find("checks", "run"), "checks.run");
+    for (std::size_t i = 0; i < s.checks.size(); ++i)
+      if (std::find(known_checks().begin(), known_checks().end(), s.checks[i]) == known_checks().end())
+        in.fail("checks.run[" + std::to_string(i) + "]", "\"" + s.checks[i] + "\"",
+                "unknown check (consistency, hierarchy, lemma-3.3, identity-3.9, lemma-3.4, lemma-3.5)");
+  }
+  const bool needs_points = std::any_of(s.checks.begin(), s.checks.end(), [](const auto& c) {
+    return c != "identity-3.9" && c != "hierarchy";
+  });
+  if (needs_points && s.points.empty())
+    in.fail("sample", "(no points)", "the checks need sample.points or sample.per_element");
+  if (in.has("checks", "engines")) {
+    auto names = in.strings(*in.find("checks", "engines"), "checks.engines");
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      auto e = EngineSpec::parse(names[i]);
+      if (!e)
+        in.fail("checks.engines[" + std::to_string(i) + "]", "\"" + names[i] + "\"",
+                "unknown engine (double, long-double, exact, mpfr:BITS with " +
+                    std::to_string(mpfr_min_bits) + " ≤ BITS ≤ " + std::to_string(mpfr_max_bits) + ")");
+      if (std::find(s.engines.begin(), s.engines.end(), *e) == s.engines.end()) s.engines.push_back(*e);
+    }
+  } else {
+    s.engines = {EngineSpec{}};
+  }
+  for (const auto& e : s.engines) check_engine_allowed(s, e);
+  if (in.has("checks", "R")) s.R = static_cast<int>(in.integer(*in.find("checks", "R"), "checks.R", 1, SceneLimits::max_R));
+
+  require_regular_gram(in, s);
+  return s;
+}
+
+SceneSpec read_scene(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw BadInput("scene", path, "cannot be opened");
+  f.seekg(0, std::ios::end);
+  const auto size = static_cast<long long>(f.tellg());
+  constexpr long long max_scene_bytes = 64LL << 20;
+  if (size > max_scene_bytes)
+    throw BadInput("scene", path, std::to_string(size) + " bytes is more than the limit of 64 MiB");
+  f.seekg(0);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  f.read(text.data(), size);
+  return parse_scene(text, path);
+}
+
+}  // namespace enrich

@@ -1,0 +1,85 @@
+// A scene: the TOML input that fixes mesh, particles, window, m, sample points,
+// checks and engines. Every number is held as an exact rational; each engine
+// rounds it once into its scalar (instantiate<S>).
+//
+//   [mesh]        domain = [a, b], elements = N | nodes = [x_0, ..., x_N], order = p
+//   [particles]   spacing = d | positions = [...], dilation = ρ, window = "cubic-spline"
+//   [enrichment]  consistency = m
+//   [sample]      points = [...], per_element = n, derivatives = K
+//   [checks]      run = [...], engines = [...], R = 40
+//
+// Numbers may be TOML integers, TOML floats or strings ("1/3", "0.1",
+// "2.5e-3"); a float is read from its literal text, so 0.1 means 1/10.
+#pragma once
+
+#include "engine_spec.hpp"
+#include "errors.hpp"
+#include "problem.hpp"
+#include "scalar.hpp"
+#include "window.hpp"
+
+#include <string>
+#include <vector>
+
+namespace enrich {
+
+struct SamplePoint {
+  Rational x;
+  std::string text;  ///< how reports name the point: the scene's literal or "n/d"
+};
+
+struct SceneSpec {
+  std::string path;
+  std::vector<Rational> vertices;   ///< element end points
+  int order = 1;                    ///< p
+  std::vector<Rational> particles;  ///< ascending
+  Rational rho;
+  Window window{WindowKind::cubic_spline};
+  int m = 2;
+  std::vector<SamplePoint> points;  ///< ascending, no repeats
+  int K = 0;                        ///< highest derivative order asked for
+  std::vector<std::string> checks;
+  std::vector<EngineSpec> engines;
+  int R = 40;                       ///< identity-3.9 range
+
+  Rational a() const { return vertices.front(); }
+  Rational b() const { return vertices.back(); }
+};
+
+/// The checks `enrich run` knows, in report order.
+const std::vector<std::string>& known_checks();
+
+/// Limits that keep a scene's cost bounded (README, "Limits").
+struct SceneLimits {
+  static constexpr int max_order = 12, max_consistency = 30, max_R = 2000;
+  static constexpr long max_elements = 10'000'000, max_particles = 10'000'000;
+  static constexpr long max_points = 1'000'000, max_per_element = 100'000;
+};
+
+/// Reads and validates a scene; throws BadInput naming the field and value.
+SceneSpec read_scene(const std::string& path);
+/// The same from TOML text (`origin` names it in errors).
+SceneSpec parse_scene(const std::string& text, const std::string& origin);
+
+/// Throws BadInput when the engine cannot run this scene (exact + Gaussian).
+void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine);
+/// Throws BadInput when K exceeds p or the window's smoothness.
+void check_derivative_order(const SceneSpec& scene, int K, const std::string& field);
+/// Parses a point given on the command line and checks it lies in [a, b].
+SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const std::string& field);
+
+/// The scene rounded into scalar S (each number rounded once).
+template <class S>
+Problem<S> instantiate(const SceneSpec& scene) {
+  auto convert = [](const std::vector<Rational>& v) {
+    std::vector<S> out;
+    out.reserve(v.size());
+    for (const auto& q : v) out.push_back(ScalarTraits<S>::from_rational(q));
+    return out;
+  };
+  return Problem<S>{FeMesh<S>(convert(scene.vertices), scene.order),
+                    Particles<S>(convert(scene.particles), ScalarTraits<S>::from_rational(scene.rho)),
+                    scene.window, scene.m};
+}
+
+}  // namespace enrich

@@ -1,0 +1,16 @@
+// The `enrich` subcommands: thin layers that parse arguments, call the
+// library and print. Each returns an exit code (errors.hpp).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace enrich::cli {
+
+/// Registers a subcommand; `action` runs when it is chosen and returns the exit code.
+using Action = std::function<int()>;
+Action add_run(CLI::App& app);
+Action add_eval(CLI::App& app);
+
+}  // namespace enrich::cli

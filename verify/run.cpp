@@ -1,0 +1,58 @@
+// `enrich run SCENE... [--report FILE] [--engines E,...]`: the checks of each
+// scene, a table on stdout, JSON with --report (written atomically).
+#include "commands.hpp"
+#include "errors.hpp"
+#include "report.hpp"
+#include "version.hpp"
+
+#include <iostream>
+#include <memory>
+
+namespace enrich::cli {
+
+Action add_run(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> scenes, engines;
+    std::string report;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* sub = app.add_subcommand("run", "run the checks each scene lists; exit 0 all hold, 1 a check fails, 2 bad input");
+  sub->add_option("scenes", opt->scenes, "scene files (TOML)")->required();
+  sub->add_option("--report", opt->report, "write a JSON report to FILE (atomically)");
+  sub->add_option("--engines", opt->engines, "override the scenes' engines: double, long-double, exact, mpfr:BITS")
+      ->delimiter(',');
+  return [opt] {
+    // Read and validate every scene before computing anything.
+    std::vector<SceneSpec> scenes;
+    for (const auto& path : opt->scenes) {
+      scenes.push_back(read_scene(path));
+      if (!opt->engines.empty()) {
+        scenes.back().engines.clear();
+        for (const auto& name : opt->engines) {
+          auto e = EngineSpec::parse(name);
+          if (!e) throw BadInput("--engines", name, "unknown engine (double, long-double, exact, mpfr:BITS)");
+          check_engine_allowed(scenes.back(), *e);
+          scenes.back().engines.push_back(*e);
+        }
+      }
+    }
+    RunSummary summary;
+    nlohmann::json json_scenes = nlohmann::json::array();
+    for (const auto& scene : scenes) {
+      const SceneReport report = run_scene(scene);
+      print_table(std::cout, report);
+      summary.add(report);
+      json_scenes.push_back(report.to_json(scene));
+    }
+    std::cout << "summary: " << summary.line() << "\n";
+    if (!opt->report.empty()) {
+      nlohmann::json doc{{"tool", "enrich"}, {"version", version}, {"scenes", json_scenes},
+                         {"summary", {{"scenes", summary.scenes}, {"pass", summary.pass},
+                                      {"fail", summary.fail}, {"not_applicable", summary.not_applicable}}}};
+      write_file_atomically(opt->report, doc.dump(2) + "\n");
+    }
+    return summary.fail > 0 ? exit_check_failed : exit_ok;
+  };
+}
+
+}  // namespace enrich::cli
