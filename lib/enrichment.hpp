@@ -9,6 +9,7 @@
 #include "lagrange.hpp"
 #include "polynomial_basis.hpp"
 #include "problem.hpp"
+#include "remainder_product.hpp"
 
 #include <Eigen/LU>
 
@@ -103,6 +104,21 @@ PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::
         ev.T[k] -= (c * ev.fe.d(i, k - t)) * Pi.col(t);
         ev.T_bound[k] += (c * ev.fe.bound(i, k - t)) * Pi.col(t).cwiseAbs();
       }
+  }
+  // Exact structure, used in every scalar: T_r^(k) = 0 for r ≤ p (Lemma 3.4,
+  // (3.14)), and for k = 0, r > p, T_r = −ρ^(−r) S_{r,0} in product form
+  // (remainder_product.hpp), accurate to a few ε relative even where x is
+  // next to an FE node and the sum above cancels.
+  for (int k = 0; k <= K; ++k) ev.T[k].head(std::min(pb.p(), m) + 1).setZero();
+  {
+    const auto [S0, S0_bound] = remainder_sums(pb.mesh, ev.fe.element, x, m);
+    S rho_r(1);
+    for (int r = 1; r <= m; ++r) {
+      rho_r *= rho;
+      if (r <= pb.p()) continue;
+      ev.T[0](r) = -S0[r] / rho_r;
+      ev.T_bound[0](r) = S0_bound[r] / rho_r;
+    }
   }
 
   // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)]  (proof of Lemma 3.6).

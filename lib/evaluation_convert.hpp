@@ -70,6 +70,8 @@ SceneSpec rounded_scene(const SceneSpec& scene, const Problem<S>& pb) {
   SceneSpec out = scene;
   auto exact = [](const S& v) { return ScalarTraits<S>::to_rational(v); };
   for (std::size_t i = 0; i < out.vertices.size(); ++i) out.vertices[i] = exact(pb.mesh.vertices()[i]);
+  out.fe_nodes.clear();
+  for (const S& x : pb.mesh.nodes()) out.fe_nodes.push_back(exact(x));
   for (std::size_t j = 0; j < out.particles.size(); ++j) out.particles[j] = exact(pb.particles.position(static_cast<int>(j)));
   out.rho = exact(pb.particles.rho());
   for (auto& pt : out.points) pt.x = exact(ScalarTraits<S>::from_rational(pt.x));

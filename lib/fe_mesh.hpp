@@ -24,6 +24,14 @@ class FeMesh {
     nodes_.push_back(vertices_.back());
   }
 
+  /// A mesh whose global node coordinates are given (the twin of a floating
+  /// engine uses that engine's rounded interior nodes, so both evaluate the
+  /// same basis).
+  FeMesh(std::vector<S> vertices, int order, std::vector<S> nodes)
+      : vertices_(std::move(vertices)), order_(order), nodes_(std::move(nodes)) {
+    assert(static_cast<int>(nodes_.size()) == elements() * order_ + 1);
+  }
+
   int order() const { return order_; }
   int elements() const { return static_cast<int>(vertices_.size()) - 1; }
   int node_count() const { return static_cast<int>(nodes_.size()); }

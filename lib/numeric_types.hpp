@@ -68,15 +68,19 @@ struct NumTraits<enrich::Mpfr> : GenericNumTraits<enrich::Mpfr> {
     AddCost = HugeCost,
     MulCost = HugeCost
   };
-  static Real epsilon() { return std::numeric_limits<Real>::epsilon(); }
+  // Variable precision: numeric_limits<Real>::digits is INT_MAX, so the
+  // current precision is read from Boost's default (in decimal digits).
+  static int digits() {
+    return static_cast<int>(boost::multiprecision::detail::digits10_2_2(Real::default_precision()));
+  }
+  static Real epsilon() { return ldexp(Real(1), 1 - digits()); }
   // Eigen's isApprox() default: a thousand ulps at the current precision.
   static Real dummy_precision() { return Real(1000) * epsilon(); }
   static Real highest() { return (std::numeric_limits<Real>::max)(); }
   static Real lowest() { return -(std::numeric_limits<Real>::max)(); }
   static Real infinity() { return std::numeric_limits<Real>::infinity(); }
   static Real quiet_NaN() { return std::numeric_limits<Real>::quiet_NaN(); }
-  static int digits10() { return std::numeric_limits<Real>::digits10; }
-  static int digits() { return std::numeric_limits<Real>::digits; }
+  static int digits10() { return static_cast<int>(Real::default_precision()); }
   static int min_exponent() { return std::numeric_limits<Real>::min_exponent; }
   static int max_exponent() { return std::numeric_limits<Real>::max_exponent; }
 };

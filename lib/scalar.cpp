@@ -169,12 +169,7 @@ nlohmann::json ScalarTraits<long double>::to_json(long double v) {
   return std::string(buf);
 }
 
-Mpfr ScalarTraits<Mpfr>::epsilon() {
-  Mpfr e(1);
-  mpfr_mul_2si(e.backend().data(), e.backend().data(), 1 - static_cast<long>(mpfr_bits()),
-               MPFR_RNDN);
-  return e;
-}
+Mpfr ScalarTraits<Mpfr>::epsilon() { return Eigen::NumTraits<Mpfr>::epsilon(); }
 
 bool ScalarTraits<Mpfr>::is_finite(const Mpfr& v) { return mpfr_number_p(v.backend().data()); }
 

@@ -32,6 +32,10 @@ struct SceneSpec {
   std::string path;
   std::vector<Rational> vertices;   ///< element end points
   int order = 1;                    ///< p
+  /// Global FE node coordinates when they are not the exact equispaced ones:
+  /// set only by rounded_scene(), for a twin that must see a floating
+  /// engine's rounded nodes. Empty for scenes read from files.
+  std::vector<Rational> fe_nodes;
   std::vector<Rational> particles;  ///< ascending
   Rational rho;
   Window window{WindowKind::cubic_spline};
@@ -77,7 +81,9 @@ Problem<S> instantiate(const SceneSpec& scene) {
     for (const auto& q : v) out.push_back(ScalarTraits<S>::from_rational(q));
     return out;
   };
-  return Problem<S>{FeMesh<S>(convert(scene.vertices), scene.order),
+  auto mesh = scene.fe_nodes.empty() ? FeMesh<S>(convert(scene.vertices), scene.order)
+                                     : FeMesh<S>(convert(scene.vertices), scene.order, convert(scene.fe_nodes));
+  return Problem<S>{std::move(mesh),
                     Particles<S>(convert(scene.particles), ScalarTraits<S>::from_rational(scene.rho)),
                     scene.window, scene.m};
 }

@@ -47,13 +47,21 @@ class Window {
 };
 
 namespace detail {
-// Coefficients of φ as a polynomial in r on one piece, lowest degree first.
-// cubic spline: 2/3 − 4r² + 4r³ (r ≤ 1/2), 4/3 − 4r + 4r² − (4/3)r³ (1/2 < r ≤ 1);
-// quartic spline: 1 − 6r² + 8r³ − 3r⁴ (r ≤ 1). Pairs are numerator/denominator.
-using Piece = std::array<std::array<int, 2>, 5>;
-inline constexpr Piece cubic_inner{{{2, 3}, {0, 1}, {-4, 1}, {4, 1}, {0, 1}}};
-inline constexpr Piece cubic_outer{{{4, 3}, {-4, 1}, {4, 1}, {-4, 3}, {0, 1}}};
-inline constexpr Piece quartic{{{1, 1}, {0, 1}, {-6, 1}, {8, 1}, {-3, 1}}};
+// φ on one piece as a polynomial, lowest degree first, in r = |z| or in
+// s = 1 − r. The outer pieces are written in s, where they factor as
+// multiples of s³: they are then exactly 0 at r = 1 in every scalar and free
+// of cancellation near the edge of the support.
+//   cubic spline   2/3 − 4r² + 4r³                      (r ≤ 1/2)
+//                  4/3 − 4r + 4r² − (4/3)r³ = (4/3)s³   (1/2 < r ≤ 1)
+//   quartic spline 1 − 6r² + 8r³ − 3r⁴ = 4s³ − 3s⁴       (r ≤ 1)
+// Coefficients are numerator/denominator pairs.
+struct Piece {
+  bool in_s;
+  std::array<std::array<int, 2>, 5> c;
+};
+inline constexpr Piece cubic_inner{false, {{{2, 3}, {0, 1}, {-4, 1}, {4, 1}, {0, 1}}}};
+inline constexpr Piece cubic_outer{true, {{{0, 1}, {0, 1}, {0, 1}, {4, 3}, {0, 1}}}};
+inline constexpr Piece quartic{true, {{{0, 1}, {0, 1}, {0, 1}, {4, 1}, {-3, 1}}}};
 }  // namespace detail
 
 template <class S>
@@ -79,17 +87,19 @@ void Window::derivatives(const S& z, int K, S* out) const {
   const detail::Piece& piece = kind_ == WindowKind::quartic_spline ? detail::quartic
                                : (r * S(2) <= S(1))                ? detail::cubic_inner
                                                                    : detail::cubic_outer;
-  // d^k/dz^k φ = sign(z)^k d^k/dr^k φ(r); at z = 0 the odd r-derivatives that
-  // are used (k = 1) vanish because neither spline has a linear term there.
+  const S t = piece.in_s ? S(S(1) - r) : r;
+  // d^k/dz^k φ = sign(z)^k d^k/dr^k φ, and d/dr = −d/ds. At z = 0 the odd
+  // r-derivatives that are used (k = 1) vanish: no spline has a linear term there.
   const bool negative = z < S(0);
   for (int k = 0; k <= K; ++k) {
     S value(0);
-    for (int n = static_cast<int>(piece.size()) - 1; n >= k; --n) {
+    for (int n = static_cast<int>(piece.c.size()) - 1; n >= k; --n) {
       long long falling = 1;  // n (n−1) ··· (n−k+1)
-      for (int t = 0; t < k; ++t) falling *= n - t;
-      value = value * r + S(piece[n][0] * falling) / S(piece[n][1]);
+      for (int f = 0; f < k; ++f) falling *= n - f;
+      value = value * t + S(piece.c[n][0] * falling) / S(piece.c[n][1]);
     }
-    out[k] = (negative && k % 2 == 1) ? S(-value) : value;
+    const bool flip = (negative && k % 2 == 1) != (piece.in_s && k % 2 == 1);
+    out[k] = flip ? S(-value) : value;
   }
 }
 

@@ -1,1 +1,25 @@
+include(doctest)
 
+# One doctest executable per test file; every TEST_CASE becomes a ctest test.
+function(enrich_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE enrich_lib doctest::doctest)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  doctest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>")
+endfunction()
+
+enrich_test(test_scalar)
+enrich_test(test_window)
+enrich_test(test_lagrange)
+enrich_test(test_particles)
+enrich_test(test_lemmas)
+enrich_test(test_enrichment_properties)
+enrich_test(test_independent_exact)
+enrich_test(test_scene)
+enrich_test(test_cli)
+
+# The default scene suite must pass in every engine it lists (exact and
+# double among them).
+file(GLOB default_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/scenes/*.toml)
+add_test(NAME default_scene_suite COMMAND enrich run ${default_scenes})

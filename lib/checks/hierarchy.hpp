@@ -33,7 +33,7 @@ CheckResult check_hierarchy(const CheckContext<S>& ctx) {
         S phi;
         pb.window.derivatives(z, 0, &phi);
         const Matrix<S> P = monomial_derivatives(z, pb.m, 0);
-        allowance = S(roundoff::hierarchy(pb.p(), pb.m)) * ctx.epsilon() * phi * P.col(0).cwiseAbs().dot(propagated);
+        allowance = S(roundoff::hierarchy(pb.p(), pb.m)) * ctx.epsilon() * abs(phi) * P.col(0).cwiseAbs().dot(propagated);
       }
       tally.add(ev.N(j, 0), S(0), allowance, label, "j=" + std::to_string(ev.first_particle + j));
     }

@@ -1,0 +1,98 @@
+// The `enrich` binary: the bad-input catalogue in tests/bad_inputs/ (exit 2,
+// one line on stderr naming field and value, nothing on stdout, no file
+// written) and a successful run.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include "test_main.hpp"
+
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+Outcome run(const std::string& args) {
+  const char* bin = std::getenv("ENRICH");
+  REQUIRE_MESSAGE(bin, "ENRICH must name the enrich binary (ctest sets it)");
+  const fs::path dir = fs::temp_directory_path() / ("enrich-cli-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string cmd = std::string("'") + bin + "' " + args + " > '" + (dir / "out").string() +
+                          "' 2> '" + (dir / "err").string() + "'";
+  const int status = std::system(cmd.c_str());
+  Outcome o{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "out"), slurp(dir / "err")};
+  fs::remove_all(dir);
+  return o;
+}
+
+// "# key: value" header lines of a catalogue file.
+std::string header(const fs::path& file, const std::string& key) {
+  std::ifstream f(file);
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("# " + key + ": ", 0) == 0) return line.substr(key.size() + 4);
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("every bad input exits 2 with one line naming field and value, and writes nothing") {
+  int cases = 0;
+  for (const auto& entry : fs::directory_iterator("tests/bad_inputs")) {
+    if (entry.path().extension() != ".toml") continue;
+    ++cases;
+    const std::string file = entry.path().string();
+    const std::string expect = header(entry.path(), "expect");
+    std::string args = header(entry.path(), "args");
+    const fs::path report = fs::temp_directory_path() / ("enrich-bad-" + std::to_string(::getpid()) + ".json");
+    if (args.empty()) args = "run {} --report '" + report.string() + "'";
+    args.replace(args.find("{}"), 2, "'" + file + "'");
+    INFO(file << ": enrich " << args);
+    const Outcome o = run(args);
+    CHECK(o.code == 2);
+    CHECK(o.out.empty());
+    CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
+    CHECK_MESSAGE(o.err.find(expect) != std::string::npos, "stderr: " << o.err << "expected: " << expect);
+    CHECK(o.err.find("nan") == std::string::npos);
+    CHECK_FALSE(fs::exists(report));
+  }
+  CHECK(cases >= 20);
+}
+
+TEST_CASE("a missing scene file and an unknown option are bad input too") {
+  CHECK(run("run /nonexistent/scene.toml").code == 2);
+  CHECK(run("run --frobnicate data/scenes/p1_m2_cubic_uniform.toml").code == 2);
+  CHECK(run("").code == 2);
+}
+
+TEST_CASE("eval prints JSON with the documented keys, run writes its report atomically") {
+  const Outcome o = run("eval data/scenes/p1_m2_cubic_uniform.toml --x 1/3 --x 0.5 --engine exact --derivatives 1");
+  REQUIRE(o.code == 0);
+  const auto j = nlohmann::json::parse(o.out);
+  for (const char* key : {"engine", "p", "m", "rho", "points"}) CHECK(j.contains(key));
+  CHECK(j["engine"] == "exact");
+  CHECK(j["points"].size() == 2);
+  for (const char* key : {"x", "element", "fe", "gram", "T", "alpha", "particles", "lemma33"})
+    CHECK(j["points"][0].contains(key));
+  CHECK(j["points"][0]["x"] == "1/3");
+  const fs::path report = fs::temp_directory_path() / ("enrich-run-" + std::to_string(::getpid()) + ".json");
+  const Outcome r = run("run data/scenes/p1_m2_cubic_uniform.toml --report '" + report.string() + "'");
+  CHECK(r.code == 0);
+  const auto doc = nlohmann::json::parse(slurp(report));
+  CHECK(doc["summary"]["fail"] == 0);
+  CHECK(doc["scenes"][0]["results"].size() > 0);
+  fs::remove(report);
+}
