@@ -12,3 +12,10 @@ target_link_libraries(enrich_lib PUBLIC
   Eigen3::Eigen Boost::headers PkgConfig::MPFR PkgConfig::GMP
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 set_target_properties(enrich_lib PROPERTIES OUTPUT_NAME enrich)
+# Golden values (issue 6); golden/sha256.cpp hashes scene bytes through
+# OpenSSL's EVP API (Debian package libssl-dev).
+target_sources(enrich_lib PRIVATE golden/sha256.cpp golden/golden_file.cpp golden/generate.cpp
+                                  golden/ulps.cpp golden/check.cpp)
+find_package(OpenSSL QUIET COMPONENTS Crypto)
+enrich_require(OpenSSL_FOUND libssl-dev "OpenSSL (SHA-256 for golden-file provenance)")
+target_link_libraries(enrich_lib PUBLIC OpenSSL::Crypto)

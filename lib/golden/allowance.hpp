@@ -1,0 +1,219 @@
+// Per-value round-off allowances for `enrich golden check` in a floating
+// engine: for every value the engine computes at a point (N_i^h, S_{r,k},
+// M^(k), T^(k), α^(k), N_j^ρ(k)), an upper bound on |computed − exact| built
+// from the conditioning at that point, not one global tolerance.
+//
+// Convention (as in roundoff.hpp): an allowance is c·ε·A, where A is the
+// running-error magnitude of the value (the same recursion on absolute
+// values), c counts the roundings on the longest chain that produces one
+// term plus the length of its sums, and ε = 2u, so c·ε = 2c·u leaves a factor
+// two over the first-order bound γ_c A ≈ c u A (Higham, Accuracy and Stability
+// of Numerical Algorithms, §3.1) for the second-order terms and for the
+// magnitudes being themselves computed in floating point.
+//
+// How each quantity is bounded:
+//   N_i^h, S_{r,k}, T^(k)  the engine's own companions LagrangeValues::bound,
+//                          FeMomentSums::bound, PointEvaluation::T_bound with
+//                          the counts of roundoff.hpp;
+//   M^(k)                  |M|^(k) = ρ^(−k) Σ_j Σ_t C(k,t) |P^(t)(z_j)| |G|_j^(k−t)ᵀ,
+//                          |G|_j^(s) = Σ_t C(s,t) |φ|^(s−t)(z_j) |P^(t)(z_j)|
+//                          (Lemma 3.2), |φ| from window_magnitude.hpp;
+//   α^(k)                  the computed α̂ solves (M + δM + ΔM) α̂ = r̂, with δM
+//                          the error in forming M, ΔM the backward error of the
+//                          solve and r̂ the computed right-hand side of the
+//                          recursion in the proof of Lemma 3.6, so exactly
+//                            α̂ − α = M⁻¹ (r̂ − r − (δM + ΔM) α̂),
+//                          so δα^(k) = Σ_{t≤k} A_{k,t} e^(t) with the local errors
+//                            e^(t) = |δT^(t)| + Σ_{s<t} C(t,s) |δM^(t−s)| |α̂^(s)|
+//                                    + |rounding of r̂^(t)| + (|δM^(0)| + |ΔM|) |α̂^(t)|
+//                          and the signed operators A_{k,t} of the recursion
+//                          (A_{k,k} = M⁻¹); |δα^(k)| ≤ Σ_t |A_{k,t}| e^(t);
+//                          |ΔM| ≤ γ_{3(m+1)} Pᵀ|L̂||Û| for Gaussian elimination with
+//                          partial pivoting (Higham, Theorem 9.4). |M⁻¹| is formed
+//                          in the engine's precision, which perturbs it relatively
+//                          by O(κ(M) u): a second-order effect, inside the factor two.
+//                          A more accurate solver (iterative refinement, a better
+//                          conditioned basis) only shrinks α̂ − α, so the bound stays
+//                          an upper bound for any solver whose backward error is
+//                          no worse than GEPP's;
+//   N_j^ρ(k)               (3.24): Σ_t |Σ_s C(k,s) ρ^(s−k) G_j^(k−s)ᵀ A_{s,t}| e^(t)
+//                          (the signs kept inside: N is much better conditioned
+//                          than the α_r it is built from) + Σ_s C(k,s) ρ^(s−k)
+//                          |α̂^(s)|ᵀ |δG_j^(k−s)| + the rounding of the dot
+//                          products and of the sum over s (ε Σ |α̂|ᵀ|G|: the
+//                          engine's dot products cancel, and that is real).
+// The κ(M) of the monomial basis enters α and N_j^ρ through M⁻¹: that is
+// why their allowances (and errors) are hundreds to thousands of ε on
+// well-conditioned scenes while N_i^h is within a few ε.
+//
+// Each value also gets a `scale`: the magnitude its allowance is proportional
+// to. Errors of values whose exact value is 0 are measured in ulps of it.
+#pragma once
+
+#include "enrichment.hpp"
+#include "lemmas.hpp"
+#include "roundoff.hpp"
+#include "window_magnitude.hpp"
+
+#include <Eigen/LU>
+
+#include <vector>
+
+namespace enrich::golden {
+
+/// Rounding counts (units of ε, see above) of the quantities not already in roundoff.hpp.
+namespace count {
+/// P^(t)(z) entries n!/(n−t)! z^(n−t): z = (x − x_j)/ρ has 2 roundings, its
+/// n-th power 3n − 1, the falling factorial one more: 3m.
+constexpr int basis(int m) { return 3 * m; }
+/// φ^(k) by Horner in r = |z| of degree ≤ 4: one rounding in each rational
+/// coefficient, two per step (8), and r's own 2 roundings times the degree (8).
+constexpr int window() { return 17; }
+/// G_j^(s) = Σ_t C(s,t) φ^(s−t) P^(t): two products and a sum of K + 1 terms.
+constexpr int leibniz(int m, int K) { return basis(m) + window() + 2 + (K + 1); }
+/// M^(k): two products P^(t) G^(k−t) C(k,t), a sum of n (K + 1) terms, ρ^k and the division.
+constexpr int gram(int m, int K, int n) { return basis(m) + leibniz(m, K) + 2 + n * (K + 1) + (K + 1); }
+/// Gaussian elimination with partial pivoting and the two substitutions: γ_{3(m+1)}.
+constexpr int solve(int m) { return 3 * (m + 1); }
+/// r^(k) = T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s): a product of m + 1 terms, the
+/// binomial, and k ≤ K subtractions.
+constexpr int recursion_rhs(int m, int K) { return (m + 1) + 2 + K; }
+/// N_j^ρ(k): the dot product α^(s)·G (m + 1), C(k,s)/ρ^(k−s) (K + 1), its
+/// product (1) and the sum over s (K + 1).
+constexpr int shape_dot(int m, int K) { return (m + 1) + (K + 1) + 1 + (K + 1); }
+}  // namespace count
+
+/// An allowance and the magnitude it scales, entrywise for one value array.
+template <class S>
+struct Bounds {
+  Matrix<S> allowance, scale;
+};
+
+template <class S>
+struct PointAllowances {
+  Bounds<S> fe;                  ///< (p + 1) × (K + 1), like LagrangeValues::d
+  Bounds<S> sums;                ///< (m + 2) × (K + 1), S_{r,k} for r = 0..m + 1
+  std::vector<Bounds<S>> gram;   ///< per k, (m + 1) × (m + 1)
+  std::vector<Bounds<S>> T;      ///< per k, (m + 1) × 1
+  std::vector<Bounds<S>> alpha;  ///< per k, (m + 1) × 1
+  Bounds<S> N;                   ///< card I_x^ρ × (K + 1), like PointEvaluation::N
+};
+
+template <class S>
+PointAllowances<S> point_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev) {
+  using std::abs;
+  const S eps = ScalarTraits<S>::epsilon();
+  const int p = pb.p(), m = pb.m, K = ev.K, n = static_cast<int>(ev.N.rows());
+  const S& rho = pb.particles.rho();
+  PointAllowances<S> out;
+
+  out.fe = {S(roundoff::lagrange(p)) * eps * ev.fe.bound, ev.fe.bound};
+  const auto sums = fe_moment_sums(pb.mesh, ev.fe, ev.x, m + 1);
+  out.sums.scale = sums.bound;
+  out.sums.allowance = sums.bound;
+  for (int r = 0; r <= m + 1; ++r)
+    out.sums.allowance.row(r) *= S(roundoff::moment_sum(p, r)) * eps;
+
+  for (int k = 0; k <= K; ++k)
+    out.T.push_back({S(roundoff::rhs(p, m, K)) * eps * ev.T_bound[k], ev.T_bound[k]});
+
+  // |P^(t)(z_j)| and |G|_j^(s) per neighbour; |M|^(k) from them (Lemma 3.2).
+  std::vector<Matrix<S>> Pabs(n), Gabs(n);
+  std::vector<S> phi(K + 1);
+  for (int j = 0; j < n; ++j) {
+    const S z = (ev.x - pb.particles.position(ev.first_particle + j)) / rho;
+    window_magnitudes(pb.window, z, K, phi.data());
+    Pabs[j] = monomial_derivatives(z, m, K).cwiseAbs();
+    Gabs[j] = Matrix<S>::Zero(m + 1, K + 1);
+    for (int s = 0; s <= K; ++s)
+      for (int t = 0; t <= s; ++t) Gabs[j].col(s) += binomial<S>(s, t) * phi[s - t] * Pabs[j].col(t);
+  }
+  std::vector<Matrix<S>> Mabs(K + 1, Matrix<S>::Zero(m + 1, m + 1));
+  S rho_k(1);
+  for (int k = 0; k <= K; ++k) {
+    for (int j = 0; j < n; ++j)
+      for (int t = 0; t <= k; ++t) Mabs[k] += binomial<S>(k, t) * Pabs[j].col(t) * Gabs[j].col(k - t).transpose();
+    Mabs[k] /= rho_k;
+    rho_k *= rho;
+    out.gram.push_back({S(count::gram(m, K, n)) * eps * Mabs[k], Mabs[k]});
+  }
+
+  // α^(k), see the header comment. The local errors e^(t) enter α^(k) through
+  // the signed operators A_{k,t}: A_{k,k} = M⁻¹ and, for t < k,
+  // A_{k,t} = −M⁻¹ Σ_{t ≤ u < k} C(k,u) M^(k−u) A_{u,t} (the recursion of
+  // Lemma 3.6 applied to a perturbation), so |δα^(k)| ≤ Σ_t |A_{k,t}| e^(t).
+  const Eigen::PartialPivLU<Matrix<S>> lu(ev.gram[0]);
+  const Matrix<S> Minv = lu.inverse();
+  const Matrix<S> LU = lu.matrixLU();
+  const Matrix<S> L = Matrix<S>(LU.template triangularView<Eigen::UnitLower>()).cwiseAbs();
+  const Matrix<S> U = Matrix<S>(LU.template triangularView<Eigen::Upper>()).cwiseAbs();
+  const Matrix<S> backward = lu.permutationP().transpose() * (L * U);  // Pᵀ |L̂||Û|
+  const Matrix<S> E0 = S(count::solve(m)) * eps * backward + out.gram[0].allowance;
+  std::vector<std::vector<Matrix<S>>> A(K + 1, std::vector<Matrix<S>>(K + 1));
+  std::vector<Vector<S>> local(K + 1), magnitude(K + 1);  // e^(t) and what it is proportional to
+  for (int k = 0; k <= K; ++k) {
+    A[k][k] = Minv;
+    for (int t = 0; t < k; ++t) {
+      Matrix<S> sum = Matrix<S>::Zero(m + 1, m + 1);
+      for (int u = t; u < k; ++u) sum += binomial<S>(k, u) * (ev.gram[k - u] * A[u][t]);
+      A[k][t] = -(Minv * sum);
+    }
+    const Vector<S> a = ev.alpha[k].cwiseAbs();
+    local[k] = out.T[k].allowance.col(0) + E0 * a;
+    Vector<S> terms = ev.T[k].cwiseAbs();  // magnitude of r^(k), for its own rounding
+    magnitude[k] = ev.T_bound[k] + Mabs[0] * a;
+    for (int s = 0; s < k; ++s) {
+      const S c = binomial<S>(k, s);
+      const Vector<S> as = ev.alpha[s].cwiseAbs();
+      local[k] += c * (out.gram[k - s].allowance * as);
+      terms += c * (Mabs[k - s] * as);
+      magnitude[k] += c * (Mabs[k - s] * as);
+    }
+    local[k] += S(count::recursion_rhs(m, K)) * eps * terms;
+    Bounds<S> b{Matrix<S>::Zero(m + 1, 1), Matrix<S>::Zero(m + 1, 1)};
+    for (int t = 0; t <= k; ++t) {
+      b.allowance += A[k][t].cwiseAbs() * local[t];
+      b.scale += A[k][t].cwiseAbs() * magnitude[t];
+    }
+    out.alpha.push_back(b);
+  }
+
+  // N_j^ρ(k) by (3.24): Σ_s C(k,s) ρ^(s−k) (α^(s)ᵀ G_j^(k−s)). Its error from
+  // α's is the row vector Σ_s C(k,s) ρ^(s−k) G_j^(k−s)ᵀ A_{s,t} applied to
+  // e^(t), taken with its signs before the absolute value: N_j^ρ is far better
+  // conditioned than the individual α_r (Lemma 3.7's bound is on N, not α).
+  out.N = {Matrix<S>::Zero(n, K + 1), Matrix<S>::Zero(n, K + 1)};
+  std::vector<Matrix<S>> G(n);
+  for (int j = 0; j < n; ++j) {
+    const S z = (ev.x - pb.particles.position(ev.first_particle + j)) / rho;
+    pb.window.derivatives(z, K, phi.data());
+    const Matrix<S> P = monomial_derivatives(z, m, K);
+    G[j] = Matrix<S>::Zero(m + 1, K + 1);
+    for (int s = 0; s <= K; ++s)
+      for (int t = 0; t <= s; ++t) G[j].col(s) += binomial<S>(s, t) * phi[s - t] * P.col(t);
+  }
+  std::vector<S> rho_pow(K + 1, S(1));
+  for (int k = 1; k <= K; ++k) rho_pow[k] = rho_pow[k - 1] * rho;
+  for (int j = 0; j < n; ++j) {
+    const Matrix<S> dG = S(count::leibniz(m, K)) * eps * Gabs[j];
+    for (int k = 0; k <= K; ++k) {
+      for (int t = 0; t <= k; ++t) {
+        Matrix<S> row = Matrix<S>::Zero(1, m + 1);
+        for (int s = t; s <= k; ++s)
+          row += (binomial<S>(k, s) / rho_pow[k - s]) * (G[j].col(k - s).transpose() * A[s][t]);
+        out.N.allowance(j, k) += row.cwiseAbs().row(0).dot(local[t]);
+        out.N.scale(j, k) += row.cwiseAbs().row(0).dot(magnitude[t]);
+      }
+      for (int s = 0; s <= k; ++s) {
+        const S c = binomial<S>(k, s) / rho_pow[k - s];
+        const Vector<S> as = ev.alpha[s].cwiseAbs();
+        const S dot = as.dot(Gabs[j].col(k - s));
+        out.N.allowance(j, k) += c * (as.dot(dG.col(k - s)) + S(count::shape_dot(m, K)) * eps * dot);
+        out.N.scale(j, k) += c * dot;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace enrich::golden

@@ -1,0 +1,333 @@
+#include "check.hpp"
+
+#include "engine_dispatch.hpp"
+#include "entries.hpp"
+#include "evaluation_convert.hpp"
+#include "scene.hpp"
+#include "sha256.hpp"
+#include "ulps.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+namespace enrich::golden {
+
+long Outcome::exceeded() const {
+  return std::count_if(values.begin(), values.end(), [](const Comparison& c) { return c.exceeded(); });
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The recorded scene path, from the working directory, else from the golden
+// file's directory and its ancestors (a catalogue checked from elsewhere).
+std::string locate_scene(const GoldenFile& g, const std::string& golden_path) {
+  if (fs::exists(g.scene)) return g.scene;
+  for (fs::path dir = fs::absolute(golden_path).parent_path(); !dir.empty(); dir = dir.parent_path()) {
+    if (fs::exists(dir / g.scene)) return (dir / g.scene).string();
+    if (dir == dir.root_path()) break;
+  }
+  throw BadInput(golden_path + ": provenance.scene", g.scene, "scene file not found (run from the repository root)");
+}
+
+SceneSpec load_scene(const GoldenFile& g, const std::string& golden_path) {
+  const std::string path = locate_scene(g, golden_path);
+  const std::string bytes = read_bytes(path);
+  const std::string sha = sha256_hex(bytes);
+  if (sha != g.scene_sha256)
+    throw BadInput(golden_path + ": provenance.scene_sha256", g.scene_sha256,
+                   "the scene " + path + " has changed since the golden file was made (its SHA-256 is now " + sha +
+                       "); regenerate with: " + g.generator);
+  SceneSpec scene = parse_scene(bytes, path);
+  if (scene.points.size() != g.points.size())
+    throw BadInput(golden_path + ": points", std::to_string(g.points.size()),
+                   "the scene has " + std::to_string(scene.points.size()) + " sample points");
+  for (std::size_t i = 0; i < scene.points.size(); ++i)
+    if (scene.points[i].x != g.points[i].x)
+      throw BadInput(golden_path + ": points[" + std::to_string(i) + "].x", rational_string(g.points[i].x),
+                     "the scene's point is " + rational_string(scene.points[i].x));
+  return scene;
+}
+
+// The file's own consistency: its double column is the correctly rounded
+// exact value (so a hand-edited value is noticed even where it is not compared).
+void check_doubles(const GoldenFile& g, Outcome& out) {
+  for (const auto& pt : g.points)
+    for (const auto& v : pt.values)
+      if (v.rounded != round_to_double(v.exact))
+        out.problems.push_back("x=" + rational_string(pt.x) + " " + v.quantity + " " + indices_text(v.indices) +
+                               ": double " + double_text(v.rounded) + " is not the correctly rounded exact value " +
+                               rational_string(v.exact) + " (" + double_text(round_to_double(v.exact)) + ")");
+}
+
+template <class S>
+bool representable(const Rational& q) {
+  return ScalarTraits<S>::to_rational(ScalarTraits<S>::from_rational(q)) == q;
+}
+
+using Key = std::pair<std::string, std::vector<int>>;
+
+// What an engine recomputed at one golden point: its values with their
+// allowances, and, when the engine cannot hold the inputs exactly, the exact
+// values at the rounded inputs.
+struct Recomputed {
+  std::map<Key, Entry<Rational>> entries;
+  std::optional<std::map<Key, Rational>> shifted;
+};
+
+// The entries (values and allowances) of scalar S at every golden point.
+// Inputs that S cannot hold exactly (x = 1/3, a node at 1/10) move the exact
+// value itself; that shift, |y(rounded inputs) − y|, is computed exactly by
+// evaluating the rounded scene in rationals and added to the allowance.
+template <class S>
+std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
+  const Problem<S> pb = instantiate<S>(scene);
+  const Problem<Rational> exact_pb = instantiate<Rational>(scene);
+  bool exact_inputs = std::all_of(scene.points.begin(), scene.points.end(),
+                                  [](const SamplePoint& p) { return representable<S>(p.x); });
+  for (int i = 0; i < pb.mesh.node_count(); ++i)
+    exact_inputs = exact_inputs && ScalarTraits<S>::to_rational(pb.mesh.node(i)) == exact_pb.mesh.node(i);
+  for (int j = 0; j < pb.particles.count(); ++j)
+    exact_inputs = exact_inputs && ScalarTraits<S>::to_rational(pb.particles.position(j)) == exact_pb.particles.position(j);
+  exact_inputs = exact_inputs && ScalarTraits<S>::to_rational(pb.particles.rho()) == scene.rho;
+
+  std::optional<Problem<Rational>> rounded_pb;
+  if (!exact_inputs) {
+    rounded_pb = instantiate<Rational>(rounded_scene(scene, pb));
+    for (int i = 0; i < pb.mesh.node_count(); ++i)
+      if (ScalarTraits<S>::to_rational(pb.mesh.node(i)) != rounded_pb->mesh.node(i))
+        throw BadInput(scene.path + ": mesh", "node " + std::to_string(i),
+                       "an interior FE node is not representable in " + ScalarTraits<S>::name() +
+                           " after rounding the vertices, and the allowances do not cover that (use element "
+                           "lengths whose p-th parts are binary fractions)");
+    out.notes.push_back("inputs not exactly representable in " + ScalarTraits<S>::name() +
+                        ": each allowance includes the exact effect of rounding them");
+  }
+  std::vector<Recomputed> result;
+  for (const auto& sp : scene.points) {
+    const S x = ScalarTraits<S>::from_rational(sp.x);
+    const auto ev = evaluate(pb, x, scene.K, sp.text);
+    require_finite(ev, ScalarTraits<S>::name(), sp.text);
+    std::vector<Entry<S>> entries;
+    if constexpr (is_exact_v<S>) {
+      entries = point_entries<S>(pb, ev, nullptr);
+    } else {
+      const auto al = point_allowances(pb, ev);
+      entries = point_entries<S>(pb, ev, &al);
+    }
+    Recomputed rc;
+    for (const auto& e : entries)
+      rc.entries[{e.quantity, e.indices}] = {e.quantity, e.indices, ScalarTraits<S>::to_rational(e.value),
+                                             ScalarTraits<S>::to_rational(e.allowance),
+                                             ScalarTraits<S>::to_rational(e.scale)};
+    if (rounded_pb) {
+      const auto rev = evaluate(*rounded_pb, ScalarTraits<S>::to_rational(x), scene.K, sp.text);
+      rc.shifted.emplace();
+      for (const auto& e : point_entries<Rational>(*rounded_pb, rev, nullptr)) (*rc.shifted)[{e.quantity, e.indices}] = e.value;
+    }
+    result.push_back(std::move(rc));
+  }
+  return result;
+}
+
+// Golden value v at point x against the recomputed entry: the allowance
+// (plus the exact input shift) and the computed value. A value the engine
+// does not produce (a particle outside its I_x^ρ) is computed as 0 with the
+// allowance 0: then only an exact 0 passes.
+Comparison compare_value(const GoldenPoint& pt, const GoldenValue& v, const Recomputed& rc, Outcome& out) {
+  Comparison c{rational_string(pt.x), v.quantity, indices_text(v.indices), v.exact, Rational(0), Rational(0), Rational(0)};
+  const Key key{v.quantity, v.indices};
+  auto it = rc.entries.find(key);
+  if (it == rc.entries.end()) {
+    out.problems.push_back("x=" + c.x + " " + c.quantity + " " + c.indices + ": not computed by the engine");
+    c.computed = Rational(0);
+  } else {
+    c.computed = it->second.value;
+    c.allowance = it->second.allowance;
+    c.scale = it->second.scale;
+  }
+  if (rc.shifted) {
+    auto s = rc.shifted->find(key);
+    const Rational shifted = s == rc.shifted->end() ? Rational(0) : s->second;
+    c.allowance += abs(Rational(shifted - v.exact));
+  }
+  return c;
+}
+
+}  // namespace
+
+Outcome check_golden(const std::string& golden_path, const EngineSpec& engine) {
+  const GoldenFile g = read_golden(golden_path);
+  const SceneSpec scene = load_scene(g, golden_path);
+  check_engine_allowed(scene, engine);
+  Outcome out;
+  out.golden = golden_path;
+  out.engine = engine.name();
+  out.points = static_cast<long>(g.points.size());
+  check_doubles(g, out);
+  std::vector<Recomputed> rc;
+  with_engine(engine, [&](auto tag) {
+    using S = typename decltype(tag)::type;
+    out.bits = ScalarTraits<S>::bits();
+    rc = recompute<S>(scene, out);
+  });
+  for (std::size_t p = 0; p < g.points.size(); ++p) {
+    std::size_t matched = 0;
+    for (const auto& v : g.points[p].values) {
+      out.values.push_back(compare_value(g.points[p], v, rc[p], out));
+      ++matched;
+    }
+    if (matched != rc[p].entries.size())
+      out.problems.push_back("x=" + rational_string(g.points[p].x) + ": the golden file has " + std::to_string(matched) +
+                             " values, the engine computes " + std::to_string(rc[p].entries.size()));
+  }
+  return out;
+}
+
+Outcome compare_golden(const std::string& golden_path, const std::string& csv_path) {
+  const GoldenFile g = read_golden(golden_path);
+  const SceneSpec scene = load_scene(g, golden_path);
+  const auto rows = read_csv(csv_path);
+  Outcome out;
+  out.golden = golden_path;
+  out.engine = csv_path;
+  out.bits = 53;
+  out.points = static_cast<long>(g.points.size());
+  check_doubles(g, out);
+  const auto rc = recompute<double>(scene, out);
+
+  // Their x matches a golden x when it is the same rational or reads back as
+  // the same double (a code that prints x with 17 digits).
+  std::map<std::pair<std::size_t, Key>, std::pair<std::string, long>> theirs;
+  long other_scenes = 0, unmatched = 0;
+  for (const auto& row : rows) {
+    if (row.scene != g.name) {
+      ++other_scenes;
+      continue;
+    }
+    const auto x = parse_rational(row.x);
+    if (!x) throw BadInput(csv_path + ":" + std::to_string(row.line) + ": x", row.x, "not a number");
+    std::optional<std::size_t> point;
+    for (std::size_t p = 0; p < g.points.size() && !point; ++p)
+      if (g.points[p].x == *x || round_to_double(g.points[p].x) == round_to_double(*x)) point = p;
+    std::vector<int> idx;
+    std::istringstream is(row.indices);
+    for (std::string part; std::getline(is, part, ';');) {
+      try {
+        idx.push_back(std::stoi(part));
+      } catch (const std::exception&) {
+        throw BadInput(csv_path + ":" + std::to_string(row.line) + ": indices", row.indices, "not integers joined by ';'");
+      }
+    }
+    if (!point) {
+      ++unmatched;
+      continue;
+    }
+    theirs[{*point, {row.quantity, idx}}] = {row.value, row.line};
+  }
+  long provided = 0;
+  for (std::size_t p = 0; p < g.points.size(); ++p)
+    for (const auto& v : g.points[p].values) {
+      Comparison c = compare_value(g.points[p], v, rc[p], out);
+      auto it = theirs.find({p, {v.quantity, v.indices}});
+      c.provided = it != theirs.end();
+      if (c.provided) {
+        ++provided;
+        const auto q = parse_rational(it->second.first);
+        if (!q) {
+          out.problems.push_back(csv_path + ":" + std::to_string(it->second.second) + ": x=" + c.x + " " + c.quantity +
+                                 " " + c.indices + ": value " + it->second.first + " is not a finite number");
+          c.provided = false;
+        } else {
+          c.computed = exact_rational(round_to_double(*q));  // the double their code printed
+        }
+        theirs.erase(it);
+      }
+      out.values.push_back(std::move(c));
+    }
+  unmatched += static_cast<long>(theirs.size());
+  out.notes.push_back(std::to_string(provided) + " of the golden values compared; " +
+                      std::to_string(out.values.size() - static_cast<std::size_t>(provided)) + " not in " + csv_path +
+                      "; " + std::to_string(unmatched) + " row(s) of " + g.name + " match no golden value; " +
+                      std::to_string(other_scenes) + " row(s) of other scenes ignored");
+  out.notes.push_back("allowances: those of this tool's double engine at the same points (allowance.hpp)");
+  if (provided == 0) out.problems.push_back("no value of " + csv_path + " matches a golden value of " + g.name);
+  return out;
+}
+
+namespace {
+
+std::string fmt(double v) {
+  if (std::isinf(v)) return "inf";
+  std::ostringstream os;
+  os << std::setprecision(3) << v;
+  return os.str();
+}
+
+}  // namespace
+
+void print_outcome(std::ostream& os, const Outcome& out) {
+  os << "golden " << out.golden << ": " << (out.bits ? "" : "engine ") << out.engine;
+  if (out.bits) os << " (ulps at " << out.bits << " bits)";
+  os << ", " << out.points << " point(s)\n";
+  os << "  " << std::left << std::setw(8) << "quantity" << std::right << std::setw(7) << "values" << std::setw(7)
+     << "zeros" << std::setw(11) << "max ulps" << std::setw(9) << "median" << "  " << std::left << std::setw(26)
+     << "worst point" << std::right << std::setw(12) << "allow ulps" << std::setw(11) << "err/allow" << std::setw(9)
+     << "exceed" << "\n";
+  for (const auto& q : quantity_names()) {
+    std::vector<double> ulps;
+    long zeros = 0, exceeded = 0;
+    double worst = -1, worst_allow = 0, worst_ratio = 0;
+    std::string where;
+    for (const auto& c : out.values) {
+      if (c.quantity != q || !c.provided) continue;
+      const Rational err = abs(Rational(c.computed - c.exact));
+      const double u = out.bits ? error_ulps(err, c.exact, c.scale, out.bits) : (err == 0 ? 0.0 : INFINITY);
+      ulps.push_back(u);
+      if (c.exact == 0) ++zeros;
+      if (c.exceeded()) ++exceeded;
+      const double ratio = c.allowance > 0 ? to_double(Rational(err / c.allowance)) : (err == 0 ? 0.0 : INFINITY);
+      worst_ratio = std::max(worst_ratio, ratio);
+      if (u > worst) {
+        worst = u;
+        where = "x=" + c.x + " " + c.indices;
+        worst_allow = out.bits ? error_ulps(c.allowance, c.exact, c.scale, out.bits) : 0.0;
+      }
+    }
+    if (ulps.empty()) continue;
+    std::sort(ulps.begin(), ulps.end());
+    const double median = ulps.size() % 2 ? ulps[ulps.size() / 2]
+                                          : (ulps[ulps.size() / 2 - 1] + ulps[ulps.size() / 2]) / 2;
+    os << "  " << std::left << std::setw(8) << q << std::right << std::setw(7) << ulps.size() << std::setw(7) << zeros
+       << std::setw(11) << fmt(worst) << std::setw(9) << fmt(median) << "  " << std::left << std::setw(26) << where
+       << std::right << std::setw(12) << (out.bits ? fmt(worst_allow) : "0") << std::setw(11)
+       << (out.bits ? fmt(worst_ratio) : "-") << std::setw(9) << exceeded << "\n";
+  }
+  long shown = 0;
+  for (const auto& c : out.values) {
+    if (!c.exceeded()) continue;
+    if (++shown > 20) continue;
+    const Rational err = abs(Rational(c.computed - c.exact));
+    os << "  EXCEEDED x=" << c.x << " " << c.quantity << " " << c.indices << ": computed "
+       << double_text(round_to_double(c.computed)) << ", exact " << rational_string(c.exact) << " ("
+       << double_text(round_to_double(c.exact)) << "), error ";
+    if (out.bits)
+      os << fmt(error_ulps(err, c.exact, c.scale, out.bits)) << " ulps > allowance "
+         << fmt(error_ulps(c.allowance, c.exact, c.scale, out.bits)) << " ulps\n";
+    else
+      os << double_text(round_to_double(err)) << " (exact engine: must be 0)\n";
+  }
+  if (shown > 20) os << "  ... and " << shown - 20 << " more value(s) over their allowance\n";
+  for (const auto& p : out.problems) os << "  PROBLEM " << p << "\n";
+  for (const auto& n : out.notes) os << "  note: " << n << "\n";
+  os << "  result: " << (out.failed() ? "FAIL" : "pass") << " (" << out.values.size() << " values, "
+     << out.exceeded() << " over their allowance, " << out.problems.size() << " problem(s))\n";
+}
+
+}  // namespace enrich::golden

@@ -1,0 +1,52 @@
+// `enrich golden check` and `enrich golden compare`: every golden value set
+// beside a recomputed one (this engine's, or another code's from a CSV), its
+// error in ulps of the correctly rounded value, and its allowance
+// (allowance.hpp); a table per quantity.
+#pragma once
+
+#include "engine_spec.hpp"
+#include "golden_file.hpp"
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace enrich::golden {
+
+struct Comparison {
+  std::string x, quantity, indices;  ///< x as "n/d"; indices as "i;k"
+  Rational exact, computed;
+  Rational allowance, scale;  ///< |computed − exact| ≤ allowance must hold
+  bool provided = true;       ///< compare: the other code gave this value
+  bool exceeded() const { return provided && abs(Rational(computed - exact)) > allowance; }
+};
+
+struct Outcome {
+  std::string golden, engine;
+  unsigned bits = 0;  ///< precision the ulps are counted in; 0 for the exact engine
+  long points = 0;
+  std::vector<Comparison> values;
+  std::vector<std::string> problems;  ///< failures that are not a value (stale file, missing rows)
+  std::vector<std::string> notes;     ///< informative lines
+  long exceeded() const;
+  bool failed() const { return exceeded() > 0 || !problems.empty(); }
+};
+
+/// Recomputes every value of the golden file in `engine` (exact: equality;
+/// floating: within the per-value allowance). The scene is found at its
+/// recorded path (from the working directory, else from the golden file's
+/// directory or one above it) and must still have the recorded SHA-256.
+Outcome check_golden(const std::string& golden_path, const EngineSpec& engine);
+
+/// Reads another code's values (CSV, the golden layout; its `double` column is
+/// the value compared, its `exact` column may be empty) and compares them
+/// with the golden values, against the allowances of this tool's double
+/// engine at the same points.
+Outcome compare_golden(const std::string& golden_path, const std::string& csv_path);
+
+/// The per-quantity table (values, max and median ulps, worst point, largest
+/// error/allowance), then every value over its allowance (the first 20) and
+/// the problems.
+void print_outcome(std::ostream& os, const Outcome& out);
+
+}  // namespace enrich::golden

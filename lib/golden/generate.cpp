@@ -1,0 +1,61 @@
+#include "generate.hpp"
+
+#include "entries.hpp"
+#include "scene.hpp"
+#include "sha256.hpp"
+
+#include <filesystem>
+
+namespace enrich::golden {
+
+namespace {
+
+nlohmann::ordered_json rationals(const std::vector<Rational>& v) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const auto& q : v) out.push_back(rational_string(q));
+  return out;
+}
+
+}  // namespace
+
+GoldenFile generate_golden(const std::string& scene_path, const std::string& version) {
+  const std::string bytes = read_bytes(scene_path);
+  const SceneSpec scene = parse_scene(bytes, scene_path);
+  check_engine_allowed(scene, EngineSpec{EngineSpec::Kind::exact, 0});
+  if (scene.points.empty())
+    throw BadInput(scene_path + ": sample", "(no points)", "a golden scene needs sample.points or sample.per_element");
+
+  GoldenFile g;
+  const std::filesystem::path path(scene_path);
+  g.scene = path.lexically_normal().generic_string();
+  g.name = path.stem().string();
+  g.scene_sha256 = sha256_hex(bytes);
+  g.generator = "enrich golden generate " + g.scene;
+  g.version = version;
+  g.problem["p"] = scene.order;
+  g.problem["m"] = scene.m;
+  g.problem["window"] = scene.window.name();
+  g.problem["rho"] = rational_string(scene.rho);
+  g.problem["derivatives"] = scene.K;
+  g.problem["vertices"] = rationals(scene.vertices);
+  g.problem["particles"] = rationals(scene.particles);
+
+  const Problem<Rational> pb = instantiate<Rational>(scene);
+  for (const auto& sp : scene.points) {
+    const auto ev = evaluate(pb, sp.x, scene.K, sp.text);
+    GoldenPoint pt{sp.x, ev.fe.element, {}};
+    for (auto& e : point_entries<Rational>(pb, ev, nullptr))
+      pt.values.push_back({e.quantity, e.indices, e.value, ScalarTraits<double>::from_rational(e.value)});
+    g.points.push_back(std::move(pt));
+  }
+  return g;
+}
+
+std::string json_path(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / (name + ".json")).string();
+}
+std::string csv_path(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / (name + ".csv")).string();
+}
+
+}  // namespace enrich::golden

@@ -1,0 +1,18 @@
+// `enrich golden generate`: a scene's sample points evaluated in the exact
+// engine (GMP rationals), every value kept as a reduced rational and as its
+// correctly rounded double (ScalarTraits<double>::from_rational).
+#pragma once
+
+#include "golden_file.hpp"
+
+namespace enrich::golden {
+
+/// The golden data of one scene (its path is recorded lexically normalised,
+/// as given: run from the repository root for paths that reproduce).
+GoldenFile generate_golden(const std::string& scene_path, const std::string& version);
+
+/// The JSON and CSV file names of a golden set in `dir`.
+std::string json_path(const std::string& dir, const std::string& name);
+std::string csv_path(const std::string& dir, const std::string& name);
+
+}  // namespace enrich::golden

@@ -1,0 +1,36 @@
+// The running-error companion of the window derivatives: the same Horner
+// sums as Window::derivatives (window.hpp) with every coefficient replaced by
+// its absolute value,
+//   |φ|^(k)(z) = Σ_{n ≥ k} |c_n| n!/(n−k)! r^(n−k),  r = |z| ≤ 1 (0 outside),
+// on the piece that holds r. Horner's rule in floating point satisfies
+// |fl(φ^(k)) − φ^(k)| ≤ γ_{2d} |φ|^(k) (Higham §5.1), so near the edge of the
+// support, where φ itself vanishes like (1 − r)³, the error is set by this
+// magnitude, not by |φ|.
+#pragma once
+
+#include "window.hpp"
+
+namespace enrich::golden {
+
+template <class S>
+void window_magnitudes(const Window& window, const S& z, int K, S* out) {
+  using std::abs;
+  for (int k = 0; k <= K; ++k) out[k] = S(0);
+  const S r = abs(z);
+  if (r > S(1)) return;
+  const detail::Piece& piece = window.kind() == WindowKind::quartic_spline ? detail::quartic
+                               : (r * S(2) <= S(1))                         ? detail::cubic_inner
+                                                                            : detail::cubic_outer;
+  for (int k = 0; k <= K; ++k) {
+    S value(0);
+    for (int n = static_cast<int>(piece.size()) - 1; n >= k; --n) {
+      long long falling = 1;
+      for (int t = 0; t < k; ++t) falling *= n - t;
+      const long long c = piece[n][0] * falling;
+      value = value * r + S(c < 0 ? -c : c) / S(piece[n][1]);
+    }
+    out[k] = value;
+  }
+}
+
+}  // namespace enrich::golden

@@ -1,0 +1,79 @@
+// `enrich golden generate SCENE... [--out DIR]`: exact golden values (JSON + CSV).
+// `enrich golden check [GOLDEN...] [--engine E]`: recompute and compare (exit 1 over an allowance).
+// `enrich golden compare GOLDEN THEIRS.csv`: another code's values against the golden ones.
+#include "commands.hpp"
+#include "errors.hpp"
+#include "golden/check.hpp"
+#include "golden/generate.hpp"
+#include "report.hpp"
+#include "version.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+namespace enrich::cli {
+
+Action add_golden(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> scenes, goldens;
+    std::string out = "data/golden", engine = "double", golden, theirs;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* sub = app.add_subcommand("golden", "golden values: generate (exact), check an engine, compare another code's CSV");
+  sub->require_subcommand(1);
+  auto* gen = sub->add_subcommand("generate", "evaluate scenes in the exact engine and write DIR/<scene>.json and .csv");
+  gen->add_option("scenes", opt->scenes, "scene files (TOML)")->required();
+  gen->add_option("--out", opt->out, "output directory (default data/golden)");
+  auto* chk = sub->add_subcommand("check", "recompute every golden value; exit 1 when one exceeds its allowance");
+  chk->add_option("goldens", opt->goldens, "golden JSON files (default: data/golden/*.json)");
+  chk->add_option("--engine", opt->engine, "double (default), long-double, exact, mpfr:BITS");
+  auto* cmp = sub->add_subcommand("compare", "compare another code's CSV (golden layout) with a golden file");
+  cmp->add_option("golden", opt->golden, "golden JSON file")->required();
+  cmp->add_option("theirs", opt->theirs, "CSV: scene,x,quantity,indices,exact,double")->required();
+
+  return [opt, gen, chk] {
+    if (gen->parsed()) {
+      // Everything is computed before anything is written.
+      std::vector<golden::GoldenFile> files;
+      for (const auto& s : opt->scenes) files.push_back(golden::generate_golden(s, version));
+      std::filesystem::create_directories(opt->out);
+      for (const auto& g : files) {
+        write_file_atomically(golden::json_path(opt->out, g.name), golden::to_json_text(g));
+        write_file_atomically(golden::csv_path(opt->out, g.name), golden::to_csv_text(g));
+        std::size_t n = 0;
+        for (const auto& p : g.points) n += p.values.size();
+        std::cout << golden::json_path(opt->out, g.name) << ", " << golden::csv_path(opt->out, g.name) << ": "
+                  << g.points.size() << " points, " << n << " values\n";
+      }
+      return exit_ok;
+    }
+    if (chk->parsed()) {
+      const auto engine = EngineSpec::parse(opt->engine);
+      if (!engine) throw BadInput("--engine", opt->engine, "unknown engine (double, long-double, exact, mpfr:BITS)");
+      std::vector<std::string> goldens = opt->goldens;
+      if (goldens.empty()) {
+        if (!std::filesystem::is_directory("data/golden"))
+          throw BadInput("goldens", "(none)", "give golden files, or run from the repository root (data/golden/)");
+        for (const auto& e : std::filesystem::directory_iterator("data/golden"))
+          if (e.path().extension() == ".json") goldens.push_back(e.path().generic_string());
+        std::sort(goldens.begin(), goldens.end());
+      }
+      bool failed = false;
+      for (const auto& path : goldens) {
+        const auto out = golden::check_golden(path, *engine);
+        golden::print_outcome(std::cout, out);
+        failed = failed || out.failed();
+      }
+      std::cout << "summary: " << goldens.size() << " golden file(s) checked in " << engine->name() << ": "
+                << (failed ? "FAIL" : "all values within their allowances") << "\n";
+      return failed ? exit_check_failed : exit_ok;
+    }
+    const auto out = golden::compare_golden(opt->golden, opt->theirs);
+    golden::print_outcome(std::cout, out);
+    return out.failed() ? exit_check_failed : exit_ok;
+  };
+}
+
+}  // namespace enrich::cli
