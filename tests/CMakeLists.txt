@@ -1,1 +1,23 @@
+include(doctest)
 
+# One doctest executable per test file; every TEST_CASE becomes a ctest test.
+function(enrich_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE enrich_lib doctest::doctest)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  doctest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>")
+endfunction()
+
+# Golden values (issue 6). golden_other_code stands for another EFG code: it
+# shares no source with enrich and writes a CSV for `enrich golden compare`.
+enrich_test(test_golden)
+add_executable(golden_other_code golden_other_code.cpp)
+target_link_libraries(golden_other_code PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_golden PRIVATE GOLDEN_OTHER_CODE="$<TARGET_FILE:golden_other_code>")
+add_dependencies(test_golden golden_other_code enrich)
+foreach(engine double mpfr:128 exact)
+  string(REPLACE ":" "" tag ${engine})
+  add_test(NAME golden_check_${tag} COMMAND enrich golden check --engine ${engine}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()

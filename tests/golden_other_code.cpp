@@ -1,0 +1,172 @@
+// "Another code": a stand-alone EFG-enriched FE evaluator that shares no line
+// with enrich (plain double, the formulas of the paper written out again,
+// nlohmann-json only to read the golden file's problem and points). It writes
+// its values in the golden CSV layout, scene,x,quantity,indices,exact,double,
+// for `enrich golden compare` to judge. Values: N_h and S_{r,k} with their
+// derivatives up to the golden file's order; M, T, alpha and N_rho at k = 0.
+//
+//   golden_other_code GOLDEN.json [--perturb] > THEIRS.csv
+// --perturb adds 1e-6 to N_rho of the second particle at the second point:
+// a bug that `golden compare` must name.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace {
+
+double number(const std::string& s) {  // "n" or "n/d"
+  const auto slash = s.find('/');
+  if (slash == std::string::npos) return std::stod(s);
+  return std::stod(s.substr(0, slash)) / std::stod(s.substr(slash + 1));
+}
+
+double window(const std::string& kind, double z) {
+  const double r = std::fabs(z);
+  if (r > 1) return 0;
+  if (kind == "quartic-spline") return 1 - 6 * r * r + 8 * r * r * r - 3 * r * r * r * r;
+  if (r <= 0.5) return 2.0 / 3 - 4 * r * r + 4 * r * r * r;
+  return 4.0 / 3 - 4 * r + 4 * r * r - 4.0 / 3 * r * r * r;
+}
+
+// d^k/dx^k of prod_{n != l} (x - xi_n) for k = 0, 1, 2: sums of products with
+// k factors left out.
+double product_derivative(const std::vector<double>& xi, int l, double x, int k) {
+  const int q = static_cast<int>(xi.size());
+  double total = 0;
+  if (k == 0) {
+    total = 1;
+    for (int n = 0; n < q; ++n)
+      if (n != l) total *= x - xi[n];
+    return total;
+  }
+  for (int a = 0; a < q; ++a) {
+    if (a == l) continue;
+    if (k == 1) {
+      double p = 1;
+      for (int n = 0; n < q; ++n)
+        if (n != l && n != a) p *= x - xi[n];
+      total += p;
+    } else {
+      for (int b = 0; b < q; ++b) {
+        if (b == l || b == a) continue;
+        double p = 1;
+        for (int n = 0; n < q; ++n)
+          if (n != l && n != a && n != b) p *= x - xi[n];
+        total += p;  // ordered pairs (a, b): the factor 2 of the second derivative
+      }
+    }
+  }
+  return total;
+}
+
+// Gaussian elimination with partial pivoting, A x = b.
+std::vector<double> solve(std::vector<std::vector<double>> A, std::vector<double> b) {
+  const int n = static_cast<int>(b.size());
+  for (int c = 0; c < n; ++c) {
+    int piv = c;
+    for (int r = c + 1; r < n; ++r)
+      if (std::fabs(A[r][c]) > std::fabs(A[piv][c])) piv = r;
+    std::swap(A[c], A[piv]);
+    std::swap(b[c], b[piv]);
+    for (int r = c + 1; r < n; ++r) {
+      const double f = A[r][c] / A[c][c];
+      for (int k = c; k < n; ++k) A[r][k] -= f * A[c][k];
+      b[r] -= f * b[c];
+    }
+  }
+  std::vector<double> x(n);
+  for (int r = n - 1; r >= 0; --r) {
+    double s = b[r];
+    for (int k = r + 1; k < n; ++k) s -= A[r][k] * x[k];
+    x[r] = s / A[r][r];
+  }
+  return x;
+}
+
+void row(const std::string& scene, const std::string& x, const char* q, const std::string& idx, double v) {
+  std::printf("%s,%s,%s,%s,,%.17g\n", scene.c_str(), x.c_str(), q, idx.c_str(), v);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "usage: golden_other_code GOLDEN.json [--perturb]\n";
+    return 2;
+  }
+  const bool perturb = argc > 2 && std::strcmp(argv[2], "--perturb") == 0;
+  std::ifstream in(argv[1]);
+  const auto doc = nlohmann::json::parse(in);
+  const std::string scene = doc["name"];
+  const auto& pr = doc["problem"];
+  const int p = pr["p"], m = pr["m"], K = pr["derivatives"];
+  const std::string kind = pr["window"];
+  const double rho = number(pr["rho"]);
+  std::vector<double> vertices, particles;
+  for (const auto& v : pr["vertices"]) vertices.push_back(number(v));
+  for (const auto& v : pr["particles"]) particles.push_back(number(v));
+  const int elements = static_cast<int>(vertices.size()) - 1;
+
+  std::puts("scene,x,quantity,indices,exact,double");
+  int point = 0;
+  for (const auto& pt : doc["points"]) {
+    const std::string xs = pt["x"];
+    const double x = number(xs);
+    int e = 0;  // the element to the right of an interface; b belongs to the last
+    while (e + 1 < elements && x >= vertices[e + 1]) ++e;
+    std::vector<double> xi(p + 1);
+    for (int l = 0; l <= p; ++l) xi[l] = vertices[e] + (vertices[e + 1] - vertices[e]) * l / p;
+    std::vector<std::vector<double>> N(p + 1, std::vector<double>(K + 1));
+    for (int l = 0; l <= p; ++l) {
+      double w = 1;
+      for (int n = 0; n <= p; ++n)
+        if (n != l) w *= xi[l] - xi[n];
+      for (int k = 0; k <= K; ++k) {
+        N[l][k] = product_derivative(xi, l, x, k) / w;
+        row(scene, xs, "N_h", std::to_string(e * p + l) + ";" + std::to_string(k), N[l][k]);
+      }
+    }
+    for (int r = 0; r <= m + 1; ++r)
+      for (int k = 0; k <= K; ++k) {
+        double s = 0;
+        for (int l = 0; l <= p; ++l) s += std::pow(x - xi[l], r) * N[l][k];
+        row(scene, xs, "S", std::to_string(r) + ";" + std::to_string(k), s);
+      }
+    // M(x) = sum_j P(z_j) P(z_j)^T phi(z_j), z_j = (x - x_j)/rho  (2.8)
+    std::vector<std::vector<double>> M(m + 1, std::vector<double>(m + 1, 0.0));
+    std::vector<int> near;
+    for (int j = 0; j < static_cast<int>(particles.size()); ++j)
+      if (std::fabs(x - particles[j]) <= rho) near.push_back(j);
+    for (int j : near) {
+      const double z = (x - particles[j]) / rho, f = window(kind, z);
+      for (int a = 0; a <= m; ++a)
+        for (int b = 0; b <= m; ++b) M[a][b] += std::pow(z, a) * std::pow(z, b) * f;
+    }
+    for (int a = 0; a <= m; ++a)
+      for (int b = a; b <= m; ++b) row(scene, xs, "M", std::to_string(a) + ";" + std::to_string(b) + ";0", M[a][b]);
+    // T = P(0) - sum_i P((x - x_i)/rho) N_i^h  (2.7)
+    std::vector<double> T(m + 1, 0.0);
+    T[0] = 1;
+    for (int l = 0; l <= p; ++l)
+      for (int a = 0; a <= m; ++a) T[a] -= std::pow((x - xi[l]) / rho, a) * N[l][0];
+    for (int a = 0; a <= m; ++a) row(scene, xs, "T", std::to_string(a) + ";0", T[a]);
+    const auto alpha = solve(M, T);
+    for (int a = 0; a <= m; ++a) row(scene, xs, "alpha", std::to_string(a) + ";0", alpha[a]);
+    for (std::size_t t = 0; t < near.size(); ++t) {
+      const double z = (x - particles[near[t]]) / rho;
+      double v = 0;
+      for (int a = 0; a <= m; ++a) v += std::pow(z, a) * alpha[a];
+      v *= window(kind, z);  // (2.4)
+      if (perturb && point == 1 && t == 1) v += 1e-6;
+      row(scene, xs, "N_rho", std::to_string(near[t]) + ";0", v);
+    }
+    ++point;
+  }
+  return 0;
+}

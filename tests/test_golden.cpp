@@ -1,0 +1,178 @@
+// Golden values (issue 6): reproducible generation, checks that catch a
+// perturbed value at its point, and `golden compare` on a CSV written by a
+// separate program (golden_other_code.cpp, which shares no code with enrich).
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include "golden/check.hpp"
+#include "golden/generate.hpp"
+#include "golden/golden_file.hpp"
+#include "golden/sha256.hpp"
+#include "golden/ulps.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace enrich;
+
+namespace {
+
+// A scratch directory per process, removed at exit.
+const fs::path& scratch() {
+  static const struct Dir {
+    fs::path path = fs::temp_directory_path() / ("enrich_test_golden_" + std::to_string(::getpid()));
+    Dir() { fs::create_directories(path); }
+    ~Dir() { fs::remove_all(path); }
+  } dir;
+  return dir.path;
+}
+
+std::string enrich_tool() {
+  const char* e = std::getenv("ENRICH");
+  REQUIRE_MESSAGE(e != nullptr, "ENRICH must name the enrich binary (set by ctest)");
+  return e;
+}
+
+struct Run {
+  int code;
+  std::string out;
+};
+
+// Runs a shell command (from the repository root, where ctest starts us),
+// capturing stdout and stderr.
+Run run(const std::string& command) {
+  const fs::path log = scratch() / "command.log";
+  const int status = std::system(("( " + command + " ) > " + log.string() + " 2>&1").c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, golden::read_bytes(log.string())};
+}
+
+const char* scenes[] = {"p1_cubic_uniform", "p2_quartic_nonuniform", "p3_cubic_nonuniform_mesh",
+                        "p4_quartic_uniform_mesh"};
+
+}  // namespace
+
+TEST_CASE("SHA-256 through OpenSSL matches the FIPS 180-2 test vector") {
+  CHECK(golden::sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(golden::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+}
+
+TEST_CASE("ulps are counted at the correctly rounded value's exponent") {
+  CHECK(golden::ulp(Rational(1), 53) == Rational(1, Integer(1) << 52));
+  CHECK(golden::ulp(Rational(1, 3), 53) == Rational(1, Integer(1) << 54));
+  // 1 − 2^-60 rounds to 1 in double: the ulp is that of 1, not of 1/2.
+  CHECK(golden::ulp(Rational(1) - Rational(1, Integer(1) << 60), 53) == Rational(1, Integer(1) << 52));
+  CHECK(golden::ulp(Rational(0), 53) == 0);
+  CHECK(golden::error_ulps(Rational(1, Integer(1) << 53), Rational(1), Rational(0), 53) == 0.5);
+}
+
+TEST_CASE("regenerating the catalogue reproduces the committed files byte for byte") {
+  for (const char* name : scenes) {
+    CAPTURE(name);
+    const auto r = run(enrich_tool() + " golden generate data/scenes/golden/" + std::string(name) +
+                       ".toml --out " + scratch().string());
+    REQUIRE(r.code == 0);
+    for (const char* ext : {".json", ".csv"}) {
+      CAPTURE(ext);
+      CHECK(golden::read_bytes((scratch() / (std::string(name) + ext)).string()) ==
+            golden::read_bytes("data/golden/" + std::string(name) + ext));
+    }
+  }
+}
+
+TEST_CASE("the committed catalogue covers p = 1..4, both polynomial windows and orders up to 2") {
+  std::set<int> orders, derivatives;
+  std::set<std::string> windows;
+  long values = 0;
+  for (const char* name : scenes) {
+    const auto g = golden::read_golden("data/golden/" + std::string(name) + ".json");
+    orders.insert(g.problem["p"].get<int>());
+    derivatives.insert(g.problem["derivatives"].get<int>());
+    windows.insert(g.problem["window"].get<std::string>());
+    // Boundary points a and b are in every scene.
+    CHECK(g.points.front().x == parse_rational(g.problem["vertices"].front().get<std::string>()));
+    CHECK(g.points.back().x == parse_rational(g.problem["vertices"].back().get<std::string>()));
+    for (const auto& p : g.points) values += static_cast<long>(p.values.size());
+  }
+  CHECK(orders == std::set<int>{1, 2, 3, 4});
+  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline"});
+  CHECK(derivatives.count(2) == 1);
+  CHECK(values > 2000);
+}
+
+TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbed value at its point") {
+  const std::string golden = "data/golden/p2_quartic_nonuniform.json";
+  for (const char* engine : {"double", "mpfr:128", "exact"}) {
+    CAPTURE(engine);
+    const auto out = golden::check_golden(golden, *EngineSpec::parse(engine));
+    CHECK_FALSE(out.failed());
+    CHECK(out.values.size() == 564);
+  }
+
+  // One N_j^ρ value moved by one part in 10^9, its double column kept consistent.
+  auto g = golden::read_golden(golden);
+  bool done = false;
+  for (auto& pt : g.points)
+    for (auto& v : pt.values)
+      if (!done && pt.x == Rational(11, 32) && v.quantity == "N_rho" && v.indices == std::vector<int>{3, 1}) {
+        v.exact += v.exact / 1000000000;
+        v.rounded = round_to_double(v.exact);
+        done = true;
+      }
+  REQUIRE(done);
+  const std::string perturbed = (scratch() / "perturbed.json").string();
+  std::ofstream(perturbed) << golden::to_json_text(g);
+  for (const char* engine : {"double", "mpfr:128", "exact"}) {
+    CAPTURE(engine);
+    const auto r = run(enrich_tool() + " golden check " + perturbed + " --engine " + engine);
+    CAPTURE(r.out);
+    CHECK(r.code == 1);
+    CHECK(r.out.find("EXCEEDED x=11/32 N_rho 3;1") != std::string::npos);
+    CHECK(r.out.find("1 over their allowance") != std::string::npos);
+  }
+
+  // A hand edit of the double column alone is named too.
+  g = golden::read_golden(golden);
+  g.points[2].values[0].rounded = std::nextafter(g.points[2].values[0].rounded, 2.0);
+  std::ofstream(perturbed) << golden::to_json_text(g);
+  const auto r = run(enrich_tool() + " golden check " + perturbed + " --engine exact");
+  CHECK(r.code == 1);
+  CHECK(r.out.find("PROBLEM x=11/32 N_h") != std::string::npos);
+}
+
+TEST_CASE("a golden file whose scene has changed is refused with exit 2") {
+  auto g = golden::read_golden("data/golden/p1_cubic_uniform.json");
+  g.scene_sha256 = std::string(64, '0');
+  const std::string stale = (scratch() / "stale.json").string();
+  std::ofstream(stale) << golden::to_json_text(g);
+  const auto r = run(enrich_tool() + " golden check " + stale);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("has changed since the golden file was made") != std::string::npos);
+}
+
+TEST_CASE("golden compare judges a CSV written by a separate program") {
+  for (const char* name : scenes) {
+    CAPTURE(name);
+    const std::string golden = "data/golden/" + std::string(name) + ".json";
+    const std::string csv = (scratch() / "theirs.csv").string();
+    REQUIRE(run(std::string(GOLDEN_OTHER_CODE) + " " + golden + " > " + csv).code == 0);
+    const auto ok = run(enrich_tool() + " golden compare " + golden + " " + csv);
+    CAPTURE(ok.out);
+    CHECK(ok.code == 0);
+    CHECK(ok.out.find("result: pass") != std::string::npos);
+
+    REQUIRE(run(std::string(GOLDEN_OTHER_CODE) + " " + golden + " --perturb > " + csv).code == 0);
+    const auto bad = run(enrich_tool() + " golden compare " + golden + " " + csv);
+    CAPTURE(bad.out);
+    CHECK(bad.code == 1);
+    // The other program perturbs the second particle it lists at the second point.
+    const auto g = golden::read_golden(golden);
+    CHECK(bad.out.find("EXCEEDED x=" + rational_string(g.points[1].x) + " N_rho") != std::string::npos);
+  }
+}
