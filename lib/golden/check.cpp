@@ -326,7 +326,8 @@ void print_outcome(std::ostream& os, const Outcome& out) {
   if (shown > 20) os << "  ... and " << shown - 20 << " more value(s) over their allowance\n";
   for (const auto& p : out.problems) os << "  PROBLEM " << p << "\n";
   for (const auto& n : out.notes) os << "  note: " << n << "\n";
-  os << "  result: " << (out.failed() ? "FAIL" : "pass") << " (" << out.values.size() << " values, "
+  const auto compared = std::count_if(out.values.begin(), out.values.end(), [](const Comparison& c) { return c.provided; });
+  os << "  result: " << (out.failed() ? "FAIL" : "pass") << " (" << compared << " values compared, "
      << out.exceeded() << " over their allowance, " << out.problems.size() << " problem(s))\n";
 }
 
