@@ -11,7 +11,10 @@ namespace enrich::golden {
 
 std::string indices_text(const std::vector<int>& indices) {
   std::string s;
-  for (std::size_t i = 0; i < indices.size(); ++i) s += (i ? ";" : "") + std::to_string(indices[i]);
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    if (i) s += ';';
+    s += std::to_string(indices[i]);
+  }
   return s;
 }
 
