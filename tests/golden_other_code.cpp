@@ -26,12 +26,15 @@ double number(const std::string& s) {  // "n" or "n/d"
   return std::stod(s.substr(0, slash)) / std::stod(s.substr(slash + 1));
 }
 
+// Near the edge of the support the expanded polynomials cancel; like any
+// careful code, this one writes them in powers of s = 1 − r there:
+// (1 − r)³(1 + 3r) and (4/3)(1 − r)³.
 double window(const std::string& kind, double z) {
-  const double r = std::fabs(z);
+  const double r = std::fabs(z), s = 1 - r;
   if (r > 1) return 0;
-  if (kind == "quartic-spline") return 1 - 6 * r * r + 8 * r * r * r - 3 * r * r * r * r;
+  if (kind == "quartic-spline") return s * s * s * (1 + 3 * r);
   if (r <= 0.5) return 2.0 / 3 - 4 * r * r + 4 * r * r * r;
-  return 4.0 / 3 - 4 * r + 4 * r * r - 4.0 / 3 * r * r * r;
+  return 4.0 / 3 * s * s * s;
 }
 
 // d^k/dx^k of prod_{n != l} (x - xi_n) for k = 0, 1, 2: sums of products with

@@ -1,8 +1,9 @@
 // The running-error companion of the window derivatives: the same Horner
 // sums as Window::derivatives (window.hpp) with every coefficient replaced by
 // its absolute value,
-//   |φ|^(k)(z) = Σ_{n ≥ k} |c_n| n!/(n−k)! r^(n−k),  r = |z| ≤ 1 (0 outside),
-// on the piece that holds r. Horner's rule in floating point satisfies
+//   |φ|^(k)(z) = Σ_{n ≥ k} |c_n| n!/(n−k)! t^(n−k),  t = r = |z| or t = 1 − r
+// (the piece's variable, window.hpp), 0 outside the support, on the piece
+// that holds r. Horner's rule in floating point satisfies
 // |fl(φ^(k)) − φ^(k)| ≤ γ_{2d} |φ|^(k) (Higham §5.1), so near the edge of the
 // support, where φ itself vanishes like (1 − r)³, the error is set by this
 // magnitude, not by |φ|.
@@ -21,13 +22,14 @@ void window_magnitudes(const Window& window, const S& z, int K, S* out) {
   const detail::Piece& piece = window.kind() == WindowKind::quartic_spline ? detail::quartic
                                : (r * S(2) <= S(1))                         ? detail::cubic_inner
                                                                             : detail::cubic_outer;
+  const S t = piece.in_s ? S(S(1) - r) : r;
   for (int k = 0; k <= K; ++k) {
     S value(0);
-    for (int n = static_cast<int>(piece.size()) - 1; n >= k; --n) {
+    for (int n = static_cast<int>(piece.c.size()) - 1; n >= k; --n) {
       long long falling = 1;
-      for (int t = 0; t < k; ++t) falling *= n - t;
-      const long long c = piece[n][0] * falling;
-      value = value * r + S(c < 0 ? -c : c) / S(piece[n][1]);
+      for (int f = 0; f < k; ++f) falling *= n - f;
+      const long long c = piece.c[n][0] * falling;
+      value = value * t + S(c < 0 ? -c : c) / S(piece.c[n][1]);
     }
     out[k] = value;
   }
