@@ -12,3 +12,11 @@ target_link_libraries(enrich_lib PUBLIC
   Eigen3::Eigen Boost::headers PkgConfig::MPFR PkgConfig::GMP
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 set_target_properties(enrich_lib PROPERTIES OUTPUT_NAME enrich)
+
+# Convergence studies (Remark 3.3) and error against run time: lib/converge/.
+find_library(ENRICH_MUPARSER muparser)
+enrich_require(ENRICH_MUPARSER libmuparser-dev "muparser (user-given target expressions)")
+target_sources(enrich_lib PRIVATE
+  converge/target.cpp converge/regime.cpp converge/refine.cpp converge/settings.cpp
+  converge/fit.cpp converge/sweep.cpp converge/sweep_report.cpp converge/gnuplot.cpp converge/plot.cpp)
+target_link_libraries(enrich_lib PUBLIC ${ENRICH_MUPARSER})

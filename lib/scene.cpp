@@ -216,7 +216,8 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin) {
             {"particles", {"spacing", "positions", "dilation", "window"}},
             {"enrichment", {"consistency"}},
             {"sample", {"points", "per_element", "derivatives"}},
-            {"checks", {"run", "engines", "R"}}});
+            {"checks", {"run", "engines", "R"}},
+            {"converge", {}}});  // read by converge/settings.cpp, which checks its keys
   SceneSpec s;
   s.path = origin;
 

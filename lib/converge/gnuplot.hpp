@@ -1,0 +1,33 @@
+// Log–log PNG plots through gnuplot (Debian gnuplot-nox): the data are
+// written inline into a script (gnuplot 5 datablocks), gnuplot renders to a
+// temporary file and the PNG is renamed into place, so no half-written plot
+// is ever left. Reference slopes are dashed lines y = y0 (x/x0)^order.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace enrich::converge {
+
+struct Series {
+  std::string title;
+  std::vector<double> x, y;  ///< points with y ≤ 0 or non-finite are left out (log axes)
+};
+
+struct ReferenceSlope {
+  double order;
+  double x0, y0;  ///< the line passes through (x0, y0)
+};
+
+struct LogLogPlot {
+  std::string title, xlabel, ylabel;
+  std::vector<Series> series;
+  std::vector<ReferenceSlope> slopes;
+  bool reverse_x = false;  ///< refinement reads left to right when x is h or ρ
+};
+
+/// Renders `plot` to `png_path` (and keeps the script beside it as
+/// png_path with .gp). Throws WriteFailed when gnuplot is missing or fails.
+void render_png(const LogLogPlot& plot, const std::string& png_path);
+
+}  // namespace enrich::converge

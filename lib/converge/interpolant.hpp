@@ -1,0 +1,84 @@
+// Evaluating a function of the combined space at a point: given coefficients
+// c_i on the FE nodes and c_j on the particles,
+//   d^k/dx^k [ Σ_i c_i N_i^h + Σ_j c_j N_j^ρ ] (x),  k = 0..K,
+// from one PointEvaluation (enrichment.hpp). With c_i = u(x_i), c_j = u(x_j)
+// this is the interpolant u^h + u^ρ of (2.1)–(2.3) and its derivatives
+// (3.27); a Galerkin solution passes its computed coefficients instead.
+#pragma once
+
+#include "converge/target.hpp"
+#include "enrichment.hpp"
+
+#include <vector>
+
+namespace enrich::converge {
+
+/// Coefficients of a combined-space function: one per FE node (FeMesh
+/// numbering) and one per particle (Particles numbering).
+template <class S>
+struct Coefficients {
+  std::vector<S> fe;
+  std::vector<S> particles;
+};
+
+/// The nodal values u(x_i), u(x_j) of a target: the interpolation
+/// coefficients of (2.2) and (2.3).
+template <class S>
+Coefficients<S> nodal_values(const Problem<S>& pb, const Target& u) {
+  Coefficients<S> c;
+  S value[1];
+  c.fe.reserve(static_cast<std::size_t>(pb.mesh.node_count()));
+  for (const S& xi : pb.mesh.nodes()) {
+    u.derivatives(xi, 0, value);
+    c.fe.push_back(value[0]);
+  }
+  c.particles.reserve(static_cast<std::size_t>(pb.particles.count()));
+  for (const S& xj : pb.particles.positions()) {
+    u.derivatives(xj, 0, value);
+    c.particles.push_back(value[0]);
+  }
+  return c;
+}
+
+/// The value and derivatives of Σ c_i N_i^h + Σ c_j N_j^ρ at ev.x, with the
+/// sum of the absolute values of the terms beside each (Σ|c_i||N_i^(k)| +
+/// Σ|c_j||N_j^(k)|): a round-off scale for the value, since cancellation in
+/// the sum can only lose ε times this much.
+template <class S>
+struct CombinedValue {
+  std::vector<S> value;      ///< value[k] = d^k/dx^k of the combination
+  std::vector<S> magnitude;  ///< Σ of |terms| of value[k]
+};
+
+template <class S>
+CombinedValue<S> combine(const PointEvaluation<S>& ev, const Coefficients<S>& c) {
+  using std::abs;
+  CombinedValue<S> out{std::vector<S>(ev.K + 1, S(0)), std::vector<S>(ev.K + 1, S(0))};
+  for (int k = 0; k <= ev.K; ++k) {
+    for (int l = 0; l < ev.fe.d.rows(); ++l) {
+      const S term = c.fe[static_cast<std::size_t>(ev.fe.first_node + l)] * ev.fe.d(l, k);
+      out.value[k] += term;
+      out.magnitude[k] += abs(term);
+    }
+    for (int j = 0; j < ev.N.rows(); ++j) {
+      const S term = c.particles[static_cast<std::size_t>(ev.first_particle + j)] * ev.N(j, k);
+      out.value[k] += term;
+      out.magnitude[k] += abs(term);
+    }
+  }
+  return out;
+}
+
+/// The same for a plain FE function Σ c_i N_i^h (no particles): the FE
+/// reference discretisations of the cost study.
+template <class S>
+std::vector<S> combine_fe(const FeMesh<S>& mesh, const std::vector<S>& c, const S& x, int K) {
+  const LagrangeValues<S> fe = lagrange(mesh, mesh.element_of(x), x, K);
+  std::vector<S> out(K + 1, S(0));
+  for (int k = 0; k <= K; ++k)
+    for (int l = 0; l < fe.d.rows(); ++l)
+      out[k] += c[static_cast<std::size_t>(fe.first_node + l)] * fe.d(l, k);
+  return out;
+}
+
+}  // namespace enrich::converge

@@ -1,0 +1,50 @@
+// A convergence scene: an ordinary scene (scene.hpp) plus a [converge]
+// table that says how to sweep it and what order to expect.
+//
+//   [converge]
+//   regime = "both" | "h" | "rho"     (Remark 3.3; default "both")
+//   levels = 5                        refinement levels 0..levels−1
+//   fit_levels = 3                    levels used by the least-squares fit
+//   per_element = 16                  sample points per element (sample.hpp)
+//   targets = ["poly-m", "sin", ...]  target functions (target.hpp)
+//   engine = "double"                 engines.hpp names
+//   expected = [4, 3]                 the order this scene is expected to show
+//                                     for k = 0..K (stated, and checked by tests)
+//   expected_targets = ["sin", "exp"] the targets `expected` applies to
+//   expected_note = "..."             why (which Remark 3.3 case)
+#pragma once
+
+#include "converge/regime.hpp"
+#include "engine_spec.hpp"
+#include "scene.hpp"
+
+#include <string>
+#include <vector>
+
+namespace enrich::converge {
+
+struct Settings {
+  Regime regime = Regime::both;
+  int levels = 5;
+  int fit_levels = 3;
+  int per_element = 16;
+  std::vector<std::string> targets{"poly-m", "poly-m+1", "sin", "exp", "atan50"};
+  EngineSpec engine{};
+  std::vector<double> expected;
+  std::vector<std::string> expected_targets;
+  std::string expected_note;
+};
+
+inline constexpr int max_levels = 16, max_per_element = 4096;
+
+struct ConvergeScene {
+  SceneSpec scene;
+  Settings settings;
+};
+
+/// Reads a scene file and its optional [converge] table (BadInput naming the
+/// field on any error; unknown [converge] keys are errors).
+ConvergeScene read_converge_scene(const std::string& path);
+ConvergeScene parse_converge_scene(const std::string& text, const std::string& origin);
+
+}  // namespace enrich::converge

@@ -1,0 +1,161 @@
+#include "converge/sweep.hpp"
+
+#include "converge/fit.hpp"
+#include "converge/interpolant.hpp"
+#include "converge/refine.hpp"
+#include "converge/sample.hpp"
+#include "converge/target.hpp"
+#include "engine_dispatch.hpp"
+#include "errors.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+
+namespace enrich::converge {
+
+namespace {
+
+// One level in scalar S: every sample point is evaluated once
+// (evaluate(), enrichment.hpp) and serves every target.
+template <class S>
+void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, int per_element,
+                   LevelResult& out) {
+  using std::abs;
+  const auto start = std::chrono::steady_clock::now();
+  const Problem<S> pb = instantiate<S>(spec);
+  const int K = spec.K;
+  std::vector<Coefficients<S>> coeffs;
+  for (const auto& u : targets) coeffs.push_back(nodal_values(pb, u));
+  std::vector<std::vector<S>> err(targets.size(), std::vector<S>(K + 1, S(0)));
+  std::vector<std::vector<S>> mag = err;
+  std::vector<S> alpha_sup(K + 1, S(0)), N_sup(K + 1, S(0)), exact(K + 1);
+  const auto xs = dense_sample(spec.vertices, per_element);
+  for (const auto& xq : xs) {
+    const S x = ScalarTraits<S>::from_rational(xq);
+    const PointEvaluation<S> ev = evaluate(pb, x, K, rational_string(xq));
+    for (int k = 0; k <= K; ++k) {
+      for (int r = 0; r < ev.alpha[k].size(); ++r) alpha_sup[k] = std::max(alpha_sup[k], S(abs(ev.alpha[k](r))));
+      for (int j = 0; j < ev.N.rows(); ++j) N_sup[k] = std::max(N_sup[k], S(abs(ev.N(j, k))));
+    }
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      const CombinedValue<S> v = combine(ev, coeffs[t]);
+      targets[t].derivatives(x, K, exact.data());
+      for (int k = 0; k <= K; ++k) {
+        err[t][k] = std::max(err[t][k], S(abs(exact[k] - v.value[k])));
+        mag[t][k] = std::max(mag[t][k], v.magnitude[k]);
+      }
+    }
+  }
+  out.points = static_cast<long>(xs.size());
+  const double h = to_double(out.h), rho = to_double(out.rho);
+  const int p = spec.order;
+  for (int k = 0; k <= K; ++k) {
+    out.alpha_sup.push_back(to_double(alpha_sup[k]));
+    out.N_sup.push_back(to_double(N_sup[k]));
+    const double scale = std::pow(rho, p + 1) / std::pow(h, p + 1 - k);
+    out.alpha_constant.push_back(out.alpha_sup.back() * scale);
+    out.N_constant.push_back(out.N_sup.back() * scale);
+  }
+  const double eps = to_double(ScalarTraits<S>::epsilon());
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    TargetErrors te{targets[t].name(), {}, {}, {}, {}};
+    for (int k = 0; k <= K; ++k) {
+      if (!ScalarTraits<S>::is_finite(err[t][k]))
+        throw NumericalBreakdown("non-finite error for target " + targets[t].name() + " at level " +
+                                 std::to_string(out.level) + " in " + ScalarTraits<S>::name());
+      te.error.push_back(to_double(err[t][k]));
+      te.exact_zero.push_back(err[t][k] == S(0));
+      te.floor.push_back(eps * to_double(mag[t][k]));
+      te.roundoff.push_back(!is_exact_v<S> && te.error.back() <= roundoff_factor * te.floor.back());
+    }
+    out.targets.push_back(std::move(te));
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+double SweepResult::parameter(const LevelResult& l) const {
+  return to_double(settings.regime == Regime::rho ? l.rho : l.h);
+}
+
+SweepResult run_sweep(const SceneSpec& base, const Settings& settings, std::ostream* progress) {
+  check_derivative_order(base, base.K, "sample.derivatives");
+  check_engine_allowed(base, settings.engine);
+  std::vector<Target> targets;
+  for (const auto& name : settings.targets) {
+    Target t = Target::parse(name, base.m, "target");
+    if (settings.engine.exact() && !t.is_rational())
+      throw BadInput("target", name, "is not rational: the exact engine takes polynomial targets only");
+    if (t.double_only() && settings.engine.kind != EngineSpec::Kind::double_)
+      throw BadInput("target", name, "muparser expressions are evaluated in double: use --engine double");
+    if (base.K > t.max_derivative())
+      throw BadInput("target", name, "has derivatives up to order " + std::to_string(t.max_derivative()) +
+                                         " only; lower sample.derivatives");
+    targets.push_back(std::move(t));
+  }
+  if (settings.levels < 2 || settings.levels > max_levels)
+    throw BadInput("levels", std::to_string(settings.levels), "must be between 2 and " + std::to_string(max_levels));
+  if (settings.fit_levels < 2) throw BadInput("fit_levels", std::to_string(settings.fit_levels), "must be at least 2");
+
+  SweepResult r;
+  r.scene = base.path;
+  r.settings = settings;
+  r.p = base.order;
+  r.m = base.m;
+  r.K = base.K;
+  r.engine = settings.engine.name();
+  for (int level = 0; level < settings.levels; ++level) {
+    const SceneSpec spec = refine(base, settings.regime, level);
+    LevelResult lr;
+    lr.level = level;
+    lr.h = largest_gap(spec.vertices);
+    lr.rho = spec.rho;
+    lr.spacing = largest_gap(spec.particles);
+    lr.restriction = meets_corollary32(spec.order, spec.m, Rational(lr.h / lr.rho));
+    lr.elements = static_cast<long>(spec.vertices.size() - 1);
+    lr.particles = static_cast<long>(spec.particles.size());
+    with_engine(settings.engine, [&](auto tag) {
+      using S = typename decltype(tag)::type;
+      measure_level<S>(spec, targets, settings.per_element, lr);
+    });
+    if (progress)
+      *progress << "converge: " << base.path << " level " << level + 1 << "/" << settings.levels << ": "
+                << lr.elements << " elements, " << lr.particles << " particles, " << lr.points
+                << " points, " << std::fixed << std::setprecision(2) << lr.seconds << " s\n"
+                << std::defaultfloat << std::flush;
+    r.levels.push_back(std::move(lr));
+  }
+
+  // Fits: the last fit_levels levels that are not at round-off.
+  for (std::size_t t = 0; t < targets.size(); ++t)
+    for (int k = 0; k <= base.K; ++k) {
+      Fit f;
+      f.target = targets[t].name();
+      f.k = k;
+      std::vector<double> T, E;
+      bool restriction = true;
+      for (int l = settings.levels - 1; l >= 0 && static_cast<int>(f.levels.size()) < settings.fit_levels; --l) {
+        const auto& te = r.levels[l].targets[t];
+        if (te.roundoff[k] || te.exact_zero[k]) {
+          ++f.roundoff_levels;
+          continue;
+        }
+        f.levels.insert(f.levels.begin(), l);
+        T.push_back(r.parameter(r.levels[l]));
+        E.push_back(te.error[k]);
+        restriction = restriction && r.levels[l].restriction;
+      }
+      f.order = fitted_order(T, E);
+      f.prediction = predicted_order(settings.regime, base.order, base.m, k, restriction);
+      if (!settings.expected.empty() &&
+          std::find(settings.expected_targets.begin(), settings.expected_targets.end(), f.target) !=
+              settings.expected_targets.end())
+        f.expected = settings.expected[static_cast<std::size_t>(k)];
+      r.fits.push_back(f);
+    }
+  return r;
+}
+
+}  // namespace enrich::converge

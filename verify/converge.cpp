@@ -1,0 +1,102 @@
+// `enrich converge SCENE [--regime both|h|rho] [--levels L] [--report FILE]
+//  [--plot DIR] [--csv FILE]`: the interpolation error of u^h + u^ρ over
+// refinement levels built from SCENE, fitted orders against Remark 3.3, and
+// the Lemma 3.6 / Theorem 3.1 constants (lib/converge/).
+#include "commands.hpp"
+#include "converge/plot.hpp"
+#include "converge/settings.hpp"
+#include "converge/sweep.hpp"
+#include "converge/sweep_report.hpp"
+#include "converge/target.hpp"
+#include "errors.hpp"
+#include "report.hpp"
+
+#include <iostream>
+#include <memory>
+
+namespace enrich::cli {
+
+namespace {
+// "dir/x.csv" + "-fits" → "dir/x-fits.csv".
+std::string sibling(const std::string& path, const std::string& suffix) {
+  const auto dot = path.rfind('.');
+  const auto slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + suffix + ".csv";
+  return path.substr(0, dot) + suffix + path.substr(dot);
+}
+}  // namespace
+
+Action add_converge(CLI::App& app) {
+  struct Options {
+    std::string scene, regime, engine, report, plot, csv;
+    int levels = 0, fit_levels = 0, per_element = 0;
+    std::vector<std::string> targets;
+    bool quiet = false;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* sub = app.add_subcommand(
+      "converge", "interpolation error of u^h + u^rho over refinement levels, fitted orders vs Remark 3.3");
+  sub->add_option("scene", opt->scene, "scene file (TOML, with an optional [converge] table)")->required();
+  sub->add_option("--regime", opt->regime, "both (h and rho together), h (rho fixed), rho (h fixed)");
+  sub->add_option("--levels", opt->levels, "number of refinement levels (default: the scene's, else 5)");
+  sub->add_option("--fit-levels", opt->fit_levels, "levels in the least-squares fit (default 3)");
+  sub->add_option("--per-element", opt->per_element, "sample points per element for the L-infinity norms");
+  sub->add_option("--engine", opt->engine, "double (default), long-double, exact, mpfr:BITS");
+  sub->add_option("--target", opt->targets, converge::Target::known_names());
+  sub->add_option("--report", opt->report, "write the sweep as JSON to FILE");
+  sub->add_option("--plot", opt->plot, "write PNG plots (gnuplot) into DIR");
+  sub->add_option("--csv", opt->csv, "write FILE (errors), FILE-constants and FILE-fits (.csv)");
+  sub->add_flag("--quiet", opt->quiet, "no progress lines on stderr");
+  return [opt] {
+    converge::ConvergeScene cs = converge::read_converge_scene(opt->scene);
+    auto& s = cs.settings;
+    if (!opt->regime.empty()) {
+      const auto r = converge::parse_regime(opt->regime);
+      if (!r) throw BadInput("--regime", opt->regime, "must be both, h or rho");
+      if (*r != s.regime) s.expected.clear();  // the scene's stated order is for its own regime
+      s.regime = *r;
+    }
+    if (opt->levels) s.levels = opt->levels;
+    if (opt->fit_levels) s.fit_levels = opt->fit_levels;
+    if (opt->per_element) {
+      if (opt->per_element < 1 || opt->per_element > converge::max_per_element)
+        throw BadInput("--per-element", std::to_string(opt->per_element),
+                       "must be between 1 and " + std::to_string(converge::max_per_element));
+      s.per_element = opt->per_element;
+    }
+    if (!opt->engine.empty()) {
+      const auto e = EngineSpec::parse(opt->engine);
+      if (!e) throw BadInput("--engine", opt->engine, "unknown engine (double, long-double, exact, mpfr:BITS)");
+      s.engine = *e;
+    }
+    if (!opt->targets.empty()) {
+      s.targets = opt->targets;
+      s.expected_targets.erase(std::remove_if(s.expected_targets.begin(), s.expected_targets.end(),
+                                              [&](const std::string& t) {
+                                                return std::find(s.targets.begin(), s.targets.end(), t) ==
+                                                       s.targets.end();
+                                              }),
+                               s.expected_targets.end());
+    }
+    const converge::SweepResult r = converge::run_sweep(cs.scene, s, opt->quiet ? nullptr : &std::cerr);
+    // Everything is computed before anything is written.
+    if (!opt->report.empty()) write_file_atomically(opt->report, converge::sweep_json(r).dump(2) + "\n");
+    if (!opt->csv.empty()) {
+      write_file_atomically(opt->csv, converge::errors_csv(r));
+      write_file_atomically(sibling(opt->csv, "-constants"), converge::constants_csv(r));
+      write_file_atomically(sibling(opt->csv, "-fits"), converge::fits_csv(r));
+    }
+    if (!opt->plot.empty()) converge::plot_sweep(r, opt->plot);
+    converge::print_sweep(std::cout, r);
+    const bool exact_ok = converge::polynomials_reproduced(r);
+    const bool met = converge::expectations_met(r, 0.2);
+    std::cout << "\n" << (met ? "every stated order is met within ±0.2" : "a stated order is NOT met within ±0.2");
+    if (r.engine == "exact")
+      std::cout << "; degree ≤ m polynomials " << (exact_ok ? "reproduced exactly (error 0) at every level"
+                                                           : "NOT reproduced exactly");
+    std::cout << "\n";
+    return met && exact_ok ? exit_ok : exit_check_failed;
+  };
+}
+
+}  // namespace enrich::cli
