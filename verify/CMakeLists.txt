@@ -1,4 +1,4 @@
 add_executable(enrich main.cpp run.cpp eval.cpp)
-target_sources(enrich PRIVATE converge.cpp)
+target_sources(enrich PRIVATE converge.cpp converge_engines.cpp converge_cost.cpp)
 target_include_directories(enrich PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(enrich PRIVATE enrich_lib CLI11::CLI11)

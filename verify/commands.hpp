@@ -13,5 +13,7 @@ using Action = std::function<int()>;
 Action add_run(CLI::App& app);
 Action add_eval(CLI::App& app);
 Action add_converge(CLI::App& app);
+Action add_converge_engines(CLI::App& app);
+Action add_converge_cost(CLI::App& app);
 
 }  // namespace enrich::cli

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   add(cli::add_run);
   add(cli::add_eval);
   add(cli::add_converge);
+  add(cli::add_converge_engines);
+  add(cli::add_converge_cost);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

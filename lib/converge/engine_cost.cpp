@@ -1,0 +1,171 @@
+#include "converge/engine_cost.hpp"
+
+#include "converge/gnuplot.hpp"
+#include "converge/sample.hpp"
+#include "converge/timing.hpp"
+#include "engine_dispatch.hpp"
+#include "enrichment.hpp"
+#include "report.hpp"
+
+#include <Eigen/LU>
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace enrich::converge {
+
+std::vector<EngineSpec> cost_engines() {
+  std::vector<EngineSpec> e;
+  for (const char* name : {"double", "long-double", "mpfr:64", "mpfr:128", "mpfr:256", "mpfr:512", "exact"})
+    e.push_back(*EngineSpec::parse(name));
+  return e;
+}
+
+namespace {
+
+struct Reference {
+  std::vector<std::vector<Vector<Rational>>> alpha;  // [point][k]
+  std::vector<Matrix<Rational>> N;                   // [point] (j, k)
+};
+
+Rational max_abs(const Vector<Rational>& v) {
+  Rational m(0);
+  for (int i = 0; i < v.size(); ++i) m = std::max(m, Rational(abs(v(i))));
+  return m;
+}
+
+// Forward errors of one engine's values against the exact ones, computed
+// in rationals (every binary float is a rational) and rounded once.
+template <class S>
+void forward_errors(const PointEvaluation<S>& ev, const Reference& ref, std::size_t i, double& ea, double& en) {
+  for (int k = 0; k <= ev.K; ++k) {
+    const auto& a = ref.alpha[i][static_cast<std::size_t>(k)];
+    Vector<Rational> d(a.size());
+    for (int r = 0; r < a.size(); ++r) d(r) = ScalarTraits<S>::to_rational(ev.alpha[k](r)) - a(r);
+    const Rational scale = max_abs(a);
+    if (scale > 0) ea = std::max(ea, round_to_double(max_abs(d) / scale));
+    const auto& N = ref.N[i];
+    Vector<Rational> dn(N.rows()), col(N.rows());
+    for (int j = 0; j < N.rows(); ++j) {
+      dn(j) = ScalarTraits<S>::to_rational(ev.N(j, k)) - N(j, k);
+      col(j) = N(j, k);
+    }
+    const Rational ns = max_abs(col);
+    if (ns > 0) en = std::max(en, round_to_double(max_abs(dn) / ns));
+  }
+}
+
+}  // namespace
+
+std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int repeats, std::ostream* progress) {
+  if (!scene.window.is_rational())
+    throw BadInput(scene.path + ": particles.window", scene.window.name(),
+                   "the engine table compares with the exact engine, which needs a rational window");
+  check_derivative_order(scene, scene.K, "sample.derivatives");
+  // Thin the dense sample to `points` interior points, evenly.
+  const auto all = dense_sample(scene.vertices, 8);
+  std::vector<Rational> xs;
+  for (int i = 0; i < points; ++i)
+    xs.push_back(all[static_cast<std::size_t>((static_cast<long>(i) * 2 + 1) * (all.size() - 1) / (2 * points))]);
+
+  Reference ref;
+  double condition = 0;
+  {
+    const Problem<Rational> pb = instantiate<Rational>(scene);
+    for (const auto& x : xs) {
+      const auto ev = evaluate(pb, x, scene.K, rational_string(x));
+      ref.alpha.push_back(ev.alpha);
+      ref.N.push_back(ev.N);
+      const Matrix<Rational> inv = ev.gram[0].inverse();
+      const auto norm = [](const Matrix<Rational>& A) {
+        Rational best(0);
+        for (int r = 0; r < A.rows(); ++r) {
+          Rational s(0);
+          for (int c = 0; c < A.cols(); ++c) s += abs(A(r, c));
+          best = std::max(best, s);
+        }
+        return best;
+      };
+      condition = std::max(condition, round_to_double(norm(ev.gram[0]) * norm(inv)));
+    }
+  }
+  std::vector<EngineCost> rows;
+  for (const auto& engine : cost_engines()) {
+    EngineCost row{scene.path, engine.name(), 0, 0, 0, 0, condition};
+    with_engine(engine, [&](auto tag) {
+      using S = typename decltype(tag)::type;
+      const Problem<S> pb = instantiate<S>(scene);
+      std::vector<S> xS;
+      for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
+      for (std::size_t i = 0; i < xs.size(); ++i)
+        forward_errors(evaluate(pb, xS[i], scene.K, "x"), ref, i, row.alpha_error, row.N_error);
+      // The exact engine is the reference: its error is 0 by definition.
+      const int reps = is_exact_v<S> ? std::max(1, std::min(repeats, 3)) : repeats;
+      const double t = median_seconds(reps, [&] {
+        for (const auto& x : xS) {
+          const auto ev = evaluate(pb, x, scene.K, "x");
+          if (ev.N.rows() == 0) throw std::logic_error("no particles");  // keeps the call observable
+        }
+      });
+      row.seconds_per_point = t / static_cast<double>(xs.size());
+    });
+    if (progress)
+      *progress << "converge-engines: " << scene.path << " " << engine.name() << ": " << row.seconds_per_point * 1e6
+                << " µs/point\n" << std::flush;
+    rows.push_back(row);
+  }
+  for (auto& r : rows) r.ratio_to_double = r.seconds_per_point / rows.front().seconds_per_point;
+  return rows;
+}
+
+void print_engine_costs(std::ostream& os, const std::vector<EngineCost>& rows, int points, int repeats) {
+  os << "engines: forward error against the exact engine and time per point of evaluate() (" << points
+     << " points, derivatives 0..K, median of " << repeats << " repeats; exact: of up to 3)\n";
+  std::string scene;
+  for (const auto& r : rows) {
+    if (r.scene != scene) {
+      scene = r.scene;
+      char head[200];
+      std::snprintf(head, sizeof head, "\n%s (max κ∞(M) = %.3e)\n%-12s %-14s %-14s %-14s %s\n", r.scene.c_str(),
+                    r.condition, "engine", "err alpha", "err N_j^rho", "us/point", "ratio to double");
+      os << head;
+    }
+    char line[200];
+    std::snprintf(line, sizeof line, "%-12s %-14.3e %-14.3e %-14.3f %.1f\n", r.engine.c_str(), r.alpha_error,
+                  r.N_error, r.seconds_per_point * 1e6, r.ratio_to_double);
+    os << line;
+  }
+}
+
+std::string engine_costs_csv(const std::vector<EngineCost>& rows) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "scene,engine,condition_M,alpha_forward_error,N_forward_error,seconds_per_point,ratio_to_double\n";
+  for (const auto& r : rows)
+    os << r.scene << "," << r.engine << "," << r.condition << "," << r.alpha_error << "," << r.N_error << ","
+       << r.seconds_per_point << "," << r.ratio_to_double << "\n";
+  return os.str();
+}
+
+void plot_engine_costs(const std::vector<EngineCost>& rows, const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw WriteFailed("cannot create " + dir + ": " + ec.message());
+  LogLogPlot plot;
+  plot.title = "engines: forward error of N_j^rho vs time per point (exact engine = reference, not shown)";
+  plot.xlabel = "time per point [s]";
+  plot.ylabel = "max relative forward error of d^k N_j^rho";
+  std::string scene;
+  for (const auto& r : rows) {
+    if (r.scene != scene) {
+      scene = r.scene;
+      plot.series.push_back({std::filesystem::path(scene).stem().string(), {}, {}});
+    }
+    plot.series.back().x.push_back(r.seconds_per_point);
+    plot.series.back().y.push_back(r.N_error);
+  }
+  render_png(plot, (std::filesystem::path(dir) / "engines-error-vs-time.png").string());
+}
+
+}  // namespace enrich::converge
