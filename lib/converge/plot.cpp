@@ -34,6 +34,11 @@ void plot_sweep(const SweepResult& r, const std::string& dir) {
             f.target != "poly-m") {
           const auto& l = r.levels[f.levels.back()];
           plot.slopes.push_back({f.prediction.order, r.parameter(l), l.targets[t].error[k]});
+          // Regime h: the pre-asymptotic slope m+1−k through level 0 too, to
+          // show the transition of Remark 3.3.
+          if (r.settings.regime == Regime::h)
+            plot.slopes.push_back({double(r.m + 1 - k), r.parameter(r.levels.front()),
+                                   r.levels.front().targets[t].error[k]});
           anchored = true;
         }
       plot.series.push_back(std::move(s));

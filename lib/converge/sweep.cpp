@@ -147,6 +147,7 @@ SweepResult run_sweep(const SceneSpec& base, const Settings& settings, std::ostr
         E.push_back(te.error[k]);
         restriction = restriction && r.levels[l].restriction;
       }
+      if (f.levels.empty()) restriction = r.levels.back().restriction;  // nothing fitted: the finest level
       f.order = fitted_order(T, E);
       f.prediction = predicted_order(settings.regime, base.order, base.m, k, restriction);
       if (!settings.expected.empty() &&

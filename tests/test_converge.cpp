@@ -1,0 +1,226 @@
+// Convergence studies (lib/converge/): the shipped scenes of
+// data/scenes/converge/ reproduce their stated orders (Remark 3.3,
+// Corollary 3.3) within ±0.2; the degree-m polynomial is reproduced exactly
+// in rationals at every level; refinement, fits, targets and bad input.
+#include "converge/fit.hpp"
+#include "converge/refine.hpp"
+#include "converge/settings.hpp"
+#include "converge/sweep.hpp"
+#include "converge/sweep_report.hpp"
+#include "converge/target.hpp"
+#include "errors.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+
+using namespace enrich;
+using namespace enrich::converge;
+
+namespace {
+const std::string dir = ENRICH_SOURCE_DIR "/data/scenes/converge/";
+
+SweepResult sweep(const std::string& name) {
+  const ConvergeScene cs = read_converge_scene(dir + name);
+  return run_sweep(cs.scene, cs.settings, nullptr);
+}
+
+// Every stated order is met within ±0.2, and the statement applies to at
+// least one fit per k (a scene that states nothing would pass vacuously).
+void check_stated(const SweepResult& r) {
+  int stated = 0;
+  for (const auto& f : r.fits) {
+    if (!f.expected) continue;
+    ++stated;
+    INFO(r.scene << " target " << f.target << " k=" << f.k);
+    REQUIRE(f.order.has_value());
+    CHECK(std::abs(*f.order - *f.expected) <= 0.2);
+  }
+  CHECK(stated >= r.K + 1);
+}
+}  // namespace
+
+TEST_CASE("Remark 3.3, h and rho together: order m+1-k, as predicted") {
+  const auto r = sweep("both.toml");
+  check_stated(r);
+  for (const auto& f : r.fits)
+    if (f.expected) {
+      CHECK(f.prediction.order == *f.expected);  // the statement is Remark 3.3's, not a fitted number
+      CHECK_FALSE(f.prediction.at_least);
+    }
+  for (const auto& l : r.levels) CHECK(l.restriction);
+}
+
+TEST_CASE("Remark 3.3, rho fixed: order p+1-k asymptotically, m+1-k on the coarse levels") {
+  const auto r = sweep("h_fixed_rho.toml");
+  check_stated(r);
+  for (const auto& f : r.fits)
+    if (f.expected) CHECK(f.prediction.order == *f.expected);
+  // The transition: the first local order (h/ρ > 1) is near m+1−k = 4 for sin, k = 0.
+  std::size_t sin = 0;
+  while (r.settings.targets[sin] != "sin") ++sin;
+  const auto first = local_order(r.parameter(r.levels[0]), r.levels[0].targets[sin].error[0],
+                                 r.parameter(r.levels[1]), r.levels[1].targets[sin].error[0]);
+  REQUIRE(first.has_value());
+  CHECK(std::abs(*first - (r.m + 1)) <= 0.2);
+}
+
+TEST_CASE("Remark 3.3, h fixed: order q in rho") {
+  const auto r = sweep("rho_fixed_h.toml");
+  check_stated(r);
+  for (const auto& f : r.fits)
+    if (f.expected) CHECK(f.prediction.order == *f.expected);
+}
+
+TEST_CASE("Theorem 3.3, h fixed and rho below h: the error stagnates") {
+  const auto r = sweep("corollary33_h_fixed.toml");
+  check_stated(r);
+  for (const auto& f : r.fits)
+    if (f.expected) CHECK(f.prediction.order == *f.expected);
+  CHECK_FALSE(r.levels.back().restriction);
+}
+
+TEST_CASE("Corollary 3.3, h/rho = 4 refined together: the bound holds and is not sharp (documented departure)") {
+  const auto r = sweep("corollary33_together.toml");
+  check_stated(r);
+  CHECK_FALSE(r.levels.back().restriction);
+  for (const auto& f : r.fits) {
+    CHECK(f.prediction.at_least);
+    if (f.expected) {
+      REQUIRE(f.order.has_value());
+      CHECK(*f.order >= f.prediction.order - 0.2);     // Corollary 3.3's bound
+      CHECK(*f.expected == double(r.m + 1 - f.k));     // the homothetic order it departs to
+    }
+  }
+}
+
+TEST_CASE("the degree-m polynomial is reproduced exactly in rationals at every level") {
+  ConvergeScene cs = read_converge_scene(dir + "both.toml");
+  cs.settings.engine = *EngineSpec::parse("exact");
+  cs.settings.targets = {"poly-m", "poly:2", "poly-m+1"};
+  cs.settings.expected.clear();
+  cs.settings.expected_targets.clear();
+  cs.settings.levels = 4;
+  cs.settings.per_element = 3;
+  for (auto regime : {Regime::both, Regime::h, Regime::rho}) {
+    cs.settings.regime = regime;
+    const auto r = run_sweep(cs.scene, cs.settings, nullptr);
+    CHECK(polynomials_reproduced(r));
+    for (const auto& l : r.levels)
+      for (int k = 0; k <= r.K; ++k) {
+        CHECK(l.targets[0].exact_zero[k]);
+        CHECK(l.targets[1].exact_zero[k]);
+        CHECK_FALSE(l.targets[2].exact_zero[k]);  // degree m + 1 is not reproduced
+        CHECK_FALSE(l.targets[0].roundoff[k]);
+      }
+  }
+}
+
+TEST_CASE("in double the degree-m polynomial is at round-off and left out of the fits") {
+  ConvergeScene cs = read_converge_scene(dir + "both.toml");
+  cs.settings.targets = {"poly-m"};
+  cs.settings.expected_targets.clear();
+  cs.settings.levels = 3;
+  const auto r = run_sweep(cs.scene, cs.settings, nullptr);
+  for (const auto& l : r.levels) CHECK(l.targets[0].roundoff[0]);
+  for (const auto& f : r.fits) {
+    CHECK_FALSE(f.order.has_value());
+    CHECK(f.roundoff_levels == 3);
+  }
+}
+
+TEST_CASE("Lemma 3.6 / Theorem 3.1 constants are bounded across levels (invariant under homothetic refinement)") {
+  const auto r = sweep("both.toml");
+  for (int k = 0; k <= r.K; ++k) {
+    const double a0 = r.levels.front().alpha_constant[k], n0 = r.levels.front().N_constant[k];
+    for (const auto& l : r.levels) {
+      CHECK(std::abs(l.alpha_constant[k] / a0 - 1) < 1e-6);
+      CHECK(std::abs(l.N_constant[k] / n0 - 1) < 1e-6);
+    }
+  }
+}
+
+TEST_CASE("refinement levels: elements, particles and rho scale as the regime says") {
+  const SceneSpec base = read_converge_scene(dir + "both.toml").scene;
+  const auto both = refine(base, Regime::both, 2);
+  CHECK(both.vertices.size() - 1 == 4 * (base.vertices.size() - 1));
+  CHECK(both.particles.size() - 1 == 4 * (base.particles.size() - 1));
+  CHECK(both.rho == base.rho / 4);
+  const auto h = refine(base, Regime::h, 3);
+  CHECK(h.particles == base.particles);
+  CHECK(h.rho == base.rho);
+  CHECK(largest_gap(h.vertices) == largest_gap(base.vertices) / 8);
+  const auto rho = refine(base, Regime::rho, 1);
+  CHECK(rho.vertices == base.vertices);
+  CHECK(largest_gap(rho.particles) == largest_gap(base.particles) / 2);
+}
+
+TEST_CASE("Corollary 3.2's restriction is decided exactly") {
+  CHECK(meets_corollary32(1, 3, Rational(1, 3)));
+  CHECK_FALSE(meets_corollary32(1, 3, Rational(1, 3) + Rational(1, 1000000)));
+  CHECK(meets_corollary32(1, 2, Rational(1)));
+  CHECK_FALSE(meets_corollary32(1, 2, Rational(1001, 1000)));
+}
+
+TEST_CASE("least-squares orders recover a known slope") {
+  const std::vector<double> h{0.1, 0.05, 0.025};
+  std::vector<double> e;
+  for (double x : h) e.push_back(3 * std::pow(x, 2.5));
+  CHECK(std::abs(*fitted_order(h, e) - 2.5) < 1e-12);
+  CHECK_FALSE(fitted_order({0.1}, {1.0}).has_value());
+  CHECK_FALSE(local_order(0.1, 0.0, 0.05, 1.0).has_value());
+}
+
+TEST_CASE("targets: derivatives agree with their definitions") {
+  const Target p = Target::parse("poly:3", 3, "t");
+  Rational out[4];
+  p.derivatives(Rational(1, 2), 3, out);
+  // u = 1 + x/2 + x²/3 + x³/4 at 1/2; u' = 1/2 + 2x/3 + 3x²/4; u'' = 2/3 + 3x/2; u''' = 3/2.
+  CHECK(out[0] == Rational(1) + Rational(1, 4) + Rational(1, 12) + Rational(1, 32));
+  CHECK(out[1] == Rational(1, 2) + Rational(1, 3) + Rational(3, 16));
+  CHECK(out[2] == Rational(2, 3) + Rational(3, 4));
+  CHECK(out[3] == Rational(3, 2));
+  // atan50 and sin: central differences of the lower derivative (long double).
+  for (const char* name : {"atan50", "sin", "exp"}) {
+    const Target t = Target::parse(name, 3, "t");
+    const long double x = 0.47L, d = 1e-6L;
+    long double a[3], b[3], c[3];
+    t.derivatives(x, 2, a);
+    t.derivatives(x + d, 2, b);
+    t.derivatives(x - d, 2, c);
+    for (int k = 0; k < 2; ++k) {
+      const long double fd = (b[k] - c[k]) / (2 * d);
+      INFO(name << " k=" << k);
+      CHECK(std::abs(static_cast<double>((fd - a[k + 1]) / a[k + 1])) < 1e-6);
+    }
+  }
+}
+
+TEST_CASE("muparser expressions: double only, value and first derivative") {
+  const Target e = Target::parse("expr:exp(x)", 3, "t");
+  const Target s = Target::parse("exp", 3, "t");
+  double a[2], b[2];
+  e.derivatives(0.3, 1, a);
+  s.derivatives(0.3, 1, b);
+  CHECK(a[0] == b[0]);
+  CHECK(std::abs(a[1] - b[1]) < 1e-12);  // muparser's Diff: a finite difference (target.cpp)
+  CHECK_THROWS_AS(Target::parse("expr:sin(x", 3, "t"), BadInput);
+  ConvergeScene cs = read_converge_scene(dir + "both.toml");
+  cs.settings.targets = {"expr:x^5"};
+  cs.settings.engine = *EngineSpec::parse("mpfr:128");
+  CHECK_THROWS_AS(run_sweep(cs.scene, cs.settings, nullptr), BadInput);
+}
+
+TEST_CASE("bad input is refused with BadInput") {
+  CHECK_THROWS_AS(Target::parse("cos", 3, "t"), BadInput);
+  CHECK_THROWS_AS(parse_converge_scene("[mesh]\ndomain=[0,1]\nelements=2\norder=1\n[particles]\nspacing=\"1/8\"\n"
+                                       "dilation=\"0.45\"\nwindow=\"cubic-spline\"\n[enrichment]\nconsistency=3\n"
+                                       "[converge]\nlevelz = 3\n",
+                                       "inline"),
+                  BadInput);
+  ConvergeScene cs = read_converge_scene(dir + "both.toml");
+  cs.settings.engine = *EngineSpec::parse("exact");
+  cs.settings.targets = {"sin"};
+  CHECK_THROWS_AS(run_sweep(cs.scene, cs.settings, nullptr), BadInput);
+}
