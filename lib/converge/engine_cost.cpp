@@ -9,6 +9,7 @@
 
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -90,30 +91,47 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
       condition = std::max(condition, round_to_double(norm(ev.gram[0]) * norm(inv)));
     }
   }
+  // Forward errors first, then the timing: every repeat runs every engine
+  // once, round robin, so load from other processes on a shared machine
+  // falls on all engines alike; each engine's median is taken over its
+  // repeats (the exact engine, ~10³× slower, runs in at most 3 of them).
+  const auto engines = cost_engines();
   std::vector<EngineCost> rows;
-  for (const auto& engine : cost_engines()) {
+  std::vector<std::vector<double>> times(engines.size());
+  for (const auto& engine : engines) {
     EngineCost row{scene.path, engine.name(), 0, 0, 0, 0, condition};
     with_engine(engine, [&](auto tag) {
       using S = typename decltype(tag)::type;
       const Problem<S> pb = instantiate<S>(scene);
-      std::vector<S> xS;
-      for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
       for (std::size_t i = 0; i < xs.size(); ++i)
-        forward_errors(evaluate(pb, xS[i], scene.K, "x"), ref, i, row.alpha_error, row.N_error);
-      // The exact engine is the reference: its error is 0 by definition.
-      const int reps = is_exact_v<S> ? std::max(1, std::min(repeats, 3)) : repeats;
-      const double t = median_seconds(reps, [&] {
-        for (const auto& x : xS) {
-          const auto ev = evaluate(pb, x, scene.K, "x");
-          if (ev.N.rows() == 0) throw std::logic_error("no particles");  // keeps the call observable
-        }
-      });
-      row.seconds_per_point = t / static_cast<double>(xs.size());
+        forward_errors(evaluate(pb, ScalarTraits<S>::from_rational(xs[i]), scene.K, "x"), ref, i,
+                       row.alpha_error, row.N_error);
     });
-    if (progress)
-      *progress << "converge-engines: " << scene.path << " " << engine.name() << ": " << row.seconds_per_point * 1e6
-                << " µs/point\n" << std::flush;
     rows.push_back(row);
+  }
+  for (int rep = 0; rep < repeats; ++rep) {
+    for (std::size_t e = 0; e < engines.size(); ++e) {
+      if (engines[e].exact() && rep >= 3) continue;
+      with_engine(engines[e], [&](auto tag) {
+        using S = typename decltype(tag)::type;
+        const Problem<S> pb = instantiate<S>(scene);
+        std::vector<S> xS;
+        for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
+        times[e].push_back(median_seconds(1, [&] {
+          for (const auto& x : xS) {
+            const auto ev = evaluate(pb, x, scene.K, "x");
+            if (ev.N.rows() == 0) throw std::logic_error("no particles");  // keeps the call observable
+          }
+        }));
+      });
+    }
+    if (progress) *progress << "converge-engines: " << scene.path << " repeat " << rep + 1 << "/" << repeats << "\n" << std::flush;
+  }
+  for (std::size_t e = 0; e < engines.size(); ++e) {
+    auto& t = times[e];
+    std::sort(t.begin(), t.end());
+    const double median = t.size() % 2 ? t[t.size() / 2] : (t[t.size() / 2 - 1] + t[t.size() / 2]) / 2;
+    rows[e].seconds_per_point = median / static_cast<double>(xs.size());
   }
   for (auto& r : rows) r.ratio_to_double = r.seconds_per_point / rows.front().seconds_per_point;
   return rows;
