@@ -19,3 +19,12 @@ target_sources(enrich_lib PRIVATE golden/sha256.cpp golden/golden_file.cpp golde
 find_package(OpenSSL QUIET COMPONENTS Crypto)
 enrich_require(OpenSSL_FOUND libssl-dev "OpenSSL (SHA-256 for golden-file provenance)")
 target_link_libraries(enrich_lib PUBLIC OpenSSL::Crypto)
+
+# Convergence studies (Remark 3.3) and error against run time: lib/converge/.
+find_library(ENRICH_MUPARSER muparser)
+enrich_require(ENRICH_MUPARSER libmuparser-dev "muparser (user-given target expressions)")
+target_sources(enrich_lib PRIVATE
+  converge/target.cpp converge/regime.cpp converge/refine.cpp converge/settings.cpp
+  converge/fit.cpp converge/sweep.cpp converge/sweep_report.cpp converge/gnuplot.cpp converge/plot.cpp
+  converge/engine_cost.cpp converge/discretisation_cost.cpp)
+target_link_libraries(enrich_lib PUBLIC ${ENRICH_MUPARSER})

@@ -5,6 +5,7 @@ function(enrich_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE enrich_lib doctest::doctest)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE ENRICH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   doctest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>")
 endfunction()
@@ -36,3 +37,7 @@ foreach(engine double mpfr:128 exact)
   add_test(NAME golden_check_${tag} COMMAND enrich golden check --engine ${engine}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# Convergence studies (issue 4).
+enrich_test(test_converge)
+target_compile_definitions(test_converge PRIVATE DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN)
