@@ -109,7 +109,7 @@ TEST_CASE("double agrees with exact to 1e-12 relative where M is well conditione
       for (int k = 0; k <= s.K; ++k) {
         const double allowed = std::max(1e-12 / DBL_EPSILON, 8 * kappa * (k + 1));
         INFO("k = " << k << ", kappa = " << kappa);
-        const auto err = normwise_error_eps<double>(ed.N.col(k), ee.N.col(k));
+        const auto err = particle_error_eps(ed, ee, k);
         if (err) CHECK(*err <= allowed);
         const auto erra = normwise_error_eps<double>(ed.alpha[k], ee.alpha[k]);
         if (erra) CHECK(*erra <= allowed);
