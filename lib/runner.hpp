@@ -14,7 +14,6 @@ struct SceneReport {
   std::string scene;
   std::vector<CheckResult> results;
   nlohmann::json to_json(const SceneSpec& spec) const;
-  bool all_hold() const;
 };
 
 /// Runs every check the scene lists in every engine it lists. Only what the

@@ -70,7 +70,6 @@ class IdentityTally {
     }
     if (failures_ > 0) out.details["identity_failures"] = failures_;
   }
-  long failures() const { return failures_; }
 
  private:
   long count_ = 0, failures_ = 0;
