@@ -12,3 +12,5 @@ target_link_libraries(enrich_lib PUBLIC
   Eigen3::Eigen Boost::headers PkgConfig::MPFR PkgConfig::GMP
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 set_target_properties(enrich_lib PROPERTIES OUTPUT_NAME enrich)
+# float128 (extended_precision.hpp): the double engine's fallback on stiff points.
+target_link_libraries(enrich_lib PUBLIC quadmath)

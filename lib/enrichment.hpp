@@ -6,12 +6,17 @@
 // with z = (x − x_j)/ρ exactly as in the paper, so dz/dx = 1/ρ.
 #pragma once
 
+#include "basis_values.hpp"
+#include "extended_precision.hpp"
 #include "lagrange.hpp"
-#include "polynomial_basis.hpp"
 #include "problem.hpp"
 
 #include <Eigen/LU>
+#include <Eigen/QR>
 
+#include <functional>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -45,13 +50,41 @@ struct PointEvaluation {
   Matrix<S> N;                   ///< N(j, k) = d^k N_j^ρ / dx^k, j over I_x^ρ
   Matrix<S> N_bound;             ///< Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |D^(k−s)[Pφ]|
   int positive_window = 0;       ///< particles with φ(z_j) > 0
+  bool extended = false;         ///< the engine redid this point in Wider<S> (see evaluate)
 };
 
+/// How α = M⁻¹ T is solved (measured by `enrich audit`, README "Conditioning audit").
+///   engine      — plain_lu, then, where the running-error estimate says the
+///                 result may be off by more than extension_threshold·ε, the
+///                 whole point again in Wider<S> (float128), rounded back;
+///   plain_lu    — LU with partial pivoting of M in S (exact in rationals);
+///   weighted_qr — column-pivoted QR of W = diag(√φ_j) V (rows √φ_j b_jᵀ),
+///                 M = WᵀW never formed, α = Π R⁻¹ R⁻ᵀ Πᵀ T (floating only;
+///                 rationals fall back to plain_lu: no square roots).
+enum class AlphaSolve { engine, plain_lu, weighted_qr };
+
+struct EvalOptions {
+  Basis basis = Basis::scaled;
+  AlphaSolve solve = AlphaSolve::engine;
+};
+
+/// The engine redoes a point in Wider<S> when the estimate
+///   η = κ̂₁(M) (1 + max_k ‖T_bound^(k)‖/‖T^(k)‖) + max_k ‖N_bound^(k)‖/‖N^(k)‖
+/// exceeds this many ε. η/ε bounds, to first order and up to the small
+/// operation counts of roundoff.hpp, the normwise relative error of N: κ̂
+/// carries the perturbations of M and of T (relative to ‖T‖) into α, the
+/// last term is the cancellation in αᵀ G_j. 2^8 leaves a factor 4 under the
+/// audit's goal of 1e3·ε (measured: README, "Conditioning audit").
+inline constexpr int extension_threshold = 256;
+
 /// Evaluates every object of Section 2 at x ∈ [a, b] for derivative orders
-/// 0..K (K ≤ min(p, smoothness of φ), checked by the scene reader).
+/// 0..K (K ≤ min(p, smoothness of φ), checked by the scene reader) in the
+/// basis `basis`, solving for α with LU (or weighted QR) in S. When
+/// `indicator` is given it receives η/ε of extension_threshold (floating S).
 /// `x_text` names the point in the error raised when M(x) is singular.
 template <class S>
-PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::string& x_text) {
+PointEvaluation<S> evaluate_direct(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
+                                   Basis basis, bool weighted_qr, S* indicator = nullptr) {
   using std::abs;
   const int m = pb.m;
   const S& rho = pb.particles.rho();
@@ -62,25 +95,27 @@ PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::
   rho_pow[0] = S(1);
   for (int k = 1; k <= K; ++k) rho_pow[k] = rho_pow[k - 1] * rho;
 
-  // Per neighbour j: G_j^(s) = d^s[P(z) φ(z)]/dz^s at z_j (Leibniz), the
-  // factor of (3.24), and the z-derivatives of P.
+  // Per neighbour j: G_j^(s) = d^s[b_j φ(z_j)]/dz^s (Leibniz), the factor of
+  // (3.24), and the z-unit derivatives of the basis vector b_j (basis_at).
   const auto [first, last] = pb.particles.neighbours(x);
   const int n = last - first;
   ev.first_particle = first;
   std::vector<Matrix<S>> G(n), P(n);
-  std::vector<S> phi(K + 1);
+  std::vector<S> phi(K + 1), phi0(n);
   for (int j = 0; j < n; ++j) {
-    const S z = (x - pb.particles.position(first + j)) / rho;
+    const S& xj = pb.particles.position(first + j);
+    const S z = (x - xj) / rho;
     pb.window.derivatives(z, K, phi.data());
+    phi0[j] = phi[0];
     if (phi[0] > S(0)) ++ev.positive_window;
-    P[j] = monomial_derivatives(z, m, K);
+    P[j] = basis_at(basis, xj, x, rho, m, K);
     G[j] = Matrix<S>::Zero(m + 1, K + 1);
     for (int s = 0; s <= K; ++s)
       for (int t = 0; t <= s; ++t) G[j].col(s) += binomial<S>(s, t) * phi[s - t] * P[j].col(t);
   }
   if (ev.positive_window < m + 1) throw SingularGram(x_text, n, ev.positive_window, m + 1);
 
-  // M^(k) = ρ^(−k) Σ_j d^k/dz^k [P Pᵀ φ] = ρ^(−k) Σ_j Σ_t C(k,t) P^(t) (G^(k−t))ᵀ  (Lemma 3.2).
+  // M^(k) = ρ^(−k) Σ_j d^k/dz^k [b bᵀ φ] = ρ^(−k) Σ_j Σ_t C(k,t) b^(t) (G^(k−t))ᵀ  (Lemma 3.2).
   ev.gram.assign(K + 1, Matrix<S>::Zero(m + 1, m + 1));
   for (int k = 0; k <= K; ++k) {
     for (int j = 0; j < n; ++j)
@@ -89,14 +124,17 @@ PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::
     ev.gram[k] /= rho_pow[k];
   }
 
-  // T^(k) = δ_k0 P(0) − Σ_i Σ_t C(k,t) ρ^(−t) P^(t)(z_i) d^(k−t)N_i^h/dx^(k−t), z_i = (x − x_i)/ρ.
+  // T^(k) = d^k b(x; x)/dx^k − Σ_i Σ_t C(k,t) ρ^(−t) b_i^(t) d^(k−t)N_i^h/dx^(k−t)  (2.7);
+  // in the scaled basis b(x; x) = P(0) and b_i = P((x − x_i)/ρ).
+  const Matrix<S> self = basis_at_self(basis, x, m, K);
   ev.T.assign(K + 1, Vector<S>::Zero(m + 1));
   ev.T_bound.assign(K + 1, Vector<S>::Zero(m + 1));
-  ev.T[0](0) = S(1);
-  ev.T_bound[0](0) = S(1);
+  for (int k = 0; k <= K; ++k) {
+    ev.T[k] = self.col(k);
+    ev.T_bound[k] = self.col(k).cwiseAbs();
+  }
   for (int i = 0; i < ev.fe.d.rows(); ++i) {
-    const S zi = (x - pb.mesh.node(ev.fe.first_node + i)) / rho;
-    const Matrix<S> Pi = monomial_derivatives(zi, m, K);
+    const Matrix<S> Pi = basis_at(basis, pb.mesh.node(ev.fe.first_node + i), x, rho, m, K);
     for (int k = 0; k <= K; ++k)
       for (int t = 0; t <= k; ++t) {
         const S c = binomial<S>(k, t) / rho_pow[t];
@@ -106,13 +144,30 @@ PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::
   }
 
   // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)]  (proof of Lemma 3.6).
-  // One LU factorisation serves every k; partial pivoting is exact in rationals.
+  // One factorisation serves every k; partial pivoting is exact in rationals.
   const Eigen::PartialPivLU<Matrix<S>> lu(ev.gram[0]);
+  std::function<Vector<S>(const Vector<S>&)> solve = [&](const Vector<S>& r) { return Vector<S>(lu.solve(r)); };
+  std::optional<Eigen::ColPivHouseholderQR<Matrix<S>>> qr;
+  if constexpr (!is_exact_v<S>) {
+    if (weighted_qr) {
+      using std::sqrt;
+      Matrix<S> W(n, m + 1);
+      for (int j = 0; j < n; ++j) W.row(j) = sqrt(phi0[j]) * P[j].col(0).transpose();
+      qr.emplace(W);
+      solve = [&](const Vector<S>& r) {
+        const auto R = qr->matrixR().topLeftCorner(m + 1, m + 1).template triangularView<Eigen::Upper>();
+        Vector<S> y = qr->colsPermutation().transpose() * r;
+        R.transpose().solveInPlace(y);
+        R.solveInPlace(y);
+        return Vector<S>(qr->colsPermutation() * y);
+      };
+    }
+  }
   ev.alpha.resize(K + 1);
   for (int k = 0; k <= K; ++k) {
     Vector<S> rhs = ev.T[k];
     for (int s = 0; s < k; ++s) rhs -= binomial<S>(k, s) * (ev.gram[k - s] * ev.alpha[s]);
-    ev.alpha[k] = lu.solve(rhs);
+    ev.alpha[k] = solve(rhs);
   }
 
   // d^k N_j^ρ/dx^k = Σ_s C(k,s) ρ^(s−k) α^(s)ᵀ G_j^(k−s)  (3.24).
@@ -125,7 +180,82 @@ PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::
         ev.N(j, k) += c * ev.alpha[s].dot(G[j].col(k - s));
         ev.N_bound(j, k) += c * ev.alpha[s].cwiseAbs().dot(G[j].col(k - s).cwiseAbs());
       }
+
+  if constexpr (!is_exact_v<S>) {
+    if (indicator) {
+      // η of extension_threshold; ratios of zero norms count as 0 (nothing to
+      // lose), a zero rcond as an infinite estimate.
+      auto ratio = [](const S& num, const S& den) { return den > S(0) ? S(num / den) : S(0); };
+      S t(0), c(0);
+      for (int k = 0; k <= K; ++k) {
+        t = std::max(t, ratio(ev.T_bound[k].template lpNorm<Eigen::Infinity>(), ev.T[k].template lpNorm<Eigen::Infinity>()));
+        c = std::max(c, ratio(ev.N_bound.col(k).template lpNorm<Eigen::Infinity>(), ev.N.col(k).template lpNorm<Eigen::Infinity>()));
+      }
+      const S rc = lu.rcond();
+      *indicator = rc > S(0) ? S((S(1) + t) / rc + c) : std::numeric_limits<S>::infinity();
+    }
+  }
   return ev;
+}
+
+/// The point again in W = Wider<S>: the element of x and the neighbours
+/// I_x^ρ, converted exactly into W, evaluated there and rounded back into S.
+/// Rows keep the numbering of `plain` (a neighbour W finds just outside the
+/// support, |x − x_j| > ρ, has N_j^ρ = 0 exactly).
+template <class W, class S>
+PointEvaluation<S> evaluate_wider(const Problem<S>& pb, const PointEvaluation<S>& plain,
+                                  const std::string& x_text, Basis basis) {
+  const int e = plain.fe.element, n = static_cast<int>(plain.N.rows());
+  std::vector<W> positions;
+  for (int j = 0; j < n; ++j) positions.push_back(W(pb.particles.position(plain.first_particle + j)));
+  const Problem<W> local{FeMesh<W>({W(pb.mesh.vertices()[e]), W(pb.mesh.vertices()[e + 1])}, pb.p()),
+                         Particles<W>(positions, W(pb.particles.rho())), pb.window, pb.m};
+  const PointEvaluation<W> wide = evaluate_direct(local, W(plain.x), plain.K, x_text, basis, false);
+  auto down = [](const auto& mat) { return mat.template cast<S>().eval(); };
+  PointEvaluation<S> ev = plain;
+  ev.fe.d = down(wide.fe.d);
+  ev.fe.bound = down(wide.fe.bound);
+  for (int k = 0; k <= plain.K; ++k) {
+    ev.gram[k] = down(wide.gram[k]);
+    ev.T[k] = down(wide.T[k]);
+    ev.T_bound[k] = down(wide.T_bound[k]);
+    ev.alpha[k] = down(wide.alpha[k]);
+  }
+  ev.N.setZero();
+  ev.N_bound.setZero();
+  ev.N.middleRows(wide.first_particle, wide.N.rows()) = down(wide.N);
+  ev.N_bound.middleRows(wide.first_particle, wide.N.rows()) = down(wide.N_bound);
+  ev.positive_window = wide.positive_window;
+  ev.extended = true;
+  return ev;
+}
+
+/// Evaluates every object of Section 2 at x with the options `opt`
+/// (basis; AlphaSolve::engine by default). In the exact engine every option
+/// gives the exact values; in double and long double the engine solve keeps
+/// the plain result wherever its error estimate η ≤ extension_threshold·ε
+/// (bit for bit the plain LU result) and redoes the point in float128
+/// elsewhere, so N_j^ρ stays within a few ε of the exact value of the
+/// rounded problem up to κ(M) ≈ 1/ε_float128.
+template <class S>
+PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
+                            const EvalOptions& opt) {
+  using W = typename Wider<S>::type;
+  if constexpr (!std::is_void_v<W>) {
+    if (opt.solve == AlphaSolve::engine) {
+      S eta(0);
+      PointEvaluation<S> ev = evaluate_direct(pb, x, K, x_text, opt.basis, false, &eta);
+      if (!(eta <= S(extension_threshold))) return evaluate_wider<W>(pb, ev, x_text, opt.basis);
+      return ev;
+    }
+  }
+  return evaluate_direct(pb, x, K, x_text, opt.basis, opt.solve == AlphaSolve::weighted_qr);
+}
+
+/// The engine's evaluation in the paper's scaled basis (EvalOptions{}).
+template <class S>
+PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::string& x_text) {
+  return evaluate(pb, x, K, x_text, EvalOptions{});
 }
 
 }  // namespace enrich

@@ -1,0 +1,73 @@
+// The wider scalar the double engine falls back to on stiff points
+// (enrichment.hpp, AlphaSolve::engine): IEEE binary128 through
+// Boost.Multiprecision's float128 (libquadmath, 113-bit significand).
+// Only the evaluation of a single point is ever carried out in it, so it
+// needs just the traits Eigen's LU and the window use.
+#pragma once
+
+#include "scalar.hpp"
+
+#include <boost/multiprecision/float128.hpp>
+
+#include <Eigen/Core>
+
+namespace enrich {
+
+using Quad = boost::multiprecision::float128;
+
+template <>
+struct ScalarTraits<Quad> {
+  static constexpr bool is_exact = false;
+  static std::string name() { return "float128"; }
+  static unsigned bits() { return 113; }
+  static Quad epsilon() { return std::numeric_limits<Quad>::epsilon(); }
+  static bool is_finite(const Quad& v) { return boost::multiprecision::isfinite(v); }
+};
+
+/// Wider<S>::type: the scalar a stiff point of engine S is redone in, or
+/// void when S has no wider fallback (float128 itself, MPFR, rationals).
+template <class S>
+struct Wider {
+  using type = void;
+};
+template <>
+struct Wider<double> {
+  using type = Quad;
+};
+template <>
+struct Wider<long double> {
+  using type = Quad;
+};
+
+}  // namespace enrich
+
+namespace Eigen {
+
+template <>
+struct NumTraits<enrich::Quad> : GenericNumTraits<enrich::Quad> {
+  using Real = enrich::Quad;
+  using NonInteger = enrich::Quad;
+  using Literal = enrich::Quad;
+  using Nested = enrich::Quad;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 4,
+    AddCost = 8,
+    MulCost = 8
+  };
+  static Real epsilon() { return std::numeric_limits<Real>::epsilon(); }
+  static Real dummy_precision() { return Real(1000) * epsilon(); }
+  static Real highest() { return (std::numeric_limits<Real>::max)(); }
+  static Real lowest() { return -(std::numeric_limits<Real>::max)(); }
+  static Real infinity() { return std::numeric_limits<Real>::infinity(); }
+  static Real quiet_NaN() { return std::numeric_limits<Real>::quiet_NaN(); }
+  static int digits10() { return std::numeric_limits<Real>::digits10; }
+  static int digits() { return std::numeric_limits<Real>::digits; }
+  static int min_exponent() { return std::numeric_limits<Real>::min_exponent; }
+  static int max_exponent() { return std::numeric_limits<Real>::max_exponent; }
+};
+
+}  // namespace Eigen
