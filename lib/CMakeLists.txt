@@ -14,3 +14,6 @@ target_link_libraries(enrich_lib PUBLIC
 set_target_properties(enrich_lib PROPERTIES OUTPUT_NAME enrich)
 # float128 (extended_precision.hpp): the double engine's fallback on stiff points.
 target_link_libraries(enrich_lib PUBLIC quadmath)
+# Conditioning audit of M(x) (`enrich audit`).
+target_sources(enrich_lib PRIVATE audit/audit_points.cpp audit/refinement.cpp audit/gram_figures.cpp
+  audit/scene_audit.cpp audit/audit_report.cpp audit/audit_plots.cpp)

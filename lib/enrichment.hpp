@@ -54,9 +54,10 @@ struct PointEvaluation {
 };
 
 /// How α = M⁻¹ T is solved (measured by `enrich audit`, README "Conditioning audit").
-///   engine      — plain_lu, then, where the running-error estimate says the
+///   engine      — plain_lu, then, where the running-error bound η says the
 ///                 result may be off by more than extension_threshold·ε, the
-///                 whole point again in Wider<S> (float128), rounded back;
+///                 whole point again in Wider<S> (long double, then float128
+///                 if needed), rounded back;
 ///   plain_lu    — LU with partial pivoting of M in S (exact in rationals);
 ///   weighted_qr — column-pivoted QR of W = diag(√φ_j) V (rows √φ_j b_jᵀ),
 ///                 M = WᵀW never formed, α = Π R⁻¹ R⁻ᵀ Πᵀ T (floating only;
@@ -68,14 +69,13 @@ struct EvalOptions {
   AlphaSolve solve = AlphaSolve::engine;
 };
 
-/// The engine redoes a point in Wider<S> when the estimate
-///   η = κ̂₁(M) (1 + max_k ‖T_bound^(k)‖/‖T^(k)‖) + max_k ‖N_bound^(k)‖/‖N^(k)‖
-/// exceeds this many ε. η/ε bounds, to first order and up to the small
-/// operation counts of roundoff.hpp, the normwise relative error of N: κ̂
-/// carries the perturbations of M and of T (relative to ‖T‖) into α, the
-/// last term is the cancellation in αᵀ G_j. 2^8 leaves a factor 4 under the
-/// audit's goal of 1e3·ε (measured: README, "Conditioning audit").
-inline constexpr int extension_threshold = 256;
+/// The engine redoes a point in Wider<S> when the first-order error bound η
+/// of evaluate_direct (running errors of T, M and αᵀG_j carried through
+/// |M⁻¹|) exceeds this many ε. Measured over data/scenes and
+/// data/scenes/stiff (`enrich audit`, README "Conditioning audit"), the plain
+/// error stayed below 4η; 128 keeps it below the audit's goal of 1e3·ε, and
+/// the benign scenes mostly stay on the plain path.
+inline constexpr int extension_threshold = 128;
 
 /// Evaluates every object of Section 2 at x ∈ [a, b] for derivative orders
 /// 0..K (K ≤ min(p, smoothness of φ), checked by the scene reader) in the
@@ -183,16 +183,31 @@ PointEvaluation<S> evaluate_direct(const Problem<S>& pb, const S& x, int K, cons
 
   if constexpr (!is_exact_v<S>) {
     if (indicator) {
-      // η of extension_threshold; ratios of zero norms count as 0 (nothing to
-      // lose), a zero rcond as an infinite estimate.
-      auto ratio = [](const S& num, const S& den) { return den > S(0) ? S(num / den) : S(0); };
-      S t(0), c(0);
+      // First-order running-error bound (in units of ε) on the normwise error
+      // of N, propagated through the computed M⁻¹ (Higham §7.2, Skeel):
+      //   e^(k) = |M⁻¹| (T_bound^(k) + |M| |α^(k)| + Σ_{s<k} C(k,s) |M^(k−s)| (|α^(s)| + e^(s))),
+      //   δN_j^(k) ≤ Σ_s C(k,s) ρ^(s−k) e^(s)ᵀ |G_j^(k−s)| + N_bound(j, k),
+      // each term carrying one rounding ε; η = max_k ‖δN^(k)‖∞ / ‖N^(k)‖∞.
+      // A non-finite or zero-norm result counts as infinite.
+      const Matrix<S> inv_abs = lu.inverse().cwiseAbs();
+      std::vector<Vector<S>> e(K + 1);
+      S eta(0);
       for (int k = 0; k <= K; ++k) {
-        t = std::max(t, ratio(ev.T_bound[k].template lpNorm<Eigen::Infinity>(), ev.T[k].template lpNorm<Eigen::Infinity>()));
-        c = std::max(c, ratio(ev.N_bound.col(k).template lpNorm<Eigen::Infinity>(), ev.N.col(k).template lpNorm<Eigen::Infinity>()));
+        Vector<S> v = ev.T_bound[k] + ev.gram[0].cwiseAbs() * ev.alpha[k].cwiseAbs();
+        for (int s = 0; s < k; ++s)
+          v += binomial<S>(k, s) * (ev.gram[k - s].cwiseAbs() * (ev.alpha[s].cwiseAbs() + e[s]));
+        e[k] = inv_abs * v;
+        S worst(0);
+        for (int j = 0; j < n; ++j) {
+          S d = ev.N_bound(j, k);
+          for (int s = 0; s <= k; ++s) d += binomial<S>(k, s) / rho_pow[k - s] * e[s].dot(G[j].col(k - s).cwiseAbs());
+          worst = std::max(worst, d);
+        }
+        const S scale = ev.N.col(k).template lpNorm<Eigen::Infinity>();
+        // At an FE node N(x_k) = 0 exactly (Remark 2.4): no relative error to lose.
+        if (scale > S(0)) eta = std::max(eta, S(worst / scale));
       }
-      const S rc = lu.rcond();
-      *indicator = rc > S(0) ? S((S(1) + t) / rc + c) : std::numeric_limits<S>::infinity();
+      *indicator = eta;
     }
   }
   return ev;
@@ -202,16 +217,23 @@ PointEvaluation<S> evaluate_direct(const Problem<S>& pb, const S& x, int K, cons
 /// I_x^ρ, converted exactly into W, evaluated there and rounded back into S.
 /// Rows keep the numbering of `plain` (a neighbour W finds just outside the
 /// support, |x − x_j| > ρ, has N_j^ρ = 0 exactly).
+template <class S>
+PointEvaluation<S> evaluate_engine(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
+                                   Basis basis, const S& allowed);
+
 template <class W, class S>
 PointEvaluation<S> evaluate_wider(const Problem<S>& pb, const PointEvaluation<S>& plain,
-                                  const std::string& x_text, Basis basis) {
+                                  const std::string& x_text, Basis basis, const W& allowed) {
   const int e = plain.fe.element, n = static_cast<int>(plain.N.rows());
   std::vector<W> positions;
   for (int j = 0; j < n; ++j) positions.push_back(W(pb.particles.position(plain.first_particle + j)));
   const Problem<W> local{FeMesh<W>({W(pb.mesh.vertices()[e]), W(pb.mesh.vertices()[e + 1])}, pb.p()),
                          Particles<W>(positions, W(pb.particles.rho())), pb.window, pb.m};
-  const PointEvaluation<W> wide = evaluate_direct(local, W(plain.x), plain.K, x_text, basis, false);
-  auto down = [](const auto& mat) { return mat.template cast<S>().eval(); };
+  const PointEvaluation<W> wide = evaluate_engine(local, W(plain.x), plain.K, x_text, basis, allowed);
+  // Through long double when W is float128 (Boost converts float128 to the
+  // built-in types); at most one extra rounding, below ε of S.
+  using Via = std::conditional_t<std::is_same_v<W, Quad>, long double, W>;
+  auto down = [](const auto& mat) { return mat.template cast<Via>().template cast<S>().eval(); };
   PointEvaluation<S> ev = plain;
   ev.fe.d = down(wide.fe.d);
   ev.fe.bound = down(wide.fe.bound);
@@ -230,24 +252,37 @@ PointEvaluation<S> evaluate_wider(const Problem<S>& pb, const PointEvaluation<S>
   return ev;
 }
 
+/// AlphaSolve::engine: the direct evaluation in S, kept when its error bound
+/// η ≤ `allowed` (in units of S's ε), else the point again in Wider<S>
+/// with the same allowance expressed in the wider ε — double → long double
+/// → float128, each step only where the one before was not accurate enough.
+template <class S>
+PointEvaluation<S> evaluate_engine(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
+                                   Basis basis, const S& allowed) {
+  S eta(0);
+  PointEvaluation<S> ev = evaluate_direct(pb, x, K, x_text, basis, false, &eta);
+  using W = typename Wider<S>::type;
+  if constexpr (!std::is_void_v<W>) {
+    if (!(eta <= allowed)) {
+      const W allowed_w = W(allowed) * (W(ScalarTraits<S>::epsilon()) / ScalarTraits<W>::epsilon());
+      return evaluate_wider<W>(pb, ev, x_text, basis, allowed_w);
+    }
+  }
+  return ev;
+}
+
 /// Evaluates every object of Section 2 at x with the options `opt`
 /// (basis; AlphaSolve::engine by default). In the exact engine every option
-/// gives the exact values; in double and long double the engine solve keeps
-/// the plain result wherever its error estimate η ≤ extension_threshold·ε
-/// (bit for bit the plain LU result) and redoes the point in float128
-/// elsewhere, so N_j^ρ stays within a few ε of the exact value of the
-/// rounded problem up to κ(M) ≈ 1/ε_float128.
+/// gives the exact values; in double and long double the engine keeps the
+/// plain LU result (bit for bit) wherever its error bound η ≤
+/// extension_threshold·ε and redoes the point in a wider scalar elsewhere
+/// (evaluate_engine), so N_j^ρ stays within a few hundred ε of the exact
+/// value of the rounded problem up to κ(M) ≈ 1/ε_float128.
 template <class S>
 PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
                             const EvalOptions& opt) {
-  using W = typename Wider<S>::type;
-  if constexpr (!std::is_void_v<W>) {
-    if (opt.solve == AlphaSolve::engine) {
-      S eta(0);
-      PointEvaluation<S> ev = evaluate_direct(pb, x, K, x_text, opt.basis, false, &eta);
-      if (!(eta <= S(extension_threshold))) return evaluate_wider<W>(pb, ev, x_text, opt.basis);
-      return ev;
-    }
+  if constexpr (!is_exact_v<S>) {
+    if (opt.solve == AlphaSolve::engine) return evaluate_engine(pb, x, K, x_text, opt.basis, S(extension_threshold));
   }
   return evaluate_direct(pb, x, K, x_text, opt.basis, opt.solve == AlphaSolve::weighted_qr);
 }

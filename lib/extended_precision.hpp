@@ -25,14 +25,16 @@ struct ScalarTraits<Quad> {
 };
 
 /// Wider<S>::type: the scalar a stiff point of engine S is redone in, or
-/// void when S has no wider fallback (float128 itself, MPFR, rationals).
+/// void when S has no wider fallback (float128 itself, MPFR, rationals):
+/// double → long double (x87, 64 bits, about twice double's cost) →
+/// float128 (113 bits, software, about 20 times).
 template <class S>
 struct Wider {
   using type = void;
 };
 template <>
 struct Wider<double> {
-  using type = Quad;
+  using type = long double;
 };
 template <>
 struct Wider<long double> {

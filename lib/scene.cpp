@@ -201,7 +201,8 @@ SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const s
   return {*q, text};
 }
 
-SceneSpec parse_scene(const std::string& text, const std::string& origin) {
+SceneSpec parse_scene(const std::string& text, const std::string& origin,
+                      const SceneReadOptions& options) {
   toml::table root;
   try {
     root = toml::parse(text, std::string_view(origin));
@@ -344,11 +345,11 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin) {
   for (const auto& e : s.engines) check_engine_allowed(s, e);
   if (in.has("checks", "R")) s.R = static_cast<int>(in.integer(*in.find("checks", "R"), "checks.R", 1, SceneLimits::max_R));
 
-  require_regular_gram(in, s);
+  if (!options.allow_singular_gram) require_regular_gram(in, s);
   return s;
 }
 
-SceneSpec read_scene(const std::string& path) {
+SceneSpec read_scene(const std::string& path, const SceneReadOptions& options) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw BadInput("scene", path, "cannot be opened");
   f.seekg(0, std::ios::end);
@@ -359,7 +360,7 @@ SceneSpec read_scene(const std::string& path) {
   f.seekg(0);
   std::string text(static_cast<std::size_t>(size), '\0');
   f.read(text.data(), size);
-  return parse_scene(text, path);
+  return parse_scene(text, path, options);
 }
 
 }  // namespace enrich

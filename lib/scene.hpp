@@ -56,10 +56,18 @@ struct SceneLimits {
   static constexpr long max_points = 1'000'000, max_per_element = 100'000;
 };
 
+/// Reading options. By default a scene whose M(x) is singular anywhere in
+/// [a, b] is refused (Remark 2.3); `enrich audit` reads such scenes to find
+/// and explain the singular points.
+struct SceneReadOptions {
+  bool allow_singular_gram = false;
+};
+
 /// Reads and validates a scene; throws BadInput naming the field and value.
-SceneSpec read_scene(const std::string& path);
+SceneSpec read_scene(const std::string& path, const SceneReadOptions& options = {});
 /// The same from TOML text (`origin` names it in errors).
-SceneSpec parse_scene(const std::string& text, const std::string& origin);
+SceneSpec parse_scene(const std::string& text, const std::string& origin,
+                      const SceneReadOptions& options = {});
 
 /// Throws BadInput when the engine cannot run this scene (exact + Gaussian).
 void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine);

@@ -1,0 +1,92 @@
+#include "audit_plots.hpp"
+
+#include "../report.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+namespace enrich::audit {
+
+namespace {
+
+std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+// log10 of a positive rational, also beyond double's range.
+double log10_of(const Rational& q) {
+  const double d = to_double(q);
+  if (std::isfinite(d) && d > 0) return std::log10(d);
+  const auto digits = [](const Integer& z) { return static_cast<double>(abs(z).str().size()); };
+  return digits(numerator(q)) - digits(denominator(q));
+}
+
+// Errors of 0 (exact agreement) are drawn at 1e-2 ε to stay on the log axis.
+double floor_err(double e) { return std::max(e, 1e-2); }
+
+}  // namespace
+
+void write_plots(const std::string& dir, const SceneAudit& a) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw WriteFailed("--plot " + dir + ": cannot create the directory: " + ec.message());
+  const std::string stem = stem_of(a.scene.path), base = (std::filesystem::path(dir) / stem).string();
+
+  std::ostringstream kappa, marks, errors, singular;
+  for (const auto& p : a.points) {
+    const double x = to_double(p.at.point.x);
+    kappa << x;
+    for (Basis b : all_bases()) {
+      const auto& g = p.bases.at(b).gram;
+      kappa << " " << (g.regular() ? std::to_string(log10_of(*g.kappa_inf)) : "NaN");
+    }
+    kappa << "\n";
+    if (!p.bases.at(a.options.basis).gram.regular()) singular << x << "\n";
+  }
+  for (const auto& v : a.scene.vertices) marks << to_double(v) << " 0\n";
+  marks << "\n\n";
+  for (const auto& xj : a.scene.particles)
+    if (xj >= a.scene.a() && xj <= a.scene.b()) marks << to_double(xj) << " 1\n";
+  for (Basis b : all_bases()) {
+    for (const auto& p : a.points) {
+      const auto& ba = p.bases.at(b);
+      if (!ba.gram.regular()) continue;
+      const double lk = log10_of(*ba.gram.kappa_inf);
+      errors << lk << " " << (ba.plain.N ? std::to_string(std::log10(floor_err(*ba.plain.N))) : "NaN") << " "
+             << (ba.engine.N ? std::to_string(std::log10(floor_err(*ba.engine.N))) : "NaN") << "\n";
+    }
+    errors << "\n\n";
+  }
+  write_file_atomically(base + "_kappa.dat", kappa.str());
+  write_file_atomically(base + "_marks.dat", marks.str());
+  write_file_atomically(base + "_errors.dat", errors.str());
+  write_file_atomically(base + "_singular.dat", singular.str().empty() ? "NaN\n" : singular.str());
+
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 900,560 noenhanced\n"
+     << "set output '" << base << "_kappa.png'\n"
+     << "set title 'kappa_inf(M(x)) for " << stem << " (log10); FE vertices (|) and particles (o) on the axis'\n"
+     << "set xlabel 'x'\nset ylabel 'log10 kappa_inf(M(x))'\nset key outside right\nset grid\n"
+     << "stats '" << base << "_kappa.dat' using 2 nooutput\nymin = STATS_min - 1\n"
+     << "plot '" << base << "_kappa.dat' using 1:2 with linespoints pt 7 ps 0.4 title 'scaled', "
+     << "'' using 1:3 with linespoints pt 7 ps 0.4 title 'global', "
+     << "'' using 1:4 with linespoints pt 7 ps 0.4 title 'legendre', "
+     << "'" << base << "_marks.dat' index 0 using 1:(ymin) with points pt '|' ps 2 lc 'black' title 'FE vertices', "
+     << "'' index 1 using 1:(ymin + 0.3) with points pt 6 ps 1 lc 'dark-green' title 'particles', "
+     << "'" << base << "_singular.dat' using 1:(ymin) with points pt 2 ps 2 lc 'red' title 'M singular'\n"
+     << "set output '" << base << "_error.png'\n"
+     << "set title 'double error of N_j^rho against kappa_inf(M), " << stem << " (log10, units of eps)'\n"
+     << "set xlabel 'log10 kappa_inf(M(x))'\nset ylabel 'log10 (error / eps)'\n"
+     << "plot x title 'kappa eps' lc 'gray' dt 2, "
+     << "'" << base << "_errors.dat' index 0 using 1:2 pt 6 title 'scaled, plain LU', "
+     << "'' index 0 using 1:3 pt 7 ps 0.6 title 'scaled, engine', "
+     << "'' index 1 using 1:2 pt 4 title 'global, plain LU', '' index 1 using 1:3 pt 5 ps 0.6 title 'global, engine', "
+     << "'' index 2 using 1:2 pt 8 title 'legendre, plain LU', '' index 2 using 1:3 pt 9 ps 0.6 title 'legendre, engine'\n";
+  const std::string script = base + "_plots.gp";
+  write_file_atomically(script, gp.str());
+  const std::string cmd = "gnuplot '" + script + "' 2>'" + base + "_gnuplot.log'";
+  if (std::system(cmd.c_str()) != 0)
+    throw WriteFailed("--plot " + dir + ": gnuplot failed (is gnuplot-nox installed?); see " + base + "_gnuplot.log");
+}
+
+}  // namespace enrich::audit

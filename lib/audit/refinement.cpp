@@ -1,0 +1,37 @@
+#include "refinement.hpp"
+
+#include <algorithm>
+
+namespace enrich::audit {
+
+namespace {
+
+// Tiles `v` into r copies; copy k keeps y in [a, b], the first copy also
+// y < a, the last also y > b.
+std::vector<Rational> tile(const std::vector<Rational>& v, const Rational& a, const Rational& b, int r) {
+  std::vector<Rational> out;
+  const Rational step = (b - a) / r;
+  for (int k = 0; k < r; ++k)
+    for (const auto& y : v) {
+      if ((y < a && k > 0) || (y > b && k < r - 1)) continue;
+      out.push_back(a + (y - a) / r + step * k);
+    }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace
+
+SceneSpec refine(const SceneSpec& scene, int r) {
+  SceneSpec out = scene;
+  if (r == 1) return out;
+  out.vertices = tile(scene.vertices, scene.a(), scene.b(), r);
+  out.particles = tile(scene.particles, scene.a(), scene.b(), r);
+  out.rho = scene.rho / r;
+  out.points.clear();
+  out.path = scene.path + " (refined ×" + std::to_string(r) + ")";
+  return out;
+}
+
+}  // namespace enrich::audit

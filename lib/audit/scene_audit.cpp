@@ -1,0 +1,181 @@
+#include "scene_audit.hpp"
+
+#include "../checks/check_result.hpp"
+#include "../engine_dispatch.hpp"
+#include "../enrichment.hpp"
+#include "../evaluation_convert.hpp"
+#include "refinement.hpp"
+
+namespace enrich::audit {
+
+namespace {
+
+// Runs body(ScalarTag<R>) with the reference arithmetic of the scene.
+template <class Body>
+void with_reference(const SceneSpec& scene, Body&& body) {
+  if (scene.window.is_rational()) {
+    body(ScalarTag<Rational>{});
+  } else {
+    MpfrPrecisionScope scope(256);
+    body(ScalarTag<Mpfr>{});
+  }
+}
+
+// Normwise errors of α^(k) and of the columns of N, max over k.
+SolveErrors errors_against(const PointEvaluation<double>& ev, const PointEvaluation<Rational>& ref) {
+  SolveErrors e;
+  for (int k = 0; k <= ev.K; ++k) {
+    keep_max(e.alpha, normwise_error_eps<double>(ev.alpha[k], ref.alpha[k]));
+    keep_max(e.N, normwise_error_eps<double>(ev.N.col(k), ref.N.col(k)));
+  }
+  return e;
+}
+
+SolveErrors measure(const Problem<double>& pd, double x, int K, const std::string& text, Basis b,
+                    AlphaSolve solve, const std::optional<PointEvaluation<Rational>>& ref, bool* extended) {
+  SolveErrors e;
+  if (!ref) return e;
+  try {
+    const auto ev = evaluate(pd, x, K, text, EvalOptions{b, solve});
+    require_finite(ev, "double", text);
+    if (extended) *extended = ev.extended;
+    if (ev.N.rows() != ref->N.rows()) return e;  // I_x^ρ differs after rounding: not comparable
+    return errors_against(ev, *ref);
+  } catch (const SingularGram&) {
+    return e;
+  } catch (const NumericalBreakdown&) {
+    e.breakdown = true;
+    return e;
+  }
+}
+
+template <class R>
+void audit_points_in(const SceneSpec& scene, SceneAudit& out) {
+  const Problem<double> pd = instantiate<double>(scene);
+  const SceneSpec rounded = rounded_scene(scene, pd);
+  const Problem<R> exact = instantiate<R>(scene), twin = instantiate<R>(rounded);
+  for (const auto& ap : audit_points(scene, out.options.samples)) {
+    PointAudit pa{ap, {}, {}};
+    const double xd = round_to_double(ap.point.x);
+    const R x = ScalarTraits<R>::from_rational(ap.point.x);
+    const R xt = ScalarTraits<R>::from_rational(exact_rational(xd));
+    std::map<Basis, Matrix<Rational>> twin_N;
+    for (Basis b : all_bases()) {
+      BasisAudit ba;
+      ba.gram = gram_figures(exact, x, b);
+      std::optional<PointEvaluation<Rational>> ref;
+      try {
+        ref = to_rational_evaluation(evaluate_direct(twin, xt, scene.K, ap.point.text, b, false));
+        twin_N[b] = ref->N;
+      } catch (const SingularGram&) {
+      }
+      ba.plain = measure(pd, xd, scene.K, ap.point.text, b, AlphaSolve::plain_lu, ref, nullptr);
+      ba.qr = measure(pd, xd, scene.K, ap.point.text, b, AlphaSolve::weighted_qr, ref, nullptr);
+      ba.engine = measure(pd, xd, scene.K, ap.point.text, b, AlphaSolve::engine, ref, &ba.extended);
+      try {
+        double eta = 0;
+        evaluate_direct(pd, xd, scene.K, ap.point.text, b, false, &eta);
+        if (std::isfinite(eta)) ba.eta = eta;
+      } catch (const SingularGram&) {
+      }
+      pa.bases[b] = ba;
+    }
+    if (is_exact_v<R> && twin_N.size() == all_bases().size())
+      pa.N_identical = twin_N[Basis::global] == twin_N[Basis::scaled] && twin_N[Basis::legendre] == twin_N[Basis::scaled];
+    out.points.push_back(std::move(pa));
+  }
+}
+
+Rational max_h(const SceneSpec& s) {
+  Rational h(0);
+  for (std::size_t e = 0; e + 1 < s.vertices.size(); ++e) h = std::max(h, Rational(s.vertices[e + 1] - s.vertices[e]));
+  return h;
+}
+
+void keep(LevelAudit& level, Basis b, const GramFigures& g, const std::string& x) {
+  if (!g.regular()) return;
+  auto& c = level.C_M[b];
+  if (!c || *g.inv_norm_inf > *c) {
+    c = g.inv_norm_inf;
+    level.worst_x[b] = x;
+  }
+}
+
+template <class R>
+LevelAudit audit_level(const SceneSpec& scene, const SceneAudit& done, int r) {
+  LevelAudit level;
+  level.level = r;
+  if (r == 1) {
+    level.h_max = max_h(scene);
+    level.rho = scene.rho;
+    for (const auto& p : done.points) {
+      ++level.points;
+      if (!p.bases.at(Basis::scaled).gram.regular()) ++level.singular;
+      for (Basis b : all_bases()) keep(level, b, p.bases.at(b).gram, p.at.point.text);
+    }
+    return level;
+  }
+  const SceneSpec fine = refine(scene, r);
+  level.h_max = max_h(fine);
+  level.rho = fine.rho;
+  const Problem<R> pb = instantiate<R>(fine);
+  for (const auto& ap : audit_points(fine, done.options.samples)) {
+    ++level.points;
+    const R x = ScalarTraits<R>::from_rational(ap.point.x);
+    for (Basis b : all_bases()) {
+      const GramFigures g = gram_figures(pb, x, b);
+      if (b == Basis::scaled && !g.regular()) ++level.singular;
+      keep(level, b, g, ap.point.text);
+    }
+  }
+  return level;
+}
+
+}  // namespace
+
+SceneAudit audit_scene(const SceneSpec& scene, const AuditOptions& options) {
+  SceneAudit out{scene, options, scene.window.is_rational() ? "exact" : "mpfr:256", {}, {}};
+  with_reference(scene, [&](auto tag) {
+    using R = typename decltype(tag)::type;
+    audit_points_in<R>(scene, out);
+    for (int r : options.refine) out.levels.push_back(audit_level<R>(scene, out, r));
+  });
+  return out;
+}
+
+AuditSummary summarize(const SceneAudit& audit, Basis basis) {
+  AuditSummary s;
+  for (const auto& p : audit.points) {
+    const BasisAudit& b = p.bases.at(basis);
+    const std::string& x = p.at.point.text;
+    if (!b.gram.regular()) {
+      ++s.singular;
+      continue;
+    }
+    ++s.regular;
+    if (!s.C_M || *b.gram.inv_norm_inf > *s.C_M) s.C_M = b.gram.inv_norm_inf, s.worst_x = x;
+    if (!s.kappa_max || *b.gram.kappa_inf > *s.kappa_max) s.kappa_max = b.gram.kappa_inf, s.kappa_max_x = x;
+    keep_max(s.kappa2_max, b.gram.kappa_2);
+    keep_max(s.err_plain_max, b.plain.N);
+    keep_max(s.err_qr_max, b.qr.N);
+    keep_max(s.alpha_err_engine_max, b.engine.alpha);
+    if (b.engine.N && (!s.err_engine_max || *b.engine.N > *s.err_engine_max))
+      s.err_engine_max = b.engine.N, s.err_engine_max_x = x;
+    if (b.extended) ++s.extended;
+    if (b.engine.N) {
+      const double kappa = to_double(*b.gram.kappa_inf), err = *b.engine.N;
+      const bool ok = (kappa > 1e6 || err <= 1e3) && err <= goal_kappa_factor * std::max(kappa, 1.0);
+      if (!ok && s.goal_met) {
+        s.goal_met = false;
+        s.goal_violation = "x = " + x + ": error " + std::to_string(err) + " eps at kappa " + std::to_string(kappa);
+      }
+    }
+    if (b.engine.breakdown && s.goal_met) {
+      s.goal_met = false;
+      s.goal_violation = "x = " + x + ": non-finite values";
+    }
+  }
+  return s;
+}
+
+}  // namespace enrich::audit

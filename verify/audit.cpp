@@ -1,0 +1,73 @@
+// `enrich audit SCENE... [--samples N] [--refine 1,2,4] [--basis B] [--report FILE] [--plot DIR]`:
+// the conditioning audit of M(x) (lib/audit/scene_audit.hpp). Scenes whose
+// M(x) is singular somewhere are read too: the audit finds and explains
+// those points (Remark 2.3). Exit 0 when every scene meets the engine's
+// accuracy goal, 1 otherwise, 2 on bad input.
+#include "audit/audit_plots.hpp"
+#include "audit/audit_report.hpp"
+#include "commands.hpp"
+#include "errors.hpp"
+#include "report.hpp"
+#include "version.hpp"
+
+#include <iostream>
+#include <memory>
+
+namespace enrich::cli {
+
+Action add_audit(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> scenes;
+    int samples = 4;
+    std::vector<int> refine{1};
+    std::string basis = "scaled", report, plot;
+    bool table = false;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* sub = app.add_subcommand("audit", "conditioning audit of the Gram matrix M(x): rank, C^M, kappa, double errors");
+  sub->add_option("scenes", opt->scenes, "scene files (TOML)")->required();
+  sub->add_option("--samples", opt->samples, "points per element besides the breakpoints (default 4)");
+  sub->add_option("--refine", opt->refine, "homothetic refinement levels, e.g. 1,2,4 (default 1)")->delimiter(',');
+  sub->add_option("--basis", opt->basis, "scaled (default), global or legendre");
+  sub->add_option("--report", opt->report, "write a JSON report to FILE (atomically)");
+  sub->add_option("--plot", opt->plot, "write PNG plots (gnuplot) into DIR");
+  sub->add_flag("--table", opt->table, "end with a markdown table of kappa against the double errors");
+  return [opt] {
+    audit::AuditOptions options;
+    if (opt->samples < 1 || opt->samples > SceneLimits::max_per_element)
+      throw BadInput("--samples", std::to_string(opt->samples), "must be between 1 and " + std::to_string(SceneLimits::max_per_element));
+    options.samples = opt->samples;
+    for (int r : opt->refine)
+      if (r < 1 || r > 1024) throw BadInput("--refine", std::to_string(r), "levels must be between 1 and 1024");
+    options.refine = opt->refine;
+    const auto basis = parse_basis(opt->basis);
+    if (!basis) throw BadInput("--basis", opt->basis, "unknown basis (scaled, global, legendre)");
+    options.basis = *basis;
+    std::vector<SceneSpec> scenes;
+    for (const auto& path : opt->scenes) scenes.push_back(read_scene(path, SceneReadOptions{true}));
+    std::vector<audit::SceneAudit> audits;
+    bool goal = true;
+    for (const auto& scene : scenes) {
+      audits.push_back(audit::audit_scene(scene, options));
+      audit::print_audit(std::cout, audits.back());
+      goal = goal && audit::summarize(audits.back(), options.basis).goal_met;
+      if (!opt->plot.empty()) audit::write_plots(opt->plot, audits.back());
+    }
+    if (opt->table) audit::print_error_table(std::cout, audits);
+    if (!opt->report.empty()) {
+      nlohmann::json doc;
+      if (audits.size() == 1) {
+        doc = audit::to_json(audits.front());
+      } else {
+        doc["scenes"] = nlohmann::json::array();
+        for (const auto& a : audits) doc["scenes"].push_back(audit::to_json(a));
+      }
+      doc["tool"] = "enrich";
+      doc["version"] = version;
+      write_file_atomically(opt->report, doc.dump(2) + "\n");
+    }
+    return goal ? exit_ok : exit_check_failed;
+  };
+}
+
+}  // namespace enrich::cli
