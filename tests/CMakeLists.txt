@@ -1,1 +1,12 @@
-
+# doctest suites, one executable each, every case registered with ctest.
+include(doctest)
+if(NOT COMMAND enrich_test)
+  function(enrich_test name)
+    add_executable(${name} ${name}.cpp)
+    target_link_libraries(${name} PRIVATE enrich_lib doctest::doctest)
+    target_compile_definitions(${name} PRIVATE ENRICH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    doctest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endfunction()
+endif()
+enrich_test(test_audit)
+enrich_test(test_stiff_catalog)

@@ -1,0 +1,87 @@
+// The audit's building blocks: the three bases give the same N_j^ρ exactly,
+// the engine solve keeps exact results exact and plain results bit for bit
+// where it does not widen, refinement keeps C^M of the scaled basis exactly.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include "audit/refinement.hpp"
+#include "audit/scene_audit.hpp"
+#include "enrichment.hpp"
+#include "scene.hpp"
+
+using namespace enrich;
+
+namespace {
+const std::string unit = std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p1_m3_cubic_uniform.toml";
+}
+
+TEST_CASE("N_j^rho and its derivatives are identical in the three bases - exactly") {
+  const SceneSpec s = read_scene(unit);
+  const auto pb = instantiate<Rational>(s);
+  for (const char* xt : {"0", "1/3", "0.77", "1"}) {
+    const Rational x = *parse_rational(xt);
+    const auto ref = evaluate(pb, x, s.K, xt, EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
+    for (Basis b : {Basis::global, Basis::legendre}) {
+      const auto ev = evaluate(pb, x, s.K, xt, EvalOptions{b, AlphaSolve::plain_lu});
+      CHECK(ev.N == ref.N);
+      CHECK(!(ev.gram[0] == ref.gram[0]));  // M itself does change
+    }
+  }
+}
+
+TEST_CASE("the exact engine gives the same values for every solve option") {
+  const SceneSpec s = read_scene(unit);
+  const auto pb = instantiate<Rational>(s);
+  const Rational x(1, 3);
+  const auto a = evaluate(pb, x, s.K, "1/3");
+  const auto b = evaluate(pb, x, s.K, "1/3", EvalOptions{Basis::scaled, AlphaSolve::weighted_qr});
+  CHECK(a.N == b.N);
+  CHECK(a.alpha[1] == b.alpha[1]);
+  CHECK(!a.extended);
+}
+
+TEST_CASE("the double engine is the plain LU result bit for bit where it does not widen") {
+  const SceneSpec s = read_scene(unit);
+  const auto pb = instantiate<double>(s);
+  int plain_points = 0, widened = 0;
+  for (int i = 0; i <= 40; ++i) {
+    const double x = i / 40.0;
+    const auto e = evaluate(pb, x, s.K, "x");
+    const auto p = evaluate(pb, x, s.K, "x", EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
+    if (e.extended) {
+      ++widened;
+      CHECK(e.N.rows() == p.N.rows());
+    } else {
+      ++plain_points;
+      CHECK(e.N == p.N);
+    }
+  }
+  CHECK(plain_points > 0);
+  CHECK(widened > 0);
+}
+
+TEST_CASE("homothetic refinement: C^M of the scaled basis exactly unchanged - global grows") {
+  const SceneSpec s = read_scene(unit);
+  audit::AuditOptions opt;
+  opt.samples = 2;
+  opt.refine = {1, 2, 4};
+  const auto a = audit::audit_scene(s, opt);
+  REQUIRE(a.levels.size() == 3);
+  const Rational c1 = *a.levels[0].C_M.at(Basis::scaled);
+  for (const auto& l : a.levels) CHECK(*l.C_M.at(Basis::scaled) == c1);
+  CHECK(*a.levels[1].C_M.at(Basis::global) > *a.levels[0].C_M.at(Basis::global) * 10);
+  CHECK(*a.levels[2].C_M.at(Basis::global) > *a.levels[1].C_M.at(Basis::global) * 10);
+  const SceneSpec fine = audit::refine(s, 2);
+  CHECK(fine.rho == s.rho / 2);
+  CHECK(fine.particles.size() == 2 * s.particles.size() - 1);
+}
+
+TEST_CASE("the audit points include every breakpoint kind") {
+  const SceneSpec s = read_scene(unit);
+  const auto pts = audit::audit_points(s, 3);
+  std::set<std::string> kinds;
+  for (const auto& p : pts) kinds.insert(p.kind);
+  for (const char* k : {"sample", "fe-node", "support-edge", "window-break", "domain-end", "scene"})
+    CHECK(kinds.count(k) == 1);
+  for (std::size_t i = 1; i < pts.size(); ++i) CHECK(pts[i - 1].point.x < pts[i].point.x);
+}

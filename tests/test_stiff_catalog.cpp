@@ -1,0 +1,150 @@
+// The expected outcomes written in each scene of data/scenes/stiff/.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include "audit/audit_report.hpp"
+#include "audit/scene_audit.hpp"
+#include "checks/check_result.hpp"
+#include "enrichment.hpp"
+#include "evaluation_convert.hpp"
+#include "runner.hpp"
+#include "scene.hpp"
+
+using namespace enrich;
+
+namespace {
+
+std::string stiff(const std::string& name) { return std::string(ENRICH_SOURCE_DIR) + "/data/scenes/stiff/" + name + ".toml"; }
+
+audit::SceneAudit run_audit(const std::string& name, int samples = 4) {
+  audit::AuditOptions opt;
+  opt.samples = samples;
+  return audit::audit_scene(read_scene(stiff(name), SceneReadOptions{true}), opt);
+}
+
+double kappa(const audit::AuditSummary& s) { return to_double(*s.kappa_max); }
+
+}  // namespace
+
+TEST_CASE("near_duplicate: regular - kappa <= 1e6 - engine error <= 1e3 eps") {
+  const auto s = audit::summarize(run_audit("near_duplicate"), Basis::scaled);
+  CHECK(s.singular == 0);
+  CHECK(kappa(s) <= 1e6);
+  CHECK(*s.err_engine_max <= 1e3);
+  CHECK(s.goal_met);
+}
+
+TEST_CASE("minimal_dilation: worst at the ends - kappa > 1e9 - engine <= 1e3 eps") {
+  const auto s = audit::summarize(run_audit("minimal_dilation"), Basis::scaled);
+  CHECK(s.singular == 0);
+  CHECK((s.worst_x == "0" || s.worst_x == "1"));
+  CHECK(kappa(s) > 1e9);
+  CHECK(*s.err_engine_max <= 1e3);
+  CHECK(s.goal_met);
+}
+
+TEST_CASE("h_over_rho_small: plain LU loses digits to T - the engine does not") {
+  const auto s = audit::summarize(run_audit("h_over_rho_small"), Basis::scaled);
+  CHECK(kappa(s) <= 1e6);
+  CHECK(*s.err_plain_max > 1e3);
+  CHECK(*s.err_engine_max <= 1e3);
+  CHECK(s.extended > 0);
+}
+
+TEST_CASE("h_over_rho_large: regular - kappa <= 1e6 - engine <= 1e3 eps") {
+  const auto s = audit::summarize(run_audit("h_over_rho_large", 2), Basis::scaled);
+  CHECK(s.singular == 0);
+  CHECK(kappa(s) <= 1e6);
+  CHECK(*s.err_engine_max <= 1e3);
+}
+
+TEST_CASE("high_order: m = 12 - kappa > 1e9 - plain fails - the engine meets the goal") {
+  const auto a = run_audit("high_order", 2);
+  const auto s = audit::summarize(a, Basis::scaled);
+  CHECK(a.scene.m == 12);
+  CHECK(s.singular == 0);
+  CHECK(kappa(s) > 1e9);
+  CHECK(*s.err_plain_max > 1e3);
+  CHECK(s.goal_met);
+}
+
+TEST_CASE("far_domain: same C^M as the unit scene exactly - the global basis breaks down") {
+  const auto far = audit::summarize(run_audit("far_domain", 2), Basis::scaled);
+  const auto unit = audit::summarize(run_audit("unit_scale", 2), Basis::scaled);
+  CHECK(*far.C_M == *unit.C_M);
+  CHECK(*far.err_engine_max <= 1e3);
+  CHECK(*audit::summarize(run_audit("far_domain", 2), Basis::global).kappa_max > Rational(Integer("1" + std::string(30, '0'))));
+}
+
+TEST_CASE("tiny_rho - unit_scale - huge_rho: same C^M - N_j^rho exactly equal in rationals - close in double") {
+  const auto unit_s = read_scene(stiff("unit_scale"));
+  const auto u = instantiate<Rational>(unit_s);
+  const auto ud = instantiate<double>(unit_s);
+  const Rational C = *audit::summarize(run_audit("unit_scale", 2), Basis::scaled).C_M;
+  for (const auto& [name, factor] : {std::pair{"tiny_rho", Rational(1, 1000000000)}, std::pair{"huge_rho", Rational(1000000000)}}) {
+    CAPTURE(name);
+    const auto sc = read_scene(stiff(name));
+    CHECK(*audit::summarize(run_audit(name, 2), Basis::scaled).C_M == C);
+    const auto p = instantiate<Rational>(sc);
+    const auto pd = instantiate<double>(sc);
+    for (const char* xt : {"0", "1/3", "0.45", "0.77", "1"}) {
+      const Rational x = *parse_rational(xt);
+      const auto a = evaluate(u, x, 1, xt), b = evaluate(p, Rational(x * factor), 1, xt);
+      REQUIRE(a.N.rows() == b.N.rows());
+      CHECK(a.N.col(0) == b.N.col(0));
+      CHECK(Vector<Rational>(a.N.col(1)) == Vector<Rational>(b.N.col(1) * factor));
+      // Double: the scaled scene's N against the exact unit values, within 1e3 ε.
+      const auto d = evaluate(pd, round_to_double(x * factor), 0, xt);
+      const auto err = normwise_error_eps<double>(d.N.col(0), a.N.col(0));
+      if (err) CHECK(*err <= 1e3);
+      (void)ud;
+    }
+  }
+}
+
+TEST_CASE("on_breakpoints: phi = 0 at x_j plus-minus rho - finite everywhere - hierarchy holds") {
+  const auto a = run_audit("on_breakpoints", 2);
+  int edges = 0;
+  for (const auto& p : a.points) {
+    const auto& b = p.bases.at(Basis::scaled);
+    CHECK(b.gram.regular());
+    CHECK(!b.engine.breakdown);
+    if (p.at.kind == "support-edge" && b.gram.card > 0) {
+      ++edges;
+      CHECK(b.gram.card > b.gram.positive);
+    }
+  }
+  CHECK(edges > 0);
+  const auto report = run_scene(read_scene(stiff("on_breakpoints")));
+  CHECK(report.all_hold());
+}
+
+TEST_CASE("gaussian_derivatives: refused with one clear line") {
+  try {
+    read_scene(stiff("gaussian_derivatives"), SceneReadOptions{true});
+    FAIL("accepted");
+  } catch (const BadInput& e) {
+    CHECK(std::string(e.what()).find("sample.derivatives") != std::string::npos);
+    CHECK(std::string(e.what()).find("only C^0") != std::string::npos);
+  }
+}
+
+TEST_CASE("singular_one_point: refused by default - one singular point explained by the audit") {
+  CHECK_THROWS_AS(read_scene(stiff("singular_one_point")), BadInput);
+  const auto a = run_audit("singular_one_point");
+  const auto s = audit::summarize(a, Basis::scaled);
+  CHECK(s.singular == 1);
+  for (const auto& p : a.points) {
+    const auto& g = p.bases.at(Basis::scaled).gram;
+    if (g.regular()) continue;
+    CHECK(p.at.point.x == Rational(1, 2));
+    CHECK(g.card == 4);
+    CHECK(g.positive == 2);
+    CHECK(g.rank == 2);
+    CHECK(g.singular_reason.find("Remark 2.3 (i)") != std::string::npos);
+  }
+  const std::string json = audit::to_json(a).dump();
+  CHECK(json.find("NaN") == std::string::npos);
+  CHECK(audit::to_json(a)["singular_points"].size() == 1);
+  CHECK(s.goal_met);
+}
