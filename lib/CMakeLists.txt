@@ -28,3 +28,10 @@ target_sources(enrich_lib PRIVATE
   converge/fit.cpp converge/sweep.cpp converge/sweep_report.cpp converge/gnuplot.cpp converge/plot.cpp
   converge/engine_cost.cpp converge/discretisation_cost.cpp)
 target_link_libraries(enrich_lib PUBLIC ${ENRICH_MUPARSER})
+
+# Conditioning audit (issue 3): lib/audit/; float128 fallback of the double engine.
+# float128 (extended_precision.hpp): the double engine's fallback on stiff points.
+target_link_libraries(enrich_lib PUBLIC quadmath)
+# Conditioning audit of M(x) (`enrich audit`).
+target_sources(enrich_lib PRIVATE audit/audit_points.cpp audit/refinement.cpp audit/gram_figures.cpp
+  audit/scene_audit.cpp audit/audit_report.cpp audit/audit_plots.cpp)

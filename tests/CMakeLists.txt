@@ -41,3 +41,7 @@ endforeach()
 # Convergence studies (issue 4).
 enrich_test(test_converge)
 target_compile_definitions(test_converge PRIVATE DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN)
+
+# Conditioning audit and the stiff catalogue (issue 3).
+enrich_test(test_audit)
+enrich_test(test_stiff_catalog)

@@ -16,5 +16,6 @@ Action add_golden(CLI::App& app);
 Action add_converge(CLI::App& app);
 Action add_converge_engines(CLI::App& app);
 Action add_converge_cost(CLI::App& app);
+Action add_audit(CLI::App& app);
 
 }  // namespace enrich::cli

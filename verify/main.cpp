@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add(cli::add_converge);
   add(cli::add_converge_engines);
   add(cli::add_converge_cost);
+  add(cli::add_audit);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
