@@ -32,9 +32,11 @@ class Reader {
   }
 
   // Unknown tables or keys are errors: a typo must not be silently ignored.
-  void allow(const std::map<std::string, std::set<std::string>>& schema) const {
+  void allow(const std::map<std::string, std::set<std::string>>& schema,
+             const std::set<std::string>& foreign = {}) const {
     for (const auto& [table_key, node] : root_) {
       const std::string table(table_key.str());
+      if (foreign.count(table)) continue;  // validated by the reader that owns it
       auto it = schema.find(table);
       if (it == schema.end()) fail(table, "[" + table + "]", "unknown table");
       if (it->second.empty()) continue;  // a plain top-level value, e.g. description
@@ -201,7 +203,7 @@ SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const s
   return {*q, text};
 }
 
-SceneSpec parse_scene(const std::string& text, const std::string& origin) {
+SceneSpec parse_scene(const std::string& text, const std::string& origin, const SceneOptions& options) {
   toml::table root;
   try {
     root = toml::parse(text, std::string_view(origin));
@@ -216,7 +218,8 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin) {
             {"particles", {"spacing", "positions", "dilation", "window"}},
             {"enrichment", {"consistency"}},
             {"sample", {"points", "per_element", "derivatives"}},
-            {"checks", {"run", "engines", "R"}}});
+            {"checks", {"run", "engines", "R"}}},
+           options.foreign_tables);
   SceneSpec s;
   s.path = origin;
 
@@ -344,11 +347,11 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin) {
   for (const auto& e : s.engines) check_engine_allowed(s, e);
   if (in.has("checks", "R")) s.R = static_cast<int>(in.integer(*in.find("checks", "R"), "checks.R", 1, SceneLimits::max_R));
 
-  require_regular_gram(in, s);
+  if (options.gram_everywhere) require_regular_gram(in, s);
   return s;
 }
 
-SceneSpec read_scene(const std::string& path) {
+std::string read_scene_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw BadInput("scene", path, "cannot be opened");
   f.seekg(0, std::ios::end);
@@ -359,7 +362,11 @@ SceneSpec read_scene(const std::string& path) {
   f.seekg(0);
   std::string text(static_cast<std::size_t>(size), '\0');
   f.read(text.data(), size);
-  return parse_scene(text, path);
+  return text;
+}
+
+SceneSpec read_scene(const std::string& path, const SceneOptions& options) {
+  return parse_scene(read_scene_text(path), path, options);
 }
 
 }  // namespace enrich

@@ -18,6 +18,7 @@
 #include "scalar.hpp"
 #include "window.hpp"
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -56,10 +57,25 @@ struct SceneLimits {
   static constexpr long max_points = 1'000'000, max_per_element = 100'000;
 };
 
+/// How a command that adds its own tables reuses the shared reader. The
+/// defaults are the plain scene: no extra tables, M(x) regular everywhere.
+struct SceneOptions {
+  /// Top-level tables another reader validates (e.g. the solve's [problem]):
+  /// skipped here instead of being refused as unknown.
+  std::set<std::string> foreign_tables;
+  /// Whether M(x) must be regular on all of [a, b] (Remark 2.3). A locally
+  /// enriched solve needs it only on its enriched elements and checks that
+  /// itself.
+  bool gram_everywhere = true;
+};
+
 /// Reads and validates a scene; throws BadInput naming the field and value.
-SceneSpec read_scene(const std::string& path);
+SceneSpec read_scene(const std::string& path, const SceneOptions& options = {});
 /// The same from TOML text (`origin` names it in errors).
-SceneSpec parse_scene(const std::string& text, const std::string& origin);
+SceneSpec parse_scene(const std::string& text, const std::string& origin,
+                      const SceneOptions& options = {});
+/// The file's text, with the same size limit read_scene applies.
+std::string read_scene_text(const std::string& path);
 
 /// Throws BadInput when the engine cannot run this scene (exact + Gaussian).
 void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine);

@@ -12,5 +12,6 @@ namespace enrich::cli {
 using Action = std::function<int()>;
 Action add_run(CLI::App& app);
 Action add_eval(CLI::App& app);
+Action add_solve(CLI::App& app);
 
 }  // namespace enrich::cli

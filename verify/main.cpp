@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   };
   add(cli::add_run);
   add(cli::add_eval);
+  add(cli::add_solve);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

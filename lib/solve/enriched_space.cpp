@@ -1,0 +1,58 @@
+#include "solve/enriched_space.hpp"
+
+#include <algorithm>
+
+namespace enrich::solve {
+
+int EnrichedSpace::enriched_count() const {
+  return static_cast<int>(std::count(enriched.begin(), enriched.end(), 1));
+}
+
+std::vector<int> EnrichedSpace::structural_drop() const {
+  std::vector<int> out;
+  const int c = candidates();
+  for (int k = 0; k < c; ++k) {
+    const bool last_of_cluster = k + order + 1 >= c || cluster_of_candidate[k + order + 1] != cluster_of_candidate[k];
+    if (last_of_cluster) out.push_back(nodes + k);
+  }
+  return out;
+}
+
+EnrichedSpace build_space(const SceneSpec& scene, const std::vector<char>& enriched) {
+  EnrichedSpace s;
+  const auto& v = scene.vertices;
+  const auto& xs = scene.particles;
+  s.elements = static_cast<int>(v.size()) - 1;
+  s.order = scene.order;
+  s.nodes = s.elements * s.order + 1;
+  s.enriched = enriched;
+  s.first.assign(s.elements, 0);
+  s.last.assign(s.elements, 0);
+  s.dof_of_particle.assign(xs.size(), -1);
+  const int n = static_cast<int>(xs.size());
+  int lo = 0, hi = 0, last_enriched = -1, cluster = -1;
+  std::vector<int> cluster_of_particle(xs.size(), -1);
+  for (int e = 0; e < s.elements; ++e) {
+    // (x_j − ρ, x_j + ρ) ∩ (v_e, v_{e+1}) ≠ ∅  ⇔  x_j + ρ > v_e and x_j − ρ < v_{e+1}.
+    while (lo < n && !(xs[lo] + scene.rho > v[e])) ++lo;
+    hi = std::max(hi, lo);
+    while (hi < n && xs[hi] - scene.rho < v[e + 1]) ++hi;
+    if (!enriched[e]) continue;
+    s.first[e] = lo;
+    s.last[e] = hi;
+    const bool connected = last_enriched >= 0 && (last_enriched == e - 1 || lo < s.last[last_enriched]);
+    if (!connected) ++cluster;
+    last_enriched = e;
+    for (int j = lo; j < hi; ++j) cluster_of_particle[j] = cluster;
+  }
+  s.clusters = cluster + 1;
+  for (int j = 0; j < n; ++j)
+    if (cluster_of_particle[j] >= 0) {
+      s.dof_of_particle[j] = s.nodes + static_cast<int>(s.particle_of_candidate.size());
+      s.particle_of_candidate.push_back(j);
+      s.cluster_of_candidate.push_back(cluster_of_particle[j]);
+    }
+  return s;
+}
+
+}  // namespace enrich::solve

@@ -1,0 +1,45 @@
+// The discrete space span{N_i^h} ∪ span{N_j^ρ} restricted to the enriched
+// elements, as index sets fixed once in exact rationals, so that every
+// engine uses the same functions.
+//
+// Local enrichment. Each kept N_j^ρ is set to zero outside the enriched
+// elements. Since N_j^ρ(x_k) = 0 at every FE node (Remark 2.4), the cut at
+// an element end is where N_j^ρ vanishes anyway, so the restricted function
+// is still continuous and lies in H¹: a conforming Galerkin space. α(x), and
+// hence M(x)⁻¹, is needed only where the function is kept: M must be regular
+// on the enriched elements only (require_regular_gram_on, solve_spec.hpp).
+//
+// A particle j is a candidate when its support (x_j − ρ, x_j + ρ) meets the
+// interior of an enriched element; otherwise its restriction is zero. DOFs:
+// FE nodes 0..nodes−1 first, then the candidates in particle order.
+#pragma once
+
+#include "scene.hpp"
+
+#include <vector>
+
+namespace enrich::solve {
+
+struct EnrichedSpace {
+  int elements = 0, order = 1, nodes = 0;
+  std::vector<char> enriched;           ///< per element
+  std::vector<int> first, last;         ///< per element: particles [first, last) touching it (enriched only)
+  std::vector<int> dof_of_particle;     ///< −1 for particles that are not candidates
+  std::vector<int> particle_of_candidate;
+  std::vector<int> cluster_of_candidate;
+  int clusters = 0;
+
+  int candidates() const { return static_cast<int>(particle_of_candidate.size()); }
+  int dofs() const { return nodes + candidates(); }
+  int enriched_count() const;
+  /// The structural kernel (see nullity.hpp): the last p + 1 candidates of
+  /// every cluster, as DOF indices.
+  std::vector<int> structural_drop() const;
+};
+
+/// Index sets of the scene's space. Two exact forward sweeps, O(N + n).
+/// A cluster is a maximal set of enriched elements connected through shared
+/// elements ends or shared candidate particles.
+EnrichedSpace build_space(const SceneSpec& scene, const std::vector<char>& enriched);
+
+}  // namespace enrich::solve

@@ -1,0 +1,56 @@
+// The exact nullity of the enriched family and a verified set of dropped
+// particle functions.
+//
+// Where the dependence comes from. With P = (1, x, ..., x^m), (2.6) reads
+// x^r = Σ_i x_i^r N_i^h(x) + Σ_j x_j^r N_j^ρ(x) for r ≤ m. For r ≤ p the FE
+// part alone already reproduces x^r, hence
+//     Σ_j x_j^r N_j^ρ(x) = 0   for every x and r = 0..p:
+// p + 1 independent (Vandermonde) vectors in the kernel of the particle
+// family, on each cluster of enriched elements (enriched_space.hpp). The FE
+// functions take no part: N_j^ρ vanishes at the FE nodes (Remark 2.4), so a
+// combination that vanishes has zero FE coefficients. So
+//     nullity ≥ structural = (p + 1) · clusters,
+// and dropping the last p + 1 candidates of each cluster removes exactly
+// that kernel (its restriction to any p + 1 particles is an invertible
+// Vandermonde matrix).
+//
+// Exact rank. On one integration cell every N_j^ρ is q_j(x)/det M(x) with
+// deg q_j ≤ D = m(2m + w) + 2m + p + w (w the window's degree: φ(z_j) of
+// degree w, M entries of degree 2m + w, adj M of degree m(2m + w), T of
+// degree m + p). A combination that vanishes at D + 1 points of the cell
+// therefore vanishes on the cell. The rank of the family is thus the exact
+// rank of the matrix of values at D + 1 points per cell; fewer points give a
+// lower bound, and a lower bound equal to candidates − structural already
+// proves the nullity (the upper bound is the kernel above). The rank is found
+// by exact elimination on rows ordered by x, keeping each pivot row under its
+// leading column: rows are banded, so the work is O(rows · band²). The
+// non-pivot columns are the greedy left-to-right dependent set: the dropped
+// functions, each in the span of those before it.
+#pragma once
+
+#include "scene.hpp"
+#include "solve/enriched_space.hpp"
+
+#include <vector>
+
+namespace enrich::solve {
+
+struct NullityResult {
+  int candidates = 0;
+  int structural = 0;          ///< (p + 1) · clusters
+  int rank = 0;                ///< exact rank of the particle family
+  int nullity = 0;             ///< candidates − rank
+  int points_per_cell = 0;     ///< sample points used in the certifying pass
+  bool certified = false;      ///< by the degree bound or by meeting the structural bound
+  std::vector<int> dropped;    ///< DOF indices of the non-pivot columns
+  bool matches_structural_drop = false;
+  int kernel_residual_nonzero = 0;  ///< sampled Σ_j x_j^r N_j^ρ ≠ 0 (must be 0)
+};
+
+/// Degree bound D of the numerators on one cell.
+int numerator_degree(const SceneSpec& scene);
+
+/// Exact rank of the candidate particle functions of `space`.
+NullityResult exact_nullity(const SceneSpec& scene, const EnrichedSpace& space);
+
+}  // namespace enrich::solve

@@ -1,0 +1,131 @@
+#include "solve/solve_output.hpp"
+
+#include "report.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace enrich::solve {
+
+using nlohmann::json;
+
+namespace {
+std::string num(const json& j, int precision = 3, bool fixed = false) {
+  if (j.is_null()) return "-";
+  if (j.is_number_integer()) return std::to_string(j.get<long>());
+  std::ostringstream os;
+  if (fixed) os << std::fixed;
+  else os << std::scientific;
+  os << std::setprecision(precision) << j.get<double>();
+  return os.str();
+}
+json at(const json& j, const std::string& key) { return j.contains(key) ? j[key] : json(); }
+}  // namespace
+
+void print_solve_table(std::ostream& os, const json& r) {
+  os << r["scene"].get<std::string>() << ": " << r["problem"]["solution"].get<std::string>() << ", p = " << r["p"]
+     << ", m = " << r["m"] << ", enriched " << r["enriched"].get<std::string>() << ", engine "
+     << r["engine"].get<std::string>() << ", " << r["quadrature"] << " Gauss points per cell\n";
+  os << std::left << std::setw(4) << "lvl" << std::setw(9) << "elems" << std::setw(16) << "dofs fe+part"
+     << std::setw(12) << "null ex/qr" << std::setw(10) << "nnz" << std::setw(11) << "L2 error" << std::setw(7)
+     << "order" << std::setw(11) << "H1 error" << std::setw(7) << "order" << std::setw(10) << "cond/FE"
+     << std::setw(26) << "asm/fact/solve s" << "MiB\n";
+  for (const auto& L : r["levels"]) {
+    const auto& n = L["nullity"];
+    std::string cond = "-";
+    if (L.contains("cond1_estimate"))
+      cond = num(json(L["cond1_estimate"].get<double>() / L["cond1_estimate_fe"].get<double>()), 1);
+    os << std::left << std::setw(4) << L["level"].get<int>() << std::setw(9) << L["elements"].get<long>()
+       << std::setw(16) << (std::to_string(L["dofs_fe"].get<long>()) + "+" + std::to_string(L["dofs_particle"].get<long>()))
+       << std::setw(12) << (num(at(n, "exact")) + "/" + num(at(n, "spqr_double"))) << std::setw(10)
+       << L["nnz"].get<long>() << std::setw(11) << num(L["error_l2"], 2) << std::setw(7)
+       << num(at(L, "order_l2"), 2, true) << std::setw(11) << num(L["error_h1"], 2) << std::setw(7)
+       << num(at(L, "order_h1"), 2, true) << std::setw(10) << cond << std::setw(26)
+       << (num(L["seconds"]["assembly"], 2, true) + "/" + num(L["seconds"]["factorisation"], 2, true) + "/" +
+           num(L["seconds"]["solve"], 2, true))
+       << num(L["peak_rss_mib"], 0, true) << "\n";
+    if (L.contains("twin"))
+      os << "    twin " << L["twin"]["engine"].get<std::string>() << ": L2 error " << num(L["twin"]["error_l2"], 3)
+         << ", |u_double − u_twin|: L2 " << num(L["twin"]["difference_l2"], 2) << ", coefficients max "
+         << num(L["twin"]["coefficient_difference_max"], 2) << "\n";
+    if (L.contains("fe_equal_dofs"))
+      os << "    FE alone, " << L["fe_equal_dofs"]["dofs"] << " dofs: L2 error "
+         << num(L["fe_equal_dofs"]["error_l2"], 3) << ", H1 error " << num(L["fe_equal_dofs"]["error_h1"], 3) << "\n";
+  }
+  if (r.contains("checks"))
+    for (const auto& [name, c] : r["checks"].items())
+      os << "check " << name << ": expected " << c["expected"] << ", observed " << num(c["observed"], 2, true)
+         << (c["holds"].get<bool>() ? "  holds" : "  FAILS") << "\n";
+}
+
+std::string solve_csv(const json& r) {
+  std::ostringstream os;
+  os << "level,elements,h,rho,dofs,dofs_fe,dofs_particle,dropped,nullity,nullity_spqr_double,nnz,error_l2,order_l2,"
+        "error_h1,order_h1,cond1,cond1_fe,seconds_assembly,seconds_factorisation,seconds_solve,seconds_total,"
+        "peak_rss_mib,twin_difference_l2,fe_equal_dofs_error_l2\n";
+  os << std::setprecision(17);
+  auto v = [&](const json& j) {
+    if (j.is_null()) return std::string();
+    std::ostringstream s;
+    s << std::setprecision(17) << j;
+    return s.str();
+  };
+  for (const auto& L : r["levels"])
+    os << L["level"] << "," << L["elements"] << "," << v(L["h"]) << "," << v(L["rho"]) << "," << L["dofs"] << ","
+       << L["dofs_fe"] << "," << L["dofs_particle"] << "," << L["dropped"] << "," << L["nullity"]["value"] << ","
+       << v(at(L["nullity"], "spqr_double")) << "," << L["nnz"] << "," << v(L["error_l2"]) << ","
+       << v(at(L, "order_l2")) << "," << v(L["error_h1"]) << "," << v(at(L, "order_h1")) << ","
+       << v(at(L, "cond1_estimate")) << "," << v(at(L, "cond1_estimate_fe")) << "," << v(L["seconds"]["assembly"])
+       << "," << v(L["seconds"]["factorisation"]) << "," << v(L["seconds"]["solve"]) << ","
+       << v(L["seconds"]["total"]) << "," << v(L["peak_rss_mib"]) << ","
+       << (L.contains("twin") ? v(L["twin"]["difference_l2"]) : "") << ","
+       << (L.contains("fe_equal_dofs") ? v(L["fe_equal_dofs"]["error_l2"]) : "") << "\n";
+  return os.str();
+}
+
+std::string write_solve_plot(const std::string& dir, const json& r) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw WriteFailed("cannot create the plot directory " + dir + ": " + ec.message());
+  std::ostringstream dat;
+  dat << std::setprecision(17) << "# dofs h error_l2 error_h1 fe_equal_dofs fe_error_l2\n";
+  for (const auto& L : r["levels"]) {
+    dat << L["dofs"] << " " << L["h"] << " " << L["error_l2"] << " " << L["error_h1"];
+    if (L.contains("fe_equal_dofs")) dat << " " << L["fe_equal_dofs"]["dofs"] << " " << L["fe_equal_dofs"]["error_l2"];
+    dat << "\n";
+  }
+  const bool fe = !r["levels"].empty() && r["levels"][0].contains("fe_equal_dofs");
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 800,600\nset output '" << dir << "/convergence.png'\n"
+     << "set logscale xy\nset xlabel 'DOFs'\nset ylabel 'error'\nset key bottom left\nset grid\n"
+     << "set title '" << r["scene"].get<std::string>() << " (p = " << r["p"] << ", m = " << r["m"] << ")'\n"
+     << "plot '" << dir << "/convergence.dat' using 1:3 with linespoints title 'L2, enriched', '' using 1:4 with "
+        "linespoints title 'H1 seminorm, enriched'"
+     << (fe ? ", '' using 5:6 with linespoints title 'L2, FE alone, equal DOFs'" : "") << "\n";
+  write_file_atomically(dir + "/convergence.dat", dat.str());
+  write_file_atomically(dir + "/convergence.gp", gp.str());
+  const std::string cmd = "gnuplot '" + dir + "/convergence.gp' 2>/dev/null";
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    return "gnuplot not found (apt-get install gnuplot-nox): wrote " + dir + "/convergence.{dat,gp}";
+  if (std::system(cmd.c_str()) != 0) return "gnuplot failed on " + dir + "/convergence.gp";
+  return "wrote " + dir + "/convergence.png";
+}
+
+bool check_expected_orders(json& r) {
+  bool all = true;
+  for (const std::string norm : {"l2", "h1"}) {
+    const std::string key = "expected_order_" + norm;
+    if (!r.contains(key) || r["levels"].size() < 2) continue;
+    const json& last = r["levels"].back();
+    const json observed = at(last, "order_" + norm);
+    const bool holds = !observed.is_null() && observed.get<double>() >= r[key].get<double>() - order_slack;
+    r["checks"]["order_" + norm] = {{"expected", r[key]}, {"observed", observed}, {"slack", order_slack}, {"holds", holds}};
+    all = all && holds;
+  }
+  return all;
+}
+
+}  // namespace enrich::solve

@@ -1,0 +1,24 @@
+// The solve report drawn from its JSON: a table for the terminal, CSV, and a
+// gnuplot convergence plot; and the expected-order checks.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <ostream>
+#include <string>
+
+namespace enrich::solve {
+
+void print_solve_table(std::ostream& os, const nlohmann::json& report);
+std::string solve_csv(const nlohmann::json& report);
+
+/// Writes DIR/convergence.dat, DIR/convergence.gp and, if gnuplot is on the
+/// PATH, DIR/convergence.png (errors against h, log–log). Returns a note.
+std::string write_solve_plot(const std::string& dir, const nlohmann::json& report);
+
+/// Adds report["checks"]: each expected order against the last observed
+/// order, holding when observed ≥ expected − order_slack. True if all hold.
+bool check_expected_orders(nlohmann::json& report);
+inline constexpr double order_slack = 0.2;  ///< asymptotic orders are approached, not met exactly
+
+}  // namespace enrich::solve

@@ -1,0 +1,213 @@
+#include "solve/solve_run.hpp"
+
+#include "engine_dispatch.hpp"
+#include "solve/galerkin.hpp"
+#include "solve/nullity.hpp"
+
+#include <sys/resource.h>
+
+#include <cmath>
+#include <iostream>
+
+namespace enrich::solve {
+
+using nlohmann::json;
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: KiB
+}
+
+std::optional<double> observed_order(double e_prev, double e, double h_prev, double h) {
+  if (!(e_prev > 0) || !(e > 0) || !(h_prev > h)) return std::nullopt;
+  return std::log(e_prev / e) / std::log(h_prev / h);
+}
+
+namespace {
+
+template <class S>
+Vector<double> to_double_vector(const Vector<S>& v) {
+  Vector<double> out(v.size());
+  for (Eigen::Index i = 0; i < v.size(); ++i) out(i) = to_double(v(i));
+  return out;
+}
+
+template <class S>
+double root(const S& square) {
+  return std::sqrt(to_double(square));
+}
+
+Rational h_max(const SceneSpec& s) {
+  Rational h = 0;
+  for (std::size_t i = 0; i + 1 < s.vertices.size(); ++i) h = std::max(h, Rational(s.vertices[i + 1] - s.vertices[i]));
+  return h;
+}
+
+// Uniform FE-only scene on [a, b] whose space has about `dofs` functions.
+SceneSpec fe_scene_with_dofs(const SceneSpec& like, long dofs) {
+  SceneSpec s = like;
+  const long N = std::max(1L, std::lround(static_cast<double>(dofs - 1) / like.order));
+  s.vertices.clear();
+  for (long e = 0; e <= N; ++e) s.vertices.push_back(like.a() + (like.b() - like.a()) * Rational(e, N));
+  return s;
+}
+
+json engine_solution(const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
+                     const std::vector<int>& dropped, const EngineSpec& engine, Vector<double>& coeff) {
+  return with_engine(engine, [&](auto tag) {
+    using S = typename decltype(tag)::type;
+    const auto r = galerkin_solve<S>(spec, level, space, dropped);
+    coeff = to_double_vector(r.coeff);
+    return json{{"engine", engine.name()},
+                {"solver", r.info.solver},
+                {"nnz", r.nnz},
+                {"error_l2", root(r.error.l2_sq)},
+                {"error_h1", root(r.error.h1_sq)},
+                {"error_l2_squared", ScalarTraits<S>::to_json(r.error.l2_sq)},
+                {"seconds",
+                 {{"assembly", r.assembly_seconds},
+                  {"factorisation", r.info.factor_seconds},
+                  {"solve", r.info.solve_seconds},
+                  {"errors", r.error_seconds}}}};
+  });
+}
+
+}  // namespace
+
+json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
+  check_engine_allowed(spec.scene, opt.engine);
+  if (opt.engine.exact() && !spec.target.is_rational())
+    throw BadInput("--engine", "exact", "the exact engine needs a polynomial solution (" + spec.target.name() + " is not rational)");
+  const int levels = opt.levels.value_or(spec.levels);
+  json report{{"scene", spec.scene.path},
+              {"engine", opt.engine.name()},
+              {"problem",
+               {{"kappa", rational_string(spec.kappa)},
+                {"c", rational_string(spec.c)},
+                {"solution", spec.target.name()},
+                {"left", spec.left == Boundary::dirichlet ? "dirichlet" : "neumann"},
+                {"right", spec.right == Boundary::dirichlet ? "dirichlet" : "neumann"}}},
+              {"p", spec.scene.order},
+              {"m", spec.scene.m},
+              {"window", spec.scene.window.name()},
+              {"quadrature", spec.quadrature},
+              {"error_quadrature", spec.error_quadrature},
+              {"enriched", spec.enriched == SolveSpec::Enriched::all ? "all"
+                           : spec.enriched == SolveSpec::Enriched::none ? "none" : "intervals"},
+              {"levels", json::array()}};
+  if (spec.expected_order_l2) report["expected_order_l2"] = *spec.expected_order_l2;
+  if (spec.expected_order_h1) report["expected_order_h1"] = *spec.expected_order_h1;
+  json* prev = nullptr;
+  for (int l = 0; l < levels; ++l) {
+    const auto t_level = std::chrono::steady_clock::now();
+    const SceneSpec level = refine(spec.scene, l);
+    const auto enriched = enriched_elements(spec, level);
+    if (l > 0) require_regular_gram_on(level, enriched, spec.scene.path + " (level " + std::to_string(l) + ")");
+    const EnrichedSpace space = build_space(level, enriched);
+    if (opt.verbose)
+      std::cerr << "level " << l << ": " << space.elements << " elements, " << space.candidates()
+                << " particle functions\n";
+
+    // Linear dependence: exact when affordable, else the structural kernel.
+    json nullity;
+    std::vector<int> dropped;
+    auto t0 = std::chrono::steady_clock::now();
+    const int structural = (space.order + 1) * space.clusters;
+    if (space.candidates() > 0 && space.candidates() <= spec.exact_rank_max_particles) {
+      const NullityResult nr = exact_nullity(level, space);
+      dropped = nr.dropped;
+      nullity = {{"value", nr.nullity}, {"method", "exact"}, {"exact", nr.nullity}, {"certified", nr.certified},
+                 {"points_per_cell", nr.points_per_cell}, {"matches_structural_drop", nr.matches_structural_drop},
+                 {"kernel_identity_failures", nr.kernel_residual_nonzero}};
+    } else {
+      dropped = space.structural_drop();
+      nullity = {{"value", structural}, {"method", "structural"}, {"exact", nullptr}};
+    }
+    nullity["structural"] = structural;
+    nullity["clusters"] = space.clusters;
+    nullity["dropped"] = dropped;
+    nullity["seconds"] = seconds_since(t0);
+
+    // The primary solve.
+    Vector<double> coeff;
+    json primary = engine_solution(spec, level, space, dropped, opt.engine, coeff);
+    json L{{"level", l},
+           {"elements", space.elements},
+           {"enriched_elements", space.enriched_count()},
+           {"h", to_double(h_max(level))},
+           {"rho", to_double(level.rho)},
+           {"dofs", space.dofs() - static_cast<long>(dropped.size())},
+           {"dofs_fe", space.nodes},
+           {"dofs_particle", space.candidates() - static_cast<long>(dropped.size())},
+           {"particle_candidates", space.candidates()},
+           {"dropped", dropped.size()},
+           {"nullity", nullity},
+           {"nnz", primary["nnz"]},
+           {"solver", primary["solver"]},
+           {"error_l2", primary["error_l2"]},
+           {"error_h1", primary["error_h1"]},
+           {"seconds", primary["seconds"]}};
+    L["seconds"]["nullity"] = nullity["seconds"];
+
+    // double diagnostics: SuiteSparseQR's rank before dropping, condition estimates.
+    if (space.dofs() <= spec.spqr_max_dofs) {
+      t0 = std::chrono::steady_clock::now();
+      const Problem<double> pb = instantiate<double>(level);
+      const auto full = constrained_system(spec, pb, space, {});
+      double tol = 0;
+      const long rank_full = spqr_rank(full.A, tol);
+      const auto kept = constrained_system(spec, pb, space, dropped);
+      double tol_kept = 0;
+      const long rank_kept = spqr_rank(kept.A, tol_kept);
+      L["nullity"]["spqr_double"] = full.A.rows() - rank_full;
+      L["nullity"]["spqr_double_after_drop"] = kept.A.rows() - rank_kept;
+      L["nullity"]["spqr_tolerance"] = tol;
+      L["seconds"]["spqr"] = seconds_since(t0);
+      t0 = std::chrono::steady_clock::now();
+      const EnrichedSpace fe_space = build_space(level, std::vector<char>(space.elements, 0));
+      const auto fe = constrained_system(spec, pb, fe_space, {});
+      L["cond1_estimate"] = cond1_estimate(kept.A);
+      L["cond1_estimate_fe"] = cond1_estimate(fe.A);
+      L["seconds"]["condition"] = seconds_since(t0);
+    }
+
+    // The twin: the same discrete problem in more precision.
+    if (spec.twin && L["dofs"].get<long>() <= spec.twin_max_dofs) {
+      Vector<double> twin_coeff;
+      json twin = engine_solution(spec, level, space, dropped, *spec.twin, twin_coeff);
+      const Vector<double> diff = coeff - twin_coeff;
+      const Problem<double> pb = instantiate<double>(level);
+      const auto dn = error_norms<double>(pb, space, diff, nullptr, spec.error_quadrature);
+      twin["coefficient_difference_max"] = diff.cwiseAbs().maxCoeff();
+      twin["difference_l2"] = std::sqrt(dn.l2_sq);
+      twin["difference_h1"] = std::sqrt(dn.h1_sq);
+      L["twin"] = twin;
+    }
+
+    // FE alone with the same number of DOFs.
+    if (spec.compare_fe) {
+      const SceneSpec fe_level = fe_scene_with_dofs(level, L["dofs"].get<long>());
+      const EnrichedSpace fe_space = build_space(fe_level, std::vector<char>(fe_level.vertices.size() - 1, 0));
+      const auto r = galerkin_solve<double>(spec, fe_level, fe_space, {});
+      L["fe_equal_dofs"] = {{"elements", fe_space.elements}, {"dofs", fe_space.nodes},
+                            {"error_l2", std::sqrt(r.error.l2_sq)}, {"error_h1", std::sqrt(r.error.h1_sq)}};
+    }
+
+    if (prev) {
+      const double hp = (*prev)["h"], h = L["h"];
+      if (auto o = observed_order((*prev)["error_l2"], L["error_l2"], hp, h)) L["order_l2"] = *o;
+      if (auto o = observed_order((*prev)["error_h1"], L["error_h1"], hp, h)) L["order_h1"] = *o;
+    }
+    L["seconds"]["total"] = seconds_since(t_level);
+    L["peak_rss_mib"] = peak_rss_mib();
+    if (opt.verbose)
+      std::cerr << "level " << l << ": dofs " << L["dofs"] << ", L2 error " << L["error_l2"] << ", "
+                << L["seconds"]["total"].get<double>() << " s\n";
+    report["levels"].push_back(L);
+    prev = &report["levels"].back();
+  }
+  return report;
+}
+
+}  // namespace enrich::solve

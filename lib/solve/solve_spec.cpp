@@ -1,0 +1,281 @@
+#include "solve/solve_spec.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace enrich::solve {
+
+namespace {
+
+// Typed fields of [problem] and [solve], naming "table.key" in errors. Floats
+// are read from their literal text, as in the shared reader, so 0.1 is 1/10.
+class TableReader {
+ public:
+  TableReader(const toml::table& root, const std::string& text, std::string origin)
+      : root_(root), origin_(std::move(origin)) {
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines_.push_back(line);
+  }
+  [[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& why) const {
+    throw BadInput(origin_ + ": " + field, value, why);
+  }
+  void allow(const std::string& table, const std::set<std::string>& keys) const {
+    const auto* node = root_.get(table);
+    if (!node) return;
+    const auto* t = node->as_table();
+    if (!t) fail(table, literal(*node), "must be a table [" + table + "]");
+    for (const auto& [key, value] : *t)
+      if (!keys.count(std::string(key.str())))
+        fail(table + "." + std::string(key.str()), literal(value), "unknown field");
+  }
+  const toml::node* find(const std::string& table, const std::string& key) const {
+    const auto* t = root_[table].as_table();
+    return t ? t->get(key) : nullptr;
+  }
+  std::string literal(const toml::node& n) const {
+    if (n.is_string()) return "\"" + std::string(*n.value<std::string_view>()) + "\"";
+    const auto& src = n.source();
+    if (src.begin.line == src.end.line && src.begin.line >= 1 && src.begin.line <= lines_.size()) {
+      const std::string& line = lines_[src.begin.line - 1];
+      const std::size_t from = src.begin.column - 1, to = src.end.column - 1;
+      if (from < to && to <= line.size()) return line.substr(from, to - from);
+    }
+    std::ostringstream os;
+    os << "(" << n.type() << ")";
+    return os.str();
+  }
+  Rational number(const toml::node& n, const std::string& field) const {
+    std::string text;
+    if (n.is_string()) text = std::string(*n.value<std::string_view>());
+    else if (n.is_integer() || n.is_floating_point()) text = literal(n);
+    else fail(field, literal(n), "must be a number or a string such as \"1/3\"");
+    text.erase(std::remove(text.begin(), text.end(), '_'), text.end());
+    auto q = parse_rational(text);
+    if (!q) fail(field, literal(n), "not an exact number (write n, n/d or a decimal d.ddd[e±x])");
+    return *q;
+  }
+  std::optional<Rational> number(const std::string& table, const std::string& key) const {
+    const auto* n = find(table, key);
+    if (!n) return std::nullopt;
+    return number(*n, table + "." + key);
+  }
+  std::optional<long> integer(const std::string& table, const std::string& key, long lo, long hi) const {
+    const auto* n = find(table, key);
+    if (!n) return std::nullopt;
+    const auto v = n->value<int64_t>();
+    if (!n->is_integer() || !v) fail(table + "." + key, literal(*n), "must be an integer");
+    if (*v < lo || *v > hi)
+      fail(table + "." + key, literal(*n), "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+    return static_cast<long>(*v);
+  }
+  std::optional<std::string> string(const std::string& table, const std::string& key) const {
+    const auto* n = find(table, key);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) fail(table + "." + key, literal(*n), "must be a string");
+    return std::string(*n->value<std::string_view>());
+  }
+  std::optional<bool> boolean(const std::string& table, const std::string& key) const {
+    const auto* n = find(table, key);
+    if (!n) return std::nullopt;
+    if (!n->is_boolean()) fail(table + "." + key, literal(*n), "must be true or false");
+    return *n->value<bool>();
+  }
+
+ private:
+  const toml::table& root_;
+  std::vector<std::string> lines_;
+  std::string origin_;
+};
+
+Boundary boundary(const TableReader& in, const std::string& key) {
+  const auto v = in.string("problem", key);
+  if (!v || *v == "dirichlet") return Boundary::dirichlet;
+  if (*v == "neumann") return Boundary::neumann;
+  in.fail("problem." + key, "\"" + *v + "\"", "must be \"dirichlet\" or \"neumann\"");
+}
+
+}  // namespace
+
+SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) {
+  SolveSpec s;
+  s.scene = parse_scene(text, origin, SceneOptions{{"problem", "solve"}, false});
+  toml::table root = toml::parse(text, std::string_view(origin));  // parse_scene accepted it
+  TableReader in(root, text, origin);
+  in.allow("problem", {"kappa", "c", "solution", "coefficients", "wave_number", "rate", "steepness",
+                       "centre", "left", "right"});
+  in.allow("solve", {"quadrature", "error_quadrature", "enriched", "enriched_intervals", "levels", "twin",
+                     "twin_max_dofs", "exact_rank_max_particles", "spqr_max_dofs", "compare_fe",
+                     "expected_order_l2", "expected_order_h1"});
+  if (!root.get("problem")) in.fail("problem", "(missing)", "a solve scene needs a [problem] table");
+
+  // [problem]
+  if (auto k = in.number("problem", "kappa")) s.kappa = *k;
+  if (!(s.kappa > 0)) in.fail("problem.kappa", rational_string(s.kappa), "κ must be > 0");
+  if (auto c = in.number("problem", "c")) s.c = *c;
+  if (s.c < 0) in.fail("problem.c", rational_string(s.c), "c must be ≥ 0");
+  const std::string sol = in.string("problem", "solution").value_or("");
+  if (sol == "polynomial") s.target.kind = TargetKind::polynomial;
+  else if (sol == "sin") s.target.kind = TargetKind::sin;
+  else if (sol == "exp") s.target.kind = TargetKind::exp;
+  else if (sol == "atan-layer") s.target.kind = TargetKind::atan_layer;
+  else in.fail("problem.solution", "\"" + sol + "\"", "must be polynomial, sin, exp or atan-layer");
+  if (const auto* n = in.find("problem", "coefficients")) {
+    if (s.target.kind != TargetKind::polynomial)
+      in.fail("problem.coefficients", in.literal(*n), "only for solution = \"polynomial\"");
+    const auto* arr = n->as_array();
+    if (!arr || arr->empty()) in.fail("problem.coefficients", in.literal(*n), "must be a non-empty array of numbers");
+    for (std::size_t i = 0; i < arr->size(); ++i)
+      s.target.coefficients.push_back(in.number((*arr)[i], "problem.coefficients[" + std::to_string(i) + "]"));
+  } else if (s.target.kind == TargetKind::polynomial) {
+    in.fail("problem.coefficients", "(missing)", "a polynomial solution needs its coefficients c_0, c_1, ...");
+  }
+  if (auto v = in.number("problem", "wave_number")) s.target.k = *v;
+  if (auto v = in.number("problem", "rate")) s.target.lambda = *v;
+  if (auto v = in.number("problem", "steepness")) s.target.steepness = *v;
+  if (auto v = in.number("problem", "centre")) s.target.centre = *v;
+  s.left = boundary(in, "left");
+  s.right = boundary(in, "right");
+  if (s.left == Boundary::neumann && s.right == Boundary::neumann && s.c == 0)
+    in.fail("problem", "(neumann at both ends, c = 0)",
+            "u is then fixed only up to a constant: make one end Dirichlet or c > 0");
+
+  // [solve]
+  s.quadrature = static_cast<int>(in.integer("solve", "quadrature", 1, SolveLimits::max_quadrature).value_or(4));
+  s.error_quadrature = static_cast<int>(
+      in.integer("solve", "error_quadrature", 1, SolveLimits::max_quadrature).value_or(s.quadrature + 4));
+  s.levels = static_cast<int>(in.integer("solve", "levels", 1, SolveLimits::max_levels).value_or(1));
+  const bool has_intervals = in.find("solve", "enriched_intervals") != nullptr;
+  const std::string enriched = in.string("solve", "enriched").value_or(has_intervals ? "intervals" : "all");
+  if (enriched == "all") s.enriched = SolveSpec::Enriched::all;
+  else if (enriched == "none") s.enriched = SolveSpec::Enriched::none;
+  else if (enriched == "intervals") s.enriched = SolveSpec::Enriched::intervals;
+  else in.fail("solve.enriched", "\"" + enriched + "\"", "must be \"all\", \"none\" or \"intervals\"");
+  if ((s.enriched == SolveSpec::Enriched::intervals) != has_intervals)
+    in.fail("solve.enriched_intervals", has_intervals ? "(given)" : "(missing)",
+            "give enriched_intervals exactly when enriched = \"intervals\"");
+  if (has_intervals) {
+    const auto* arr = in.find("solve", "enriched_intervals")->as_array();
+    if (!arr || arr->empty())
+      in.fail("solve.enriched_intervals", in.literal(*in.find("solve", "enriched_intervals")), "must be [[lo, hi], ...]");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const std::string f = "solve.enriched_intervals[" + std::to_string(i) + "]";
+      const auto* pair = (*arr)[i].as_array();
+      if (!pair || pair->size() != 2) in.fail(f, in.literal((*arr)[i]), "must be [lo, hi]");
+      Rational lo = in.number((*pair)[0], f + "[0]"), hi = in.number((*pair)[1], f + "[1]");
+      if (!(lo < hi)) in.fail(f, rational_string(lo) + ".." + rational_string(hi), "needs lo < hi");
+      s.intervals.emplace_back(lo, hi);
+    }
+  }
+  if (auto t = in.string("solve", "twin"); t && *t != "none") {
+    auto e = EngineSpec::parse(*t);
+    if (!e) in.fail("solve.twin", "\"" + *t + "\"", "unknown engine (exact, mpfr:BITS, long-double, none)");
+    s.twin = *e;
+  }
+  s.twin_max_dofs = in.integer("solve", "twin_max_dofs", 0, 10'000'000).value_or(s.twin_max_dofs);
+  s.exact_rank_max_particles =
+      in.integer("solve", "exact_rank_max_particles", 0, 100'000).value_or(s.exact_rank_max_particles);
+  s.spqr_max_dofs = in.integer("solve", "spqr_max_dofs", 0, 100'000'000).value_or(s.spqr_max_dofs);
+  s.compare_fe = in.boolean("solve", "compare_fe").value_or(false);
+  if (auto r = in.number("solve", "expected_order_l2")) s.expected_order_l2 = to_double(*r);
+  if (auto r = in.number("solve", "expected_order_h1")) s.expected_order_h1 = to_double(*r);
+
+  // The H¹ Galerkin method needs N_j^ρ′: φ ∈ C¹ and k = 1 ≤ p.
+  check_derivative_order(s.scene, 1, origin + ": particles.window (the solve needs first derivatives)");
+  if (s.twin) check_engine_allowed(s.scene, *s.twin);
+  if (s.twin && s.twin->exact() && !s.target.is_rational())
+    in.fail("solve.twin", "\"exact\"", "the exact engine needs a polynomial solution (" + s.target.name() + " is not rational)");
+  require_regular_gram_on(s.scene, enriched_elements(s, s.scene), origin);
+  return s;
+}
+
+SolveSpec read_solve_scene(const std::string& path) {
+  return parse_solve_scene(read_scene_text(path), path);
+}
+
+SceneSpec refine(const SceneSpec& scene, int level) {
+  SceneSpec out = scene;
+  for (int l = 0; l < level; ++l) {
+    auto bisect = [](const std::vector<Rational>& v) {
+      std::vector<Rational> w;
+      w.reserve(2 * v.size());
+      for (std::size_t i = 0; i + 1 < v.size(); ++i) {
+        w.push_back(v[i]);
+        w.push_back((v[i] + v[i + 1]) / 2);
+      }
+      w.push_back(v.back());
+      return w;
+    };
+    out.vertices = bisect(out.vertices);
+    out.particles = bisect(out.particles);
+    out.rho /= 2;
+  }
+  if (static_cast<long>(out.vertices.size()) - 1 > SceneLimits::max_elements ||
+      static_cast<long>(out.particles.size()) > SceneLimits::max_particles)
+    throw BadInput(scene.path + ": level", std::to_string(level),
+                   "refines beyond the limit of " + std::to_string(SceneLimits::max_elements) + " elements");
+  return out;
+}
+
+std::vector<char> enriched_elements(const SolveSpec& spec, const SceneSpec& scene) {
+  const std::size_t N = scene.vertices.size() - 1;
+  std::vector<char> out(N, spec.enriched == SolveSpec::Enriched::all ? 1 : 0);
+  if (spec.enriched != SolveSpec::Enriched::intervals) return out;
+  for (const auto& [lo, hi] : spec.intervals) {
+    auto first = std::lower_bound(scene.vertices.begin(), scene.vertices.end(), lo);
+    for (auto it = first; it + 1 < scene.vertices.end() && *(it + 1) <= hi; ++it)
+      out[static_cast<std::size_t>(it - scene.vertices.begin())] = 1;
+  }
+  return out;
+}
+
+// M(x) is regular iff more than m particles have |x − x_j| < ρ (Remark 2.3;
+// 1D patterns of distinct particles are never degenerate). The count changes
+// only at the events x_j − ρ (j enters, to the right) and x_j + ρ (j leaves,
+// at the point itself), both ascending in j: one exact merge sweep, O(n).
+// At an event point y the count is #{x_j − ρ < y} − #{x_j + ρ ≤ y}; on the
+// open gap after y it is #{x_j − ρ ≤ y} − #{x_j + ρ ≤ y}.
+void require_regular_gram_on(const SceneSpec& scene, const std::vector<char>& enriched,
+                             const std::string& where) {
+  const auto& xs = scene.particles;
+  const auto& v = scene.vertices;
+  const std::size_t n = xs.size();
+  std::size_t enter = 0, leave = 0, e = 0;  // e: element of the current point
+  // Does an enriched element contain the point lo (open = false) or meet the
+  // open gap (lo, hi) (open = true)? Points ascend, so e only moves forward.
+  auto touches = [&](const Rational& lo, const Rational& hi, bool open) {
+    while (e + 2 < v.size() && v[e + 1] < lo) ++e;
+    for (std::size_t k = e; k + 1 < v.size() && v[k] <= hi; ++k)
+      if (enriched[k] && (open ? (v[k] < hi && v[k + 1] > lo) : (v[k] <= lo && v[k + 1] >= lo)))
+        return true;
+    return false;
+  };
+  auto fail = [&](const Rational& x, long count) {
+    throw BadInput(where + ": particles", "(at x = " + rational_string(x) + ")",
+                   "M(x) is singular on an enriched element: " + std::to_string(count) +
+                       " particle(s) with |x − x_j| < ρ, m + 1 = " + std::to_string(scene.m + 1) +
+                       " needed (Remark 2.3 (i)); add particles, raise the dilation or enrich fewer elements");
+  };
+  Rational y = v.front();
+  while (true) {
+    // Counts at the point y and on the gap that follows it.
+    while (enter < n && xs[enter] - scene.rho < y) ++enter;
+    while (leave < n && xs[leave] + scene.rho <= y) ++leave;
+    const long at_point = static_cast<long>(enter) - static_cast<long>(leave);
+    std::size_t enter_gap = enter;
+    while (enter_gap < n && xs[enter_gap] - scene.rho == y) ++enter_gap;
+    const long on_gap = static_cast<long>(enter_gap) - static_cast<long>(leave);
+    Rational next = v.back();
+    if (enter_gap < n && xs[enter_gap] - scene.rho < next) next = xs[enter_gap] - scene.rho;
+    if (leave < n && xs[leave] + scene.rho < next) next = xs[leave] + scene.rho;
+    if (at_point < scene.m + 1 && touches(y, y, false)) fail(y, at_point);
+    if (y == v.back()) break;
+    if (on_gap < scene.m + 1 && touches(y, next, true)) fail((y + next) / 2, on_gap);
+    y = next;
+  }
+}
+
+}  // namespace enrich::solve

@@ -1,0 +1,67 @@
+// The solve's scene: the shared tables ([mesh], [particles], [enrichment])
+// read by parse_scene, plus two tables of its own, validated here:
+//
+//   [problem]  kappa = κ > 0, c = c ≥ 0, solution = "polynomial" | "sin" | "exp" | "atan-layer",
+//              coefficients = [...] (polynomial), wave_number = k (sin(kπx)), rate = λ (exp(λx)),
+//              steepness = s, centre = x₀ (atan(s(x − x₀))),
+//              left = "dirichlet" | "neumann", right = "dirichlet" | "neumann"
+//   [solve]    quadrature = points per cell, error_quadrature = points per cell for the errors,
+//              enriched = "all" | "none", enriched_intervals = [[lo, hi], ...] (elements inside),
+//              levels = L, twin = "mpfr:BITS" | "exact" | "none", twin_max_dofs = n,
+//              exact_rank_max_particles = n, spqr_max_dofs = n, compare_fe = true|false,
+//              expected_order_l2 = r, expected_order_h1 = r
+//
+// Why a reader of its own: the solve's tables mean nothing to `enrich run`,
+// so they stay out of SceneSpec; parse_scene only learned to skip tables that
+// another reader owns and, for local enrichment, to leave the regularity of
+// M(x) to the caller (SceneOptions), both backward compatible.
+#pragma once
+
+#include "engine_spec.hpp"
+#include "scene.hpp"
+#include "solve/target_function.hpp"
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace enrich::solve {
+
+enum class Boundary { dirichlet, neumann };
+
+struct SolveSpec {
+  SceneSpec scene;  ///< level 0
+  Rational kappa = 1, c = 0;
+  TargetSpec target;
+  Boundary left = Boundary::dirichlet, right = Boundary::dirichlet;
+  int quadrature = 4, error_quadrature = 8;
+  enum class Enriched { all, none, intervals } enriched = Enriched::all;
+  std::vector<std::pair<Rational, Rational>> intervals;
+  int levels = 1;
+  std::optional<EngineSpec> twin;
+  long twin_max_dofs = 600, exact_rank_max_particles = 300, spqr_max_dofs = 200'000;
+  bool compare_fe = false;
+  std::optional<double> expected_order_l2, expected_order_h1;
+};
+
+struct SolveLimits {
+  static constexpr int max_quadrature = 64, max_levels = 20;
+};
+
+SolveSpec read_solve_scene(const std::string& path);
+SolveSpec parse_solve_scene(const std::string& text, const std::string& origin);
+
+/// Level ℓ of the refinement: every element bisected ℓ times, a particle
+/// inserted between every two neighbours ℓ times and ρ halved ℓ times, so a
+/// uniform particle pattern is densified homothetically (Hypothesis 2.1).
+SceneSpec refine(const SceneSpec& scene, int level);
+
+/// Throws BadInput unless M(x) is regular on every enriched element of the
+/// scene (Remark 2.3 (i), exact): an exact sweep over the events x_j ± ρ.
+void require_regular_gram_on(const SceneSpec& scene, const std::vector<char>& enriched,
+                             const std::string& where);
+
+/// Which elements of `scene` are enriched (1) under the spec's choice.
+std::vector<char> enriched_elements(const SolveSpec& spec, const SceneSpec& scene);
+
+}  // namespace enrich::solve

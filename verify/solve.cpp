@@ -1,0 +1,46 @@
+// `enrich solve SCENE [--levels L] [--engine E] [--report FILE] [--plot DIR] [--csv FILE]`:
+// the enriched Galerkin solve of −(κu′)′ + cu = f on every refinement level;
+// a table on stdout, JSON / CSV / plot on request (written atomically).
+// Exit 0, or 1 when an expected order of the scene is not reached.
+#include "commands.hpp"
+#include "errors.hpp"
+#include "report.hpp"
+#include "solve/solve_output.hpp"
+#include "solve/solve_run.hpp"
+
+#include <iostream>
+#include <memory>
+
+namespace enrich::cli {
+
+Action add_solve(CLI::App& app) {
+  struct Options {
+    std::string scene, engine = "double", report, plot, csv;
+    int levels = 0;
+    bool quiet = false;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* sub = app.add_subcommand("solve", "enriched Galerkin solve of -(k u')' + c u = f with the scene's manufactured solution");
+  sub->add_option("scene", opt->scene, "solve scene (TOML with [problem] and [solve])")->required();
+  sub->add_option("--levels", opt->levels, "number of refinement levels (default: solve.levels)")->check(CLI::Range(1, 20));
+  sub->add_option("--engine", opt->engine, "double (default), long-double, exact, mpfr:BITS");
+  sub->add_option("--report", opt->report, "write the JSON report to FILE");
+  sub->add_option("--plot", opt->plot, "write convergence.{dat,gp,png} into DIR");
+  sub->add_option("--csv", opt->csv, "write one CSV row per level to FILE");
+  sub->add_flag("--quiet", opt->quiet, "no progress on stderr");
+  return [opt] {
+    const solve::SolveSpec spec = solve::read_solve_scene(opt->scene);
+    const auto engine = EngineSpec::parse(opt->engine);
+    if (!engine) throw BadInput("--engine", opt->engine, "unknown engine (double, long-double, exact, mpfr:BITS)");
+    solve::SolveRunOptions run{opt->levels > 0 ? std::optional<int>(opt->levels) : std::nullopt, *engine, !opt->quiet};
+    nlohmann::json report = solve::run_solve(spec, run);
+    const bool holds = solve::check_expected_orders(report);
+    solve::print_solve_table(std::cout, report);
+    if (!opt->report.empty()) write_file_atomically(opt->report, report.dump(2) + "\n");
+    if (!opt->csv.empty()) write_file_atomically(opt->csv, solve::solve_csv(report));
+    if (!opt->plot.empty()) std::cout << solve::write_solve_plot(opt->plot, report) << "\n";
+    return holds ? exit_ok : exit_check_failed;
+  };
+}
+
+}  // namespace enrich::cli
