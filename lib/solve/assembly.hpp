@@ -60,9 +60,15 @@ void for_each_quadrature_point(const Problem<S>& pb, const EnrichedSpace& space,
   }
 }
 
+/// Whether long runs report progress on stderr (`enrich solve --quiet` turns it off).
+inline bool& show_progress() {
+  static bool on = true;
+  return on;
+}
+
 /// Progress on stderr for long runs (more than 10⁵ elements): every 10 %.
 inline std::function<void(int)> progress(const std::string& what, int elements) {
-  if (elements < 100'000) return {};
+  if (elements < 100'000 || !show_progress()) return {};
   return [what, elements, next = elements / 10](int e) mutable {
     if (e + 1 >= next) {
       std::cerr << "  " << what << ": " << (100L * (e + 1)) / elements << " %\n";

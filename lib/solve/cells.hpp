@@ -18,6 +18,7 @@ template <class S>
 class CellSplitter {
  public:
   explicit CellSplitter(const Problem<S>& pb) : pb_(pb) {
+    radii_.push_back(S(0));  // x_j itself (see above)
     for (const auto& r : pb.window.breakpoints()) radii_.push_back(ScalarTraits<S>::from_rational(*parse_rational(r)) * pb.particles.rho());
   }
 
@@ -30,7 +31,7 @@ class CellSplitter {
     if (space.enriched[e])
       for (int j = space.first[e]; j < space.last[e]; ++j)
         for (const S& r : radii_)
-          for (const S y : {S(pb_.particles.position(j) - r), S(pb_.particles.position(j) + r)})
+          for (const S& y : {S(pb_.particles.position(j) - r), S(pb_.particles.position(j) + r)})
             if (y > lo && y < hi) points_.push_back(y);
     points_.push_back(hi);
     std::sort(points_.begin(), points_.end());

@@ -80,6 +80,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
   if (opt.engine.exact() && !spec.target.is_rational())
     throw BadInput("--engine", "exact", "the exact engine needs a polynomial solution (" + spec.target.name() + " is not rational)");
   const int levels = opt.levels.value_or(spec.levels);
+  show_progress() = opt.verbose;
   json report{{"scene", spec.scene.path},
               {"engine", opt.engine.name()},
               {"problem",
@@ -105,6 +106,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
     const auto enriched = enriched_elements(spec, level);
     if (l > 0) require_regular_gram_on(level, enriched, spec.scene.path + " (level " + std::to_string(l) + ")");
     const EnrichedSpace space = build_space(level, enriched);
+    const double setup_seconds = seconds_since(t_level);
     if (opt.verbose)
       std::cerr << "level " << l << ": " << space.elements << " elements, " << space.candidates()
                 << " particle functions\n";
@@ -149,6 +151,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
            {"error_h1", primary["error_h1"]},
            {"seconds", primary["seconds"]}};
     L["seconds"]["nullity"] = nullity["seconds"];
+    L["seconds"]["setup"] = setup_seconds;  // exact refinement, regularity sweep, index sets
 
     // double diagnostics: SuiteSparseQR's rank before dropping, condition estimates.
     if (space.dofs() <= spec.spqr_max_dofs) {
