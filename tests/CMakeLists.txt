@@ -1,9 +1,10 @@
 include(doctest)
 
-# One doctest executable per test file; every TEST_CASE becomes a ctest test.
+# enrich_test(name [libs...]): tests/name.cpp as one doctest executable,
+# linked with enrich_lib and the extra libraries; every TEST_CASE becomes a ctest test.
 function(enrich_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE enrich_lib doctest::doctest)
+  target_link_libraries(${name} PRIVATE enrich_lib doctest::doctest ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ENRICH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   doctest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
@@ -45,3 +46,7 @@ target_compile_definitions(test_converge PRIVATE DOCTEST_CONFIG_IMPLEMENT_WITH_M
 # Conditioning audit and the stiff catalogue (issue 3).
 enrich_test(test_audit)
 enrich_test(test_stiff_catalog)
+
+# Enriched Galerkin solve (issue 5).
+enrich_test(solve_shape_fast enrich_solve)
+enrich_test(solve_convergence enrich_solve)

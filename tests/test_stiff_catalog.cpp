@@ -19,7 +19,7 @@ std::string stiff(const std::string& name) { return std::string(ENRICH_SOURCE_DI
 audit::SceneAudit run_audit(const std::string& name, int samples = 4) {
   audit::AuditOptions opt;
   opt.samples = samples;
-  return audit::audit_scene(read_scene(stiff(name), SceneReadOptions{true}), opt);
+  return audit::audit_scene(read_scene(stiff(name), SceneOptions{.gram_everywhere = false}), opt);
 }
 
 double kappa(const audit::AuditSummary& s) { return to_double(*s.kappa_max); }
@@ -121,7 +121,7 @@ TEST_CASE("on_breakpoints: phi = 0 at x_j plus-minus rho - finite everywhere - h
 
 TEST_CASE("gaussian_derivatives: refused with one clear line") {
   try {
-    read_scene(stiff("gaussian_derivatives"), SceneReadOptions{true});
+    read_scene(stiff("gaussian_derivatives"), SceneOptions{.gram_everywhere = false});
     FAIL("accepted");
   } catch (const BadInput& e) {
     CHECK(std::string(e.what()).find("sample.derivatives") != std::string::npos);

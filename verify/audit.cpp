@@ -44,7 +44,7 @@ Action add_audit(CLI::App& app) {
     if (!basis) throw BadInput("--basis", opt->basis, "unknown basis (scaled, global, legendre)");
     options.basis = *basis;
     std::vector<SceneSpec> scenes;
-    for (const auto& path : opt->scenes) scenes.push_back(read_scene(path, SceneReadOptions{true}));
+    for (const auto& path : opt->scenes) scenes.push_back(read_scene(path, SceneOptions{.gram_everywhere = false}));
     std::vector<audit::SceneAudit> audits;
     bool goal = true;
     for (const auto& scene : scenes) {

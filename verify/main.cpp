@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   add(cli::add_converge_engines);
   add(cli::add_converge_cost);
   add(cli::add_audit);
+  add(cli::add_solve);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -63,7 +63,7 @@ struct SceneAudit {
 };
 
 /// Runs the audit (levels in the order given). The scene may have singular
-/// points (read it with SceneReadOptions{.allow_singular_gram = true}).
+/// points (read it with SceneOptions{.gram_everywhere = false}).
 SceneAudit audit_scene(const SceneSpec& scene, const AuditOptions& options);
 
 /// Headline figures of one basis.
