@@ -105,6 +105,11 @@ SceneReport run_scene(const SceneSpec& scene) {
   return report;
 }
 
+bool SceneReport::all_hold() const {
+  return std::none_of(results.begin(), results.end(),
+                      [](const auto& r) { return r.status == CheckStatus::fail; });
+}
+
 nlohmann::json SceneReport::to_json(const SceneSpec& spec) const {
   nlohmann::json engines = nlohmann::json::array();
   for (const auto& e : spec.engines) engines.push_back(e.name());

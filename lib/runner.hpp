@@ -14,6 +14,8 @@ struct SceneReport {
   std::string scene;
   std::vector<CheckResult> results;
   nlohmann::json to_json(const SceneSpec& spec) const;
+  /// No check failed (n/a counts as holding).
+  bool all_hold() const;
 };
 
 /// Runs every check the scene lists in every engine it lists. Only what the
