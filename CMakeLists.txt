@@ -41,6 +41,22 @@ enrich_require(CLI11_FOUND libcli11-dev "CLI11")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Reliability (issue 8): ENRICH_SANITIZE builds everything with
+# AddressSanitizer + UndefinedBehaviorSanitizer (any report aborts the test);
+# ENRICH_FUZZ (clang only) adds the libFuzzer targets of tests/fuzz/.
+option(ENRICH_SANITIZE "build with -fsanitize=address,undefined" OFF)
+option(ENRICH_FUZZ "build the libFuzzer targets (clang)" OFF)
+if(ENRICH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ENRICH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ENRICH_FUZZ needs clang (CXX=clang++; Debian packages clang, libclang-rt-14-dev)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(verify)
 
@@ -49,4 +65,7 @@ if(BUILD_TESTING)
   find_package(doctest QUIET)
   enrich_require(doctest_FOUND doctest-dev "doctest")
   add_subdirectory(tests)
+endif()
+if(ENRICH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -2,6 +2,8 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <iomanip>
@@ -20,8 +22,17 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   const char* data = content.data();
   std::size_t left = content.size();
   bool ok = true;
+  // Test hook (tests/test_reliability.cpp): ENRICH_TEST_PAUSE_MID_WRITE=MS
+  // pauses after half the bytes are written, so a test can SIGKILL the
+  // process in the middle of a write and check the old file is intact.
+  const char* pause_ms = std::getenv("ENRICH_TEST_PAUSE_MID_WRITE");
+  std::size_t pause_at = pause_ms ? content.size() / 2 : 0;
   while (left > 0 && ok) {
-    const ssize_t n = ::write(fd, data, left);
+    if (pause_ms && content.size() - left >= pause_at) {
+      ::usleep(static_cast<useconds_t>(std::atol(pause_ms)) * 1000);
+      pause_ms = nullptr;
+    }
+    const ssize_t n = ::write(fd, data, pause_ms ? std::min(left, pause_at - (content.size() - left)) : left);
     if (n < 0 && errno == EINTR) continue;
     ok = n > 0;
     if (ok) {

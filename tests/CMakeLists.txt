@@ -41,3 +41,9 @@ endforeach()
 # Convergence studies (issue 4).
 enrich_test(test_converge)
 target_compile_definitions(test_converge PRIVATE DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN)
+
+# Reliability (issue 8): fuzz corpus and findings replayed in every build,
+# the SIGKILL, determinism, golden --update and size-limit tests.
+enrich_test(test_fuzz_replay)
+target_sources(test_fuzz_replay PRIVATE fuzz/harness.cpp)
+enrich_test(test_reliability)

@@ -10,15 +10,27 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <memory>
 
 namespace enrich::cli {
 
+namespace {
+std::string read_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+}  // namespace
+
 Action add_golden(CLI::App& app) {
   struct Options {
     std::vector<std::string> scenes, goldens;
     std::string out = "data/golden", engine = "double", golden, theirs;
+    bool update = false;
   };
   auto opt = std::make_shared<Options>();
   auto* sub = app.add_subcommand("golden", "golden values: generate (exact), check an engine, compare another code's CSV");
@@ -26,6 +38,7 @@ Action add_golden(CLI::App& app) {
   auto* gen = sub->add_subcommand("generate", "evaluate scenes in the exact engine and write DIR/<scene>.json and .csv");
   gen->add_option("scenes", opt->scenes, "scene files (TOML)")->required();
   gen->add_option("--out", opt->out, "output directory (default data/golden)");
+  gen->add_flag("--update", opt->update, "overwrite golden files whose content differs (default: refuse, exit 2)");
   auto* chk = sub->add_subcommand("check", "recompute every golden value; exit 1 when one exceeds its allowance");
   chk->add_option("goldens", opt->goldens, "golden JSON files (default: data/golden/*.json)");
   chk->add_option("--engine", opt->engine, "double (default), long-double, exact, mpfr:BITS");
@@ -38,6 +51,17 @@ Action add_golden(CLI::App& app) {
       // Everything is computed before anything is written.
       std::vector<golden::GoldenFile> files;
       for (const auto& s : opt->scenes) files.push_back(golden::generate_golden(s, version));
+      // A committed golden file is the reference: replacing it by different
+      // values needs --update. Checked for every file before any is written.
+      std::vector<std::pair<std::string, std::string>> writes;
+      for (const auto& g : files) {
+        writes.emplace_back(golden::json_path(opt->out, g.name), golden::to_json_text(g));
+        writes.emplace_back(golden::csv_path(opt->out, g.name), golden::to_csv_text(g));
+      }
+      if (!opt->update)
+        for (const auto& [path, text] : writes)
+          if (std::filesystem::exists(path) && read_text(path) != text)
+            throw BadInput("golden file", path, "exists with different content (pass --update to overwrite it)");
       std::filesystem::create_directories(opt->out);
       for (const auto& g : files) {
         write_file_atomically(golden::json_path(opt->out, g.name), golden::to_json_text(g));
