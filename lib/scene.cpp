@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -350,10 +351,16 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin) {
 }
 
 SceneSpec read_scene(const std::string& path) {
+  // Only a regular file has a size to check against the limit (a directory,
+  // FIFO or device would make tellg() fail or lie).
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw BadInput("scene", path, "is not a regular file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw BadInput("scene", path, "cannot be opened");
   f.seekg(0, std::ios::end);
   const auto size = static_cast<long long>(f.tellg());
+  if (size < 0) throw BadInput("scene", path, "cannot be read");
   constexpr long long max_scene_bytes = 64LL << 20;
   if (size > max_scene_bytes)
     throw BadInput("scene", path, std::to_string(size) + " bytes is more than the limit of 64 MiB");

@@ -206,4 +206,5 @@ TEST_CASE("a 1 GB scene is refused by its size before it is read, naming the fil
   const Outcome d = run("run '" + s.dir.string() + "'", s.dir);
   CHECK(d.code == 2);
   CHECK(d.out.empty());
+  CHECK(d.err.find("not a regular file") != std::string::npos);
 }
