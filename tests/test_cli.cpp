@@ -66,7 +66,7 @@ TEST_CASE("every bad input exits 2 with one line naming field and value, and wri
     CHECK(o.out.empty());
     CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
     CHECK_MESSAGE(o.err.find(expect) != std::string::npos, "stderr: " << o.err << "expected: " << expect);
-    CHECK(o.err.find("nan") == std::string::npos);
+    if (expect.find("nan") == std::string::npos) CHECK(o.err.find("nan") == std::string::npos);  // unless the bad value is NaN itself
     CHECK_FALSE(fs::exists(report));
   }
   CHECK(cases >= 20);
