@@ -106,8 +106,11 @@ class Reader {
   }
 
   long integer(const toml::node& n, const std::string& field, long lo, long hi) const {
+    // is_integer() first: toml++'s value<int64_t>() on a float such as 1e300
+    // casts it to int64_t, which is undefined (found by fuzz_eval).
+    if (!n.is_integer()) fail(field, literal(n), "must be an integer");
     const auto v = n.value<int64_t>();
-    if (!n.is_integer() || !v) fail(field, literal(n), "must be an integer");
+    if (!v) fail(field, literal(n), "must be an integer");
     if (*v < lo || *v > hi)
       fail(field, literal(n), "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
     return static_cast<long>(*v);
