@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include "engine_dispatch.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -182,6 +184,22 @@ void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine) {
     throw BadInput(scene.path + ": engine", engine.name(),
                    "the " + scene.window.name() +
                        " window is not rational, so the exact engine cannot evaluate it");
+  // Every number must round to a finite value of the engine's scalar, and ρ
+  // to a non-zero one: ρ = 1e700 rounds to +inf in double (found by
+  // fuzz_eval: "rho": null in eval's JSON), ρ = 1e-700 to 0.
+  with_engine(engine, [&](auto tag) {
+    using S = typename decltype(tag)::type;
+    auto check = [&](const Rational& q, const std::string& field) {
+      if (!ScalarTraits<S>::is_finite(ScalarTraits<S>::from_rational(q)))
+        throw BadInput(scene.path + ": " + field, show(q), "does not fit the " + engine.name() + " engine's range");
+    };
+    check(scene.rho, "particles.dilation");
+    if (ScalarTraits<S>::from_rational(scene.rho) == S(0))
+      throw BadInput(scene.path + ": particles.dilation", show(scene.rho),
+                     "rounds to 0 in the " + engine.name() + " engine");
+    for (const auto& v : scene.vertices) check(v, "mesh");
+    for (const auto& x : scene.particles) check(x, "particles");
+  });
 }
 
 void check_derivative_order(const SceneSpec& scene, int K, const std::string& field) {
