@@ -1,8 +1,11 @@
 #include "scene.hpp"
 
+#include "engine_dispatch.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -107,8 +110,11 @@ class Reader {
   }
 
   long integer(const toml::node& n, const std::string& field, long lo, long hi) const {
+    // is_integer() first: toml++'s value<int64_t>() on a float such as 1e300
+    // casts it to int64_t, which is undefined (found by fuzz_eval).
+    if (!n.is_integer()) fail(field, literal(n), "must be an integer");
     const auto v = n.value<int64_t>();
-    if (!n.is_integer() || !v) fail(field, literal(n), "must be an integer");
+    if (!v) fail(field, literal(n), "must be an integer");
     if (*v < lo || *v > hi)
       fail(field, literal(n), "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
     return static_cast<long>(*v);
@@ -180,6 +186,22 @@ void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine) {
     throw BadInput(scene.path + ": engine", engine.name(),
                    "the " + scene.window.name() +
                        " window is not rational, so the exact engine cannot evaluate it");
+  // Every number must round to a finite value of the engine's scalar, and ρ
+  // to a non-zero one: ρ = 1e700 rounds to +inf in double (found by
+  // fuzz_eval: "rho": null in eval's JSON), ρ = 1e-700 to 0.
+  with_engine(engine, [&](auto tag) {
+    using S = typename decltype(tag)::type;
+    auto check = [&](const Rational& q, const std::string& field) {
+      if (!ScalarTraits<S>::is_finite(ScalarTraits<S>::from_rational(q)))
+        throw BadInput(scene.path + ": " + field, show(q), "does not fit the " + engine.name() + " engine's range");
+    };
+    check(scene.rho, "particles.dilation");
+    if (ScalarTraits<S>::from_rational(scene.rho) == S(0))
+      throw BadInput(scene.path + ": particles.dilation", show(scene.rho),
+                     "rounds to 0 in the " + engine.name() + " engine");
+    for (const auto& v : scene.vertices) check(v, "mesh");
+    for (const auto& x : scene.particles) check(x, "particles");
+  });
 }
 
 void check_derivative_order(const SceneSpec& scene, int K, const std::string& field) {
@@ -353,10 +375,16 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
 }
 
 std::string read_scene_text(const std::string& path) {
+  // Only a regular file has a size to check against the limit (a directory,
+  // FIFO or device would make tellg() fail or lie).
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw BadInput("scene", path, "is not a regular file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw BadInput("scene", path, "cannot be opened");
   f.seekg(0, std::ios::end);
   const auto size = static_cast<long long>(f.tellg());
+  if (size < 0) throw BadInput("scene", path, "cannot be read");
   constexpr long long max_scene_bytes = 64LL << 20;
   if (size > max_scene_bytes)
     throw BadInput("scene", path, std::to_string(size) + " bytes is more than the limit of 64 MiB");

@@ -50,3 +50,9 @@ enrich_test(test_stiff_catalog)
 # Enriched Galerkin solve (issue 5).
 enrich_test(solve_shape_fast enrich_solve)
 enrich_test(solve_convergence enrich_solve)
+
+# Reliability (issue 8): fuzz corpus and findings replayed in every build,
+# the SIGKILL, determinism, golden --update and size-limit tests.
+enrich_test(test_fuzz_replay)
+target_sources(test_fuzz_replay PRIVATE fuzz/harness.cpp)
+enrich_test(test_reliability)
