@@ -28,3 +28,5 @@ target_sources(enrich_lib PRIVATE
   converge/fit.cpp converge/sweep.cpp converge/sweep_report.cpp converge/gnuplot.cpp converge/plot.cpp
   converge/engine_cost.cpp converge/discretisation_cost.cpp)
 target_link_libraries(enrich_lib PUBLIC ${ENRICH_MUPARSER})
+# Batched double path (issue 7): lib/fast/.
+target_sources(enrich_lib PRIVATE fast/batch_evaluator.cpp)

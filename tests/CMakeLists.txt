@@ -41,3 +41,7 @@ endforeach()
 # Convergence studies (issue 4).
 enrich_test(test_converge)
 target_compile_definitions(test_converge PRIVATE DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN)
+
+# Batched double path (issue 7), and a smoke run of the benchmark (< 10 s).
+enrich_test(test_fast_batch)
+add_test(NAME bench_smoke COMMAND enrich-bench --smoke)

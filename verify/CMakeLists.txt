@@ -3,3 +3,9 @@ target_sources(enrich PRIVATE converge.cpp converge_engines.cpp converge_cost.cp
 target_include_directories(enrich PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(enrich PRIVATE enrich_lib CLI11::CLI11)
 target_sources(enrich PRIVATE golden.cpp)
+# Benchmarks (issue 7): build/bin/enrich-bench, Google Benchmark (libbenchmark-dev).
+find_package(benchmark QUIET)
+enrich_require(benchmark_FOUND libbenchmark-dev "Google Benchmark (enrich-bench)")
+add_executable(enrich-bench bench/bench_main.cpp)
+target_include_directories(enrich-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(enrich-bench PRIVATE enrich_lib CLI11::CLI11 benchmark::benchmark)

@@ -1,0 +1,139 @@
+// The batched double path (lib/fast/) against the scalar engine evaluate()
+// and against the exact golden values.
+//
+// Allowance: evaluate() and the batch each compute N_j^ρ(k) within the
+// per-value round-off allowance A of lib/golden/allowance.hpp (built at the
+// point from evaluate()'s values and conditioning); the batch differs only in
+// the order of a few roundings and its solver (Cholesky, whose backward error
+// is no worse than the GEPP bound A assumes). So
+//   |batch − exact| ≤ A (+ the exact shift from rounding the inputs), and
+//   |batch − evaluate()| ≤ 2 A,
+// and both are checked value by value.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
+#include "enrichment.hpp"
+#include "evaluation_convert.hpp"
+#include "fast/batch_evaluator.hpp"
+#include "golden/allowance.hpp"
+#include "golden/golden_file.hpp"
+#include "scene.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+using namespace enrich;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> files(const std::string& dir, const std::string& ext) {
+  std::vector<std::string> out;
+  for (const auto& f : fs::directory_iterator(fs::path(ENRICH_SOURCE_DIR) / dir))
+    if (f.path().extension() == ext) out.push_back(f.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+int fast_K(const SceneSpec& s) { return std::min({s.K, fast::max_derivative, s.window.smoothness()}); }
+
+/// Batch vs evaluate() at `x` (in the given order); returns values checked.
+long check_against_evaluate(const Problem<double>& pb, const std::vector<double>& x, int K) {
+  const fast::BatchEvaluator fe(pb, K);
+  fast::Batch out;
+  fe.evaluate(x, out, 1);
+  long checked = 0;
+  for (std::size_t q = 0; q < x.size(); ++q) {
+    const auto ev = evaluate(pb, x[q], K, "");
+    const auto al = golden::point_allowances(pb, ev);
+    REQUIRE(out.first[q] == ev.first_particle);
+    REQUIRE(out.count[q] == ev.N.rows());
+    for (int j = 0; j < ev.N.rows(); ++j)
+      for (int k = 0; k <= K; ++k) {
+        INFO("x = ", x[q], ", j = ", ev.first_particle + j, ", k = ", k);
+        CHECK(std::abs(out.shape(q, j, k) - ev.N(j, k)) <= 2.0 * al.N.allowance(j, k));
+        ++checked;
+      }
+  }
+  return checked;
+}
+
+}  // namespace
+
+TEST_CASE("fast batch equals evaluate() within twice the round-off allowance on the default scenes") {
+  long checked = 0;
+  for (const auto& path : files("data/scenes", ".toml")) {
+    const SceneSpec scene = read_scene(path);
+    if (scene.m > fast::max_consistency) continue;
+    CAPTURE(path);
+    const Problem<double> pb = instantiate<double>(scene);
+    std::vector<double> x;
+    for (const auto& sp : scene.points) x.push_back(ScalarTraits<double>::from_rational(sp.x));
+    checked += check_against_evaluate(pb, x, fast_K(scene));  // ascending: shared searches
+    std::reverse(x.begin(), x.end());
+    checked += check_against_evaluate(pb, x, fast_K(scene));  // descending: binary searches
+  }
+  CHECK(checked > 1000);
+}
+
+TEST_CASE("fast batch on two threads gives the one-thread values bit for bit") {
+  const SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p1_m3_cubic_uniform.toml");
+  const Problem<double> pb = instantiate<double>(scene);
+  std::vector<double> x;
+  for (int q = 0; q < 5000; ++q) x.push_back((q + 0.5) / 5000.0);
+  const fast::BatchEvaluator fe(pb, 1);
+  fast::Batch one, two;
+  fe.evaluate(x, one, 1);
+  fe.evaluate(x, two, 2);
+  CHECK(one.first == two.first);
+  CHECK(one.count == two.count);
+  CHECK(one.N == two.N);
+}
+
+TEST_CASE("fast batch passes the golden values (data/golden) within the double allowances") {
+  long checked = 0;
+  for (const auto& path : files("data/golden", ".json")) {
+    const golden::GoldenFile g = golden::read_golden(path);
+    CAPTURE(path);
+    const SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/" + g.scene);
+    const Problem<double> pb = instantiate<double>(scene);
+    const Problem<Rational> rounded = instantiate<Rational>(rounded_scene(scene, pb));
+    const int K = fast_K(scene);
+    std::vector<double> x;
+    for (const auto& pt : g.points) x.push_back(ScalarTraits<double>::from_rational(pt.x));
+    const fast::BatchEvaluator fe(pb, K);
+    fast::Batch out;
+    fe.evaluate(x, out, 1);
+    for (std::size_t q = 0; q < x.size(); ++q) {
+      const auto ev = evaluate(pb, x[q], K, "");
+      const auto al = golden::point_allowances(pb, ev);
+      const auto shifted = evaluate(rounded, ScalarTraits<double>::to_rational(x[q]), K, "");
+      for (const auto& v : g.points[q].values) {
+        if (v.quantity != "N_rho" || v.indices[1] > K) continue;
+        const int j = v.indices[0] - out.first[q], k = v.indices[1];
+        REQUIRE(j >= 0);
+        REQUIRE(j < out.count[q]);
+        const Rational shift = abs(Rational(shifted.N(j, k) - v.exact));
+        const Rational error = abs(Rational(ScalarTraits<double>::to_rational(out.shape(q, j, k)) - v.exact));
+        INFO("x = ", x[q], ", j = ", v.indices[0], ", k = ", k);
+        CHECK(error <= ScalarTraits<double>::to_rational(al.N.allowance(j, k)) + shift);
+        ++checked;
+      }
+    }
+  }
+  CHECK(checked > 100);
+}
+
+TEST_CASE("fast batch refuses what it does not cover and reports a singular M") {
+  SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p1_m3_cubic_uniform.toml");
+  const Problem<double> pb = instantiate<double>(scene);
+  CHECK_THROWS_AS(fast::BatchEvaluator(pb, 3), BadInput);
+  Problem<double> narrow = pb;
+  narrow.particles = Particles<double>(pb.particles.positions(), 0.05);  // < m + 1 particles with φ > 0
+  const fast::BatchEvaluator fe(narrow, 0);
+  fast::Batch out;
+  const std::vector<double> x{0.5};
+  CHECK_THROWS_AS(fe.evaluate(x, out, 1), SingularGram);
+}

@@ -1,0 +1,231 @@
+// enrich-bench: the engines of enrich against the straightforward baseline
+// (baseline.hpp), side by side in one process and one run (issue 7).
+//
+// Cases: p = 1, m = 3, cubic spline, ρ = 3.5 × particle spacing, 64 elements,
+// 129 particles, k = 0 and k = 2; per scalar (double, MPFR at 256 bits, exact
+// rationals) the baseline over that scalar, the scalar engine evaluate(), and
+// for double the batched path lib/fast/ on one and on `--threads` threads.
+// Each side evaluates the same ascending points once per repetition (Google
+// Benchmark, one iteration per repetition, wall-clock time); the table gives
+// the median over repetitions of points per second and the ratio to the
+// baseline of the same scalar. Google Benchmark's own lines go to stderr; the
+// Markdown table (the README's) to stdout.
+#include "bench/baseline.hpp"
+#include "bench/bench_problem.hpp"
+#include "bench/peak.hpp"
+#include "enrichment.hpp"
+#include "fast/batch_evaluator.hpp"
+
+#include <CLI/CLI.hpp>
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace enrich;
+
+struct Row {
+  std::string name, scase, engine, side;
+  long points;
+  std::string versus;          ///< the row this one is divided by (the baseline)
+  std::string versus2 = "";    ///< a second reference (threads: the one-thread row)
+};
+
+std::map<std::string, double> median_rate;  // benchmark name → points per second
+
+/// Google Benchmark's console lines (to stderr) plus the median rates.
+class Capture : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs)
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median")
+        median_rate[r.run_name.function_name] = r.counters.at("items_per_second");
+    ConsoleReporter::ReportRuns(runs);
+  }
+};
+
+void add(std::vector<Row>& rows, Row row, int repetitions, std::function<void()> body) {
+  const long points = row.points;
+  benchmark::RegisterBenchmark(row.name.c_str(),
+                               [points, body](benchmark::State& st) {
+                                 for (auto _ : st) body();
+                                 st.SetItemsProcessed(st.iterations() * points);
+                               })
+      ->Iterations(1)
+      ->Repetitions(repetitions)
+      ->ReportAggregatesOnly(true)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+  rows.push_back(std::move(row));
+}
+
+/// Keeps problems, points and outputs alive until the benchmarks have run.
+struct Store {
+  std::deque<std::shared_ptr<void>> items;
+  template <class T>
+  T& keep(T value) {
+    auto ptr = std::make_shared<T>(std::move(value));
+    items.push_back(ptr);
+    return *ptr;
+  }
+};
+
+/// Baseline and evaluate() over S for one case.
+template <class S>
+void add_scalar_sides(std::vector<Row>& rows, Store& store, const std::string& scase,
+                      const std::string& engine, const bench::ProblemSpec& spec, int K, long n,
+                      int repetitions) {
+  const auto& pb = store.keep(bench::make_problem<S>(spec));
+  const auto& x = store.keep(bench::make_points<S>(n));
+  const std::string base = scase + "/" + engine + "/";
+  add(rows, {base + "baseline", scase, engine, "baseline (Eigen fixed-size, LDLT)", n, ""}, repetitions,
+      [&pb, &x, K] {
+        const bench::Baseline<S, 4> bl(pb, K);
+        std::array<std::array<S, 3>, bench::Baseline<S, 4>::max_neighbours> N;
+        int first = 0;
+        for (const S& xq : x) {
+          bl.point(xq, N, first);
+          benchmark::DoNotOptimize(N[0][K]);
+        }
+      });
+  add(rows, {base + "evaluate", scase, engine, "engine evaluate()", n, base + "baseline"}, repetitions,
+      [&pb, &x, K] {
+        for (const S& xq : x) {
+          const auto ev = evaluate(pb, xq, K, "");
+          benchmark::DoNotOptimize(ev.N(0, K));
+        }
+      });
+}
+
+/// The batched double path for one case, on 1 and on `threads` threads.
+void add_fast_sides(std::vector<Row>& rows, Store& store, const std::string& scase,
+                    const bench::ProblemSpec& spec, int K, long n, int repetitions, int threads) {
+  const auto& pb = store.keep(bench::make_problem<double>(spec));
+  const auto& x = store.keep(bench::make_points<double>(n));
+  const auto& fast = store.keep(std::make_shared<fast::BatchEvaluator>(pb, K));
+  auto& out = store.keep(fast::Batch{});
+  fast->evaluate(x, out, 1);  // sizes `out` once, outside the timing
+  const std::string base = scase + "/double/";
+  add(rows, {base + "fast1", scase, "double", "fast batch, 1 thread", n, base + "baseline"},
+      repetitions, [&] {
+        fast->evaluate(x, out, 1);
+        benchmark::DoNotOptimize(out.N.data());
+        benchmark::ClobberMemory();
+      });
+  if (threads > 1)
+    add(rows,
+        {base + "fast" + std::to_string(threads), scase, "double",
+         "fast batch, " + std::to_string(threads) + " threads", n, base + "baseline", base + "fast1"},
+        repetitions, [&, threads] {
+          fast->evaluate(x, out, threads);
+          benchmark::DoNotOptimize(out.N.data());
+          benchmark::ClobberMemory();
+        });
+}
+
+/// Largest |fast − evaluate()| and |baseline − evaluate()| over the points, in
+/// units of max_j |N_j^ρ(k)| at the point: a sanity line printed before the
+/// timings (the tested allowance is in tests/test_fast_batch.cpp).
+void print_agreement(const bench::ProblemSpec& spec, int K, long n) {
+  const auto pb = bench::make_problem<double>(spec);
+  const auto x = bench::make_points<double>(n);
+  const fast::BatchEvaluator fe(pb, K);
+  fast::Batch out;
+  fe.evaluate(x, out, 1);
+  const bench::Baseline<double, 4> bl(pb, K);
+  std::array<std::array<double, 3>, bench::Baseline<double, 4>::max_neighbours> N;
+  double worst_fast = 0, worst_base = 0;
+  for (long q = 0; q < n; ++q) {
+    const auto ev = evaluate(pb, x[static_cast<std::size_t>(q)], K, "");
+    int first = 0;
+    bl.point(x[static_cast<std::size_t>(q)], N, first);
+    for (int k = 0; k <= K; ++k) {
+      const double scale = ev.N.col(k).cwiseAbs().maxCoeff();
+      for (int j = 0; j < ev.N.rows(); ++j) {
+        worst_fast = std::max(worst_fast, std::abs(out.shape(static_cast<std::size_t>(q), j, k) - ev.N(j, k)) / scale);
+        worst_base = std::max(worst_base, std::abs(N[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)] - ev.N(j, k)) / scale);
+      }
+    }
+  }
+  std::printf("agreement k = %d over %ld points: max |fast − evaluate()| = %.2e, max |baseline − evaluate()| = %.2e "
+              "(relative to max_j |N_j^ρ(k)|)\n", K, n, worst_fast, worst_base);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"enrich-bench: enrich's engines against the straightforward baseline (issue 7)"};
+  long n_double = 200000, n_mpfr = 2000, n_exact = 100;
+  int repetitions = 5, threads = 2;
+  bool smoke = false, skip_twins = false;
+  std::string filter;
+  app.add_option("--points-double", n_double, "points per double benchmark")->check(CLI::PositiveNumber);
+  app.add_option("--points-mpfr", n_mpfr, "points per MPFR benchmark")->check(CLI::PositiveNumber);
+  app.add_option("--points-exact", n_exact, "points per exact benchmark")->check(CLI::PositiveNumber);
+  app.add_option("--repetitions", repetitions, "repetitions (the median is reported)")->check(CLI::Range(1, 1000));
+  app.add_option("--threads", threads, "threads of the multi-threaded fast row")->check(CLI::Range(1, 64));
+  app.add_option("--filter", filter, "Google Benchmark filter (regex on names like m3_k0/double/fast1)");
+  app.add_flag("--no-twins", skip_twins, "double only");
+  app.add_flag("--smoke", smoke, "tiny counts, one repetition (the ctest smoke run)");
+  CLI11_PARSE(app, argc, argv);
+  if (smoke) {
+    n_double = 2000, n_mpfr = 20, n_exact = 4, repetitions = 1;
+  }
+  set_mpfr_bits(256);
+
+  std::vector<Row> rows;
+  Store store;
+  bench::ProblemSpec spec;  // p = 1, m = 3, cubic spline, ρ = 3.5 × spacing
+  for (int K : {0, 2}) {
+    const std::string scase = "m3_k" + std::to_string(K);
+    add_scalar_sides<double>(rows, store, scase, "double", spec, K, n_double, repetitions);
+    add_fast_sides(rows, store, scase, spec, K, n_double, repetitions, threads);
+    if (!skip_twins) {
+      add_scalar_sides<Mpfr>(rows, store, scase, "mpfr:256", spec, K, n_mpfr, repetitions);
+      add_scalar_sides<Rational>(rows, store, scase, "exact", spec, K, n_exact, repetitions);
+    }
+  }
+  if (filter.empty()) {
+    for (int K : {0, 2}) print_agreement(spec, K, std::min(n_double, 20000L));
+    const double peak = bench::fma_peak_flops(smoke ? 1L << 22 : 1L << 28);
+    std::printf("FMA peak (one thread, %s): %.3g flop/s\n", bench::fma_peak_kind(), peak);
+  }
+
+  std::vector<std::string> gb_args{argv[0], "--benchmark_counters_tabular=false"};
+  if (!filter.empty()) gb_args.push_back("--benchmark_filter=" + filter);
+  std::vector<char*> gb_argv;
+  for (auto& a : gb_args) gb_argv.push_back(a.data());
+  int gb_argc = static_cast<int>(gb_argv.size());
+  benchmark::Initialize(&gb_argc, gb_argv.data());
+  Capture reporter;
+  reporter.SetOutputStream(&std::cerr);
+  reporter.SetErrorStream(&std::cerr);
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+
+  std::printf("\n| case | engine | side | points | points/s (median of %d) | ratio to baseline | ratio to 1 thread |\n"
+              "|---|---|---|---:|---:|---:|---:|\n", repetitions);
+  for (const Row& r : rows) {
+    if (!median_rate.count(r.name)) continue;
+    const double rate = median_rate[r.name];
+    auto ratio = [&](const std::string& ref) {
+      if (ref.empty() || !median_rate.count(ref)) return std::string("");
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.2f×", rate / median_rate[ref]);
+      return std::string(buf);
+    };
+    std::printf("| %s | %s | %s | %ld | %.4g | %s | %s |\n", r.scase.c_str(), r.engine.c_str(),
+                r.side.c_str(), r.points, rate, r.versus.empty() ? "1" : ratio(r.versus).c_str(),
+                ratio(r.versus2).c_str());
+  }
+  return 0;
+}
