@@ -4,8 +4,8 @@
 // Allowance: evaluate() and the batch each compute N_j^ρ(k) within the
 // per-value round-off allowance A of lib/golden/allowance.hpp (built at the
 // point from evaluate()'s values and conditioning); the batch differs only in
-// the order of a few roundings and its solver (Cholesky, whose backward error
-// is no worse than the GEPP bound A assumes). So
+// the order of a few roundings and its solver (unpivoted LDLᵀ of the SPD M, whose backward
+// error is no worse than the GEPP bound A assumes). So
 //   |batch − exact| ≤ A (+ the exact shift from rounding the inputs), and
 //   |batch − evaluate()| ≤ 2 A,
 // and both are checked value by value.

@@ -7,7 +7,6 @@
 #include "enrichment.hpp"  // SingularGram
 #include "errors.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include <algorithm>
@@ -102,6 +101,40 @@ void monomials(double z, int m1, std::array<VecOf<M1>, KK + 1>& P) {
       falling *= n - a;
     }
   }
+}
+
+/// In place LDLᵀ of the symmetric M (lower triangle read; L unit lower below
+/// the diagonal, D on it) without pivoting: stable for a symmetric positive
+/// definite M, which M^(0) is when regular (Remark 2.3). False on a pivot
+/// that is not positive (then the caller uses partial-pivoting LU).
+template <class Mat>
+bool ldlt_in_place(Mat& A, int m1) {
+  double w[capacity];
+  for (int j = 0; j < m1; ++j) {
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) {
+      w[k] = A(j, k) * A(k, k);  // L(j,k) D(k)
+      d -= A(j, k) * w[k];
+    }
+    if (!(d > 0.0)) return false;
+    A(j, j) = d;
+    for (int i = j + 1; i < m1; ++i) {
+      double v = A(i, j);
+      for (int k = 0; k < j; ++k) v -= A(i, k) * w[k];
+      A(i, j) = v / d;
+    }
+  }
+  return true;
+}
+
+/// Solves L D Lᵀ y = b in place for the factor of ldlt_in_place.
+template <class Mat, class Vec>
+void ldlt_solve(const Mat& A, int m1, Vec& b) {
+  for (int i = 1; i < m1; ++i)
+    for (int k = 0; k < i; ++k) b(i) -= A(i, k) * b(k);
+  for (int i = 0; i < m1; ++i) b(i) /= A(i, i);
+  for (int i = m1 - 2; i >= 0; --i)
+    for (int k = i + 1; k < m1; ++k) b(i) -= A(k, i) * b(k);
 }
 
 /// The whole chain of evaluate() for the points [begin, end), m + 1 = M1.
@@ -218,14 +251,19 @@ void kernel(const Problem<double>& pb, int stride, const double* xs, std::size_t
 
     // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)]  (proof of Lemma 3.6).
     std::array<Vec, KK + 1> alpha;
-    const Eigen::LLT<Mat> llt(M[0]);
-    const bool spd = llt.info() == Eigen::Success;
+    Mat factor = M[0];
+    const bool spd = ldlt_in_place(factor, m1);
     Eigen::PartialPivLU<Mat> lu;
     if (!spd) lu.compute(M[0]);
     for (int k = 0; k <= KK; ++k) {
       Vec rhs = T[k];
       for (int s = 0; s < k; ++s) rhs.noalias() -= binom[k][s] * (M[k - s] * alpha[s]);
-      alpha[k] = spd ? Vec(llt.solve(rhs)) : Vec(lu.solve(rhs));
+      if (spd) {
+        ldlt_solve(factor, m1, rhs);
+        alpha[k] = rhs;
+      } else {
+        alpha[k] = lu.solve(rhs);
+      }
     }
 
     // d^k N_j^ρ/dx^k = Σ_s C(k,s) ρ^(s−k) α^(s)ᵀ G_j^(k−s)  (3.24).

@@ -10,8 +10,9 @@
 //     the same predicates as Particles::neighbours and FeMesh::element_of, so
 //     the sets are those evaluate() uses;
 //   * only N_j^ρ(k) is returned (no running-error companions);
-//   * M^(0) is solved by Cholesky (it is symmetric positive definite when
-//     M is regular, Remark 2.3), partial-pivoting LU if Cholesky breaks down.
+//   * M^(0) is factored by an unpivoted LDLᵀ (it is symmetric positive
+//     definite when regular, Remark 2.3), partial-pivoting LU if a pivot is
+//     not positive.
 // The results agree with evaluate() within the per-value round-off allowances
 // of lib/golden/allowance.hpp (tests/test_fast_batch.cpp); evaluate() itself is
 // untouched and stays the reference.

@@ -6,18 +6,21 @@
 // rationals) the baseline over that scalar, the scalar engine evaluate(), and
 // for double the batched path lib/fast/ on one and on `--threads` threads.
 // Each side evaluates the same ascending points once per repetition (Google
-// Benchmark, one iteration per repetition, wall-clock time); the table gives
+// Benchmark, one iteration per repetition; CPU time of the process, except
+// the thread comparison in wall-clock time); the table gives
 // the median over repetitions of points per second and the ratio to the
 // baseline of the same scalar. Google Benchmark's own lines go to stderr; the
 // Markdown table (the README's) to stdout.
 #include "bench/baseline.hpp"
 #include "bench/bench_problem.hpp"
+#include "bench/flops.hpp"
 #include "bench/peak.hpp"
 #include "enrichment.hpp"
 #include "fast/batch_evaluator.hpp"
 
 #include <CLI/CLI.hpp>
 #include <benchmark/benchmark.h>
+#include <valgrind/callgrind.h>
 
 #include <cmath>
 #include <cstdio>
@@ -46,24 +49,33 @@ std::map<std::string, double> median_rate;  // benchmark name → points per sec
 class Capture : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
+    // One repetition reports only its run; more report their median (later).
     for (const Run& r : runs)
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median")
+      if (r.run_type == Run::RT_Iteration || r.aggregate_name == "median")
         median_rate[r.run_name.function_name] = r.counters.at("items_per_second");
     ConsoleReporter::ReportRuns(runs);
   }
 };
 
-void add(std::vector<Row>& rows, Row row, int repetitions, std::function<void()> body) {
+/// Single-thread rows are timed in CPU time of the process (this machine is
+/// shared: wall time there mostly measures the other jobs); rows with
+/// `wall` set, the thread comparison, in wall-clock time.
+void add(std::vector<Row>& rows, Row row, int repetitions, std::function<void()> body, bool wall = false) {
   const long points = row.points;
   benchmark::RegisterBenchmark(row.name.c_str(),
                                [points, body](benchmark::State& st) {
-                                 for (auto _ : st) body();
+                                 // Only the bodies count under callgrind --collect-atstart=no.
+                                 for (auto _ : st) {
+                                   CALLGRIND_TOGGLE_COLLECT;
+                                   body();
+                                   CALLGRIND_TOGGLE_COLLECT;
+                                 }
                                  st.SetItemsProcessed(st.iterations() * points);
                                })
       ->Iterations(1)
       ->Repetitions(repetitions)
       ->ReportAggregatesOnly(true)
-      ->UseRealTime()
+      ->UseRealTime(wall)
       ->Unit(benchmark::kMillisecond);
   rows.push_back(std::move(row));
 }
@@ -121,15 +133,44 @@ void add_fast_sides(std::vector<Row>& rows, Store& store, const std::string& sca
         benchmark::DoNotOptimize(out.N.data());
         benchmark::ClobberMemory();
       });
-  if (threads > 1)
-    add(rows,
-        {base + "fast" + std::to_string(threads), scase, "double",
-         "fast batch, " + std::to_string(threads) + " threads", n, base + "baseline", base + "fast1"},
-        repetitions, [&, threads] {
-          fast->evaluate(x, out, threads);
-          benchmark::DoNotOptimize(out.N.data());
-          benchmark::ClobberMemory();
-        });
+  if (threads > 1) {
+    for (int t : {1, threads})
+      add(rows,
+          {base + "fast" + std::to_string(t) + "_wall", scase, "double",
+           "fast batch, " + std::to_string(t) + " thread(s), wall clock", n, "",
+           t == 1 ? "" : base + "fast1_wall"},
+          repetitions, [&, t] {
+            fast->evaluate(x, out, t);
+            benchmark::DoNotOptimize(out.N.data());
+            benchmark::ClobberMemory();
+          }, true);
+    rows[rows.size() - 2].versus = rows.back().versus = "-";  // not compared with the baseline
+  }
+}
+
+/// evaluate() and the batched path only (the baseline's size is fixed at
+/// compile time for m = 3): how the cost grows with m, ρ/spacing and points.
+void add_sweep_sides(std::vector<Row>& rows, Store& store, const std::string& scase,
+                     const bench::ProblemSpec& spec, int K, long n, int repetitions) {
+  const auto& pb = store.keep(bench::make_problem<double>(spec));
+  const auto& x = store.keep(bench::make_points<double>(n));
+  const auto& fast = store.keep(std::make_shared<fast::BatchEvaluator>(pb, K));
+  auto& out = store.keep(fast::Batch{});
+  fast->evaluate(x, out, 1);
+  const std::string base = scase + "/double/";
+  add(rows, {base + "evaluate", scase, "double", "engine evaluate()", n, ""}, repetitions, [&pb, &x, K] {
+    for (const double xq : x) {
+      const auto ev = evaluate(pb, xq, K, "");
+      benchmark::DoNotOptimize(ev.N(0, K));
+    }
+  });
+  rows.back().versus = "-";  // this table's reference row
+  add(rows, {base + "fast1", scase, "double", "fast batch, 1 thread (ratio to evaluate())", n, base + "evaluate"},
+      repetitions, [&] {
+        fast->evaluate(x, out, 1);
+        benchmark::DoNotOptimize(out.N.data());
+        benchmark::ClobberMemory();
+      });
 }
 
 /// Largest |fast − evaluate()| and |baseline − evaluate()| over the points, in
@@ -166,7 +207,7 @@ int main(int argc, char** argv) {
   CLI::App app{"enrich-bench: enrich's engines against the straightforward baseline (issue 7)"};
   long n_double = 200000, n_mpfr = 2000, n_exact = 100;
   int repetitions = 5, threads = 2;
-  bool smoke = false, skip_twins = false;
+  bool smoke = false, skip_twins = false, sweep = false;
   std::string filter;
   app.add_option("--points-double", n_double, "points per double benchmark")->check(CLI::PositiveNumber);
   app.add_option("--points-mpfr", n_mpfr, "points per MPFR benchmark")->check(CLI::PositiveNumber);
@@ -175,6 +216,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads of the multi-threaded fast row")->check(CLI::Range(1, 64));
   app.add_option("--filter", filter, "Google Benchmark filter (regex on names like m3_k0/double/fast1)");
   app.add_flag("--no-twins", skip_twins, "double only");
+  app.add_flag("--sweep", sweep, "also m = 2..12, ρ/spacing = 2.5..8 and 10³..10⁶ points (double)");
   app.add_flag("--smoke", smoke, "tiny counts, one repetition (the ctest smoke run)");
   CLI11_PARSE(app, argc, argv);
   if (smoke) {
@@ -184,6 +226,7 @@ int main(int argc, char** argv) {
 
   std::vector<Row> rows;
   Store store;
+  double peak_flops = 0;
   bench::ProblemSpec spec;  // p = 1, m = 3, cubic spline, ρ = 3.5 × spacing
   for (int K : {0, 2}) {
     const std::string scase = "m3_k" + std::to_string(K);
@@ -194,13 +237,27 @@ int main(int argc, char** argv) {
       add_scalar_sides<Rational>(rows, store, scase, "exact", spec, K, n_exact, repetitions);
     }
   }
+  if (sweep) {
+    const std::vector<std::pair<int, Rational>> shapes{{2, Rational(5, 2)}, {3, Rational(5, 2)}, {5, Rational(7, 2)},
+                                                       {8, Rational(8)}, {12, Rational(8)}};
+    for (const auto& [m, ratio] : shapes) {
+      bench::ProblemSpec s;
+      s.m = m;
+      s.rho_over_spacing = ratio;
+      add_sweep_sides(rows, store, "m" + std::to_string(m) + "_rho" + rational_string(ratio) + "h_k0", s, 0,
+                      n_double / 4, repetitions);
+    }
+    for (long n : {1000L, 10000L, 100000L, 1000000L})
+      add_sweep_sides(rows, store, "m3_k0_n" + std::to_string(n), spec, 0, n, repetitions);
+  }
   if (filter.empty()) {
     for (int K : {0, 2}) print_agreement(spec, K, std::min(n_double, 20000L));
     const double peak = bench::fma_peak_flops(smoke ? 1L << 22 : 1L << 28);
     std::printf("FMA peak (one thread, %s): %.3g flop/s\n", bench::fma_peak_kind(), peak);
+    peak_flops = peak;
   }
 
-  std::vector<std::string> gb_args{argv[0], "--benchmark_counters_tabular=false"};
+  std::vector<std::string> gb_args{argv[0], "--benchmark_counters_tabular=false", "--benchmark_color=false"};
   if (!filter.empty()) gb_args.push_back("--benchmark_filter=" + filter);
   std::vector<char*> gb_argv;
   for (auto& a : gb_args) gb_argv.push_back(a.data());
@@ -224,8 +281,28 @@ int main(int argc, char** argv) {
       return std::string(buf);
     };
     std::printf("| %s | %s | %s | %ld | %.4g | %s | %s |\n", r.scase.c_str(), r.engine.c_str(),
-                r.side.c_str(), r.points, rate, r.versus.empty() ? "1" : ratio(r.versus).c_str(),
+                r.side.c_str(), r.points, rate, r.versus.empty() ? "1" : r.versus == "-" ? "—" : ratio(r.versus).c_str(),
                 ratio(r.versus2).c_str());
+  }
+
+  // Flops per point of the batched path (an estimate from its loops) against the peak.
+  if (peak_flops > 0) {
+    std::printf("\n| case | mean card I_x^ρ | flops per point (estimate) | fast batch, 1 thread, flop/s | fraction of FMA peak |\n"
+                "|---|---:|---:|---:|---:|\n");
+    for (int K : {0, 2}) {
+      const std::string name = "m3_k" + std::to_string(K) + "/double/fast1";
+      if (!median_rate.count(name)) continue;
+      const auto pb = bench::make_problem<double>(spec);
+      const auto x = bench::make_points<double>(std::min(n_double, 20000L));
+      fast::Batch out;
+      fast::BatchEvaluator(pb, K).evaluate(x, out, 1);
+      double mean = 0;
+      for (std::size_t q = 0; q < x.size(); ++q) mean += out.count[q];
+      mean /= static_cast<double>(x.size());
+      const double flops = bench::fast_flops_per_point(spec.m, spec.p, mean, K);
+      const double rate = flops * median_rate[name];
+      std::printf("| m3_k%d | %.2f | %.0f | %.3g | %.1f%% |\n", K, mean, flops, rate, 100.0 * rate / peak_flops);
+    }
   }
   return 0;
 }
