@@ -62,7 +62,7 @@ class Capture : public benchmark::ConsoleReporter {
 /// `wall` set, the thread comparison, in wall-clock time.
 void add(std::vector<Row>& rows, Row row, int repetitions, std::function<void()> body, bool wall = false) {
   const long points = row.points;
-  benchmark::RegisterBenchmark(row.name.c_str(),
+  auto* b = benchmark::RegisterBenchmark(row.name.c_str(),
                                [points, body](benchmark::State& st) {
                                  // Only the bodies count under callgrind --collect-atstart=no.
                                  for (auto _ : st) {
@@ -75,8 +75,8 @@ void add(std::vector<Row>& rows, Row row, int repetitions, std::function<void()>
       ->Iterations(1)
       ->Repetitions(repetitions)
       ->ReportAggregatesOnly(true)
-      ->UseRealTime(wall)
       ->Unit(benchmark::kMillisecond);
+  if (wall) b->UseRealTime();
   rows.push_back(std::move(row));
 }
 
@@ -205,7 +205,7 @@ void print_agreement(const bench::ProblemSpec& spec, int K, long n) {
 
 int main(int argc, char** argv) {
   CLI::App app{"enrich-bench: enrich's engines against the straightforward baseline (issue 7)"};
-  long n_double = 200000, n_mpfr = 2000, n_exact = 100;
+  long n_double = 200000, n_mpfr = 2000, n_exact = 500;
   int repetitions = 5, threads = 2;
   bool smoke = false, skip_twins = false, sweep = false;
   std::string filter;
