@@ -216,7 +216,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads of the multi-threaded fast row")->check(CLI::Range(1, 64));
   app.add_option("--filter", filter, "Google Benchmark filter (regex on names like m3_k0/double/fast1)");
   app.add_flag("--no-twins", skip_twins, "double only");
-  app.add_flag("--sweep", sweep, "also m = 2..12, ρ/spacing = 2.5..8 and 10³..10⁶ points (double)");
+  app.add_flag("--sweep", sweep, "also m = 2..12, ρ/spacing = 2.5..12.5 and 10³..10⁶ points (double)");
   app.add_flag("--smoke", smoke, "tiny counts, one repetition (the ctest smoke run)");
   CLI11_PARSE(app, argc, argv);
   if (smoke) {
@@ -238,8 +238,11 @@ int main(int argc, char** argv) {
     }
   }
   if (sweep) {
-    const std::vector<std::pair<int, Rational>> shapes{{2, Rational(5, 2)}, {3, Rational(5, 2)}, {5, Rational(7, 2)},
-                                                       {8, Rational(8)}, {12, Rational(8)}};
+    // M(x) is regular on all of [0, 1] only if the m + 1 particles nearest
+    // an end lie inside the support there: ρ/h > m (Remark 2.3); ρ/h = 1.5
+    // leaves 2 particles with φ > 0 between two particles, too few for m ≥ 2.
+    const std::vector<std::pair<int, Rational>> shapes{{2, Rational(5, 2)}, {3, Rational(8)}, {4, Rational(9, 2)},
+                                                       {6, Rational(13, 2)}, {8, Rational(17, 2)}, {12, Rational(25, 2)}};
     for (const auto& [m, ratio] : shapes) {
       bench::ProblemSpec s;
       s.m = m;

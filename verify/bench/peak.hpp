@@ -5,7 +5,7 @@
 // latency; each FMA on 4 lanes counts 8 flops.
 #pragma once
 
-#include <chrono>
+#include <ctime>
 #include <immintrin.h>
 
 namespace enrich::bench {
@@ -41,12 +41,19 @@ inline double mul_add_loop_sse2(long iterations) {
 inline bool has_fma() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }
 inline const char* fma_peak_kind() { return has_fma() ? "AVX2 FMA, 4 lanes" : "SSE2 mul + add, 2 lanes"; }
 
-/// Flops per second of the loop above; `iterations` × 12 vector operations.
+inline double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// Flops per CPU second of this thread (as the single-thread rows are timed)
+/// of the loop above; `iterations` × 12 vector operations.
 inline double fma_peak_flops(long iterations) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = thread_cpu_seconds();
   volatile double sink = has_fma() ? detail::fma_loop_avx2(iterations) : detail::mul_add_loop_sse2(iterations);
   (void)sink;
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds = thread_cpu_seconds() - t0;
   return 12.0 * static_cast<double>(iterations) * (has_fma() ? 8.0 : 4.0) / seconds;
 }
 
