@@ -56,3 +56,7 @@ enrich_test(solve_convergence enrich_solve)
 enrich_test(test_fuzz_replay)
 target_sources(test_fuzz_replay PRIVATE fuzz/harness.cpp)
 enrich_test(test_reliability)
+
+# Batched double path (issue 7), and a smoke run of the benchmark (< 10 s).
+enrich_test(test_fast_batch)
+add_test(NAME bench_smoke COMMAND enrich-bench --smoke)
