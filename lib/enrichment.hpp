@@ -245,7 +245,11 @@ PointEvaluation<S> evaluate_wider(const Problem<S>& pb, const PointEvaluation<S>
   const int e = plain.fe.element, n = static_cast<int>(plain.N.rows());
   std::vector<W> positions;
   for (int j = 0; j < n; ++j) positions.push_back(W(pb.particles.position(plain.first_particle + j)));
-  const Problem<W> local{FeMesh<W>({W(pb.mesh.vertices()[e]), W(pb.mesh.vertices()[e + 1])}, pb.p()),
+  // The element with S's own node coordinates (not recomputed in W): the
+  // wider evaluation is of the same rounded problem.
+  std::vector<W> nodes;
+  for (int l = 0; l <= pb.p(); ++l) nodes.push_back(W(pb.mesh.node(pb.mesh.first_node(e) + l)));
+  const Problem<W> local{FeMesh<W>({W(pb.mesh.vertices()[e]), W(pb.mesh.vertices()[e + 1])}, pb.p(), nodes),
                          Particles<W>(positions, W(pb.particles.rho())), pb.window, pb.m};
   const PointEvaluation<W> wide = evaluate_engine(local, W(plain.x), plain.K, x_text, basis, allowed);
   // Through long double when W is float128 (Boost converts float128 to the

@@ -48,10 +48,13 @@ TEST_CASE("the reader names the field and the value") {
   }
 }
 
-TEST_CASE("every shipped scene reads and validates") {
-  for (const auto& entry : std::filesystem::recursive_directory_iterator("data/scenes")) {
-    if (entry.path().extension() != ".toml") continue;
-    INFO(entry.path().string());
-    CHECK_NOTHROW(read_scene(entry.path().string()));
-  }
+TEST_CASE("every shipped scene of the plain format reads and validates") {
+  // stiff/ holds deliberately singular or refused scenes (test_stiff_catalog)
+  // and solve/ has its own tables (lib/solve reads them).
+  for (const char* dir : {"data/scenes", "data/scenes/golden", "data/scenes/converge"})
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() != ".toml") continue;
+      INFO(entry.path().string());
+      CHECK_NOTHROW(read_scene(entry.path().string()));
+    }
 }
