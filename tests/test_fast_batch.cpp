@@ -46,7 +46,9 @@ long check_against_evaluate(const Problem<double>& pb, const std::vector<double>
   fe.evaluate(x, out, 1);
   long checked = 0;
   for (std::size_t q = 0; q < x.size(); ++q) {
-    const auto ev = evaluate(pb, x[q], K, "");
+    // The batch is the fast form of the plain double path (LU solve, no
+    // wider re-evaluation), so that is the path it is compared with.
+    const auto ev = evaluate(pb, x[q], K, "", EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
     const auto al = golden::point_allowances(pb, ev);
     REQUIRE(out.first[q] == ev.first_particle);
     REQUIRE(out.count[q] == ev.N.rows());

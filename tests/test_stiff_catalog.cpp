@@ -43,12 +43,13 @@ TEST_CASE("minimal_dilation: worst at the ends - kappa > 1e9 - engine <= 1e3 eps
   CHECK(s.goal_met);
 }
 
-TEST_CASE("h_over_rho_small: plain LU loses digits to T - the engine does not") {
+TEST_CASE("h_over_rho_small: T computed in product form keeps even plain LU accurate") {
+  // With h/ρ = 1e-4 the direct sum for T cancels to ~1e7 ε; the product form
+  // of S_{r,0} (remainder_product.hpp) removes that loss for every solve.
   const auto s = audit::summarize(run_audit("h_over_rho_small"), Basis::scaled);
   CHECK(kappa(s) <= 1e6);
-  CHECK(*s.err_plain_max > 1e3);
+  CHECK(*s.err_plain_max <= 1e3);
   CHECK(*s.err_engine_max <= 1e3);
-  CHECK(s.extended > 0);
 }
 
 TEST_CASE("h_over_rho_large: regular - kappa <= 1e6 - engine <= 1e3 eps") {
