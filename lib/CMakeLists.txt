@@ -29,9 +29,19 @@ target_sources(enrich_lib PRIVATE
   converge/engine_cost.cpp converge/discretisation_cost.cpp)
 target_link_libraries(enrich_lib PUBLIC ${ENRICH_MUPARSER})
 
-# Conditioning audit (issue 3): lib/audit/; float128 fallback of the double engine.
-# float128 (extended_precision.hpp): the double engine's fallback on stiff points.
+# Conditioning audit (issue 3): lib/audit/; float128 (extended_precision.hpp)
+# is the double engine's fallback on stiff points, through GCC's libquadmath.
 target_link_libraries(enrich_lib PUBLIC quadmath)
+# Clang (the sanitizer and fuzz builds) links libquadmath but does not see
+# GCC's quadmath.h; expose that one header alone (GCC's whole include
+# directory would shadow clang's own intrinsics headers).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  file(GLOB quadmath_headers /usr/lib/gcc/${CMAKE_LIBRARY_ARCHITECTURE}/*/include/quadmath.h)
+  list(SORT quadmath_headers COMPARE NATURAL ORDER DESCENDING)
+  list(GET quadmath_headers 0 quadmath_header)
+  configure_file(${quadmath_header} ${CMAKE_BINARY_DIR}/quadmath-include/quadmath.h COPYONLY)
+  target_include_directories(enrich_lib SYSTEM PUBLIC ${CMAKE_BINARY_DIR}/quadmath-include)
+endif()
 # Conditioning audit of M(x) (`enrich audit`).
 target_sources(enrich_lib PRIVATE audit/audit_points.cpp audit/refinement.cpp audit/gram_figures.cpp
   audit/scene_audit.cpp audit/audit_report.cpp audit/audit_plots.cpp)
