@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -104,6 +105,7 @@ class Reader {
       fail(field, "[" + std::to_string(arr->size()) + " entries]",
            "more than the limit of " + std::to_string(max_count));
     std::vector<Rational> out;
+    out.reserve(arr->size());
     for (std::size_t i = 0; i < arr->size(); ++i)
       out.push_back(number((*arr)[i], field + "[" + std::to_string(i) + "]"));
     return out;
@@ -144,6 +146,24 @@ class Reader {
 
 std::string show(const Rational& q) { return rational_string(q); }
 
+// Bits of q's numerator and denominator: what holding it exactly costs.
+std::size_t bits(const Rational& q) {
+  return mpz_sizeinbase(mpq_numref(q.backend().data()), 2) + mpz_sizeinbase(mpq_denref(q.backend().data()), 2);
+}
+
+// Generated sets (a uniform mesh, a particle spacing, per-element points) hold
+// `count` numbers of about `bits_each` bits; refuse before building one that
+// exceeds SceneLimits::max_generated_bits (2·10⁶ particles at spacing
+// 10⁻³⁹⁹⁴ would be 6 GB of digits).
+void require_generated_size(const Reader& in, const std::string& field, const std::string& value, long count,
+                            std::size_t bits_each) {
+  const double total = static_cast<double>(count) * static_cast<double>(bits_each);
+  if (total > static_cast<double>(SceneLimits::max_generated_bits))
+    in.fail(field, value,
+            "gives " + std::to_string(count) + " exact numbers of about " + std::to_string(bits_each) +
+                " bits each, more than the limit of " + std::to_string(SceneLimits::max_generated_bits) + " bits");
+}
+
 void require_ascending(const Reader& in, const std::vector<Rational>& v, const std::string& field) {
   for (std::size_t i = 1; i < v.size(); ++i)
     if (!(v[i] > v[i - 1]))
@@ -154,29 +174,30 @@ void require_ascending(const Reader& in, const std::vector<Rational>& v, const s
 
 // Remark 2.3 over the whole domain: M(x) is regular iff at least m + 1
 // particles have |x − x_j| < ρ (φ > 0 exactly there; 1D patterns of distinct
-// particles are never degenerate). The count is piecewise constant with
-// jumps at x_j ± ρ, so it is enough to test those points and the midpoints
-// between them. Exact, O(n log n).
+// particles are never degenerate). With the particles ascending, m + 1 of them
+// lie in (x − ρ, x + ρ) iff some m + 1 consecutive ones x_i … x_{i+m} do,
+// i.e. iff x ∈ J_i = (x_{i+m} − ρ, x_i + ρ). Both ends of J_i increase with
+// i, so one pass finds the smallest uncovered point of [a, b]: a, or the
+// right end of the covered run where the next J_i starts at or after it.
+// Exact and O(n), with no sort (a 10⁶-particle scene is read in well under a
+// second; the sorted-probe version timed out under fuzz_scene).
 void require_regular_gram(const Reader& in, const SceneSpec& s) {
-  std::vector<Rational> probes{s.a(), s.b()};
-  for (const auto& xj : s.particles)
-    for (const Rational& y : {Rational(xj - s.rho), Rational(xj + s.rho)})
-      if (y > s.a() && y < s.b()) probes.push_back(y);
-  std::sort(probes.begin(), probes.end());
-  probes.erase(std::unique(probes.begin(), probes.end()), probes.end());
-  const std::size_t breakpoints = probes.size();
-  for (std::size_t i = 0; i + 1 < breakpoints; ++i) probes.push_back((probes[i] + probes[i + 1]) / 2);
-  std::sort(probes.begin(), probes.end());
-  for (const auto& x : probes) {
-    auto first = std::upper_bound(s.particles.begin(), s.particles.end(), Rational(x - s.rho));
-    auto last = std::lower_bound(first, s.particles.end(), Rational(x + s.rho));
-    const long count = last - first;
-    if (count < s.m + 1)
-      in.fail("particles", "(at x = " + show(x) + ")",
-              "M(x) is singular: " + std::to_string(count) +
-                  " particle(s) with |x − x_j| < ρ, m + 1 = " + std::to_string(s.m + 1) +
-                  " needed (Remark 2.3 (i)); add particles or raise the dilation");
+  const auto& xs = s.particles;
+  const std::size_t need = static_cast<std::size_t>(s.m) + 1;
+  std::optional<Rational> reach;  // [a, reach) is covered
+  for (std::size_t i = 0; i + need <= xs.size() && !(reach && *reach > s.b()); ++i) {
+    const Rational left = xs[i + need - 1] - s.rho, right = xs[i] + s.rho;
+    if (!(left < right) || right <= s.a()) continue;  // J_i empty or left of [a, b]
+    if (!reach ? left >= s.a() : left >= *reach) break;
+    reach = right;
   }
+  if (reach && *reach > s.b()) return;
+  const Rational x = reach ? *reach : s.a();
+  auto first = std::upper_bound(xs.begin(), xs.end(), Rational(x - s.rho));
+  auto last = std::lower_bound(first, xs.end(), Rational(x + s.rho));
+  in.fail("particles", "(at x = " + show(x) + ")",
+          "M(x) is singular: " + std::to_string(last - first) + " particle(s) with |x − x_j| < ρ, m + 1 = " +
+              std::to_string(need) + " needed (Remark 2.3 (i)); add particles or raise the dilation");
 }
 
 }  // namespace
@@ -266,6 +287,9 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
     if (d.size() != 2) in.fail("mesh.domain", in.literal(dn), "must be [a, b]");
     if (!(d[0] < d[1])) in.fail("mesh.domain", in.literal(dn), "needs a < b");
     const long N = in.integer(*in.find("mesh", "elements"), "mesh.elements", 1, SceneLimits::max_elements);
+    require_generated_size(in, "mesh.elements", std::to_string(N), N + 1,
+                           bits(d[0]) + bits(d[1]) + bits(Rational(N)));
+    s.vertices.reserve(static_cast<std::size_t>(N) + 1);
     for (long e = 0; e <= N; ++e) s.vertices.push_back(d[0] + (d[1] - d[0]) * Rational(e, N));
   }
 
@@ -291,6 +315,8 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
     if (count >= SceneLimits::max_particles)
       in.fail("particles.spacing", in.literal(sp), "gives more than " + std::to_string(SceneLimits::max_particles) + " particles");
     const long n = numerator(count).convert_to<long>();
+    require_generated_size(in, "particles.spacing", in.literal(sp), n + 1, bits(s.a()) + bits(d) + bits(count));
+    s.particles.reserve(static_cast<std::size_t>(n) + 1);
     for (long j = 0; j <= n; ++j) s.particles.push_back(s.a() + d * j);
   } else {
     s.particles = in.numbers(*in.find("particles", "positions"), "particles.positions", SceneLimits::max_particles);
@@ -327,6 +353,10 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
     const long n = in.integer(*in.find("sample", "per_element"), "sample.per_element", 0, SceneLimits::max_per_element);
     if (n * static_cast<long>(s.vertices.size() - 1) > SceneLimits::max_points)
       in.fail("sample.per_element", std::to_string(n), "gives more than " + std::to_string(SceneLimits::max_points) + " points");
+    std::size_t vertex_bits = 0;
+    for (const auto& v : s.vertices) vertex_bits = std::max(vertex_bits, bits(v));
+    require_generated_size(in, "sample.per_element", std::to_string(n), n * static_cast<long>(s.vertices.size() - 1),
+                           2 * vertex_bits + bits(Rational(n)));
     // x_e + i h_e / n for i = 0..n−1 in every element, and b.
     for (std::size_t e = 0; n > 0 && e + 1 < s.vertices.size(); ++e)
       for (long i = 0; i < n; ++i) {

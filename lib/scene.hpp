@@ -54,11 +54,17 @@ struct SceneSpec {
 /// The checks `enrich run` knows, in report order.
 const std::vector<std::string>& known_checks();
 
-/// Limits that keep a scene's cost bounded (README, "Limits").
+/// Limits that keep a scene's cost bounded (README, "Limits"). Reading is
+/// exact: every vertex and particle is a GMP rational (≈ 0.4 µs and ≈ 100 bytes
+/// each to build), so 10⁷ particles took 4 s and 1 GB just to read, and timed
+/// out under fuzz_scene's sanitizers; 2·10⁶ still holds the 10⁶-element solve.
 struct SceneLimits {
   static constexpr int max_order = 12, max_consistency = 30, max_R = 2000;
-  static constexpr long max_elements = 10'000'000, max_particles = 10'000'000;
+  static constexpr long max_elements = 2'000'000, max_particles = 2'000'000;
   static constexpr long max_points = 1'000'000, max_per_element = 100'000;
+  /// Digits (numerator and denominator bits) of all generated numbers together:
+  /// 2.56·10⁸ bits is 32 MB, against ≈ 8·10⁷ for 2·10⁶ particles j/10⁶.
+  static constexpr long max_generated_bits = 256'000'000;
 };
 
 /// How a command that adds its own tables reuses the shared reader. The

@@ -4,7 +4,11 @@
 
 #include "scene_builder.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <optional>
+#include <random>
+#include <set>
 
 using namespace enrich;
 
@@ -57,4 +61,68 @@ TEST_CASE("every shipped scene of the plain format reads and validates") {
       INFO(entry.path().string());
       CHECK_NOTHROW(read_scene(entry.path().string()));
     }
+}
+
+// The reader's O(n) regularity test (Remark 2.3) against the direct one it
+// replaced: count the particles with |x − x_j| < ρ at every breakpoint
+// x_j ± ρ inside [a, b], at a, b and between consecutive breakpoints (the
+// count is constant in between), and report the smallest failing point.
+namespace {
+
+std::optional<Rational> first_singular_point(const std::vector<Rational>& xs, const Rational& rho, int m) {
+  std::vector<Rational> probes{0, 1};
+  for (const auto& xj : xs)
+    for (const Rational& y : {Rational(xj - rho), Rational(xj + rho)})
+      if (y > 0 && y < 1) probes.push_back(y);
+  std::sort(probes.begin(), probes.end());
+  const std::size_t n = probes.size();
+  for (std::size_t i = 0; i + 1 < n; ++i) probes.push_back((probes[i] + probes[i + 1]) / 2);
+  std::sort(probes.begin(), probes.end());
+  for (const auto& x : probes) {
+    const auto count = std::count_if(xs.begin(), xs.end(), [&](const Rational& xj) { return abs(x - xj) < rho; });
+    if (count < m + 1) return x;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+TEST_CASE("the regularity test of M(x) over [a, b] agrees with a direct count at every breakpoint") {
+  std::mt19937 rng(20261212);
+  int refused = 0, accepted = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = 1 + static_cast<int>(rng() % 9), m = static_cast<int>(rng() % 4);
+    std::set<int> grid;  // positions j/16 in [−1/4, 5/4], distinct
+    while (static_cast<int>(grid.size()) < n) grid.insert(static_cast<int>(rng() % 25) - 4);
+    std::vector<Rational> xs;
+    std::string list = "[";
+    for (int g : grid) {
+      xs.emplace_back(g, 16);
+      list += (list.size() > 1 ? ", \"" : "\"") + std::to_string(g) + "/16\"";
+    }
+    list += "]";
+    const Rational rho(1 + static_cast<int>(rng() % 12), 16);
+    test::SceneParams p;
+    p.p = 1;
+    p.m = m == 0 ? 2 : m + 1;  // m > p = 1
+    p.rho = rational_string(rho);
+    std::string text = test::scene_text(p);
+    text.replace(text.find("spacing = \"1/10\""), 16, "positions = " + list);
+    const auto expected = first_singular_point(xs, rho, p.m);
+    INFO(text);
+    if (!expected) {
+      CHECK_NOTHROW(parse_scene(text, "t"));
+      ++accepted;
+      continue;
+    }
+    ++refused;
+    try {
+      parse_scene(text, "t");
+      FAIL("expected a singular M(x) at x = " << rational_string(*expected));
+    } catch (const BadInput& e) {
+      CHECK(std::string(e.what()).find("(at x = " + rational_string(*expected) + ")") != std::string::npos);
+    }
+  }
+  CHECK(refused > 50);
+  CHECK(accepted > 20);
 }
