@@ -70,5 +70,5 @@ target_link_libraries(enrich_solve PUBLIC enrich_lib
   ${SUITESPARSE_spqr_LIBRARY} ${SUITESPARSE_umfpack_LIBRARY} ${SUITESPARSE_cholmod_LIBRARY}
   ${SUITESPARSE_amd_LIBRARY} ${SUITESPARSE_colamd_LIBRARY} ${SUITESPARSE_suitesparseconfig_LIBRARY})
 
-# Batched double path (issue 7): lib/fast/.
-target_sources(enrich_lib PRIVATE fast/batch_evaluator.cpp)
+# Batched path and fast twins (issue 7): lib/fast/.
+target_sources(enrich_lib PRIVATE fast/batch_evaluator.cpp fast/batch_twins.cpp)

@@ -39,27 +39,38 @@ std::vector<std::string> files(const std::string& dir, const std::string& ext) {
 
 int fast_K(const SceneSpec& s) { return std::min({s.K, fast::max_derivative, s.window.smoothness()}); }
 
-/// Batch vs evaluate() at `x` (in the given order); returns values checked.
-long check_against_evaluate(const Problem<double>& pb, const std::vector<double>& x, int K) {
-  const fast::BatchEvaluator fe(pb, K);
-  fast::Batch out;
+/// Batch vs evaluate() at `x` (in the given order), in the scalar S; returns
+/// the values checked. In rationals the allowance is 0: the values are equal.
+template <class S>
+long check_against_evaluate(const Problem<S>& pb, const std::vector<S>& x, int K) {
+  const fast::BatchEvaluatorOf<S> fe(pb, K);
+  fast::BatchOf<S> out;
   fe.evaluate(x, out, 1);
   long checked = 0;
   for (std::size_t q = 0; q < x.size(); ++q) {
-    // The batch is the fast form of the plain double path (LU solve, no
-    // wider re-evaluation), so that is the path it is compared with.
+    // The batch is the fast form of the plain path (LU solve, no wider
+    // re-evaluation), so that is the path it is compared with.
     const auto ev = evaluate(pb, x[q], K, "", EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
     const auto al = golden::point_allowances(pb, ev);
     REQUIRE(out.first[q] == ev.first_particle);
     REQUIRE(out.count[q] == ev.N.rows());
     for (int j = 0; j < ev.N.rows(); ++j)
       for (int k = 0; k <= K; ++k) {
-        INFO("x = ", x[q], ", j = ", ev.first_particle + j, ", k = ", k);
-        CHECK(std::abs(out.shape(q, j, k) - ev.N(j, k)) <= 2.0 * al.N.allowance(j, k));
+        INFO("x = ", to_double(x[q]), ", j = ", ev.first_particle + j, ", k = ", k);
+        using std::abs;
+        CHECK(abs(S(out.shape(q, j, k) - ev.N(j, k))) <= 2 * al.N.allowance(j, k));
         ++checked;
       }
   }
   return checked;
+}
+
+/// The scene's sample points in S, every `step`-th one.
+template <class S>
+std::vector<S> points_of(const SceneSpec& scene, std::size_t step = 1) {
+  std::vector<S> x;
+  for (std::size_t i = 0; i < scene.points.size(); i += step) x.push_back(ScalarTraits<S>::from_rational(scene.points[i].x));
+  return x;
 }
 
 }  // namespace
@@ -71,13 +82,55 @@ TEST_CASE("fast batch equals evaluate() within twice the round-off allowance on 
     if (scene.m > fast::max_consistency) continue;
     CAPTURE(path);
     const Problem<double> pb = instantiate<double>(scene);
-    std::vector<double> x;
-    for (const auto& sp : scene.points) x.push_back(ScalarTraits<double>::from_rational(sp.x));
+    std::vector<double> x = points_of<double>(scene);
     checked += check_against_evaluate(pb, x, fast_K(scene));  // ascending: shared searches
     std::reverse(x.begin(), x.end());
     checked += check_against_evaluate(pb, x, fast_K(scene));  // descending: binary searches
   }
   CHECK(checked > 1000);
+}
+
+TEST_CASE("the exact fast twin equals evaluate() in rationals, value for value, on the default scenes") {
+  long checked = 0;
+  for (const auto& path : files("data/scenes", ".toml")) {
+    const SceneSpec scene = read_scene(path);
+    if (scene.m > fast::max_consistency || !scene.window.is_rational()) continue;
+    CAPTURE(path);
+    const Problem<Rational> pb = instantiate<Rational>(scene);
+    std::vector<Rational> x = points_of<Rational>(scene, 5);
+    checked += check_against_evaluate(pb, x, fast_K(scene));
+    std::reverse(x.begin(), x.end());
+    checked += check_against_evaluate(pb, x, fast_K(scene));
+  }
+  CHECK(checked > 300);
+}
+
+TEST_CASE("the MPFR fast twin at 256 bits equals evaluate() within twice the round-off allowance") {
+  const MpfrPrecisionScope scope(256);
+  long checked = 0;
+  for (const auto& path : files("data/scenes", ".toml")) {
+    const SceneSpec scene = read_scene(path);
+    if (scene.m > fast::max_consistency) continue;
+    CAPTURE(path);
+    const Problem<Mpfr> pb = instantiate<Mpfr>(scene);
+    std::vector<Mpfr> x = points_of<Mpfr>(scene, 3);
+    checked += check_against_evaluate(pb, x, fast_K(scene));
+  }
+  CHECK(checked > 300);
+}
+
+TEST_CASE("the twins on two threads give the one-thread values") {
+  const SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p1_m3_cubic_uniform.toml");
+  const MpfrPrecisionScope scope(200);
+  const Problem<Mpfr> pb = instantiate<Mpfr>(scene);
+  std::vector<Mpfr> x;
+  for (int q = 0; q < 300; ++q) x.push_back(Mpfr(2 * q + 1) / 600);
+  const fast::BatchEvaluatorOf<Mpfr> fe(pb, 2);
+  fast::BatchOf<Mpfr> one, two;
+  fe.evaluate(x, one, 1);
+  fe.evaluate(x, two, 2);
+  CHECK(one.N == two.N);
+  CHECK(mpfr_get_prec(two.N.back().backend().data()) == static_cast<mpfr_prec_t>(mpfr_bits()));  // the values at the caller's precision
 }
 
 TEST_CASE("fast batch on two threads gives the one-thread values bit for bit") {

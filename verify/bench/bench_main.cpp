@@ -30,6 +30,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace {
@@ -118,25 +119,27 @@ void add_scalar_sides(std::vector<Row>& rows, Store& store, const std::string& s
       });
 }
 
-/// The batched double path for one case, on 1 and on `threads` threads.
-void add_fast_sides(std::vector<Row>& rows, Store& store, const std::string& scase,
+/// The batched path over S for one case, on 1 and (double only) on
+/// `threads` threads.
+template <class S>
+void add_fast_sides(std::vector<Row>& rows, Store& store, const std::string& scase, const std::string& engine,
                     const bench::ProblemSpec& spec, int K, long n, int repetitions, int threads) {
-  const auto& pb = store.keep(bench::make_problem<double>(spec));
-  const auto& x = store.keep(bench::make_points<double>(n));
-  const auto& fast = store.keep(std::make_shared<fast::BatchEvaluator>(pb, K));
-  auto& out = store.keep(fast::Batch{});
+  const auto& pb = store.keep(bench::make_problem<S>(spec));
+  const auto& x = store.keep(bench::make_points<S>(n));
+  const auto& fast = store.keep(std::make_shared<fast::BatchEvaluatorOf<S>>(pb, K));
+  auto& out = store.keep(fast::BatchOf<S>{});
   fast->evaluate(x, out, 1);  // sizes `out` once, outside the timing
-  const std::string base = scase + "/double/";
-  add(rows, {base + "fast1", scase, "double", "fast batch, 1 thread", n, base + "baseline"},
+  const std::string base = scase + "/" + engine + "/";
+  add(rows, {base + "fast1", scase, engine, "fast batch, 1 thread", n, base + "baseline"},
       repetitions, [&] {
         fast->evaluate(x, out, 1);
         benchmark::DoNotOptimize(out.N.data());
         benchmark::ClobberMemory();
       });
-  if (threads > 1) {
+  if (threads > 1 && std::is_same_v<S, double>) {
     for (int t : {1, threads})
       add(rows,
-          {base + "fast" + std::to_string(t) + "_wall", scase, "double",
+          {base + "fast" + std::to_string(t) + "_wall", scase, engine,
            "fast batch, " + std::to_string(t) + " thread(s), wall clock", n, "",
            t == 1 ? "" : base + "fast1_wall"},
           repetitions, [&, t] {
@@ -231,10 +234,12 @@ int main(int argc, char** argv) {
   for (int K : {0, 2}) {
     const std::string scase = "m3_k" + std::to_string(K);
     add_scalar_sides<double>(rows, store, scase, "double", spec, K, n_double, repetitions);
-    add_fast_sides(rows, store, scase, spec, K, n_double, repetitions, threads);
+    add_fast_sides<double>(rows, store, scase, "double", spec, K, n_double, repetitions, threads);
     if (!skip_twins) {
       add_scalar_sides<Mpfr>(rows, store, scase, "mpfr:256", spec, K, n_mpfr, repetitions);
+      add_fast_sides<Mpfr>(rows, store, scase, "mpfr:256", spec, K, n_mpfr, repetitions, 1);
       add_scalar_sides<Rational>(rows, store, scase, "exact", spec, K, n_exact, repetitions);
+      add_fast_sides<Rational>(rows, store, scase, "exact", spec, K, n_exact, repetitions, 1);
     }
   }
   if (sweep) {
