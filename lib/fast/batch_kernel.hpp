@@ -29,6 +29,7 @@
 
 #include "enrichment.hpp"  // SingularGram
 #include "fast/batch_evaluator.hpp"
+#include "fast/exact_moments.hpp"
 #include "fast/inplace.hpp"
 #include "problem.hpp"
 #include "scalar.hpp"
@@ -77,6 +78,7 @@ template <class S>
 struct WindowTables {
   struct Piece {
     bool in_s = false;
+    int top = 4;  // highest n with c_n ≠ 0
     S c[max_derivative + 1][5];
   };
   explicit WindowTables(const Window& w) : window(w) {
@@ -86,6 +88,7 @@ struct WindowTables {
   }
   static void fill(Piece& t, const enrich::detail::Piece& piece) {
     t.in_s = piece.in_s;
+    while (t.top > 0 && piece.c[t.top][0] == 0) --t.top;
     for (int k = 0; k <= max_derivative; ++k)
       for (int n = 0; n < 5; ++n)
         t.c[k][n] = n < k ? S(0) : S(piece.c[n][0] * falling(n, k)) / S(piece.c[n][1]);
@@ -115,8 +118,12 @@ struct WindowTables {
     const bool negative = z < 0;
     for (int k = 0; k <= KK; ++k) {
       S& v = out[k];
-      v = pc.c[k][4];
-      for (int n = 3; n >= k; --n) {
+      if (k > pc.top) {
+        v = 0;
+        continue;
+      }
+      v = pc.c[k][pc.top];
+      for (int n = pc.top - 1; n >= k; --n) {
         InPlace<S>::mul(v, v, t);
         v += pc.c[k][n];
       }
@@ -134,14 +141,18 @@ struct Work {
   Work(int stride, int K)
       : z(static_cast<std::size_t>(stride)), phi(static_cast<std::size_t>(stride) * (K + 1)) {}
   std::vector<S> z, phi;                            // z_j, φ^(i)(z_j) per neighbour
-  S power[moments], nu[max_derivative + 1][moments];  // z^n; ν_(i,n)
-  S hankel[max_derivative + 1][moments];            // M^(k)_ab = hankel[k][a + b]
+  S power[moments], nu[max_derivative + 1][moments];  // powers (scratch); ν_(i,n)
+  S hankel[max_derivative + 1][moments];            // M^(k)_ab = hankel[k][a + b], k ≥ 1
   S F[capacity][capacity];                          // LDLᵀ of M^(0), lower triangle
   S ldl_w[capacity], inv_d[capacity];
   S T[max_derivative + 1][capacity], alpha[max_derivative + 1][capacity];
   S q[max_derivative + 1][max_derivative + 1];      // q_s^(t)(z_j)
   S lagrange[max_fe_order + 1][max_derivative + 1];  // d^k N_l^h/dx^k (T, k ≥ 1)
   S h[capacity], rho_pow[max_derivative + 1], coef[max_derivative + 1][max_derivative + 1];
+  // Integer factors as scalars, built once: C(k,t) (n)_t of the Hankel
+  // sequences, C(k,t), and the derivative coefficients β_(s,t) of q_s^(t).
+  S hankel_coef[max_derivative + 1][max_derivative + 1][moments], binomial[max_derivative + 1][max_derivative + 1];
+  S beta[max_derivative + 1][max_derivative + 1][capacity];
   S r, t, u, v, w;
   InPlace<S> ops;
 };
@@ -250,6 +261,136 @@ template <class S, int KK>
   }
 }
 
+// Hardware floats take the neighbour phases in blocks of `lanes` neighbours
+// with per-lane accumulators: the same operations as the per-neighbour loops
+// below, ordered so that the compiler vectorises across neighbours (and the
+// sums of (2.8) are formed lane by lane, then added pairwise). Padding lanes
+// get z = 2, outside the support, so φ = 0 and they add nothing.
+inline constexpr int lanes = 4;
+
+template <class S, int KK>
+struct LaneWork {
+  explicit LaneWork(int stride)
+      : padded((stride + lanes - 1) / lanes * lanes), z(static_cast<std::size_t>(padded)),
+        phi(static_cast<std::size_t>(padded) * (KK + 1)) {}
+  int padded;
+  std::vector<S> z, phi;  // z_j; φ^(i)(z_j) at phi[i · padded + j]
+};
+
+/// z_j and φ^(i)(z_j) for the n neighbours from `xp` (padded to whole
+/// blocks); returns how many have φ > 0. Both spline pieces are evaluated
+/// and one selected, branch-free; the Gaussian goes to Window.
+template <class S, int KK>
+int window_lanes(const WindowTables<S>& w, const S& x, const S* xp, const S& rho, int n, LaneWork<S, KK>& L) {
+  using std::abs;
+  const int nb = (n + lanes - 1) / lanes * lanes;
+  S* z = L.z.data();
+  S* phi = L.phi.data();
+  for (int j = 0; j < n; ++j) z[j] = (x - xp[j]) / rho;
+  for (int j = n; j < nb; ++j) z[j] = 2;
+  if (w.window.kind() == WindowKind::gaussian) {
+    S out[KK + 1];
+    for (int j = 0; j < nb; ++j) {
+      w.window.derivatives(z[j], KK, out);
+      for (int i = 0; i <= KK; ++i) phi[i * L.padded + j] = out[i];
+    }
+  } else {
+    const auto& A = w.window.kind() == WindowKind::quartic_spline ? w.quartic : w.inner;
+    const auto& B = w.window.kind() == WindowKind::quartic_spline ? w.quartic : w.outer;
+    const S sa = A.in_s ? S(-1) : S(1), sb = B.in_s ? S(-1) : S(1);  // t = ±r + (0 or 1)
+    const S oa = A.in_s ? S(1) : S(0), ob = B.in_s ? S(1) : S(0);
+    for (int jb = 0; jb < nb; jb += lanes) {
+      S r[lanes], ta[lanes], tb[lanes], sign[lanes];
+      bool first[lanes], inside[lanes];
+      for (int l = 0; l < lanes; ++l) {
+        const S zz = z[jb + l];
+        r[l] = abs(zz);
+        ta[l] = sa * r[l] + oa;
+        tb[l] = sb * r[l] + ob;
+        sign[l] = zz < 0 ? S(-1) : S(1);
+        first[l] = r[l] * 2 <= 1;
+        inside[l] = r[l] <= 1;
+      }
+      for (int k = 0; k <= KK; ++k) {
+        // d^k/dz^k = sign(z)^k d^k/dr^k, and d/dr = −d/ds on a piece in s.
+        const S fa = k % 2 == 1 ? sa : S(1), fb = k % 2 == 1 ? sb : S(1);
+        for (int l = 0; l < lanes; ++l) {
+          S va = A.c[k][4], vb = B.c[k][4];
+          for (int nn = 3; nn >= k; --nn) {  // Σ_n c_(k,n) t^(n−k)
+            va = va * ta[l] + A.c[k][nn];
+            vb = vb * tb[l] + B.c[k][nn];
+          }
+          const S v = first[l] ? S(fa * va) : S(fb * vb);
+          const S signed_v = k % 2 == 1 ? S(sign[l] * v) : v;
+          phi[k * L.padded + jb + l] = inside[l] ? signed_v : S(0);
+        }
+      }
+    }
+  }
+  int positive = 0;
+  for (int j = 0; j < n; ++j) positive += phi[j] > 0;
+  return positive;
+}
+
+/// ν_(i,k) = Σ_j φ^(i)(z_j) z_j^k, lane by lane; NM = 2m + 1 at compile time
+/// when known (0: `nm_run`).
+template <class S, int KK, int NM>
+void moments_lanes(int n, int nm_run, LaneWork<S, KK>& L, S (&nu)[max_derivative + 1][moments]) {
+  const int nm = NM > 0 ? NM : nm_run;
+  const int nb = (n + lanes - 1) / lanes * lanes;
+  S acc[KK + 1][NM > 0 ? NM : moments][lanes] = {};
+  for (int jb = 0; jb < nb; jb += lanes) {
+    S z[lanes];
+    for (int l = 0; l < lanes; ++l) z[l] = L.z[static_cast<std::size_t>(jb + l)];
+    for (int i = 0; i <= KK; ++i) {
+      S w[lanes];
+      for (int l = 0; l < lanes; ++l) w[l] = L.phi[static_cast<std::size_t>(i * L.padded + jb + l)];
+      for (int k = 0; k < nm; ++k)
+        for (int l = 0; l < lanes; ++l) {
+          acc[i][k][l] += w[l];
+          w[l] *= z[l];
+        }
+    }
+  }
+  for (int i = 0; i <= KK; ++i)
+    for (int k = 0; k < nm; ++k) nu[i][k] = (acc[i][k][0] + acc[i][k][1]) + (acc[i][k][2] + acc[i][k][3]);
+}
+
+/// (3.24) for the n neighbours into Nq, lane by lane (see the generic loop).
+template <class S, int KK, int M1>
+void shapes_lanes(int n, int m_run, const Work<S>& W, const LaneWork<S, KK>& L, S* Nq) {
+  const int m = M1 > 0 ? M1 - 1 : m_run;
+  const int nb = (n + lanes - 1) / lanes * lanes;
+  for (int jb = 0; jb < nb; jb += lanes) {
+    S z[lanes], phi[KK + 1][lanes], q[KK + 1][KK + 1][lanes], N[KK + 1][lanes];
+    for (int l = 0; l < lanes; ++l) {
+      z[l] = L.z[static_cast<std::size_t>(jb + l)];
+      for (int i = 0; i <= KK; ++i) phi[i][l] = L.phi[static_cast<std::size_t>(i * L.padded + jb + l)];
+    }
+    for (int s = 0; s <= KK; ++s)
+      for (int t = 0; t <= KK - s; ++t) {
+        const S* c = t == 0 ? W.alpha[s] : W.beta[s][t];
+        for (int l = 0; l < lanes; ++l) {
+          S v = c[m - t];
+          for (int a = m - t - 1; a >= 0; --a) v = v * z[l] + c[a];
+          q[s][t][l] = v;
+        }
+      }
+    for (int k = 0; k <= KK; ++k)
+      for (int l = 0; l < lanes; ++l) {
+        S total = 0;
+        for (int s = 0; s <= k; ++s) {
+          S v = phi[k - s][l] * q[s][0][l];
+          for (int t = 1; t <= k - s; ++t) v += W.binomial[k - s][t] * (phi[k - s - t][l] * q[s][t][l]);
+          total += W.coef[k][s] * v;
+        }
+        N[k][l] = total;
+      }
+    for (int l = 0; l < lanes && jb + l < n; ++l)
+      for (int k = 0; k <= KK; ++k) Nq[(jb + l) * (KK + 1) + k] = N[k][l];
+  }
+}
+
 /// The chain for the points [begin, end) of xs into out (already sized).
 template <class S, int M1, int KK>
 void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, std::size_t end,
@@ -261,13 +402,22 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
   const int np = static_cast<int>(xp.size()), nv = static_cast<int>(vertices.size());
   const WindowTables<S> window(pb.window);
   Work<S> W(stride, KK);
+  constexpr bool hardware = std::is_floating_point_v<S>;
+  LaneWork<S, KK> L(hardware ? stride : 0);
+  struct NoExactMoments {
+    NoExactMoments(const Window&, int) {}
+  };
+  std::conditional_t<is_exact_v<S>, ExactMoments<KK>, NoExactMoments> exact_moments(pb.window, stride);
   W.rho_pow[0] = 1;
   for (int k = 1; k <= KK; ++k) InPlace<S>::mul(W.rho_pow[k], W.rho_pow[k - 1], rho);
   for (int k = 0; k <= KK; ++k)
     for (int s = 0; s <= k; ++s) {  // C(k,s) ρ^(s−k) of (3.24)
-      W.coef[k][s] = binom(k, s);
-      InPlace<S>::div(W.coef[k][s], W.coef[k][s], W.rho_pow[k - s]);
+      W.binomial[k][s] = binom(k, s);
+      InPlace<S>::div(W.coef[k][s], W.binomial[k][s], W.rho_pow[k - s]);
+      for (int nn = 0; nn < n_moments; ++nn) W.hankel_coef[k][s][nn] = nn < s ? 0 : binom(k, s) * falling(nn, s);
     }
+
+  Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> lu;  // when LDLᵀ fails
 
   int lo = 0, hi = 0, below = 0;  // I_x^ρ = [lo, hi); `below` vertices are ≤ x
   bool ascending_from_previous = false;
@@ -299,9 +449,15 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
     const int e = std::clamp(below - 1, 0, pb.mesh.elements() - 1);
 
     // Window moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n.
+    int positive = 0;
+    if constexpr (hardware) {
+      positive = window_lanes<S, KK>(window, x, &xp[static_cast<std::size_t>(lo)], rho, n, L);
+      moments_lanes<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, L, W.nu);
+    } else if constexpr (is_exact_v<S>) {
+      positive = exact_moments(x, &xp[static_cast<std::size_t>(lo)], rho, n, n_moments, W.z.data(), W.phi.data(), W.nu);
+    } else {
     for (int i = 0; i <= KK; ++i)
       for (int k = 0; k < n_moments; ++k) W.nu[i][k] = 0;
-    int positive = 0;
     for (int j = 0; j < n; ++j) {
       S& z = W.z[static_cast<std::size_t>(j)];
       S* phi = &W.phi[static_cast<std::size_t>(j) * (KK + 1)];
@@ -309,33 +465,33 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
       InPlace<S>::div(z, z, rho);
       window.template operator()<KK>(z, phi, W.r, W.t);
       if (phi[0] > 0) ++positive;
-      W.power[0] = 1;
-      for (int k = 1; k < n_moments; ++k) InPlace<S>::mul(W.power[k], W.power[k - 1], z);
-      for (int i = 0; i <= KK; ++i)
-        for (int k = 0; k < n_moments; ++k) W.ops.mul_add(W.nu[i][k], phi[i], W.power[k]);
+      for (int i = 0; i <= KK; ++i) {  // φ^(i) z^k by repeated multiplication
+        S& w = W.power[i];
+        w = phi[i];
+        for (int k = 0; k < n_moments; ++k) {
+          W.nu[i][k] += w;
+          if (k + 1 < n_moments) InPlace<S>::mul(w, w, z);
+        }
+      }
+    }
     }
     if (positive < m + 1) throw SingularGram(ScalarTraits<S>::to_json(x).dump(), n, positive, m + 1);
 
     // M^(k) as Hankel sequences (Lemma 3.2), then the LDLᵀ of M^(0).
-    for (int k = 0; k <= KK; ++k)
+    for (int k = 1; k <= KK; ++k)
       for (int nn = 0; nn < n_moments; ++nn) {
         S& hk = W.hankel[k][nn];
-        hk = 0;
-        for (int t = 0; t <= std::min(k, nn); ++t) {
-          W.u = W.nu[k - t][nn - t];
-          scale(W.u, binom(k, t) * falling(nn, t));
-          hk += W.u;
-        }
-        if (k > 0) InPlace<S>::div(hk, hk, W.rho_pow[k]);
+        hk = W.nu[k][nn];  // t = 0: C(k,0) (n)_0 = 1
+        for (int t = 1; t <= std::min(k, nn); ++t) W.ops.mul_add(hk, W.hankel_coef[k][t][nn], W.nu[k - t][nn - t]);
+        InPlace<S>::div(hk, hk, W.rho_pow[k]);
       }
     for (int a = 0; a < m1; ++a)
-      for (int b = 0; b <= a; ++b) W.F[a][b] = W.hankel[0][a + b];
+      for (int b = 0; b <= a; ++b) W.F[a][b] = W.nu[0][a + b];  // M^(0) = ν_0
     const bool spd = ldlt_in_place<S, M1>(W, m1);
-    Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> lu;
     if (!spd) {
       Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> M0(m1, m1);
       for (int a = 0; a < m1; ++a)
-        for (int b = 0; b < m1; ++b) M0(a, b) = W.hankel[0][a + b];
+        for (int b = 0; b < m1; ++b) M0(a, b) = W.nu[0][a + b];
       lu.compute(M0);
     }
 
@@ -347,9 +503,8 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
       for (int s = 0; s < k; ++s)
         for (int a = 0; a < m1; ++a) {
           W.v = 0;
-          for (int b = 0; b < m1; ++b) W.ops.mul_add(W.v, W.hankel[k - s][a + b], W.alpha[s][b]);
-          scale(W.v, binom(k, s));
-          rhs[a] -= W.v;
+          for (int b = 0; b < m1; ++b) W.ops.mul_add(W.v, W.hankel[k - s][a + b], W.alpha[s][b]);  // k − s ≥ 1
+          W.ops.mul_sub(rhs[a], W.binomial[k][s], W.v);
         }
       if (spd) {
         ldlt_solve<S, M1>(W, m1, rhs);
@@ -361,37 +516,38 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
       }
     }
 
-    // (3.24) with q_s^(t)(z_j) by Horner.
+    // (3.24) with q_s^(t)(z_j) by Horner over β_(s,t),a = (a+t)_t α^(s)_(a+t).
+    for (int s = 0; s <= KK; ++s)
+      for (int t = 1; t <= KK - s; ++t)
+        for (int a = 0; a + t < m1; ++a) {
+          W.beta[s][t][a] = falling(a + t, t);
+          InPlace<S>::mul(W.beta[s][t][a], W.beta[s][t][a], W.alpha[s][a + t]);
+        }
     out.first[q] = lo;
     out.count[q] = n;
     S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
+    if constexpr (hardware) {
+      shapes_lanes<S, KK, M1>(n, m, W, L, Nq);
+      continue;
+    }
     for (int j = 0; j < n; ++j) {
       const S& z = W.z[static_cast<std::size_t>(j)];
       const S* phi = &W.phi[static_cast<std::size_t>(j) * (KK + 1)];
       for (int s = 0; s <= KK; ++s)
         for (int t = 0; t <= KK - s; ++t) {
           S& v = W.q[s][t];
-          v = W.alpha[s][m];
-          scale(v, falling(m, t));
-          for (int a = m - 1; a >= t; --a) {
-            if (t == 0) {
-              W.ops.mul_add_to(v, v, z, W.alpha[s][a]);
-            } else {
-              W.u = W.alpha[s][a];
-              scale(W.u, falling(a, t));
-              W.ops.mul_add_to(v, v, z, W.u);
-            }
-          }
+          const S* c = t == 0 ? W.alpha[s] : W.beta[s][t];
+          v = c[m - t];
+          for (int a = m - t - 1; a >= 0; --a) W.ops.mul_add_to(v, v, z, c[a]);
         }
       for (int k = 0; k <= KK; ++k) {
         S& N = Nq[j * (KK + 1) + k];
         N = 0;
         for (int s = 0; s <= k; ++s) {
-          W.v = 0;
-          for (int t = 0; t <= k - s; ++t) {
+          InPlace<S>::mul(W.v, phi[k - s], W.q[s][0]);  // t = 0
+          for (int t = 1; t <= k - s; ++t) {
             InPlace<S>::mul(W.u, phi[k - s - t], W.q[s][t]);
-            scale(W.u, binom(k - s, t));
-            W.v += W.u;
+            W.ops.mul_add(W.v, W.binomial[k - s][t], W.u);
           }
           W.ops.mul_add(N, W.coef[k][s], W.v);
         }

@@ -15,7 +15,8 @@ echo "| side | points | instructions per point |"
 echo "|---|---:|---:|"
 for side in m3_k0/double/baseline m3_k0/double/evaluate m3_k0/double/fast1 \
             m3_k2/double/baseline m3_k2/double/evaluate m3_k2/double/fast1 \
-            m3_k0/mpfr:256/baseline m3_k0/mpfr:256/evaluate m3_k0/exact/baseline m3_k0/exact/evaluate; do
+            m3_k0/mpfr:256/baseline m3_k0/mpfr:256/evaluate m3_k0/mpfr:256/fast1 \
+            m3_k0/exact/baseline m3_k0/exact/evaluate m3_k0/exact/fast1; do
   case $side in */double/*) n=$nd ;; */mpfr*) n=$nm ;; *) n=$nx ;; esac
   valgrind --tool=callgrind --collect-atstart=no --callgrind-out-file="$out" \
     "$bench" --filter "^$side/" --points-double "$nd" --points-mpfr "$nm" --points-exact "$nx" \
