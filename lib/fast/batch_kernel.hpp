@@ -391,6 +391,99 @@ void shapes_lanes(int n, int m_run, const Work<S>& W, const LaneWork<S, KK>& L, 
   }
 }
 
+// Hardware floats also solve for `lanes` consecutive points at once: the
+// LDLᵀ of a small M^(0) is one long chain of dependent operations (pivot,
+// reciprocal, next pivot), so one point at a time leaves the floating-point
+// units idle; four points side by side share the chain's latency.
+template <class S, int KK>
+struct Slot {
+  explicit Slot(int stride) : L(stride) {}
+  int lo = 0, n = 0;
+  LaneWork<S, KK> L;
+  S nu0[moments], hankel[KK + 1][moments], T[KK + 1][capacity], alpha[KK + 1][capacity];
+};
+
+/// α^(k) of the recursion for slots[0..count), side by side (LDLᵀ without
+/// pivoting per lane; a lane with a pivot that is not positive is redone
+/// with Eigen's partial-pivoting LU).
+template <class S, int M1, int KK>
+void solve_slots(std::vector<Slot<S, KK>>& slots, int count, int m1_run, const Work<S>& W) {
+  const int m1 = M1 > 0 ? M1 : m1_run;
+  S F[capacity][capacity][lanes], inv_d[capacity][lanes], w[capacity][lanes];
+  bool spd[lanes];
+  for (int l = 0; l < lanes; ++l) {
+    spd[l] = l < count;
+    for (int a = 0; a < m1; ++a)
+      for (int b = 0; b <= a; ++b) F[a][b][l] = l < count ? slots[static_cast<std::size_t>(l)].nu0[a + b] : S(a == b);
+  }
+  for (int j = 0; j < m1; ++j) {
+    S d[lanes];
+    for (int l = 0; l < lanes; ++l) d[l] = F[j][j][l];
+    for (int k = 0; k < j; ++k)
+      for (int l = 0; l < lanes; ++l) {
+        w[k][l] = F[j][k][l] * F[k][k][l];  // L(j,k) D(k)
+        d[l] -= F[j][k][l] * w[k][l];
+      }
+    for (int l = 0; l < lanes; ++l) {
+      spd[l] = spd[l] && d[l] > 0;
+      F[j][j][l] = d[l];
+      inv_d[j][l] = 1 / (d[l] > 0 ? d[l] : S(1));
+    }
+    for (int i = j + 1; i < m1; ++i)
+      for (int l = 0; l < lanes; ++l) {
+        S v = F[i][j][l];
+        for (int k = 0; k < j; ++k) v -= F[i][k][l] * w[k][l];
+        F[i][j][l] = v * inv_d[j][l];
+      }
+  }
+  for (int k = 0; k <= KK; ++k) {
+    S b[capacity][lanes];
+    for (int a = 0; a < m1; ++a)
+      for (int l = 0; l < lanes; ++l) {
+        const Slot<S, KK>& sl = slots[static_cast<std::size_t>(l < count ? l : 0)];
+        S v = sl.T[k][a];
+        for (int s = 0; s < k; ++s) {
+          S mv = 0;
+          for (int c = 0; c < m1; ++c) mv += sl.hankel[k - s][a + c] * sl.alpha[s][c];
+          v -= W.binomial[k][s] * mv;
+        }
+        b[a][l] = v;
+      }
+    for (int i = 1; i < m1; ++i)
+      for (int c = 0; c < i; ++c)
+        for (int l = 0; l < lanes; ++l) b[i][l] -= F[i][c][l] * b[c][l];
+    for (int i = 0; i < m1; ++i)
+      for (int l = 0; l < lanes; ++l) b[i][l] *= inv_d[i][l];
+    for (int i = m1 - 2; i >= 0; --i)
+      for (int c = i + 1; c < m1; ++c)
+        for (int l = 0; l < lanes; ++l) b[i][l] -= F[c][i][l] * b[c][l];
+    for (int l = 0; l < count; ++l)
+      for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].alpha[k][a] = b[a][l];
+  }
+  for (int l = 0; l < count; ++l) {
+    if (spd[l]) continue;
+    Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
+    Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> M0(m1, m1);
+    for (int a = 0; a < m1; ++a)
+      for (int c = 0; c < m1; ++c) M0(a, c) = sl.nu0[a + c];
+    const Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> lu(M0);
+    for (int k = 0; k <= KK; ++k) {
+      Eigen::Matrix<S, Eigen::Dynamic, 1> rhs(m1);
+      for (int a = 0; a < m1; ++a) {
+        S v = sl.T[k][a];
+        for (int s = 0; s < k; ++s) {
+          S mv = 0;
+          for (int c = 0; c < m1; ++c) mv += sl.hankel[k - s][a + c] * sl.alpha[s][c];
+          v -= W.binomial[k][s] * mv;
+        }
+        rhs(a) = v;
+      }
+      const Eigen::Matrix<S, Eigen::Dynamic, 1> y = lu.solve(rhs);
+      for (int a = 0; a < m1; ++a) sl.alpha[k][a] = y(a);
+    }
+  }
+}
+
 /// The chain for the points [begin, end) of xs into out (already sized).
 template <class S, int M1, int KK>
 void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, std::size_t end,
@@ -403,7 +496,6 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
   const WindowTables<S> window(pb.window);
   Work<S> W(stride, KK);
   constexpr bool hardware = std::is_floating_point_v<S>;
-  LaneWork<S, KK> L(hardware ? stride : 0);
   struct NoExactMoments {
     NoExactMoments(const Window&, int) {}
   };
@@ -422,8 +514,8 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
   int lo = 0, hi = 0, below = 0;  // I_x^ρ = [lo, hi); `below` vertices are ≤ x
   bool ascending_from_previous = false;
   const S* previous = nullptr;
-  for (std::size_t q = begin; q < end; ++q) {
-    const S& x = xs[q];
+  // I_x^ρ and the element of x: returns n = card I_x^ρ and the element.
+  auto locate = [&](const S& x) {
     if (ascending_from_previous && x >= *previous) {
       // The predicates of Particles::neighbours and FeMesh::element_of, advanced.
       auto outside_left = [&](int j) {
@@ -446,14 +538,58 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
     previous = &x;
     const int n = hi - lo;
     if (n > stride) throw std::logic_error("fast batch: more neighbours than the stride");
-    const int e = std::clamp(below - 1, 0, pb.mesh.elements() - 1);
+    return std::pair<int, int>(n, std::clamp(below - 1, 0, pb.mesh.elements() - 1));
+  };
+
+  if constexpr (hardware) {
+    std::vector<Slot<S, KK>> slots;
+    for (int l = 0; l < lanes; ++l) slots.emplace_back(stride);
+    for (std::size_t qb = begin; qb < end; qb += lanes) {
+      const int count = static_cast<int>(std::min<std::size_t>(lanes, end - qb));
+      for (int l = 0; l < count; ++l) {
+        const S& x = xs[qb + static_cast<std::size_t>(l)];
+        Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
+        const auto [n, e] = locate(x);
+        sl.lo = lo;
+        sl.n = n;
+        const int positive = window_lanes<S, KK>(window, x, &xp[static_cast<std::size_t>(lo)], rho, n, sl.L);
+        if (positive < m + 1) throw SingularGram(ScalarTraits<S>::to_json(x).dump(), n, positive, m + 1);
+        moments_lanes<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.L, W.nu);
+        for (int nn = 0; nn < n_moments; ++nn) sl.nu0[nn] = W.nu[0][nn];
+        for (int k = 1; k <= KK; ++k)
+          for (int nn = 0; nn < n_moments; ++nn) {
+            S hk = W.nu[k][nn];
+            for (int t = 1; t <= std::min(k, nn); ++t) hk += W.hankel_coef[k][t][nn] * W.nu[k - t][nn - t];
+            sl.hankel[k][nn] = hk / W.rho_pow[k];
+          }
+        remainder_terms<S, KK>(pb, x, e, m1, W);
+        for (int k = 0; k <= KK; ++k)
+          for (int a = 0; a < m1; ++a) sl.T[k][a] = W.T[k][a];
+      }
+      solve_slots<S, M1, KK>(slots, count, m1, W);
+      for (int l = 0; l < count; ++l) {
+        const std::size_t q = qb + static_cast<std::size_t>(l);
+        Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
+        for (int k = 0; k <= KK; ++k)
+          for (int a = 0; a < m1; ++a) W.alpha[k][a] = sl.alpha[k][a];
+        for (int s = 0; s <= KK; ++s)
+          for (int t = 1; t <= KK - s; ++t)
+            for (int a = 0; a + t < m1; ++a) W.beta[s][t][a] = falling(a + t, t) * W.alpha[s][a + t];
+        out.first[q] = sl.lo;
+        out.count[q] = sl.n;
+        shapes_lanes<S, KK, M1>(sl.n, m, W, sl.L, out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1));
+      }
+    }
+    return;
+  }
+
+  for (std::size_t q = begin; q < end; ++q) {
+    const S& x = xs[q];
+    const auto [n, e] = locate(x);
 
     // Window moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n.
     int positive = 0;
-    if constexpr (hardware) {
-      positive = window_lanes<S, KK>(window, x, &xp[static_cast<std::size_t>(lo)], rho, n, L);
-      moments_lanes<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, L, W.nu);
-    } else if constexpr (is_exact_v<S>) {
+    if constexpr (is_exact_v<S>) {
       positive = exact_moments(x, &xp[static_cast<std::size_t>(lo)], rho, n, n_moments, W.z.data(), W.phi.data(), W.nu);
     } else {
     for (int i = 0; i <= KK; ++i)
@@ -526,10 +662,6 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
     out.first[q] = lo;
     out.count[q] = n;
     S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
-    if constexpr (hardware) {
-      shapes_lanes<S, KK, M1>(n, m, W, L, Nq);
-      continue;
-    }
     for (int j = 0; j < n; ++j) {
       const S& z = W.z[static_cast<std::size_t>(j)];
       const S* phi = &W.phi[static_cast<std::size_t>(j) * (KK + 1)];
