@@ -20,6 +20,7 @@
 #include "scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -131,6 +132,33 @@ TEST_CASE("the twins on two threads give the one-thread values") {
   fe.evaluate(x, two, 2);
   CHECK(one.N == two.N);
   CHECK(mpfr_get_prec(two.N.back().backend().data()) == static_cast<mpfr_prec_t>(mpfr_bits()));  // the values at the caller's precision
+}
+
+TEST_CASE("a pivot that is not positive is flagged per point and still gives finite values") {
+  // stiff/high_order (p = 4, m = 12): κ(M) ε ≳ 1 at a few points of a fine
+  // grid, where round-off makes a pivot of the SPD M^(0) non-positive; the
+  // batch then solves by partial-pivoting LU and sets `pivoted`. No double
+  // solver is accurate there (the exact twin and `enrich audit` are).
+  SceneOptions options;
+  options.gram_everywhere = false;
+  const SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/stiff/high_order.toml", options);
+  const Problem<double> pb = instantiate<double>(scene);
+  const int K = fast_K(scene);
+  std::vector<double> grid;
+  for (int q = 0; q <= 20000; ++q) grid.push_back(to_double(scene.a() + (scene.b() - scene.a()) * Rational(q, 20000)));
+  fast::Batch all;
+  fast::BatchEvaluator(pb, K).evaluate(grid, all, 1);
+  std::vector<double> pivoted;
+  for (std::size_t q = 0; q < grid.size(); ++q)
+    if (all.pivoted[q]) pivoted.push_back(grid[q]);
+  CHECK(pivoted.size() >= 5);
+  CHECK(pivoted.size() < grid.size() / 100);
+  CHECK(std::all_of(all.N.begin(), all.N.end(), [](double v) { return std::isfinite(v); }));
+  // A property of the point's own M(x), not of the other points in its block.
+  fast::Batch again;
+  fast::BatchEvaluator(pb, K).evaluate(pivoted, again, 1);
+  CHECK(std::all_of(again.pivoted.begin(), again.pivoted.begin() + static_cast<long>(pivoted.size()),
+                    [](unsigned char f) { return f == 1; }));
 }
 
 TEST_CASE("fast batch on two threads gives the one-thread values bit for bit") {

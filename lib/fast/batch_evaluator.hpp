@@ -39,11 +39,14 @@ inline constexpr int max_derivative = 2;    ///< K ≤ 2 (the splines are C²)
 inline constexpr int max_fe_order = 12;     ///< p ≤ 12 (SceneLimits::max_order)
 
 /// The output of a batch: for point q, N_j^ρ(k) for j = first[q] + i,
-/// i < count[q], at N[(q · stride + i) · (K + 1) + k].
+/// i < count[q], at N[(q · stride + i) · (K + 1) + k]; pivoted[q] = 1 where
+/// the unpivoted LDLᵀ met a pivot that was not positive and partial-pivoting
+/// LU solved instead (round-off on a nearly singular M(x); never in rationals).
 template <class S>
 struct BatchOf {
   int K = 0, stride = 0;
   std::vector<int> first, count;
+  std::vector<unsigned char> pivoted;
   std::vector<S> N;
   const S& shape(std::size_t q, int i, int k) const {
     return N[(q * static_cast<std::size_t>(stride) + static_cast<std::size_t>(i)) *

@@ -405,9 +405,9 @@ struct Slot {
 
 /// α^(k) of the recursion for slots[0..count), side by side (LDLᵀ without
 /// pivoting per lane; a lane with a pivot that is not positive is redone
-/// with Eigen's partial-pivoting LU).
+/// with Eigen's partial-pivoting LU and flagged in `pivoted`).
 template <class S, int M1, int KK>
-void solve_slots(std::vector<Slot<S, KK>>& slots, int count, int m1_run, const Work<S>& W) {
+void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int count, int m1_run, const Work<S>& W) {
   const int m1 = M1 > 0 ? M1 : m1_run;
   S F[capacity][capacity][lanes], inv_d[capacity][lanes], w[capacity][lanes];
   bool spd[lanes];
@@ -461,6 +461,7 @@ void solve_slots(std::vector<Slot<S, KK>>& slots, int count, int m1_run, const W
       for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].alpha[k][a] = b[a][l];
   }
   for (int l = 0; l < count; ++l) {
+    pivoted[l] = !spd[l];
     if (spd[l]) continue;
     Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
     Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> M0(m1, m1);
@@ -566,7 +567,8 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
         for (int k = 0; k <= KK; ++k)
           for (int a = 0; a < m1; ++a) sl.T[k][a] = W.T[k][a];
       }
-      solve_slots<S, M1, KK>(slots, count, m1, W);
+      bool pivoted[lanes];
+      solve_slots<S, M1, KK>(pivoted, slots, count, m1, W);
       for (int l = 0; l < count; ++l) {
         const std::size_t q = qb + static_cast<std::size_t>(l);
         Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
@@ -577,6 +579,7 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
             for (int a = 0; a + t < m1; ++a) W.beta[s][t][a] = falling(a + t, t) * W.alpha[s][a + t];
         out.first[q] = sl.lo;
         out.count[q] = sl.n;
+        out.pivoted[q] = pivoted[l];
         shapes_lanes<S, KK, M1>(sl.n, m, W, sl.L, out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1));
       }
     }
@@ -661,6 +664,7 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
         }
     out.first[q] = lo;
     out.count[q] = n;
+    out.pivoted[q] = !spd;
     S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
     for (int j = 0; j < n; ++j) {
       const S& z = W.z[static_cast<std::size_t>(j)];
@@ -747,6 +751,7 @@ void BatchEvaluatorOf<S>::evaluate(std::span<const S> x, BatchOf<S>& out, int th
   out.stride = stride_;
   if (out.first.size() < n) out.first.resize(n);
   if (out.count.size() < n) out.count.resize(n);
+  if (out.pivoted.size() < n) out.pivoted.resize(n);
   const std::size_t values = n * static_cast<std::size_t>(stride_) * static_cast<std::size_t>(K_ + 1);
   if (out.N.size() < values) out.N.resize(values);
   threads = std::max(1, std::min<int>(threads, static_cast<int>(n / 64) + 1));
