@@ -2,6 +2,7 @@ add_library(enrich_lib STATIC
   scalar.cpp
   engine_spec.cpp
   scene.cpp
+  toml_reader.cpp
   lemmas.cpp
   runner.cpp
   report.cpp

@@ -1,6 +1,6 @@
 #include "solve/solve_spec.hpp"
 
-#include <toml++/toml.h>
+#include "toml_reader.hpp"
 
 #include <algorithm>
 #include <map>
@@ -11,87 +11,7 @@ namespace enrich::solve {
 
 namespace {
 
-// Typed fields of [problem] and [solve], naming "table.key" in errors. Floats
-// are read from their literal text, as in the shared reader, so 0.1 is 1/10.
-class TableReader {
- public:
-  TableReader(const toml::table& root, const std::string& text, std::string origin)
-      : root_(root), origin_(std::move(origin)) {
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) lines_.push_back(line);
-  }
-  [[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& why) const {
-    throw BadInput(origin_ + ": " + field, value, why);
-  }
-  void allow(const std::string& table, const std::set<std::string>& keys) const {
-    const auto* node = root_.get(table);
-    if (!node) return;
-    const auto* t = node->as_table();
-    if (!t) fail(table, literal(*node), "must be a table [" + table + "]");
-    for (const auto& [key, value] : *t)
-      if (!keys.count(std::string(key.str())))
-        fail(table + "." + std::string(key.str()), literal(value), "unknown field");
-  }
-  const toml::node* find(const std::string& table, const std::string& key) const {
-    const auto* t = root_[table].as_table();
-    return t ? t->get(key) : nullptr;
-  }
-  std::string literal(const toml::node& n) const {
-    if (n.is_string()) return "\"" + std::string(*n.value<std::string_view>()) + "\"";
-    const auto& src = n.source();
-    if (src.begin.line == src.end.line && src.begin.line >= 1 && src.begin.line <= lines_.size()) {
-      const std::string& line = lines_[src.begin.line - 1];
-      const std::size_t from = src.begin.column - 1, to = src.end.column - 1;
-      if (from < to && to <= line.size()) return line.substr(from, to - from);
-    }
-    std::ostringstream os;
-    os << "(" << n.type() << ")";
-    return os.str();
-  }
-  Rational number(const toml::node& n, const std::string& field) const {
-    std::string text;
-    if (n.is_string()) text = std::string(*n.value<std::string_view>());
-    else if (n.is_integer() || n.is_floating_point()) text = literal(n);
-    else fail(field, literal(n), "must be a number or a string such as \"1/3\"");
-    text.erase(std::remove(text.begin(), text.end(), '_'), text.end());
-    auto q = parse_rational(text);
-    if (!q) fail(field, literal(n), "not an exact number (write n, n/d or a decimal d.ddd[e±x])");
-    return *q;
-  }
-  std::optional<Rational> number(const std::string& table, const std::string& key) const {
-    const auto* n = find(table, key);
-    if (!n) return std::nullopt;
-    return number(*n, table + "." + key);
-  }
-  std::optional<long> integer(const std::string& table, const std::string& key, long lo, long hi) const {
-    const auto* n = find(table, key);
-    if (!n) return std::nullopt;
-    const auto v = n->value<int64_t>();
-    if (!n->is_integer() || !v) fail(table + "." + key, literal(*n), "must be an integer");
-    if (*v < lo || *v > hi)
-      fail(table + "." + key, literal(*n), "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
-    return static_cast<long>(*v);
-  }
-  std::optional<std::string> string(const std::string& table, const std::string& key) const {
-    const auto* n = find(table, key);
-    if (!n) return std::nullopt;
-    if (!n->is_string()) fail(table + "." + key, literal(*n), "must be a string");
-    return std::string(*n->value<std::string_view>());
-  }
-  std::optional<bool> boolean(const std::string& table, const std::string& key) const {
-    const auto* n = find(table, key);
-    if (!n) return std::nullopt;
-    if (!n->is_boolean()) fail(table + "." + key, literal(*n), "must be true or false");
-    return *n->value<bool>();
-  }
-
- private:
-  const toml::table& root_;
-  std::vector<std::string> lines_;
-  std::string origin_;
-};
-
-Boundary boundary(const TableReader& in, const std::string& key) {
+Boundary boundary(const TomlReader& in, const std::string& key) {
   const auto v = in.string("problem", key);
   if (!v || *v == "dirichlet") return Boundary::dirichlet;
   if (*v == "neumann") return Boundary::neumann;
@@ -104,10 +24,10 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
   SolveSpec s;
   s.scene = parse_scene(text, origin, SceneOptions{{"problem", "solve"}, false});
   toml::table root = toml::parse(text, std::string_view(origin));  // parse_scene accepted it
-  TableReader in(root, text, origin);
-  in.allow("problem", {"kappa", "c", "solution", "coefficients", "wave_number", "rate", "steepness",
+  TomlReader in(root, text, origin);
+  in.allow_table("problem", {"kappa", "c", "solution", "coefficients", "wave_number", "rate", "steepness",
                        "centre", "left", "right"});
-  in.allow("solve", {"quadrature", "error_quadrature", "enriched", "enriched_intervals", "levels", "twin",
+  in.allow_table("solve", {"quadrature", "error_quadrature", "enriched", "enriched_intervals", "levels", "twin",
                      "twin_max_dofs", "exact_rank_max_particles", "spqr_max_dofs", "compare_fe",
                      "expected_order_l2", "expected_order_h1"});
   if (!root.get("problem")) in.fail("problem", "(missing)", "a solve scene needs a [problem] table");
