@@ -4,40 +4,17 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
-#include <sys/wait.h>
+#include "run_enrich.hpp"
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 namespace fs = std::filesystem;
+using enrich::test::Outcome;
+using enrich::test::run;
+using enrich::test::slurp;
 
 namespace {
-
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-Outcome run(const std::string& args) {
-  const char* bin = std::getenv("ENRICH");
-  REQUIRE_MESSAGE(bin, "ENRICH must name the enrich binary (ctest sets it)");
-  const fs::path dir = fs::temp_directory_path() / ("enrich-cli-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string cmd = std::string("'") + bin + "' " + args + " > '" + (dir / "out").string() +
-                          "' 2> '" + (dir / "err").string() + "'";
-  const int status = std::system(cmd.c_str());
-  Outcome o{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "out"), slurp(dir / "err")};
-  fs::remove_all(dir);
-  return o;
-}
 
 // "# key: value" header lines of a catalogue file.
 std::string header(const fs::path& file, const std::string& key) {

@@ -5,6 +5,8 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
+#include "run_enrich.hpp"
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,48 +18,17 @@
 #include <thread>
 
 namespace fs = std::filesystem;
+using enrich::test::enrich_bin;
+using enrich::test::Outcome;
+using enrich::test::run;
+using enrich::test::Scratch;
+using enrich::test::slurp;
 
 namespace {
-
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 void spit(const fs::path& p, const std::string& text) {
   std::ofstream f(p, std::ios::binary);
   f << text;
-}
-
-const char* enrich_bin() {
-  const char* bin = std::getenv("ENRICH");
-  REQUIRE_MESSAGE(bin, "ENRICH must name the enrich binary (ctest sets it)");
-  return bin;
-}
-
-// A fresh scratch directory per test case, removed at the end.
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& tag)
-      : dir(fs::temp_directory_path() / ("enrich-rel-" + tag + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
-};
-
-Outcome run(const std::string& args, const fs::path& scratch) {
-  const std::string cmd = std::string("'") + enrich_bin() + "' " + args + " > '" + (scratch / "out").string() +
-                          "' 2> '" + (scratch / "err").string() + "'";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(scratch / "out"), slurp(scratch / "err")};
 }
 
 // The temporary files write_file_atomically leaves next to `target`.
