@@ -46,30 +46,10 @@ struct Wider<long double> {
 namespace Eigen {
 
 template <>
-struct NumTraits<enrich::Quad> : GenericNumTraits<enrich::Quad> {
-  using Real = enrich::Quad;
-  using NonInteger = enrich::Quad;
-  using Literal = enrich::Quad;
-  using Nested = enrich::Quad;
-  enum {
-    IsComplex = 0,
-    IsInteger = 0,
-    IsSigned = 1,
-    RequireInitialization = 1,
-    ReadCost = 4,
-    AddCost = 8,
-    MulCost = 8
-  };
+struct NumTraits<enrich::Quad> : enrich::detail::BoostFloatNumTraits<enrich::Quad, 4, 8> {
   static Real epsilon() { return std::numeric_limits<Real>::epsilon(); }
-  static Real dummy_precision() { return Real(1000) * epsilon(); }
-  static Real highest() { return (std::numeric_limits<Real>::max)(); }
-  static Real lowest() { return -(std::numeric_limits<Real>::max)(); }
-  static Real infinity() { return std::numeric_limits<Real>::infinity(); }
-  static Real quiet_NaN() { return std::numeric_limits<Real>::quiet_NaN(); }
   static int digits10() { return std::numeric_limits<Real>::digits10; }
   static int digits() { return std::numeric_limits<Real>::digits; }
-  static int min_exponent() { return std::numeric_limits<Real>::min_exponent; }
-  static int max_exponent() { return std::numeric_limits<Real>::max_exponent; }
 };
 
 }  // namespace Eigen

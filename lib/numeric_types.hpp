@@ -28,23 +28,46 @@ using Mpfr = boost::multiprecision::number<boost::multiprecision::mpfr_float_bac
 
 }  // namespace enrich
 
-namespace Eigen {
+namespace enrich::detail {
 
-template <>
-struct NumTraits<enrich::Rational> : GenericNumTraits<enrich::Rational> {
-  using Real = enrich::Rational;
-  using NonInteger = enrich::Rational;
-  using Literal = enrich::Rational;
-  using Nested = enrich::Rational;
+/// The Eigen::NumTraits every real Boost number type of enrich shares:
+/// real, signed, needs construction; R the cost of a read, C of an operation.
+template <class T, int R, int C>
+struct BoostNumTraits : Eigen::GenericNumTraits<T> {
+  using Real = T;
+  using NonInteger = T;
+  using Literal = T;
+  using Nested = T;
   enum {
     IsComplex = 0,
     IsInteger = 0,
     IsSigned = 1,
     RequireInitialization = 1,
-    ReadCost = HugeCost,
-    AddCost = HugeCost,
-    MulCost = HugeCost
+    ReadCost = R,
+    AddCost = C,
+    MulCost = C
   };
+};
+
+/// For a binary floating type: its limits from std::numeric_limits, and
+/// Eigen's isApprox() default of a thousand ulps.
+template <class T, int R, int C>
+struct BoostFloatNumTraits : BoostNumTraits<T, R, C> {
+  static T dummy_precision() { return T(1000) * Eigen::NumTraits<T>::epsilon(); }
+  static T highest() { return (std::numeric_limits<T>::max)(); }
+  static T lowest() { return -(std::numeric_limits<T>::max)(); }
+  static T infinity() { return std::numeric_limits<T>::infinity(); }
+  static T quiet_NaN() { return std::numeric_limits<T>::quiet_NaN(); }
+  static int min_exponent() { return std::numeric_limits<T>::min_exponent; }
+  static int max_exponent() { return std::numeric_limits<T>::max_exponent; }
+};
+
+}  // namespace enrich::detail
+
+namespace Eigen {
+
+template <>
+struct NumTraits<enrich::Rational> : enrich::detail::BoostNumTraits<enrich::Rational, HugeCost, HugeCost> {
   // Exact arithmetic: no rounding, so every threshold is zero (FullPivLU's
   // rank is then exactly the rank).
   static Real epsilon() { return Real(0); }
@@ -54,35 +77,14 @@ struct NumTraits<enrich::Rational> : GenericNumTraits<enrich::Rational> {
 };
 
 template <>
-struct NumTraits<enrich::Mpfr> : GenericNumTraits<enrich::Mpfr> {
-  using Real = enrich::Mpfr;
-  using NonInteger = enrich::Mpfr;
-  using Literal = enrich::Mpfr;
-  using Nested = enrich::Mpfr;
-  enum {
-    IsComplex = 0,
-    IsInteger = 0,
-    IsSigned = 1,
-    RequireInitialization = 1,
-    ReadCost = HugeCost,
-    AddCost = HugeCost,
-    MulCost = HugeCost
-  };
+struct NumTraits<enrich::Mpfr> : enrich::detail::BoostFloatNumTraits<enrich::Mpfr, HugeCost, HugeCost> {
   // Variable precision: numeric_limits<Real>::digits is INT_MAX, so the
   // current precision is read from Boost's default (in decimal digits).
   static int digits() {
     return static_cast<int>(boost::multiprecision::detail::digits10_2_2(Real::default_precision()));
   }
   static Real epsilon() { return ldexp(Real(1), 1 - digits()); }
-  // Eigen's isApprox() default: a thousand ulps at the current precision.
-  static Real dummy_precision() { return Real(1000) * epsilon(); }
-  static Real highest() { return (std::numeric_limits<Real>::max)(); }
-  static Real lowest() { return -(std::numeric_limits<Real>::max)(); }
-  static Real infinity() { return std::numeric_limits<Real>::infinity(); }
-  static Real quiet_NaN() { return std::numeric_limits<Real>::quiet_NaN(); }
   static int digits10() { return static_cast<int>(Real::default_precision()); }
-  static int min_exponent() { return std::numeric_limits<Real>::min_exponent; }
-  static int max_exponent() { return std::numeric_limits<Real>::max_exponent; }
 };
 
 }  // namespace Eigen

@@ -1,6 +1,7 @@
-// The batch kernel of batch_evaluator.hpp and the evaluator's members, one template over the scalar S
-// (double, Mpfr, Rational), m + 1 = M1 (a compile-time size, or 0 for "set at
-// run time") and the highest derivative KK ≤ 2.
+// The batch kernel of batch_evaluator.hpp and the evaluator's members: one
+// template over the scalar S (double, Mpfr, Rational), m + 1 = M1 (a
+// compile-time size, or 0 for "set at run time") and the highest derivative
+// KK ≤ 2.
 //
 // The mathematics is evaluate()'s (enrichment.hpp); what changes is how much
 // of it is computed. In 1D with the scaled basis P(z) = (1, z, …, z^m),
@@ -22,468 +23,35 @@
 // Eigen's partial-pivoting LU if a pivot is not positive (round-off only: in
 // exact arithmetic every pivot of a regular M^(0) is positive).
 //
-// All work space lives in one Work object per chunk of points and every
-// operation in the loops writes into it (inplace.hpp): no heap allocation per
-// point or, for MPFR and GMP, per operation.
+// Three orders of the same operations: hardware floats in blocks of four
+// neighbours and four points (lanes.hpp, for the vector units); rationals
+// with the neighbour phase on one common denominator (exact_moments.hpp);
+// MPFR (and the rest of the rational chain) point by point with in-place
+// arithmetic (inplace.hpp). Work space lives in one object per chunk of
+// points: no heap allocation per point or, for MPFR and GMP, per operation.
 #pragma once
 
 #include "enrichment.hpp"  // SingularGram
+#include "errors.hpp"
 #include "fast/batch_evaluator.hpp"
 #include "fast/exact_moments.hpp"
-#include "fast/inplace.hpp"
-#include "problem.hpp"
-#include "scalar.hpp"
-#include "window.hpp"
-
-#include "errors.hpp"
+#include "fast/lanes.hpp"
+#include "fast/point_work.hpp"
+#include "fast/window_tables.hpp"
 
 #include <Eigen/LU>
 
 #include <algorithm>
-#include <array>
 #include <exception>
-#include <thread>
-#include <type_traits>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace enrich::fast {
 
 namespace detail {
-
-inline constexpr int capacity = max_consistency + 1;  // m + 1 ≤ 13
-inline constexpr int moments = 2 * max_consistency + 1;  // z^0 … z^(2m)
-
-inline long binom(int n, int k) {
-  long c = 1;
-  for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
-  return c;
-}
-inline long falling(int n, int t) {
-  long f = 1;
-  for (int i = 0; i < t; ++i) f *= n - i;
-  return f;
-}
-/// v ← c·v for a small integer c, skipped when c = 1.
-template <class S>
-void scale(S& v, long c) {
-  if (c != 1) v *= c;
-}
-
-/// φ^(k)(z), k = 0..KK, by the piecewise Horner scheme of Window::derivatives
-/// with its coefficient tables n!/(n−k)! c_n built once in S (the same
-/// roundings of the same rationals, so the same φ^(k) in every scalar).
-template <class S>
-struct WindowTables {
-  struct Piece {
-    bool in_s = false;
-    int top = 4;  // highest n with c_n ≠ 0
-    S c[max_derivative + 1][5];
-  };
-  explicit WindowTables(const Window& w) : window(w) {
-    fill(inner, enrich::detail::cubic_inner);
-    fill(outer, enrich::detail::cubic_outer);
-    fill(quartic, enrich::detail::quartic);
-  }
-  static void fill(Piece& t, const enrich::detail::Piece& piece) {
-    t.in_s = piece.in_s;
-    while (t.top > 0 && piece.c[t.top][0] == 0) --t.top;
-    for (int k = 0; k <= max_derivative; ++k)
-      for (int n = 0; n < 5; ++n)
-        t.c[k][n] = n < k ? S(0) : S(piece.c[n][0] * falling(n, k)) / S(piece.c[n][1]);
-  }
-
-  /// φ^(k)(z) for k ≤ KK into out[0..KK]; `r`, `t` are scratch.
-  template <int KK>
-  void operator()(const S& z, S* out, S& r, S& t) const {
-    using std::abs;
-    r = abs(z);
-    if (r > 1) {
-      for (int k = 0; k <= KK; ++k) out[k] = 0;
-      return;
-    }
-    if (window.kind() == WindowKind::gaussian) {
-      window.derivatives(z, KK, out);
-      return;
-    }
-    InPlace<S>::add(t, r, r);
-    const Piece& pc = window.kind() == WindowKind::quartic_spline ? quartic : (t <= 1) ? inner : outer;
-    if (pc.in_s) {
-      t = 1;
-      t -= r;
-    } else {
-      t = r;
-    }
-    const bool negative = z < 0;
-    for (int k = 0; k <= KK; ++k) {
-      S& v = out[k];
-      if (k > pc.top) {
-        v = 0;
-        continue;
-      }
-      v = pc.c[k][pc.top];
-      for (int n = pc.top - 1; n >= k; --n) {
-        InPlace<S>::mul(v, v, t);
-        v += pc.c[k][n];
-      }
-      if ((negative && k % 2 == 1) != (pc.in_s && k % 2 == 1)) InPlace<S>::neg(v);
-    }
-  }
-
-  const Window& window;
-  Piece inner, outer, quartic;
-};
-
-/// One chunk's work space: every S the kernel writes, created once.
-template <class S>
-struct Work {
-  Work(int stride, int K)
-      : z(static_cast<std::size_t>(stride)), phi(static_cast<std::size_t>(stride) * (K + 1)) {}
-  std::vector<S> z, phi;                            // z_j, φ^(i)(z_j) per neighbour
-  S power[moments], nu[max_derivative + 1][moments];  // powers (scratch); ν_(i,n)
-  S hankel[max_derivative + 1][moments];            // M^(k)_ab = hankel[k][a + b], k ≥ 1
-  S F[capacity][capacity];                          // LDLᵀ of M^(0), lower triangle
-  S ldl_w[capacity], inv_d[capacity];
-  S T[max_derivative + 1][capacity], alpha[max_derivative + 1][capacity];
-  S q[max_derivative + 1][max_derivative + 1];      // q_s^(t)(z_j)
-  S lagrange[max_fe_order + 1][max_derivative + 1];  // d^k N_l^h/dx^k (T, k ≥ 1)
-  S h[capacity], rho_pow[max_derivative + 1], coef[max_derivative + 1][max_derivative + 1];
-  // Integer factors as scalars, built once: C(k,t) (n)_t of the Hankel
-  // sequences, C(k,t), and the derivative coefficients β_(s,t) of q_s^(t).
-  S hankel_coef[max_derivative + 1][max_derivative + 1][moments], binomial[max_derivative + 1][max_derivative + 1];
-  S beta[max_derivative + 1][max_derivative + 1][capacity];
-  S r, t, u, v, w;
-  InPlace<S> ops;
-};
-
-/// In-place LDLᵀ of F (lower triangle; unit L below the diagonal, D on it),
-/// without pivoting, keeping 1/D in W.inv_d. False on a pivot that is not
-/// positive. Sizes are compile-time for M1 > 0.
-template <class S, int M1>
-[[gnu::always_inline]] inline bool ldlt_in_place(Work<S>& W, int m1_run) {
-  const int m1 = M1 > 0 ? M1 : m1_run;
-  auto& F = W.F;
-  for (int j = 0; j < m1; ++j) {
-    S& d = F[j][j];
-    for (int k = 0; k < j; ++k) {
-      InPlace<S>::mul(W.ldl_w[k], F[j][k], F[k][k]);  // L(j,k) D(k)
-      W.ops.mul_sub(d, F[j][k], W.ldl_w[k]);
-    }
-    if (!(d > 0)) return false;
-    W.inv_d[j] = 1;
-    InPlace<S>::div(W.inv_d[j], W.inv_d[j], d);
-    for (int i = j + 1; i < m1; ++i) {
-      S& v = F[i][j];
-      for (int k = 0; k < j; ++k) W.ops.mul_sub(v, F[i][k], W.ldl_w[k]);
-      InPlace<S>::mul(v, v, W.inv_d[j]);
-    }
-  }
-  return true;
-}
-
-/// Solves L D Lᵀ y = b in place for the factor of ldlt_in_place.
-template <class S, int M1>
-[[gnu::always_inline]] inline void ldlt_solve(Work<S>& W, int m1_run, S* b) {
-  const int m1 = M1 > 0 ? M1 : m1_run;
-  const auto& F = W.F;
-  for (int i = 1; i < m1; ++i)
-    for (int k = 0; k < i; ++k) W.ops.mul_sub(b[i], F[i][k], b[k]);
-  for (int i = 0; i < m1; ++i) InPlace<S>::mul(b[i], b[i], W.inv_d[i]);
-  for (int i = m1 - 2; i >= 0; --i)
-    for (int k = i + 1; k < m1; ++k) W.ops.mul_sub(b[i], F[k][i], b[k]);
-}
-
-/// T^(k)(x), k = 0..KK, on element e (see the file comment).
-template <class S, int KK>
-[[gnu::always_inline]] inline void remainder_terms(const Problem<S>& pb, const S& x, int e, int m1, Work<S>& W) {
-  const int m = m1 - 1, p = pb.p();
-  const int first_node = pb.mesh.first_node(e);
-  for (int k = 0; k <= KK; ++k)
-    for (int r = 0; r < m1; ++r) W.T[k][r] = 0;
-  if constexpr (KK >= 1) {
-    // d^k N_l^h/dx^k at x by the product rule over (x − ξ_n)/(ξ_l − ξ_n).
-    for (int l = 0; l <= p; ++l) {
-      S* D = W.lagrange[l];
-      D[0] = 1;
-      for (int k = 1; k <= KK; ++k) D[k] = 0;
-      W.w = 1;
-      for (int n = 0; n <= p; ++n) {
-        if (n == l) continue;
-        InPlace<S>::sub(W.u, x, pb.mesh.node(first_node + n));
-        for (int k = KK; k >= 1; --k) {
-          InPlace<S>::mul(D[k], D[k], W.u);
-          W.v = D[k - 1];
-          scale(W.v, k);
-          D[k] += W.v;
-        }
-        InPlace<S>::mul(D[0], D[0], W.u);
-        InPlace<S>::sub(W.v, pb.mesh.node(first_node + l), pb.mesh.node(first_node + n));
-        InPlace<S>::mul(W.w, W.w, W.v);
-      }
-      for (int k = 0; k <= KK; ++k) InPlace<S>::div(D[k], D[k], W.w);
-    }
-    // T^(k) = −Σ_i Σ_t C(k,t) ρ^(−t) d^(k−t)N_i^h · P^(t)(z_i), z_i = (x − ξ_i)/ρ.
-    for (int i = 0; i <= p; ++i) {
-      InPlace<S>::sub(W.u, x, pb.mesh.node(first_node + i));
-      InPlace<S>::div(W.u, W.u, pb.particles.rho());
-      W.power[0] = 1;
-      for (int n = 1; n < m1; ++n) InPlace<S>::mul(W.power[n], W.power[n - 1], W.u);
-      for (int k = 1; k <= KK; ++k)
-        for (int t = 0; t <= k; ++t) {
-          InPlace<S>::div(W.v, W.lagrange[i][k - t], W.rho_pow[t]);
-          scale(W.v, binom(k, t));
-          for (int n = std::max(t, std::min(p, m) + 1); n < m1; ++n) {
-            InPlace<S>::mul(W.w, W.v, W.power[n - t]);
-            scale(W.w, falling(n, t));
-            W.T[k][n] -= W.w;
-          }
-        }
-    }
-  }
-  // T_r^(0) = −ρ^(−r) S_(r,0) for r > p, S_(r,0) = (−1)^(r+1) ω h_(r−p−1).
-  const int dmax = m - p - 1;
-  W.v = 1;  // ω = Π (x − ξ_i)
-  for (int d = 0; d <= std::max(dmax, 0); ++d) W.h[d] = d == 0 ? 1 : 0;
-  for (int i = 0; i <= p; ++i) {
-    InPlace<S>::sub(W.u, pb.mesh.node(first_node + i), x);  // y_i = ξ_i − x
-    InPlace<S>::mul(W.v, W.v, W.u);
-    InPlace<S>::neg(W.v);
-    for (int d = 1; d <= dmax; ++d) W.ops.mul_add(W.h[d], W.u, W.h[d - 1]);
-  }
-  W.w = 1;  // ρ^r
-  for (int r = 1; r <= m; ++r) {
-    InPlace<S>::mul(W.w, W.w, pb.particles.rho());
-    if (r <= p) continue;
-    InPlace<S>::mul(W.u, W.v, W.h[r - p - 1]);
-    InPlace<S>::div(W.T[0][r], W.u, W.w);
-    if (r % 2 == 1) InPlace<S>::neg(W.T[0][r]);
-  }
-}
-
-// Hardware floats take the neighbour phases in blocks of `lanes` neighbours
-// with per-lane accumulators: the same operations as the per-neighbour loops
-// below, ordered so that the compiler vectorises across neighbours (and the
-// sums of (2.8) are formed lane by lane, then added pairwise). Padding lanes
-// get z = 2, outside the support, so φ = 0 and they add nothing.
-inline constexpr int lanes = 4;
-
-template <class S, int KK>
-struct LaneWork {
-  explicit LaneWork(int stride)
-      : padded((stride + lanes - 1) / lanes * lanes), z(static_cast<std::size_t>(padded)),
-        phi(static_cast<std::size_t>(padded) * (KK + 1)) {}
-  int padded;
-  std::vector<S> z, phi;  // z_j; φ^(i)(z_j) at phi[i · padded + j]
-};
-
-/// z_j and φ^(i)(z_j) for the n neighbours from `xp` (padded to whole
-/// blocks); returns how many have φ > 0. Both spline pieces are evaluated
-/// and one selected, branch-free; the Gaussian goes to Window.
-template <class S, int KK>
-int window_lanes(const WindowTables<S>& w, const S& x, const S* xp, const S& rho, int n, LaneWork<S, KK>& L) {
-  using std::abs;
-  const int nb = (n + lanes - 1) / lanes * lanes;
-  S* z = L.z.data();
-  S* phi = L.phi.data();
-  for (int j = 0; j < n; ++j) z[j] = (x - xp[j]) / rho;
-  for (int j = n; j < nb; ++j) z[j] = 2;
-  if (w.window.kind() == WindowKind::gaussian) {
-    S out[KK + 1];
-    for (int j = 0; j < nb; ++j) {
-      w.window.derivatives(z[j], KK, out);
-      for (int i = 0; i <= KK; ++i) phi[i * L.padded + j] = out[i];
-    }
-  } else {
-    const auto& A = w.window.kind() == WindowKind::quartic_spline ? w.quartic : w.inner;
-    const auto& B = w.window.kind() == WindowKind::quartic_spline ? w.quartic : w.outer;
-    const S sa = A.in_s ? S(-1) : S(1), sb = B.in_s ? S(-1) : S(1);  // t = ±r + (0 or 1)
-    const S oa = A.in_s ? S(1) : S(0), ob = B.in_s ? S(1) : S(0);
-    for (int jb = 0; jb < nb; jb += lanes) {
-      S r[lanes], ta[lanes], tb[lanes], sign[lanes];
-      bool first[lanes], inside[lanes];
-      for (int l = 0; l < lanes; ++l) {
-        const S zz = z[jb + l];
-        r[l] = abs(zz);
-        ta[l] = sa * r[l] + oa;
-        tb[l] = sb * r[l] + ob;
-        sign[l] = zz < 0 ? S(-1) : S(1);
-        first[l] = r[l] * 2 <= 1;
-        inside[l] = r[l] <= 1;
-      }
-      for (int k = 0; k <= KK; ++k) {
-        // d^k/dz^k = sign(z)^k d^k/dr^k, and d/dr = −d/ds on a piece in s.
-        const S fa = k % 2 == 1 ? sa : S(1), fb = k % 2 == 1 ? sb : S(1);
-        for (int l = 0; l < lanes; ++l) {
-          S va = A.c[k][4], vb = B.c[k][4];
-          for (int nn = 3; nn >= k; --nn) {  // Σ_n c_(k,n) t^(n−k)
-            va = va * ta[l] + A.c[k][nn];
-            vb = vb * tb[l] + B.c[k][nn];
-          }
-          const S v = first[l] ? S(fa * va) : S(fb * vb);
-          const S signed_v = k % 2 == 1 ? S(sign[l] * v) : v;
-          phi[k * L.padded + jb + l] = inside[l] ? signed_v : S(0);
-        }
-      }
-    }
-  }
-  int positive = 0;
-  for (int j = 0; j < n; ++j) positive += phi[j] > 0;
-  return positive;
-}
-
-/// ν_(i,k) = Σ_j φ^(i)(z_j) z_j^k, lane by lane; NM = 2m + 1 at compile time
-/// when known (0: `nm_run`).
-template <class S, int KK, int NM>
-void moments_lanes(int n, int nm_run, LaneWork<S, KK>& L, S (&nu)[max_derivative + 1][moments]) {
-  const int nm = NM > 0 ? NM : nm_run;
-  const int nb = (n + lanes - 1) / lanes * lanes;
-  S acc[KK + 1][NM > 0 ? NM : moments][lanes] = {};
-  for (int jb = 0; jb < nb; jb += lanes) {
-    S z[lanes];
-    for (int l = 0; l < lanes; ++l) z[l] = L.z[static_cast<std::size_t>(jb + l)];
-    for (int i = 0; i <= KK; ++i) {
-      S w[lanes];
-      for (int l = 0; l < lanes; ++l) w[l] = L.phi[static_cast<std::size_t>(i * L.padded + jb + l)];
-      for (int k = 0; k < nm; ++k)
-        for (int l = 0; l < lanes; ++l) {
-          acc[i][k][l] += w[l];
-          w[l] *= z[l];
-        }
-    }
-  }
-  for (int i = 0; i <= KK; ++i)
-    for (int k = 0; k < nm; ++k) nu[i][k] = (acc[i][k][0] + acc[i][k][1]) + (acc[i][k][2] + acc[i][k][3]);
-}
-
-/// (3.24) for the n neighbours into Nq, lane by lane (see the generic loop).
-template <class S, int KK, int M1>
-void shapes_lanes(int n, int m_run, const Work<S>& W, const LaneWork<S, KK>& L, S* Nq) {
-  const int m = M1 > 0 ? M1 - 1 : m_run;
-  const int nb = (n + lanes - 1) / lanes * lanes;
-  for (int jb = 0; jb < nb; jb += lanes) {
-    S z[lanes], phi[KK + 1][lanes], q[KK + 1][KK + 1][lanes], N[KK + 1][lanes];
-    for (int l = 0; l < lanes; ++l) {
-      z[l] = L.z[static_cast<std::size_t>(jb + l)];
-      for (int i = 0; i <= KK; ++i) phi[i][l] = L.phi[static_cast<std::size_t>(i * L.padded + jb + l)];
-    }
-    for (int s = 0; s <= KK; ++s)
-      for (int t = 0; t <= KK - s; ++t) {
-        const S* c = t == 0 ? W.alpha[s] : W.beta[s][t];
-        for (int l = 0; l < lanes; ++l) {
-          S v = c[m - t];
-          for (int a = m - t - 1; a >= 0; --a) v = v * z[l] + c[a];
-          q[s][t][l] = v;
-        }
-      }
-    for (int k = 0; k <= KK; ++k)
-      for (int l = 0; l < lanes; ++l) {
-        S total = 0;
-        for (int s = 0; s <= k; ++s) {
-          S v = phi[k - s][l] * q[s][0][l];
-          for (int t = 1; t <= k - s; ++t) v += W.binomial[k - s][t] * (phi[k - s - t][l] * q[s][t][l]);
-          total += W.coef[k][s] * v;
-        }
-        N[k][l] = total;
-      }
-    for (int l = 0; l < lanes && jb + l < n; ++l)
-      for (int k = 0; k <= KK; ++k) Nq[(jb + l) * (KK + 1) + k] = N[k][l];
-  }
-}
-
-// Hardware floats also solve for `lanes` consecutive points at once: the
-// LDLᵀ of a small M^(0) is one long chain of dependent operations (pivot,
-// reciprocal, next pivot), so one point at a time leaves the floating-point
-// units idle; four points side by side share the chain's latency.
-template <class S, int KK>
-struct Slot {
-  explicit Slot(int stride) : L(stride) {}
-  int lo = 0, n = 0;
-  LaneWork<S, KK> L;
-  S nu0[moments], hankel[KK + 1][moments], T[KK + 1][capacity], alpha[KK + 1][capacity];
-};
-
-/// α^(k) of the recursion for slots[0..count), side by side (LDLᵀ without
-/// pivoting per lane; a lane with a pivot that is not positive is redone
-/// with Eigen's partial-pivoting LU and flagged in `pivoted`).
-template <class S, int M1, int KK>
-void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int count, int m1_run, const Work<S>& W) {
-  const int m1 = M1 > 0 ? M1 : m1_run;
-  S F[capacity][capacity][lanes], inv_d[capacity][lanes], w[capacity][lanes];
-  bool spd[lanes];
-  for (int l = 0; l < lanes; ++l) {
-    spd[l] = l < count;
-    for (int a = 0; a < m1; ++a)
-      for (int b = 0; b <= a; ++b) F[a][b][l] = l < count ? slots[static_cast<std::size_t>(l)].nu0[a + b] : S(a == b);
-  }
-  for (int j = 0; j < m1; ++j) {
-    S d[lanes];
-    for (int l = 0; l < lanes; ++l) d[l] = F[j][j][l];
-    for (int k = 0; k < j; ++k)
-      for (int l = 0; l < lanes; ++l) {
-        w[k][l] = F[j][k][l] * F[k][k][l];  // L(j,k) D(k)
-        d[l] -= F[j][k][l] * w[k][l];
-      }
-    for (int l = 0; l < lanes; ++l) {
-      spd[l] = spd[l] && d[l] > 0;
-      F[j][j][l] = d[l];
-      inv_d[j][l] = 1 / (d[l] > 0 ? d[l] : S(1));
-    }
-    for (int i = j + 1; i < m1; ++i)
-      for (int l = 0; l < lanes; ++l) {
-        S v = F[i][j][l];
-        for (int k = 0; k < j; ++k) v -= F[i][k][l] * w[k][l];
-        F[i][j][l] = v * inv_d[j][l];
-      }
-  }
-  for (int k = 0; k <= KK; ++k) {
-    S b[capacity][lanes];
-    for (int a = 0; a < m1; ++a)
-      for (int l = 0; l < lanes; ++l) {
-        const Slot<S, KK>& sl = slots[static_cast<std::size_t>(l < count ? l : 0)];
-        S v = sl.T[k][a];
-        for (int s = 0; s < k; ++s) {
-          S mv = 0;
-          for (int c = 0; c < m1; ++c) mv += sl.hankel[k - s][a + c] * sl.alpha[s][c];
-          v -= W.binomial[k][s] * mv;
-        }
-        b[a][l] = v;
-      }
-    for (int i = 1; i < m1; ++i)
-      for (int c = 0; c < i; ++c)
-        for (int l = 0; l < lanes; ++l) b[i][l] -= F[i][c][l] * b[c][l];
-    for (int i = 0; i < m1; ++i)
-      for (int l = 0; l < lanes; ++l) b[i][l] *= inv_d[i][l];
-    for (int i = m1 - 2; i >= 0; --i)
-      for (int c = i + 1; c < m1; ++c)
-        for (int l = 0; l < lanes; ++l) b[i][l] -= F[c][i][l] * b[c][l];
-    for (int l = 0; l < count; ++l)
-      for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].alpha[k][a] = b[a][l];
-  }
-  for (int l = 0; l < count; ++l) {
-    pivoted[l] = !spd[l];
-    if (spd[l]) continue;
-    Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
-    Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> M0(m1, m1);
-    for (int a = 0; a < m1; ++a)
-      for (int c = 0; c < m1; ++c) M0(a, c) = sl.nu0[a + c];
-    const Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> lu(M0);
-    for (int k = 0; k <= KK; ++k) {
-      Eigen::Matrix<S, Eigen::Dynamic, 1> rhs(m1);
-      for (int a = 0; a < m1; ++a) {
-        S v = sl.T[k][a];
-        for (int s = 0; s < k; ++s) {
-          S mv = 0;
-          for (int c = 0; c < m1; ++c) mv += sl.hankel[k - s][a + c] * sl.alpha[s][c];
-          v -= W.binomial[k][s] * mv;
-        }
-        rhs(a) = v;
-      }
-      const Eigen::Matrix<S, Eigen::Dynamic, 1> y = lu.solve(rhs);
-      for (int a = 0; a < m1; ++a) sl.alpha[k][a] = y(a);
-    }
-  }
-}
 
 /// The chain for the points [begin, end) of xs into out (already sized).
 template <class S, int M1, int KK>
@@ -595,24 +163,24 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
     if constexpr (is_exact_v<S>) {
       positive = exact_moments(x, &xp[static_cast<std::size_t>(lo)], rho, n, n_moments, W.z.data(), W.phi.data(), W.nu);
     } else {
-    for (int i = 0; i <= KK; ++i)
-      for (int k = 0; k < n_moments; ++k) W.nu[i][k] = 0;
-    for (int j = 0; j < n; ++j) {
-      S& z = W.z[static_cast<std::size_t>(j)];
-      S* phi = &W.phi[static_cast<std::size_t>(j) * (KK + 1)];
-      InPlace<S>::sub(z, x, xp[static_cast<std::size_t>(lo + j)]);
-      InPlace<S>::div(z, z, rho);
-      window.template operator()<KK>(z, phi, W.r, W.t);
-      if (phi[0] > 0) ++positive;
-      for (int i = 0; i <= KK; ++i) {  // φ^(i) z^k by repeated multiplication
-        S& w = W.power[i];
-        w = phi[i];
-        for (int k = 0; k < n_moments; ++k) {
-          W.nu[i][k] += w;
-          if (k + 1 < n_moments) InPlace<S>::mul(w, w, z);
+      for (int i = 0; i <= KK; ++i)
+        for (int k = 0; k < n_moments; ++k) W.nu[i][k] = 0;
+      for (int j = 0; j < n; ++j) {
+        S& z = W.z[static_cast<std::size_t>(j)];
+        S* phi = &W.phi[static_cast<std::size_t>(j) * (KK + 1)];
+        InPlace<S>::sub(z, x, xp[static_cast<std::size_t>(lo + j)]);
+        InPlace<S>::div(z, z, rho);
+        window.template operator()<KK>(z, phi, W.r, W.t);
+        if (phi[0] > 0) ++positive;
+        for (int i = 0; i <= KK; ++i) {  // φ^(i) z^k by repeated multiplication
+          S& w = W.power[i];
+          w = phi[i];
+          for (int k = 0; k < n_moments; ++k) {
+            W.nu[i][k] += w;
+            if (k + 1 < n_moments) InPlace<S>::mul(w, w, z);
+          }
         }
       }
-    }
     }
     if (positive < m + 1) throw SingularGram(ScalarTraits<S>::to_json(x).dump(), n, positive, m + 1);
 

@@ -15,7 +15,7 @@
 // (tests/test_fast_batch.cpp compares the exact batch with evaluate()).
 #pragma once
 
-#include "fast/batch_evaluator.hpp"
+#include "fast/kernel_common.hpp"
 #include "numeric_types.hpp"
 #include "window.hpp"
 
@@ -74,7 +74,7 @@ class ExactMoments {
   /// Fills z[0..n), phi[j·(KK+1) + i] and nu[i][0..nm) for the neighbours
   /// xp[0..n) of x; returns how many have φ > 0.
   int operator()(const Rational& x, const Rational* xp, const Rational& rho, int n, int nm, Rational* z,
-                 Rational* phi, Rational (&nu)[max_derivative + 1][2 * max_consistency + 1]) {
+                 Rational* phi, Rational (&nu)[max_derivative + 1][moments]) {
     mpz_ptr E = E_.get(), C = C_.get(), t = t_.get(), u = u_.get();
     mpq_srcptr xq = x.backend().data();
     // E = lcm(den x, den x_j); A_j = (x − x_j) E ρ_d; C = E ρ_n.
@@ -160,7 +160,7 @@ class ExactMoments {
   }
 
   std::vector<Mpz> A_, Phi_[KK + 1], Cpow_;
-  Mpz V_[KK + 1][2 * max_consistency + 1];
+  Mpz V_[KK + 1][moments];
   Mpz c_[3][KK + 1][degree + 1];
   Mpz L_, E_, C_, t_, u_;
   bool in_s_[3] = {};

@@ -4,7 +4,8 @@
 // Cases: p = 1, m = 3, cubic spline, ρ = 3.5 × particle spacing, 64 elements,
 // 129 particles, k = 0 and k = 2; per scalar (double, MPFR at 256 bits, exact
 // rationals) the baseline over that scalar, the scalar engine evaluate(), and
-// for double the batched path lib/fast/ on one and on `--threads` threads.
+// the batched path lib/fast/ over that scalar (for double also on `--threads`
+// threads).
 // Each side evaluates the same ascending points once per repetition (Google
 // Benchmark, one iteration per repetition; CPU time of the process, except
 // the thread comparison in wall-clock time); the table gives
@@ -219,7 +220,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads of the multi-threaded fast row")->check(CLI::Range(1, 64));
   app.add_option("--filter", filter, "Google Benchmark filter (regex on names like m3_k0/double/fast1)");
   app.add_flag("--no-twins", skip_twins, "double only");
-  app.add_flag("--sweep", sweep, "also m = 2..12, ρ/spacing = 2.5..12.5 and 10³..10⁶ points (double)");
+  app.add_flag("--sweep", sweep, "also m = 2..12, ρ/spacing = 2.5..12.5 and 10³..10⁷ points (double)");
   app.add_flag("--smoke", smoke, "tiny counts, one repetition (the ctest smoke run)");
   CLI11_PARSE(app, argc, argv);
   if (smoke) {
@@ -255,7 +256,7 @@ int main(int argc, char** argv) {
       add_sweep_sides(rows, store, "m" + std::to_string(m) + "_rho" + rational_string(ratio) + "h_k0", s, 0,
                       n_double / 4, repetitions);
     }
-    for (long n : {1000L, 10000L, 100000L, 1000000L})
+    for (long n : {1000L, 10000L, 100000L, 1000000L, 10000000L})
       add_sweep_sides(rows, store, "m3_k0_n" + std::to_string(n), spec, 0, n, repetitions);
   }
   if (filter.empty()) {

@@ -1,0 +1,240 @@
+// The batch kernel's phases for hardware floats (batch_kernel.hpp): blocks of
+// four neighbours for the window, the moments and (3.24), and four points
+// side by side for the solves.
+#pragma once
+
+#include "fast/point_work.hpp"
+#include "fast/window_tables.hpp"
+
+#include <Eigen/LU>
+
+#include <cmath>
+#include <vector>
+
+namespace enrich::fast::detail {
+
+// Hardware floats take the neighbour phases in blocks of `lanes` neighbours
+// with per-lane accumulators: the same operations as the per-neighbour loops
+// below, ordered so that the compiler vectorises across neighbours (and the
+// sums of (2.8) are formed lane by lane, then added pairwise). Padding lanes
+// get z = 2, outside the support, so φ = 0 and they add nothing.
+inline constexpr int lanes = 4;
+
+template <class S, int KK>
+struct LaneWork {
+  explicit LaneWork(int stride)
+      : padded((stride + lanes - 1) / lanes * lanes), z(static_cast<std::size_t>(padded)),
+        phi(static_cast<std::size_t>(padded) * (KK + 1)) {}
+  int padded;
+  std::vector<S> z, phi;  // z_j; φ^(i)(z_j) at phi[i · padded + j]
+};
+
+/// z_j and φ^(i)(z_j) for the n neighbours from `xp` (padded to whole
+/// blocks); returns how many have φ > 0. Both spline pieces are evaluated
+/// and one selected, branch-free; the Gaussian goes to Window.
+template <class S, int KK>
+int window_lanes(const WindowTables<S>& w, const S& x, const S* xp, const S& rho, int n, LaneWork<S, KK>& L) {
+  using std::abs;
+  const int nb = (n + lanes - 1) / lanes * lanes;
+  S* z = L.z.data();
+  S* phi = L.phi.data();
+  for (int j = 0; j < n; ++j) z[j] = (x - xp[j]) / rho;
+  for (int j = n; j < nb; ++j) z[j] = 2;
+  if (w.window.kind() == WindowKind::gaussian) {
+    S out[KK + 1];
+    for (int j = 0; j < nb; ++j) {
+      w.window.derivatives(z[j], KK, out);
+      for (int i = 0; i <= KK; ++i) phi[i * L.padded + j] = out[i];
+    }
+  } else {
+    const auto& A = w.window.kind() == WindowKind::quartic_spline ? w.quartic : w.inner;
+    const auto& B = w.window.kind() == WindowKind::quartic_spline ? w.quartic : w.outer;
+    const S sa = A.in_s ? S(-1) : S(1), sb = B.in_s ? S(-1) : S(1);  // t = ±r + (0 or 1)
+    const S oa = A.in_s ? S(1) : S(0), ob = B.in_s ? S(1) : S(0);
+    for (int jb = 0; jb < nb; jb += lanes) {
+      S r[lanes], ta[lanes], tb[lanes], sign[lanes];
+      bool first[lanes], inside[lanes];
+      for (int l = 0; l < lanes; ++l) {
+        const S zz = z[jb + l];
+        r[l] = abs(zz);
+        ta[l] = sa * r[l] + oa;
+        tb[l] = sb * r[l] + ob;
+        sign[l] = zz < 0 ? S(-1) : S(1);
+        first[l] = r[l] * 2 <= 1;
+        inside[l] = r[l] <= 1;
+      }
+      for (int k = 0; k <= KK; ++k) {
+        // d^k/dz^k = sign(z)^k d^k/dr^k, and d/dr = −d/ds on a piece in s.
+        const S fa = k % 2 == 1 ? sa : S(1), fb = k % 2 == 1 ? sb : S(1);
+        for (int l = 0; l < lanes; ++l) {
+          S va = A.c[k][4], vb = B.c[k][4];
+          for (int nn = 3; nn >= k; --nn) {  // Σ_n c_(k,n) t^(n−k)
+            va = va * ta[l] + A.c[k][nn];
+            vb = vb * tb[l] + B.c[k][nn];
+          }
+          const S v = first[l] ? S(fa * va) : S(fb * vb);
+          const S signed_v = k % 2 == 1 ? S(sign[l] * v) : v;
+          phi[k * L.padded + jb + l] = inside[l] ? signed_v : S(0);
+        }
+      }
+    }
+  }
+  int positive = 0;
+  for (int j = 0; j < n; ++j) positive += phi[j] > 0;
+  return positive;
+}
+
+/// ν_(i,k) = Σ_j φ^(i)(z_j) z_j^k, lane by lane; NM = 2m + 1 at compile time
+/// when known (0: `nm_run`).
+template <class S, int KK, int NM>
+void moments_lanes(int n, int nm_run, LaneWork<S, KK>& L, S (&nu)[max_derivative + 1][moments]) {
+  const int nm = NM > 0 ? NM : nm_run;
+  const int nb = (n + lanes - 1) / lanes * lanes;
+  S acc[KK + 1][NM > 0 ? NM : moments][lanes] = {};
+  for (int jb = 0; jb < nb; jb += lanes) {
+    S z[lanes];
+    for (int l = 0; l < lanes; ++l) z[l] = L.z[static_cast<std::size_t>(jb + l)];
+    for (int i = 0; i <= KK; ++i) {
+      S w[lanes];
+      for (int l = 0; l < lanes; ++l) w[l] = L.phi[static_cast<std::size_t>(i * L.padded + jb + l)];
+      for (int k = 0; k < nm; ++k)
+        for (int l = 0; l < lanes; ++l) {
+          acc[i][k][l] += w[l];
+          w[l] *= z[l];
+        }
+    }
+  }
+  for (int i = 0; i <= KK; ++i)
+    for (int k = 0; k < nm; ++k) nu[i][k] = (acc[i][k][0] + acc[i][k][1]) + (acc[i][k][2] + acc[i][k][3]);
+}
+
+/// (3.24) for the n neighbours into Nq, lane by lane (see the generic loop).
+template <class S, int KK, int M1>
+void shapes_lanes(int n, int m_run, const Work<S>& W, const LaneWork<S, KK>& L, S* Nq) {
+  const int m = M1 > 0 ? M1 - 1 : m_run;
+  const int nb = (n + lanes - 1) / lanes * lanes;
+  for (int jb = 0; jb < nb; jb += lanes) {
+    S z[lanes], phi[KK + 1][lanes], q[KK + 1][KK + 1][lanes], N[KK + 1][lanes];
+    for (int l = 0; l < lanes; ++l) {
+      z[l] = L.z[static_cast<std::size_t>(jb + l)];
+      for (int i = 0; i <= KK; ++i) phi[i][l] = L.phi[static_cast<std::size_t>(i * L.padded + jb + l)];
+    }
+    for (int s = 0; s <= KK; ++s)
+      for (int t = 0; t <= KK - s; ++t) {
+        const S* c = t == 0 ? W.alpha[s] : W.beta[s][t];
+        for (int l = 0; l < lanes; ++l) {
+          S v = c[m - t];
+          for (int a = m - t - 1; a >= 0; --a) v = v * z[l] + c[a];
+          q[s][t][l] = v;
+        }
+      }
+    for (int k = 0; k <= KK; ++k)
+      for (int l = 0; l < lanes; ++l) {
+        S total = 0;
+        for (int s = 0; s <= k; ++s) {
+          S v = phi[k - s][l] * q[s][0][l];
+          for (int t = 1; t <= k - s; ++t) v += W.binomial[k - s][t] * (phi[k - s - t][l] * q[s][t][l]);
+          total += W.coef[k][s] * v;
+        }
+        N[k][l] = total;
+      }
+    for (int l = 0; l < lanes && jb + l < n; ++l)
+      for (int k = 0; k <= KK; ++k) Nq[(jb + l) * (KK + 1) + k] = N[k][l];
+  }
+}
+
+// Hardware floats also solve for `lanes` consecutive points at once: the
+// LDLᵀ of a small M^(0) is one long chain of dependent operations (pivot,
+// reciprocal, next pivot), so one point at a time leaves the floating-point
+// units idle; four points side by side share the chain's latency.
+template <class S, int KK>
+struct Slot {
+  explicit Slot(int stride) : L(stride) {}
+  int lo = 0, n = 0;
+  LaneWork<S, KK> L;
+  S nu0[moments], hankel[KK + 1][moments], T[KK + 1][capacity], alpha[KK + 1][capacity];
+};
+
+/// α^(k) of the recursion for slots[0..count), side by side (LDLᵀ without
+/// pivoting per lane; a lane with a pivot that is not positive is redone
+/// with Eigen's partial-pivoting LU and flagged in `pivoted`).
+template <class S, int M1, int KK>
+void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int count, int m1_run, const Work<S>& W) {
+  const int m1 = M1 > 0 ? M1 : m1_run;
+  S F[capacity][capacity][lanes], inv_d[capacity][lanes], w[capacity][lanes];
+  bool spd[lanes];
+  for (int l = 0; l < lanes; ++l) {
+    spd[l] = l < count;
+    for (int a = 0; a < m1; ++a)
+      for (int b = 0; b <= a; ++b) F[a][b][l] = l < count ? slots[static_cast<std::size_t>(l)].nu0[a + b] : S(a == b);
+  }
+  for (int j = 0; j < m1; ++j) {
+    S d[lanes];
+    for (int l = 0; l < lanes; ++l) d[l] = F[j][j][l];
+    for (int k = 0; k < j; ++k)
+      for (int l = 0; l < lanes; ++l) {
+        w[k][l] = F[j][k][l] * F[k][k][l];  // L(j,k) D(k)
+        d[l] -= F[j][k][l] * w[k][l];
+      }
+    for (int l = 0; l < lanes; ++l) {
+      spd[l] = spd[l] && d[l] > 0;
+      F[j][j][l] = d[l];
+      inv_d[j][l] = 1 / (d[l] > 0 ? d[l] : S(1));
+    }
+    for (int i = j + 1; i < m1; ++i)
+      for (int l = 0; l < lanes; ++l) {
+        S v = F[i][j][l];
+        for (int k = 0; k < j; ++k) v -= F[i][k][l] * w[k][l];
+        F[i][j][l] = v * inv_d[j][l];
+      }
+  }
+  for (int k = 0; k <= KK; ++k) {
+    S b[capacity][lanes];
+    for (int a = 0; a < m1; ++a)
+      for (int l = 0; l < lanes; ++l) {
+        const Slot<S, KK>& sl = slots[static_cast<std::size_t>(l < count ? l : 0)];
+        S v = sl.T[k][a];
+        for (int s = 0; s < k; ++s) {
+          S mv = 0;
+          for (int c = 0; c < m1; ++c) mv += sl.hankel[k - s][a + c] * sl.alpha[s][c];
+          v -= W.binomial[k][s] * mv;
+        }
+        b[a][l] = v;
+      }
+    for (int i = 1; i < m1; ++i)
+      for (int c = 0; c < i; ++c)
+        for (int l = 0; l < lanes; ++l) b[i][l] -= F[i][c][l] * b[c][l];
+    for (int i = 0; i < m1; ++i)
+      for (int l = 0; l < lanes; ++l) b[i][l] *= inv_d[i][l];
+    for (int i = m1 - 2; i >= 0; --i)
+      for (int c = i + 1; c < m1; ++c)
+        for (int l = 0; l < lanes; ++l) b[i][l] -= F[c][i][l] * b[c][l];
+    for (int l = 0; l < count; ++l)
+      for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].alpha[k][a] = b[a][l];
+  }
+  for (int l = 0; l < count; ++l) {
+    pivoted[l] = !spd[l];
+    if (spd[l]) continue;
+    Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
+    Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> M0(m1, m1);
+    for (int a = 0; a < m1; ++a)
+      for (int c = 0; c < m1; ++c) M0(a, c) = sl.nu0[a + c];
+    const Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> lu(M0);
+    for (int k = 0; k <= KK; ++k) {
+      Eigen::Matrix<S, Eigen::Dynamic, 1> rhs(m1);
+      for (int a = 0; a < m1; ++a) {
+        S v = sl.T[k][a];
+        for (int s = 0; s < k; ++s) {
+          S mv = 0;
+          for (int c = 0; c < m1; ++c) mv += sl.hankel[k - s][a + c] * sl.alpha[s][c];
+          v -= W.binomial[k][s] * mv;
+        }
+        rhs(a) = v;
+      }
+      const Eigen::Matrix<S, Eigen::Dynamic, 1> y = lu.solve(rhs);
+      for (int a = 0; a < m1; ++a) sl.alpha[k][a] = y(a);
+    }
+  }
+}
+
+}  // namespace enrich::fast::detail
