@@ -31,15 +31,15 @@ std::size_t bits(const Rational& q) {
 
 // Generated sets (a uniform mesh, a particle spacing, per-element points) hold
 // `count` numbers of about `bits_each` bits; refuse before building one that
-// exceeds SceneLimits::max_generated_bits (2·10⁶ particles at spacing
-// 10⁻³⁹⁹⁴ would be 6 GB of digits).
-void require_generated_size(const Reader& in, const std::string& field, const std::string& value, long count,
-                            std::size_t bits_each) {
+// exceeds the limit (2·10⁶ particles at spacing 10⁻³⁹⁹⁴ would be 6 GB of
+// digits).
+void require_generated_size(const Reader& in, const SceneLimits& limits, const std::string& field,
+                            const std::string& value, long count, std::size_t bits_each) {
   const double total = static_cast<double>(count) * static_cast<double>(bits_each);
-  if (total > static_cast<double>(SceneLimits::max_generated_bits))
+  if (total > static_cast<double>(limits.max_generated_bits))
     in.fail(field, value,
             "gives " + std::to_string(count) + " exact numbers of about " + std::to_string(bits_each) +
-                " bits each, more than the limit of " + std::to_string(SceneLimits::max_generated_bits) + " bits");
+                " bits each, more than the limit of " + std::to_string(limits.max_generated_bits) + " bits");
 }
 
 void require_ascending(const Reader& in, const std::vector<Rational>& v, const std::string& field) {
@@ -134,6 +134,7 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
                    "(TOML)", std::string(e.description()));
   }
   Reader in(root, text, origin);
+  const SceneLimits& limits = options.limits;
   in.allow({{"description", {}},
             {"mesh", {"domain", "elements", "nodes", "order"}},
             {"particles", {"spacing", "positions", "dilation", "window"}},
@@ -146,12 +147,12 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
   s.path = origin;
 
   // [mesh]
-  s.order = static_cast<int>(in.integer(in.require("mesh", "order"), "mesh.order", 1, SceneLimits::max_order));
+  s.order = static_cast<int>(in.integer(in.require("mesh", "order"), "mesh.order", 1, limits.max_order));
   if (in.has("mesh", "nodes") == in.has("mesh", "elements"))
     in.fail("mesh", in.has("mesh", "nodes") ? "(nodes and elements)" : "(neither)",
             "give exactly one of mesh.elements (uniform, with mesh.domain) or mesh.nodes");
   if (in.has("mesh", "nodes")) {
-    s.vertices = in.numbers(*in.find("mesh", "nodes"), "mesh.nodes", SceneLimits::max_elements + 1);
+    s.vertices = in.numbers(*in.find("mesh", "nodes"), "mesh.nodes", limits.max_elements + 1);
     if (s.vertices.size() < 2) in.fail("mesh.nodes", std::to_string(s.vertices.size()) + " value(s)", "need at least 2 end points");
     require_ascending(in, s.vertices, "mesh.nodes");
     if (in.has("mesh", "domain")) {
@@ -164,8 +165,8 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
     auto d = in.numbers(dn, "mesh.domain", 2);
     if (d.size() != 2) in.fail("mesh.domain", in.literal(dn), "must be [a, b]");
     if (!(d[0] < d[1])) in.fail("mesh.domain", in.literal(dn), "needs a < b");
-    const long N = in.integer(*in.find("mesh", "elements"), "mesh.elements", 1, SceneLimits::max_elements);
-    require_generated_size(in, "mesh.elements", std::to_string(N), N + 1,
+    const long N = in.integer(*in.find("mesh", "elements"), "mesh.elements", 1, limits.max_elements);
+    require_generated_size(in, limits, "mesh.elements", std::to_string(N), N + 1,
                            bits(d[0]) + bits(d[1]) + bits(Rational(N)));
     s.vertices.reserve(static_cast<std::size_t>(N) + 1);
     for (long e = 0; e <= N; ++e) s.vertices.push_back(d[0] + (d[1] - d[0]) * Rational(e, N));
@@ -190,33 +191,33 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
     if (denominator(count) != 1)
       in.fail("particles.spacing", in.literal(sp),
               "does not divide b − a = " + show(s.b() - s.a()) + " (ratio " + show(count) + ")");
-    if (count >= SceneLimits::max_particles)
-      in.fail("particles.spacing", in.literal(sp), "gives more than " + std::to_string(SceneLimits::max_particles) + " particles");
+    if (count >= limits.max_particles)
+      in.fail("particles.spacing", in.literal(sp), "gives more than " + std::to_string(limits.max_particles) + " particles");
     const long n = numerator(count).convert_to<long>();
-    require_generated_size(in, "particles.spacing", in.literal(sp), n + 1, bits(s.a()) + bits(d) + bits(count));
+    require_generated_size(in, limits, "particles.spacing", in.literal(sp), n + 1, bits(s.a()) + bits(d) + bits(count));
     s.particles.reserve(static_cast<std::size_t>(n) + 1);
     for (long j = 0; j <= n; ++j) s.particles.push_back(s.a() + d * j);
   } else {
-    s.particles = in.numbers(*in.find("particles", "positions"), "particles.positions", SceneLimits::max_particles);
+    s.particles = in.numbers(*in.find("particles", "positions"), "particles.positions", limits.max_particles);
     if (s.particles.empty()) in.fail("particles.positions", "[]", "needs at least one particle");
     require_ascending(in, s.particles, "particles.positions");
   }
 
   // [enrichment]
   const auto& mc = in.require("enrichment", "consistency");
-  s.m = static_cast<int>(in.integer(mc, "enrichment.consistency", 0, SceneLimits::max_consistency));
+  s.m = static_cast<int>(in.integer(mc, "enrichment.consistency", 0, limits.max_consistency));
   if (s.m <= s.order)
     in.fail("enrichment.consistency", in.literal(mc),
             "the consistency m must exceed the FE order p = " + std::to_string(s.order) + " (q = m − p > 0, (3.1))");
 
   // [sample]
   if (in.has("sample", "derivatives")) {
-    s.K = static_cast<int>(in.integer(*in.find("sample", "derivatives"), "sample.derivatives", 0, SceneLimits::max_order));
+    s.K = static_cast<int>(in.integer(*in.find("sample", "derivatives"), "sample.derivatives", 0, limits.max_order));
     check_derivative_order(s, s.K, origin + ": sample.derivatives");
   }
   if (in.has("sample", "points")) {
     const auto& pn = *in.find("sample", "points");
-    auto xs = in.numbers(pn, "sample.points", SceneLimits::max_points);
+    auto xs = in.numbers(pn, "sample.points", limits.max_points);
     for (std::size_t i = 0; i < xs.size(); ++i) {
       const auto* arr = pn.as_array();
       std::string text = in.literal((*arr)[i]);
@@ -228,12 +229,12 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
     }
   }
   if (in.has("sample", "per_element")) {
-    const long n = in.integer(*in.find("sample", "per_element"), "sample.per_element", 0, SceneLimits::max_per_element);
-    if (n * static_cast<long>(s.vertices.size() - 1) > SceneLimits::max_points)
-      in.fail("sample.per_element", std::to_string(n), "gives more than " + std::to_string(SceneLimits::max_points) + " points");
+    const long n = in.integer(*in.find("sample", "per_element"), "sample.per_element", 0, limits.max_per_element);
+    if (n * static_cast<long>(s.vertices.size() - 1) > limits.max_points)
+      in.fail("sample.per_element", std::to_string(n), "gives more than " + std::to_string(limits.max_points) + " points");
     std::size_t vertex_bits = 0;
     for (const auto& v : s.vertices) vertex_bits = std::max(vertex_bits, bits(v));
-    require_generated_size(in, "sample.per_element", std::to_string(n), n * static_cast<long>(s.vertices.size() - 1),
+    require_generated_size(in, limits, "sample.per_element", std::to_string(n), n * static_cast<long>(s.vertices.size() - 1),
                            2 * vertex_bits + bits(Rational(n)));
     // x_e + i h_e / n for i = 0..n−1 in every element, and b.
     for (std::size_t e = 0; n > 0 && e + 1 < s.vertices.size(); ++e)
@@ -246,8 +247,8 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
   std::stable_sort(s.points.begin(), s.points.end(), [](const auto& u, const auto& v) { return u.x < v.x; });
   s.points.erase(std::unique(s.points.begin(), s.points.end(), [](const auto& u, const auto& v) { return u.x == v.x; }),
                  s.points.end());
-  if (s.points.size() > static_cast<std::size_t>(SceneLimits::max_points))
-    in.fail("sample", std::to_string(s.points.size()) + " points", "more than the limit of " + std::to_string(SceneLimits::max_points));
+  if (s.points.size() > static_cast<std::size_t>(limits.max_points))
+    in.fail("sample", std::to_string(s.points.size()) + " points", "more than the limit of " + std::to_string(limits.max_points));
 
   // [checks]
   if (in.has("checks", "run")) {
@@ -276,7 +277,7 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
     s.engines = {EngineSpec{}};
   }
   for (const auto& e : s.engines) check_engine_allowed(s, e);
-  if (in.has("checks", "R")) s.R = static_cast<int>(in.integer(*in.find("checks", "R"), "checks.R", 1, SceneLimits::max_R));
+  if (in.has("checks", "R")) s.R = static_cast<int>(in.integer(*in.find("checks", "R"), "checks.R", 1, limits.max_R));
 
   if (options.gram_everywhere) require_regular_gram(in, s);
   return s;

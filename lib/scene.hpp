@@ -58,13 +58,15 @@ const std::vector<std::string>& known_checks();
 /// exact: every vertex and particle is a GMP rational (≈ 0.4 µs and ≈ 100 bytes
 /// each to build), so 10⁷ particles took 4 s and 1 GB just to read, and timed
 /// out under fuzz_scene's sanitizers; 2·10⁶ still holds the 10⁶-element solve.
+/// The defaults are the documented limits; the fuzz harnesses read with
+/// smaller ones (the sanitizers slow reading about 25-fold).
 struct SceneLimits {
-  static constexpr int max_order = 12, max_consistency = 30, max_R = 2000;
-  static constexpr long max_elements = 2'000'000, max_particles = 2'000'000;
-  static constexpr long max_points = 1'000'000, max_per_element = 100'000;
+  int max_order = 12, max_consistency = 30, max_R = 2000;
+  long max_elements = 2'000'000, max_particles = 2'000'000;
+  long max_points = 1'000'000, max_per_element = 100'000;
   /// Digits (numerator and denominator bits) of all generated numbers together:
   /// 2.56·10⁸ bits is 32 MB, against ≈ 8·10⁷ for 2·10⁶ particles j/10⁶.
-  static constexpr long max_generated_bits = 256'000'000;
+  long max_generated_bits = 256'000'000;
 };
 
 /// How a command that adds its own tables reuses the shared reader. The
@@ -78,6 +80,7 @@ struct SceneOptions {
   /// itself; `enrich audit` reads singular scenes to find and explain the
   /// singular points.
   bool gram_everywhere = true;
+  SceneLimits limits;
 };
 
 /// Reads and validates a scene; throws BadInput naming the field and value.

@@ -34,8 +34,8 @@ Action add_audit(CLI::App& app) {
   sub->add_flag("--table", opt->table, "end with a markdown table of kappa against the double errors");
   return [opt] {
     audit::AuditOptions options;
-    if (opt->samples < 1 || opt->samples > SceneLimits::max_per_element)
-      throw BadInput("--samples", std::to_string(opt->samples), "must be between 1 and " + std::to_string(SceneLimits::max_per_element));
+    if (opt->samples < 1 || opt->samples > SceneLimits{}.max_per_element)
+      throw BadInput("--samples", std::to_string(opt->samples), "must be between 1 and " + std::to_string(SceneLimits{}.max_per_element));
     options.samples = opt->samples;
     for (int r : opt->refine)
       if (r < 1 || r > 1024) throw BadInput("--refine", std::to_string(r), "levels must be between 1 and 1024");

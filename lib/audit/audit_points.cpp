@@ -13,8 +13,8 @@ std::vector<AuditPoint> audit_points(const SceneSpec& s, int samples) {
   auto add = [&](const Rational& x, const std::string& kind) {
     if (x < s.a() || x > s.b()) return;
     pts.push_back({{x, rational_string(x)}, kind});
-    if (pts.size() > static_cast<std::size_t>(SceneLimits::max_points))
-      throw BadInput(s.path + ": audit points", "more than " + std::to_string(SceneLimits::max_points),
+    if (pts.size() > static_cast<std::size_t>(SceneLimits{}.max_points))
+      throw BadInput(s.path + ": audit points", "more than " + std::to_string(SceneLimits{}.max_points),
                      "lower --samples or audit a smaller scene");
   };
   add(s.a(), "domain-end");

@@ -33,7 +33,7 @@ SceneSpec refine(const SceneSpec& base, Regime regime, int level) {
   const bool mesh = regime != Regime::rho, particles = regime != Regime::h;
   const long elements = static_cast<long>(base.vertices.size() - 1) * (mesh ? n : 1);
   const long count = static_cast<long>(base.particles.size() - 1) * (particles ? n : 1) + 1;
-  if (elements > SceneLimits::max_elements || count > SceneLimits::max_particles)
+  if (elements > SceneLimits{}.max_elements || count > SceneLimits{}.max_particles)
     throw BadInput("levels", std::to_string(level + 1),
                    "level " + std::to_string(level) + " would need " + std::to_string(elements) +
                        " elements and " + std::to_string(count) + " particles (over the scene limits)");

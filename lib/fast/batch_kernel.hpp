@@ -234,6 +234,10 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
     out.count[q] = n;
     out.pivoted[q] = !spd;
     S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
+    if constexpr (is_exact_v<S>) {
+      exact_moments.shapes([&](int s, int t) { return t == 0 ? W.alpha[s] : W.beta[s][t]; }, m, rho, n, Nq);
+      continue;
+    }
     for (int j = 0; j < n; ++j) {
       const S& z = W.z[static_cast<std::size_t>(j)];
       const S* phi = &W.phi[static_cast<std::size_t>(j) * (KK + 1)];

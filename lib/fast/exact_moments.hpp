@@ -146,6 +146,93 @@ class ExactMoments {
     return positive;
   }
 
+  /// (3.24) for the same point on the same common denominator: with
+  /// q_s^(t)(z) = Σ_a c_a z^a (c = α^(s), or β_(s,t) for t ≥ 1, rationals put
+  /// over D_(s,t)), q_s^(t)(A_j/C) = Q_(s,t,j) / (D_(s,t) C^(m−t)) for the
+  /// integer Q = Σ_a D c_a A_j^a C^(m−t−a); every term φ^(k−s−t) q_s^(t) of
+  /// d^k N_j^ρ/dx^k then has the denominator L D_(s,t) C^(4−k+s+m), and with
+  /// ρ = ρ_n/ρ_d the whole sum is one integer over L C^(4−k+m) H_k,
+  /// H_k = lcm_s(ρ_n^(k−s) G_s C^s), G_s = lcm_t D_(s,t). One gcd per value.
+  /// `coef(s, t)` gives c for (s, t); Nq[j (KK+1) + k] receives the values.
+  template <class Coefficients>
+  void shapes(Coefficients coef, int m, const Rational& rho, int n, Rational* Nq) {
+    mpq_srcptr rq = rho.backend().data();
+    mpz_ptr u = u_.get(), t = t_.get();
+    // P_(s,t),a = D_(s,t) c_a and g_(s,t) = G_s / D_(s,t).
+    for (int s = 0; s <= KK; ++s) {
+      mpz_set_ui(G_[s].get(), 1);
+      for (int tt = 0; tt <= KK - s; ++tt) {
+        const Rational* c = coef(s, tt);
+        mpz_ptr D = D_[s][tt].get();
+        mpz_set_ui(D, 1);
+        for (int a = 0; a <= m - tt; ++a) mpz_lcm(D, D, mpq_denref(c[a].backend().data()));
+        for (int a = 0; a <= m - tt; ++a) {
+          mpq_srcptr ca = c[a].backend().data();
+          mpz_divexact(P_[s][tt][a].get(), D, mpq_denref(ca));
+          mpz_mul(P_[s][tt][a].get(), P_[s][tt][a].get(), mpq_numref(ca));
+        }
+        mpz_lcm(G_[s].get(), G_[s].get(), D);
+      }
+      for (int tt = 0; tt <= KK - s; ++tt) mpz_divexact(g_[s][tt].get(), G_[s].get(), D_[s][tt].get());
+    }
+    // H_k and f_(k,s) = C(k,s) ρ_d^(k−s) H_k / (ρ_n^(k−s) G_s C^s); den_k = L C^(4−k+m) H_k.
+    for (int k = 0; k <= KK; ++k) {
+      mpz_ptr H = H_[k].get();
+      mpz_set_ui(H, 1);
+      for (int s = 0; s <= k; ++s) {
+        mpz_pow_ui(u, mpq_numref(rq), static_cast<unsigned long>(k - s));
+        mpz_mul(u, u, G_[s].get());
+        mpz_mul(u, u, Cpow_[static_cast<std::size_t>(s)].get());
+        mpz_set(w_[k][s].get(), u);  // ρ_n^(k−s) G_s C^s
+        mpz_lcm(H, H, u);
+      }
+      for (int s = 0; s <= k; ++s) {
+        mpz_ptr f = f_[k][s].get();
+        mpz_divexact(f, H, w_[k][s].get());
+        mpz_pow_ui(u, mpq_denref(rq), static_cast<unsigned long>(k - s));
+        mpz_mul(f, f, u);
+        long binomial = 1;
+        for (int i = 1; i <= s; ++i) binomial = binomial * (k - s + i) / i;
+        mpz_mul_si(f, f, binomial);
+      }
+      mpz_mul(den_[k].get(), L_.get(), Cpow_[static_cast<std::size_t>(degree - k + m)].get());
+      mpz_mul(den_[k].get(), den_[k].get(), H);
+    }
+    for (int j = 0; j < n; ++j) {
+      mpz_srcptr a = A_[static_cast<std::size_t>(j)].get();
+      for (int s = 0; s <= KK; ++s)
+        for (int tt = 0; tt <= KK - s; ++tt) {  // homogeneous Horner for Q_(s,t,j)
+          const int d = m - tt;
+          mpz_ptr v = Q_[s][tt].get();
+          mpz_set(v, P_[s][tt][d].get());
+          for (int i = d - 1; i >= 0; --i) {
+            mpz_mul(v, v, a);
+            mpz_addmul(v, P_[s][tt][i].get(), Cpow_[static_cast<std::size_t>(d - i)].get());
+          }
+        }
+      for (int k = 0; k <= KK; ++k) {
+        mpz_ptr num = num_.get();
+        mpz_set_ui(num, 0);
+        for (int s = 0; s <= k; ++s) {
+          mpz_set_ui(t, 0);  // I_(k,s) = Σ_t C(k−s,t) g_(s,t) Φ_(k−s−t) Q_(s,t)
+          for (int tt = 0; tt <= k - s; ++tt) {
+            mpz_mul(u, Phi_[k - s - tt][static_cast<std::size_t>(j)].get(), Q_[s][tt].get());
+            mpz_mul(u, u, g_[s][tt].get());
+            long binomial = 1;
+            for (int i = 1; i <= tt; ++i) binomial = binomial * (k - s - tt + i) / i;
+            if (binomial != 1) mpz_mul_si(u, u, binomial);
+            mpz_add(t, t, u);
+          }
+          mpz_addmul(num, f_[k][s].get(), t);
+        }
+        mpq_ptr r = Nq[j * (KK + 1) + k].backend().data();
+        mpz_set(mpq_numref(r), num);
+        mpz_set(mpq_denref(r), den_[k].get());
+        mpq_canonicalize(r);
+      }
+    }
+  }
+
  private:
   /// q ← num / (den · L if `times_L`), in lowest terms.
   void set_ratio(Rational& q, mpz_srcptr num, mpz_srcptr den, bool times_L) {
@@ -162,6 +249,9 @@ class ExactMoments {
   std::vector<Mpz> A_, Phi_[KK + 1], Cpow_;
   Mpz V_[KK + 1][moments];
   Mpz c_[3][KK + 1][degree + 1];
+  // shapes(): P_(s,t),a, D_(s,t), g_(s,t), G_s, H_k, f_(k,s), ρ_n^(k−s) G_s C^s, den_k, Q_(s,t).
+  Mpz P_[KK + 1][KK + 1][capacity], D_[KK + 1][KK + 1], g_[KK + 1][KK + 1], G_[KK + 1], H_[KK + 1];
+  Mpz f_[KK + 1][KK + 1], w_[KK + 1][KK + 1], den_[KK + 1], Q_[KK + 1][KK + 1], num_;
   Mpz L_, E_, C_, t_, u_;
   bool in_s_[3] = {};
   bool quartic_ = false;

@@ -133,10 +133,10 @@ SceneSpec refine(const SceneSpec& scene, int level) {
     out.particles = bisect(out.particles);
     out.rho /= 2;
   }
-  if (static_cast<long>(out.vertices.size()) - 1 > SceneLimits::max_elements ||
-      static_cast<long>(out.particles.size()) > SceneLimits::max_particles)
+  if (static_cast<long>(out.vertices.size()) - 1 > SceneLimits{}.max_elements ||
+      static_cast<long>(out.particles.size()) > SceneLimits{}.max_particles)
     throw BadInput(scene.path + ": level", std::to_string(level),
-                   "refines beyond the limit of " + std::to_string(SceneLimits::max_elements) + " elements");
+                   "refines beyond the limit of " + std::to_string(SceneLimits{}.max_elements) + " elements");
   return out;
 }
 

@@ -32,18 +32,34 @@ std::vector<std::string> split_lines(std::string_view text) {
   return out;
 }
 
+// The reader's limits, scaled down: the sanitizers slow exact reading about
+// 25-fold (2·10⁶ elements took 55 s under them against 2 s in Release), and a
+// libFuzzer timeout on a scene the limits allow is not a finding. The limit
+// checks themselves are the same code at any size.
+SceneOptions fuzz_options() {
+  SceneOptions o;
+  o.limits.max_elements = o.limits.max_particles = 20'000;
+  o.limits.max_points = 10'000;
+  o.limits.max_per_element = 1'000;
+  o.limits.max_generated_bits = 10'000'000;
+  return o;
+}
+
 }  // namespace
 
 void scene_one(std::string_view text) {
   try {
-    const SceneSpec s = parse_scene(std::string(text), "fuzz");
+    const SceneOptions options = fuzz_options();
+    const SceneSpec s = parse_scene(std::string(text), "fuzz", options);
     require(s.vertices.size() >= 2, "at least one element");
     for (std::size_t i = 1; i < s.vertices.size(); ++i) require(s.vertices[i - 1] < s.vertices[i], "ascending vertices");
     for (std::size_t i = 1; i < s.particles.size(); ++i) require(s.particles[i - 1] < s.particles[i], "ascending particles");
     for (const auto& p : s.points) require(p.x >= s.a() && p.x <= s.b(), "points inside [a, b]");
     require(s.rho > 0, "positive dilation");
-    require(s.m >= 0 && s.m <= SceneLimits::max_consistency, "m within limits");
-    require(s.points.size() <= static_cast<std::size_t>(SceneLimits::max_points), "points within limits");
+    require(s.m >= 0 && s.m <= options.limits.max_consistency, "m within limits");
+    require(s.points.size() <= static_cast<std::size_t>(options.limits.max_points), "points within limits");
+    require(s.particles.size() <= static_cast<std::size_t>(options.limits.max_particles), "particles within limits");
+    require(s.vertices.size() <= static_cast<std::size_t>(options.limits.max_elements) + 1, "elements within limits");
   } catch (const BadInput&) {
   }
 }
@@ -59,7 +75,7 @@ void eval_one(std::string_view text) {
                                  "\n[sample]\npoints = [\"1/2\"]\nderivatives = 1\n"
                                  "[checks]\nrun = [\"consistency\"]\nengines = [\"double\"]\n";
   try {
-    const SceneSpec scene = parse_scene(scene_text, "fuzz-eval");
+    const SceneSpec scene = parse_scene(scene_text, "fuzz-eval", fuzz_options());
     if (scene.particles.size() > 200 || scene.m > 6) return;  // bounded cost per input
     std::vector<SamplePoint> points;
     for (std::size_t i = 3; i < tokens.size() && points.size() < 8; ++i)

@@ -152,8 +152,8 @@ void add_fast_sides(std::vector<Row>& rows, Store& store, const std::string& sca
   }
 }
 
-/// evaluate() and the batched path only (the baseline's size is fixed at
-/// compile time for m = 3): how the cost grows with m, ρ/spacing and points.
+/// Plain evaluate() and the batched path only (the baseline's size is fixed
+/// at compile time for m = 3): how the cost grows with m, ρ/spacing and points.
 void add_sweep_sides(std::vector<Row>& rows, Store& store, const std::string& scase,
                      const bench::ProblemSpec& spec, int K, long n, int repetitions) {
   const auto& pb = store.keep(bench::make_problem<double>(spec));
@@ -162,14 +162,16 @@ void add_sweep_sides(std::vector<Row>& rows, Store& store, const std::string& sc
   auto& out = store.keep(fast::Batch{});
   fast->evaluate(x, out, 1);
   const std::string base = scase + "/double/";
-  add(rows, {base + "evaluate", scase, "double", "engine evaluate()", n, ""}, repetitions, [&pb, &x, K] {
+  // The plain double path (LU, no wider re-evaluation of stiff points) is
+  // what the batch implements, so that is the reference here.
+  add(rows, {base + "evaluate", scase, "double", "evaluate(), plain LU", n, ""}, repetitions, [&pb, &x, K] {
     for (const double xq : x) {
-      const auto ev = evaluate(pb, xq, K, "");
+      const auto ev = evaluate(pb, xq, K, "", EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
       benchmark::DoNotOptimize(ev.N(0, K));
     }
   });
   rows.back().versus = "-";  // this table's reference row
-  add(rows, {base + "fast1", scase, "double", "fast batch, 1 thread (ratio to evaluate())", n, base + "evaluate"},
+  add(rows, {base + "fast1", scase, "double", "fast batch, 1 thread (ratio to plain evaluate())", n, base + "evaluate"},
       repetitions, [&] {
         fast->evaluate(x, out, 1);
         benchmark::DoNotOptimize(out.N.data());
