@@ -1,8 +1,8 @@
-// The neighbour phase of the exact batch (batch_kernel.hpp) on one common
-// denominator: z_j, φ^(i)(z_j) and the window moments ν_(i,k) of a point,
-// computed in integers with one rational normalisation per output value
-// instead of one per operation (a GMP rational add or multiply spends most of
-// its time in gcds).
+// The neighbour phases of the exact batch (batch_kernel.hpp) on one common
+// denominator: z_j, φ^(i)(z_j) and the window moments ν_(i,k) of a point
+// (operator()), and d^k N_j^ρ/dx^k by (3.24) (shapes()), computed in integers
+// with one rational normalisation per output value instead of one per
+// operation (a GMP rational add or multiply spends most of its time in gcds).
 //
 // With E = lcm(den x, den x_j) and ρ = ρ_n/ρ_d, every z_j = (x − x_j)/ρ is
 // A_j / C with integers A_j = (x − x_j) E ρ_d and C = E ρ_n > 0. On a spline
