@@ -155,6 +155,19 @@ struct Slot {
   S nu0[moments], hankel[KK + 1][moments], T[KK + 1][capacity], alpha[KK + 1][capacity];
 };
 
+/// Entry a of the right-hand side T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s) of
+/// the recursion (proof of Lemma 3.6) for one slot.
+template <class S, int KK>
+S recursion_rhs(const Slot<S, KK>& sl, const Work<S>& W, int k, int a, int m1) {
+  S v = sl.T[k][a];
+  for (int s = 0; s < k; ++s) {
+    S mv = 0;
+    for (int c = 0; c < m1; ++c) mv += sl.hankel[k - s][a + c] * sl.alpha[s][c];
+    v -= W.binomial[k][s] * mv;
+  }
+  return v;
+}
+
 /// α^(k) of the recursion for slots[0..count), side by side (LDLᵀ without
 /// pivoting per lane; a lane with a pivot that is not positive is redone
 /// with Eigen's partial-pivoting LU and flagged in `pivoted`).
@@ -191,16 +204,8 @@ void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int co
   for (int k = 0; k <= KK; ++k) {
     S b[capacity][lanes];
     for (int a = 0; a < m1; ++a)
-      for (int l = 0; l < lanes; ++l) {
-        const Slot<S, KK>& sl = slots[static_cast<std::size_t>(l < count ? l : 0)];
-        S v = sl.T[k][a];
-        for (int s = 0; s < k; ++s) {
-          S mv = 0;
-          for (int c = 0; c < m1; ++c) mv += sl.hankel[k - s][a + c] * sl.alpha[s][c];
-          v -= W.binomial[k][s] * mv;
-        }
-        b[a][l] = v;
-      }
+      for (int l = 0; l < lanes; ++l)
+        b[a][l] = recursion_rhs(slots[static_cast<std::size_t>(l < count ? l : 0)], W, k, a, m1);
     for (int i = 1; i < m1; ++i)
       for (int c = 0; c < i; ++c)
         for (int l = 0; l < lanes; ++l) b[i][l] -= F[i][c][l] * b[c][l];
@@ -222,15 +227,7 @@ void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int co
     const Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> lu(M0);
     for (int k = 0; k <= KK; ++k) {
       Eigen::Matrix<S, Eigen::Dynamic, 1> rhs(m1);
-      for (int a = 0; a < m1; ++a) {
-        S v = sl.T[k][a];
-        for (int s = 0; s < k; ++s) {
-          S mv = 0;
-          for (int c = 0; c < m1; ++c) mv += sl.hankel[k - s][a + c] * sl.alpha[s][c];
-          v -= W.binomial[k][s] * mv;
-        }
-        rhs(a) = v;
-      }
+      for (int a = 0; a < m1; ++a) rhs(a) = recursion_rhs(sl, W, k, a, m1);
       const Eigen::Matrix<S, Eigen::Dynamic, 1> y = lu.solve(rhs);
       for (int a = 0; a < m1; ++a) sl.alpha[k][a] = y(a);
     }
