@@ -60,3 +60,11 @@ enrich_test(test_reliability)
 # Batched double path (issue 7), and a smoke run of the benchmark (< 10 s).
 enrich_test(test_fast_batch)
 add_test(NAME bench_smoke COMMAND enrich-bench --smoke)
+
+# Guards of the numeric core for the mutation harness (issue 11, tests/mutation/):
+# doctest's main in its own object, the solve's guard in its own executable,
+# so that a mutation recompiles only the file that instantiates it.
+enrich_test(test_core_guards)
+target_sources(test_core_guards PRIVATE guards_main.cpp)
+enrich_test(test_solve_guards enrich_solve)
+target_sources(test_solve_guards PRIVATE guards_main.cpp)
