@@ -12,6 +12,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# ccache (Debian package ccache, installed by .ci/setup) shares compiled objects
+# between the build trees of CI's stages and the mutation harness's rebuilds.
+find_program(ENRICH_CCACHE ccache)
+if(ENRICH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${ENRICH_CCACHE})
+endif()
 
 # Every dependency is a Debian package; a missing one stops configuration with
 # the package to install.

@@ -61,13 +61,13 @@ std::string fmt(const std::optional<double>& v) {
 
 void print_table(std::ostream& os, const SceneReport& report) {
   os << "scene " << report.scene << "\n";
-  os << std::left << "  " << std::setw(13) << "check" << std::setw(12) << "engine" << std::setw(6)
+  os << std::left << "  " << std::setw(13) << "check" << std::setw(12) << "engine" << std::setw(8)
      << "status" << std::right << std::setw(7) << "points" << std::setw(8) << "values" << "  "
      << std::left << std::setw(14) << "worst x" << std::setw(20) << "at" << std::right
      << std::setw(10) << "|resid|" << std::setw(10) << "/allow" << std::setw(10) << "sharp"
      << std::setw(10) << "fwd(eps)" << "  note\n";
   for (const auto& r : report.results) {
-    os << "  " << std::left << std::setw(13) << r.check << std::setw(12) << r.engine << std::setw(6)
+    os << "  " << std::left << std::setw(13) << r.check << std::setw(12) << r.engine << std::setw(8)
        << to_string(r.status) << std::right << std::setw(7) << r.points << std::setw(8) << r.values
        << "  " << std::left << std::setw(14) << r.worst_x.substr(0, 13) << std::setw(20)
        << r.worst_at.substr(0, 19) << std::right << std::setw(10) << fmt(r.residual)
@@ -82,13 +82,14 @@ void RunSummary::add(const SceneReport& r) {
     if (c.status == CheckStatus::pass) ++pass;
     if (c.status == CheckStatus::fail) ++fail;
     if (c.status == CheckStatus::not_applicable) ++not_applicable;
+    if (c.status == CheckStatus::partial) ++partial;
   }
 }
 
 std::string RunSummary::line() const {
-  return std::to_string(scenes) + " scene(s), " + std::to_string(pass + fail + not_applicable) +
+  return std::to_string(scenes) + " scene(s), " + std::to_string(pass + fail + not_applicable + partial) +
          " check result(s): " + std::to_string(pass) + " pass, " + std::to_string(fail) + " fail, " +
-         std::to_string(not_applicable) + " n/a";
+         std::to_string(not_applicable) + " n/a" + (partial ? ", " + std::to_string(partial) + " partial" : "");
 }
 
 }  // namespace enrich

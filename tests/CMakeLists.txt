@@ -57,6 +57,12 @@ enrich_test(test_fuzz_replay)
 target_sources(test_fuzz_replay PRIVATE fuzz/harness.cpp)
 enrich_test(test_reliability)
 
+# The figures the docs state about the default suite (issue 11).
+enrich_test(test_suite_figures)
+
 # Batched double path (issue 7), and a smoke run of the benchmark (< 10 s).
 enrich_test(test_fast_batch)
 add_test(NAME bench_smoke COMMAND enrich-bench --smoke)
+
+# CI stops at the first failing stage (issue 11): .ci/run against stand-ins.
+add_test(NAME ci_run_stops_on_failure COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci/run_stops_on_failure.sh)

@@ -2,8 +2,12 @@
 // with enrich (plain double, the formulas of the paper written out again,
 // nlohmann-json only to read the golden file's problem and points). It writes
 // its values in the golden CSV layout, scene,x,quantity,indices,exact,double,
-// for `enrich golden compare` to judge. Values: N_h and S_{r,k} with their
-// derivatives up to the golden file's order; M, T, alpha and N_rho at k = 0.
+// for `enrich golden compare` to judge. Values: N_h, S_{r,k}, M, T, alpha
+// and N_rho with their derivatives up to the golden file's order. The
+// derivatives of M, T, alpha and N_rho come from truncated Taylor series in
+// the offset d = x' − x ("jets": c[k] = f^(k)(x)/k!), Gaussian elimination
+// carried out in jet arithmetic, not from the recursion of Lemma 3.6 that
+// enrich uses: the two routes share nothing but the definitions (2.4)–(2.8).
 //
 //   golden_other_code GOLDEN.json [--perturb] > THEIRS.csv
 // --perturb adds 1e-6 to N_rho of the second particle at the second point:
@@ -26,15 +30,55 @@ double number(const std::string& s) {  // "n" or "n/d"
   return std::stod(s.substr(0, slash)) / std::stod(s.substr(slash + 1));
 }
 
-// Near the edge of the support the expanded polynomials cancel; like any
-// careful code, this one writes them in powers of s = 1 − r there:
-// (1 − r)³(1 + 3r) and (4/3)(1 − r)³.
-double window(const std::string& kind, double z) {
-  const double r = std::fabs(z), s = 1 - r;
-  if (r > 1) return 0;
-  if (kind == "quartic-spline") return s * s * s * (1 + 3 * r);
-  if (r <= 0.5) return 2.0 / 3 - 4 * r * r + 4 * r * r * r;
-  return 4.0 / 3 * s * s * s;
+// A truncated Taylor series in d: c[k] = f^(k)(x)/k!, k = 0..K.
+using Jet = std::vector<double>;
+
+Jet constant(int K, double v) {
+  Jet j(K + 1, 0.0);
+  j[0] = v;
+  return j;
+}
+Jet operator+(Jet a, const Jet& b) {
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] += b[k];
+  return a;
+}
+Jet operator-(Jet a, const Jet& b) {
+  for (std::size_t k = 0; k < a.size(); ++k) a[k] -= b[k];
+  return a;
+}
+Jet operator*(const Jet& a, const Jet& b) {
+  Jet c(a.size(), 0.0);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t k = 0; i + k < a.size(); ++k) c[i + k] += a[i] * b[k];
+  return c;
+}
+Jet operator/(const Jet& a, const Jet& b) {  // c = a / b: b c = a, solved term by term
+  Jet c(a.size(), 0.0);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    double v = a[k];
+    for (std::size_t i = 1; i <= k; ++i) v -= b[i] * c[k - i];
+    c[k] = v / b[0];
+  }
+  return c;
+}
+double factorial(int k) {
+  double f = 1;
+  for (int i = 2; i <= k; ++i) f *= i;
+  return f;
+}
+double derivative(const Jet& j, int k) { return j[k] * factorial(k); }  // f^(k)(x) = k! c[k]
+
+// The windows as polynomials in r = |z|, composed with the jet of z. Near the
+// edge of the support the expanded polynomials cancel; like any careful code,
+// this one writes them in powers of s = 1 − r there: (1 − r)³(1 + 3r) and
+// (4/3)(1 − r)³.
+Jet window(const std::string& kind, const Jet& z) {
+  const int K = static_cast<int>(z.size()) - 1;
+  if (std::fabs(z[0]) > 1) return constant(K, 0);
+  const Jet r = z[0] < 0 ? constant(K, 0) - z : z, s = constant(K, 1) - r;
+  if (kind == "quartic-spline") return s * s * s * (constant(K, 1) + constant(K, 3) * r);
+  if (r[0] <= 0.5) return constant(K, 2.0 / 3) - constant(K, 4) * r * r + constant(K, 4) * r * r * r;
+  return constant(K, 4.0 / 3) * s * s * s;
 }
 
 // d^k/dx^k of prod_{n != l} (x - xi_n) for k = 0, 1, 2: sums of products with
@@ -68,25 +112,26 @@ double product_derivative(const std::vector<double>& xi, int l, double x, int k)
   return total;
 }
 
-// Gaussian elimination with partial pivoting, A x = b.
-std::vector<double> solve(std::vector<std::vector<double>> A, std::vector<double> b) {
+// Gaussian elimination with partial pivoting (on the values), A x = b, in
+// jet arithmetic: the solution's jet holds α and its derivatives.
+std::vector<Jet> solve(std::vector<std::vector<Jet>> A, std::vector<Jet> b) {
   const int n = static_cast<int>(b.size());
   for (int c = 0; c < n; ++c) {
     int piv = c;
     for (int r = c + 1; r < n; ++r)
-      if (std::fabs(A[r][c]) > std::fabs(A[piv][c])) piv = r;
+      if (std::fabs(A[r][c][0]) > std::fabs(A[piv][c][0])) piv = r;
     std::swap(A[c], A[piv]);
     std::swap(b[c], b[piv]);
     for (int r = c + 1; r < n; ++r) {
-      const double f = A[r][c] / A[c][c];
-      for (int k = c; k < n; ++k) A[r][k] -= f * A[c][k];
-      b[r] -= f * b[c];
+      const Jet f = A[r][c] / A[c][c];
+      for (int k = c; k < n; ++k) A[r][k] = A[r][k] - f * A[c][k];
+      b[r] = b[r] - f * b[c];
     }
   }
-  std::vector<double> x(n);
+  std::vector<Jet> x(n);
   for (int r = n - 1; r >= 0; --r) {
-    double s = b[r];
-    for (int k = r + 1; k < n; ++k) s -= A[r][k] * x[k];
+    Jet s = b[r];
+    for (int k = r + 1; k < n; ++k) s = s - A[r][k] * x[k];
     x[r] = s / A[r][r];
   }
   return x;
@@ -141,33 +186,52 @@ int main(int argc, char** argv) {
         for (int l = 0; l <= p; ++l) s += std::pow(x - xi[l], r) * N[l][k];
         row(scene, xs, "S", std::to_string(r) + ";" + std::to_string(k), s);
       }
-    // M(x) = sum_j P(z_j) P(z_j)^T phi(z_j), z_j = (x - x_j)/rho  (2.8)
-    std::vector<std::vector<double>> M(m + 1, std::vector<double>(m + 1, 0.0));
+    // N_i^h as jets: the derivatives above divided by k!.
+    std::vector<Jet> Nh(p + 1, constant(K, 0));
+    for (int l = 0; l <= p; ++l)
+      for (int k = 0; k <= K; ++k) Nh[l][k] = N[l][k] / factorial(k);
+    // z_j = (x + d − x_j)/ρ as a jet: value (x − x_j)/ρ, slope 1/ρ.
+    auto z_of = [&](double centre) {
+      Jet z = constant(K, (x - centre) / rho);
+      if (K >= 1) z[1] = 1 / rho;
+      return z;
+    };
+    // M(x) = sum_j P(z_j) P(z_j)^T phi(z_j)  (2.8)
+    std::vector<std::vector<Jet>> M(m + 1, std::vector<Jet>(m + 1, constant(K, 0)));
     std::vector<int> near;
     for (int j = 0; j < static_cast<int>(particles.size()); ++j)
       if (std::fabs(x - particles[j]) <= rho) near.push_back(j);
     for (int j : near) {
-      const double z = (x - particles[j]) / rho, f = window(kind, z);
+      const Jet z = z_of(particles[j]), f = window(kind, z);
+      std::vector<Jet> P(m + 1, constant(K, 1));
+      for (int a = 1; a <= m; ++a) P[a] = P[a - 1] * z;
       for (int a = 0; a <= m; ++a)
-        for (int b = 0; b <= m; ++b) M[a][b] += std::pow(z, a) * std::pow(z, b) * f;
+        for (int b = 0; b <= m; ++b) M[a][b] = M[a][b] + P[a] * P[b] * f;
     }
     for (int a = 0; a <= m; ++a)
-      for (int b = a; b <= m; ++b) row(scene, xs, "M", std::to_string(a) + ";" + std::to_string(b) + ";0", M[a][b]);
+      for (int b = a; b <= m; ++b)
+        for (int k = 0; k <= K; ++k)
+          row(scene, xs, "M", std::to_string(a) + ";" + std::to_string(b) + ";" + std::to_string(k), derivative(M[a][b], k));
     // T = P(0) - sum_i P((x - x_i)/rho) N_i^h  (2.7)
-    std::vector<double> T(m + 1, 0.0);
-    T[0] = 1;
-    for (int l = 0; l <= p; ++l)
-      for (int a = 0; a <= m; ++a) T[a] -= std::pow((x - xi[l]) / rho, a) * N[l][0];
-    for (int a = 0; a <= m; ++a) row(scene, xs, "T", std::to_string(a) + ";0", T[a]);
+    std::vector<Jet> T(m + 1, constant(K, 0));
+    T[0] = constant(K, 1);
+    for (int l = 0; l <= p; ++l) {
+      const Jet z = z_of(xi[l]);
+      Jet power = constant(K, 1);
+      for (int a = 0; a <= m; ++a, power = power * z) T[a] = T[a] - power * Nh[l];
+    }
+    for (int a = 0; a <= m; ++a)
+      for (int k = 0; k <= K; ++k) row(scene, xs, "T", std::to_string(a) + ";" + std::to_string(k), derivative(T[a], k));
     const auto alpha = solve(M, T);
-    for (int a = 0; a <= m; ++a) row(scene, xs, "alpha", std::to_string(a) + ";0", alpha[a]);
+    for (int a = 0; a <= m; ++a)
+      for (int k = 0; k <= K; ++k) row(scene, xs, "alpha", std::to_string(a) + ";" + std::to_string(k), derivative(alpha[a], k));
     for (std::size_t t = 0; t < near.size(); ++t) {
-      const double z = (x - particles[near[t]]) / rho;
-      double v = 0;
-      for (int a = 0; a <= m; ++a) v += std::pow(z, a) * alpha[a];
-      v *= window(kind, z);  // (2.4)
-      if (perturb && point == 1 && t == 1) v += 1e-6;
-      row(scene, xs, "N_rho", std::to_string(near[t]) + ";0", v);
+      const Jet z = z_of(particles[near[t]]);
+      Jet v = constant(K, 0), power = constant(K, 1);
+      for (int a = 0; a <= m; ++a, power = power * z) v = v + power * alpha[a];
+      v = v * window(kind, z);  // (2.4)
+      if (perturb && point == 1 && t == 1) v[0] += 1e-6;
+      for (int k = 0; k <= K; ++k) row(scene, xs, "N_rho", std::to_string(near[t]) + ";" + std::to_string(k), derivative(v, k));
     }
     ++point;
   }

@@ -73,3 +73,28 @@ TEST_CASE("eval prints JSON with the documented keys, run writes its report atom
   CHECK(doc["scenes"][0]["results"].size() > 0);
   fs::remove(report);
 }
+
+TEST_CASE("identity (3.9) with sums beyond double's range is 'partial' in double, never 'pass'") {
+  // r! overflows double from r = 171: those (r, k) sums are proved in exact
+  // integers but not evaluated in double, and the status says so.
+  const fs::path scene = fs::temp_directory_path() / ("enrich-id39-" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(scene) << "[mesh]\ndomain = [0, 1]\nelements = 2\norder = 1\n"
+                          "[particles]\nspacing = \"1/4\"\ndilation = \"0.6\"\nwindow = \"cubic-spline\"\n"
+                          "[enrichment]\nconsistency = 2\n"
+                          "[checks]\nrun = [\"identity-3.9\"]\nengines = [\"double\", \"exact\"]\nR = 200\n";
+  const fs::path report = fs::temp_directory_path() / ("enrich-id39-" + std::to_string(::getpid()) + ".json");
+  const Outcome o = run("run '" + scene.string() + "' --report '" + report.string() + "'");
+  CHECK(o.code == 0);
+  const auto doc = nlohmann::json::parse(slurp(report));
+  const auto& results = doc["scenes"][0]["results"];
+  REQUIRE(results.size() == 2);
+  CHECK(results[0]["engine"] == "double");
+  CHECK(results[0]["status"] == "partial");
+  CHECK(results[0]["details"]["overflowed"].get<long>() > 0);
+  CHECK(results[1]["status"] == "pass");  // exact: nothing skipped
+  CHECK(doc["summary"]["partial"] == 1);
+  CHECK(doc["summary"]["pass"] == 1);
+  CHECK(o.out.find("1 partial") != std::string::npos);
+  fs::remove(scene);
+  fs::remove(report);
+}

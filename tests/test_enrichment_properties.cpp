@@ -78,11 +78,19 @@ TEST_CASE_TEMPLATE("the checks are not vacuous: a perturbed N_j^ρ or N_i^h fail
   CHECK(r33.worst_x == "3/7");
 }
 
-TEST_CASE("double agrees with exact to 1e-12 relative where M is well conditioned, and within 8 κ∞(M) ε elsewhere") {
-  // κ∞(M(x)) = ‖M‖∞ ‖M⁻¹‖∞ in exact arithmetic on the double-rounded problem.
-  // The forward error of a backward-stable solve is ≲ κ ε; the factor 8 and
-  // the derivative orders (each α^(k) solve reuses M, so its error grows by
-  // about κ per order: allowed as 8 κ ε (k + 1)) are this test's statement.
+// The double engine against its exact twin on the same rounded inputs, at
+// every point of every default scene with a rational window. The documented
+// figure (the consistency check's forward error, `enrich run`) is at most
+// 10 ε in N_j^ρ; measured max 9.55 ε (p1_m3), so a 2× larger error
+// fails. Where the exact N_j^ρ^(k) are all zero (an FE node, k = 0: Remark
+// 2.4) there is no relative figure: there the double values must be within
+// 10 ε of 0 relative to the scene's largest |N_j^ρ^(k)| (103 of 514 pairs).
+// α^(k) is solved from M with κ∞(M) up to 5·10¹², each derivative order
+// reusing M: the backward-stable bound is of order κ∞(M) ε (k + 1); measured
+// at most 0.018 of it, asserted at 0.04.
+TEST_CASE("double agrees with exact within 10 ε in N_j^ρ on every default scene") {
+  double worst_N = 0, worst_alpha = 0;
+  int compared = 0, zero_references = 0;
   for (const auto& entry : std::filesystem::directory_iterator("data/scenes")) {
     if (entry.path().extension() != ".toml") continue;
     const SceneSpec s = read_scene(entry.path().string());
@@ -91,10 +99,18 @@ TEST_CASE("double agrees with exact to 1e-12 relative where M is well conditione
     const auto pd = instantiate<double>(s);
     const SceneSpec exact_inputs = rounded_scene(s, pd);  // the same rounded data
     const auto pe = instantiate<Rational>(exact_inputs);
+    std::vector<PointEvaluation<double>> eds;
+    std::vector<PointEvaluation<Rational>> ees;
+    double scale = 0;  // max |N_j^ρ^(k)| over the scene
     for (std::size_t i = 0; i < s.points.size(); ++i) {
+      eds.push_back(evaluate(pd, round_to_double(s.points[i].x), s.K, s.points[i].text));
+      ees.push_back(evaluate(pe, exact_inputs.points[i].x, s.K, s.points[i].text));
+      scale = std::max(scale, eds.back().N.cwiseAbs().maxCoeff());
+    }
+    for (std::size_t i = 0; i < s.points.size(); ++i) {
+      const auto& ed = eds[i];
+      const auto& ee = ees[i];
       INFO("x = " << s.points[i].text);
-      const auto ed = evaluate(pd, round_to_double(s.points[i].x), s.K, s.points[i].text);
-      const auto ee = evaluate(pe, exact_inputs.points[i].x, s.K, s.points[i].text);
       const Matrix<Rational> inv = Eigen::PartialPivLU<Matrix<Rational>>(ee.gram[0]).inverse();
       auto norm_inf = [](const Matrix<Rational>& A) {
         Rational best(0);
@@ -107,13 +123,23 @@ TEST_CASE("double agrees with exact to 1e-12 relative where M is well conditione
       };
       const double kappa = to_double(Rational(norm_inf(ee.gram[0]) * norm_inf(inv)));
       for (int k = 0; k <= s.K; ++k) {
-        const double allowed = std::max(1e-12 / DBL_EPSILON, 8 * kappa * (k + 1));
         INFO("k = " << k << ", kappa = " << kappa);
-        const auto err = particle_error_eps(ed, ee, k);
-        if (err) CHECK(*err <= allowed);
-        const auto erra = normwise_error_eps<double>(ed.alpha[k], ee.alpha[k]);
-        if (erra) CHECK(*erra <= allowed);
+        ++compared;
+        if (const auto err = particle_error_eps(ed, ee, k)) {
+          CHECK(*err <= 10);
+          worst_N = std::max(worst_N, *err);
+        } else {
+          ++zero_references;
+          CHECK(ed.N.col(k).cwiseAbs().maxCoeff() <= 10 * DBL_EPSILON * scale);
+        }
+        if (const auto erra = normwise_error_eps<double>(ed.alpha[k], ee.alpha[k])) {
+          CHECK(*erra <= 0.04 * kappa * (k + 1));
+          worst_alpha = std::max(worst_alpha, *erra / (kappa * (k + 1)));
+        }
       }
     }
   }
+  CHECK(compared > 100);
+  MESSAGE(compared << " (point, k) pairs, " << zero_references << " with N_j^rho = 0 exactly; worst N error "
+                   << worst_N << " eps, worst alpha error " << worst_alpha << " of kappa eps (k + 1)");
 }

@@ -15,9 +15,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Replays every file of `dir`; returns how many. A missing folder is a test
+// failure, not an empty pass (the test runs from the source root).
 int replay(const fs::path& dir, void (*one)(std::string_view)) {
   int n = 0;
-  if (!fs::is_directory(dir)) return 0;
+  REQUIRE_MESSAGE(fs::is_directory(dir), dir.string() << " is not a directory (run from the source root)");
   for (const auto& e : fs::directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     std::ifstream f(e.path(), std::ios::binary);
@@ -33,11 +35,12 @@ int replay(const fs::path& dir, void (*one)(std::string_view)) {
 }  // namespace
 
 TEST_CASE("the scene-reader fuzz corpus and its findings replay cleanly") {
-  CHECK(replay("tests/fuzz/corpus/scene", enrich::fuzz::scene_one) >= 30);
-  replay("tests/fuzz/regressions/scene", enrich::fuzz::scene_one);
+  // At least what is committed today: a lost corpus or finding fails here.
+  CHECK(replay("tests/fuzz/corpus/scene", enrich::fuzz::scene_one) >= 43);
+  CHECK(replay("tests/fuzz/regressions/scene", enrich::fuzz::scene_one) >= 3);
 }
 
 TEST_CASE("the eval fuzz corpus and its findings replay cleanly") {
-  CHECK(replay("tests/fuzz/corpus/eval", enrich::fuzz::eval_one) >= 10);
-  replay("tests/fuzz/regressions/eval", enrich::fuzz::eval_one);
+  CHECK(replay("tests/fuzz/corpus/eval", enrich::fuzz::eval_one) >= 13);
+  CHECK(replay("tests/fuzz/regressions/eval", enrich::fuzz::eval_one) >= 2);
 }

@@ -94,10 +94,14 @@ TEST_CASE("tiny_rho - unit_scale - huge_rho: same C^M - N_j^rho exactly equal in
       REQUIRE(a.N.rows() == b.N.rows());
       CHECK(a.N.col(0) == b.N.col(0));
       CHECK(Vector<Rational>(a.N.col(1)) == Vector<Rational>(b.N.col(1) * factor));
-      // Double: the scaled scene's N against the exact unit values, within 1e3 ε.
+      // Double: the scaled scene's N against the exact unit values, within
+      // 1e3 ε normwise; where the exact values are all 0 (x an FE node,
+      // Remark 2.4) within 1e3 ε absolutely (N_j^ρ is O(1) on these scenes).
       const auto d = evaluate(pd, round_to_double(x * factor), 0, xt);
+      REQUIRE(d.N.rows() == a.N.rows());
       const auto err = normwise_error_eps<double>(d.N.col(0), a.N.col(0));
-      if (err) CHECK(*err <= 1e3);
+      if ((a.N.col(0).array() == Rational(0)).all()) CHECK(d.N.col(0).cwiseAbs().maxCoeff() <= 1e3 * DBL_EPSILON);
+      else CHECK(*err <= 1e3);
       (void)ud;
     }
   }

@@ -2,7 +2,10 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
+#include "reference_data.hpp"
 #include "window.hpp"
+
+#include <algorithm>
 
 using namespace enrich;
 
@@ -89,6 +92,50 @@ TEST_CASE("Gaussian: 1 at the centre, 0 at |z| = 1, only C⁰, not rational") {
   CHECK_FALSE(g.is_rational());
   double d[2];
   CHECK_THROWS(g.derivatives(0.5, 1, d));
+}
+
+// Every window against tests/reference/window_values.txt (closed forms
+// evaluated outside the engine, exact for the splines, 100 digits for the
+// Gaussian). The exact engine must reproduce the splines exactly. For a
+// floating engine the first-order bound is 4.5 ε times the closed form's
+// condition scale (the generator's last column): Horner's rule on a
+// polynomial of degree ≤ 4 in t ∈ [0, 1] with one rounded coefficient
+// division commits at most 2·4 + 1 roundings of u = ε/2 per term, and the
+// engine's s = 1 − r form of the outer pieces is exact at dyadic z
+// (Sterbenz) and better conditioned than the r form the scale is taken from;
+// for the Gaussian the scale (e^(−u)(1 + u) + tail)/(1 − tail) covers the few
+// roundings of u = (z/c)², of the exponentials, the difference and the
+// quotient. Measured: 0.49 ε × scale in double, long double and MPFR-257
+// alike; asserted at 1 ε × scale, so an error twice the measured one fails,
+// and a changed constant (c = 1/2 for 2/5 moves φ(1/2) from 0.208 to 0.356)
+// is 10¹⁵ times outside.
+TEST_CASE_TEMPLATE("every window matches its independent reference values", S, double, long double, Mpfr, Rational) {
+  double worst = 0;  // max |error| / (ε scale), reported below
+  int compared = 0;
+  for (const std::string name : {"cubic-spline", "quartic-spline", "gaussian"}) {
+    const Window w = *Window::parse(name);
+    if (is_exact_v<S> && !w.is_rational()) continue;
+    for (const auto& rec : test::reference_records("window_values.txt", name)) {
+      const Rational z = test::reference_rational(rec[1]), expected = test::reference_rational(rec[3]);
+      const int k = std::stoi(rec[2]);
+      S v[3];
+      w.derivatives(ScalarTraits<S>::from_rational(z), k, v);
+      const Rational error = abs(ScalarTraits<S>::to_rational(v[k]) - expected);
+      INFO(name << " z = " << rec[1] << " k = " << k << " reference " << rec[3]);
+      ++compared;
+      if constexpr (is_exact_v<S>) {
+        CHECK(error == 0);
+      } else {
+        const Rational allowance = ScalarTraits<S>::to_rational(ScalarTraits<S>::epsilon()) *
+                                   test::reference_rational(rec[4]);
+        CHECK(error <= allowance);
+        if (allowance > 0) worst = std::max(worst, to_double(Rational(error / allowance)));
+      }
+    }
+  }
+  CHECK(compared >= 100);
+  MESSAGE(ScalarTraits<S>::name() << ": " << compared << " window values, worst error " << worst
+                                  << " ε × condition scale");
 }
 
 TEST_CASE("window names round-trip") {

@@ -32,6 +32,25 @@ nlohmann::json errors_json(const SolveErrors& e) {
   return j;
 }
 
+// The regular points left out of the error maxima, by reason: count and
+// every x (the report names each one).
+nlohmann::json unmeasured_json(const AuditSummary& s) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [why, xs] : s.unmeasured) j[to_string(why)] = {{"count", xs.size()}, {"x", xs}};
+  return j;
+}
+
+std::string unmeasured_text(const AuditSummary& s) {
+  if (s.unmeasured.empty()) return "none";
+  std::string out;
+  for (const auto& [why, xs] : s.unmeasured) {
+    out += (out.empty() ? "" : "; ") + std::to_string(xs.size()) + " " + to_string(why) + " at x =";
+    for (std::size_t i = 0; i < xs.size() && i < 8; ++i) out += " " + xs[i];
+    if (xs.size() > 8) out += " ... (all in --report)";
+  }
+  return out;
+}
+
 nlohmann::json summary_json(const SceneAudit& a, Basis b) {
   const AuditSummary s = summarize(a, b);
   return {{"C_M", opt_json(s.C_M)},
@@ -45,6 +64,8 @@ nlohmann::json summary_json(const SceneAudit& a, Basis b) {
           {"double_error_eps_max_qr", opt_json(s.err_qr_max)},
           {"alpha_error_eps_max", opt_json(s.alpha_err_engine_max)},
           {"extended_points", s.extended},
+          {"unmeasured_points", unmeasured_json(s)},
+          {"zero_reference_N_abs_max", opt_json(s.zero_reference_N_abs)},
           {"regular_points", s.regular},
           {"singular_count", s.singular},
           {"goal_met", s.goal_met},
@@ -145,6 +166,9 @@ void print_audit(std::ostream& os, const SceneAudit& a) {
      << opt_text(s.err_qr_max) << ", engine " << opt_text(s.err_engine_max) << " (" << s.extended << " of "
      << s.regular << " regular points redone in wider precision); goal "
      << (s.goal_met ? "met" : "NOT met: " + s.goal_violation) << "\n";
+  os << "  regular points without an error figure: " << unmeasured_text(s);
+  if (s.zero_reference_N_abs) os << " (where N_j^rho = 0 exactly, double gives |N| <= " << sci(*s.zero_reference_N_abs) << ")";
+  os << "\n";
   os << "  basis     C^M         kappa_inf max  N err plain  N err QR  N err engine\n";
   for (Basis b : all_bases()) {
     const AuditSummary t = summarize(a, b);

@@ -1,6 +1,6 @@
 #include "scene_audit.hpp"
 
-#include "../checks/check_result.hpp"
+#include "../checks/context.hpp"
 #include "../engine_dispatch.hpp"
 #include "../enrichment.hpp"
 #include "../evaluation_convert.hpp"
@@ -21,27 +21,34 @@ void with_reference(const SceneSpec& scene, Body&& body) {
   }
 }
 
-// Normwise errors of α^(k) and of the columns of N, max over k.
+// Normwise errors of α^(k) and of the columns of N (aligned by particle),
+// max over k.
 SolveErrors errors_against(const PointEvaluation<double>& ev, const PointEvaluation<Rational>& ref) {
   SolveErrors e;
   for (int k = 0; k <= ev.K; ++k) {
     keep_max(e.alpha, normwise_error_eps<double>(ev.alpha[k], ref.alpha[k]));
-    keep_max(e.N, normwise_error_eps<double>(ev.N.col(k), ref.N.col(k)));
+    const auto err = particle_error_eps(ev, ref, k);
+    if (err) keep_max(e.N, err);
+    else keep_max(e.N_abs, ev.N.col(k).cwiseAbs().maxCoeff());
   }
+  if (!e.N) e.unmeasured = Unmeasured::reference_zero;
   return e;
 }
 
 SolveErrors measure(const Problem<double>& pd, double x, int K, const std::string& text, Basis b,
                     AlphaSolve solve, const std::optional<PointEvaluation<Rational>>& ref, bool* extended) {
   SolveErrors e;
-  if (!ref) return e;
+  if (!ref) {
+    e.unmeasured = Unmeasured::twin_singular;
+    return e;
+  }
   try {
     const auto ev = evaluate(pd, x, K, text, EvalOptions{b, solve});
     require_finite(ev, "double", text);
     if (extended) *extended = ev.extended;
-    if (ev.N.rows() != ref->N.rows()) return e;  // I_x^ρ differs after rounding: not comparable
     return errors_against(ev, *ref);
   } catch (const SingularGram&) {
+    e.unmeasured = Unmeasured::double_singular;
     return e;
   } catch (const NumericalBreakdown&) {
     e.breakdown = true;
@@ -143,6 +150,16 @@ SceneAudit audit_scene(const SceneSpec& scene, const AuditOptions& options) {
   return out;
 }
 
+std::string to_string(Unmeasured u) {
+  switch (u) {
+    case Unmeasured::no: return "measured";
+    case Unmeasured::twin_singular: return "twin singular";
+    case Unmeasured::double_singular: return "double singular";
+    case Unmeasured::reference_zero: return "reference zero";
+  }
+  return "?";
+}
+
 AuditSummary summarize(const SceneAudit& audit, Basis basis) {
   AuditSummary s;
   for (const auto& p : audit.points) {
@@ -162,6 +179,12 @@ AuditSummary summarize(const SceneAudit& audit, Basis basis) {
     if (b.engine.N && (!s.err_engine_max || *b.engine.N > *s.err_engine_max))
       s.err_engine_max = b.engine.N, s.err_engine_max_x = x;
     if (b.extended) ++s.extended;
+    keep_max(s.zero_reference_N_abs, b.engine.N_abs);
+    if (b.engine.unmeasured != Unmeasured::no) s.unmeasured[b.engine.unmeasured].push_back(x);
+    if (b.engine.unmeasured == Unmeasured::double_singular && s.goal_met) {
+      s.goal_met = false;
+      s.goal_violation = "x = " + x + ": double found M(x) singular where the exact twin's is regular";
+    }
     if (b.engine.N) {
       const double kappa = to_double(*b.gram.kappa_inf), err = *b.engine.N;
       const bool ok = (kappa > 1e6 || err <= 1e3) && err <= goal_kappa_factor * std::max(kappa, 1.0);

@@ -22,12 +22,28 @@ struct AuditOptions {
   Basis basis = Basis::scaled;     ///< the basis of the headline figures
 };
 
+/// Why a point has no forward-error figure: each such point is counted and
+/// named by summarize(), never silently left out of a maximum.
+enum class Unmeasured {
+  no,               ///< measured
+  twin_singular,    ///< M of the rounded problem is singular in the reference arithmetic
+  double_singular,  ///< double found M singular where the twin's is regular (a goal violation)
+  reference_zero,   ///< every N_j^ρ^(k) of the twin is exactly 0 (an FE node, K = 0):
+                    ///< no relative figure; max |N| is kept in SolveErrors::N_abs instead
+};
+std::string to_string(Unmeasured u);
+
 /// Double-engine forward errors at one point in one basis, in units of ε,
 /// normwise against the exact (or MPFR-256) twin of the rounded problem:
-/// max_k ‖v^(k) − v_ref^(k)‖∞ / (ε ‖v_ref^(k)‖∞). Empty where the point is
-/// singular for double or for the twin, or the reference is zero.
+/// max_k ‖v^(k) − v_ref^(k)‖∞ / (ε ‖v_ref^(k)‖∞). N is compared particle by
+/// particle over the union of both supports (a particle that rounding moves
+/// across |x − x_j| = ρ counts with the value 0 on the side that lacks it).
+/// A derivative order whose reference is all zero adds to N_abs, the largest
+/// |computed value| there.
 struct SolveErrors {
   std::optional<double> alpha, N;
+  std::optional<double> N_abs;
+  Unmeasured unmeasured = Unmeasured::no;
   bool breakdown = false;  ///< non-finite values (never reported as numbers)
 };
 
@@ -74,6 +90,10 @@ struct AuditSummary {
   std::optional<double> err_plain_max, err_qr_max, err_engine_max, alpha_err_engine_max;
   std::string err_engine_max_x;
   long singular = 0, extended = 0, regular = 0;
+  /// Regular points with no engine error figure, by reason, with their x.
+  std::map<Unmeasured, std::vector<std::string>> unmeasured;
+  /// Largest |N_j^ρ| of the engine where the twin's is exactly 0.
+  std::optional<double> zero_reference_N_abs;
   /// The engine's goal: N error ≤ 1e3 ε where κ∞ ≤ 1e6 and ≤ goal_kappa_factor·κ∞·ε everywhere.
   bool goal_met = true;
   std::string goal_violation;

@@ -7,6 +7,7 @@ std::string to_string(CheckStatus s) {
     case CheckStatus::pass: return "pass";
     case CheckStatus::fail: return "fail";
     case CheckStatus::not_applicable: return "n/a";
+    case CheckStatus::partial: return "partial";
   }
   return "?";
 }

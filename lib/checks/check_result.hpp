@@ -10,7 +10,9 @@
 
 namespace enrich {
 
-enum class CheckStatus { pass, fail, not_applicable };
+/// `partial`: what was evaluated holds, but part of the check was not
+/// evaluated (the result says how much and why); never reported as a pass.
+enum class CheckStatus { pass, fail, not_applicable, partial };
 std::string to_string(CheckStatus s);
 
 struct CheckResult {

@@ -63,9 +63,11 @@ CheckResult check_identity39(const CheckContext<S>& ctx) {
     out.details["float_failures"] = float_failures;
     if (float_failures > 0) out.status = CheckStatus::fail;
     if (overflowed > 0) {
+      // Those sums were not evaluated in this engine at all: not a pass.
       out.details["overflowed"] = overflowed;
-      out.note = std::to_string(overflowed) + " (r, k) sum(s) overflow " + ctx.engine +
-                 " and were evaluated in exact integers only";
+      out.note = std::to_string(overflowed) + " of " + std::to_string(out.values) + " (r, k) sum(s) overflow " +
+                 ctx.engine + ": proved in exact integers, not evaluated in " + ctx.engine;
+      if (out.status == CheckStatus::pass) out.status = CheckStatus::partial;
     }
   }
   return out;

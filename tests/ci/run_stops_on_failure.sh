@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# .ci/run must fail as soon as any stage fails, and run every stage when all
+# succeed: a copy of it runs against stand-in stages (scripts that record that
+# they ran and exit with a chosen code) and a stand-in ctest on PATH.
+set -euo pipefail
+source_root=$(cd "$(dirname "$0")/../.." && pwd)
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+mkdir -p "$scratch/.ci" "$scratch/bin"
+cp "$source_root/.ci/run" "$scratch/.ci/run"
+for stage in setup sanitize fuzz; do
+  printf '#!/usr/bin/env bash\ntouch "%s/ran_%s"\nexit "${FAIL_%s:-0}"\n' "$scratch" "$stage" "$stage" > "$scratch/.ci/$stage"
+done
+printf '#!/usr/bin/env bash\ntouch "%s/ran_tests"\nexit "${FAIL_tests:-0}"\n' "$scratch" > "$scratch/bin/ctest"
+chmod +x "$scratch/bin/ctest"
+
+# expect FAILING_STAGE STAGES_THAT_MUST_HAVE_RUN...
+expect() {
+  local failing=$1
+  shift
+  rm -f "$scratch"/ran_*
+  local code=0
+  env "FAIL_$failing=1" PATH="$scratch/bin:$PATH" bash "$scratch/.ci/run" > /dev/null 2>&1 || code=$?
+  if [ "$failing" = none ]; then
+    [ "$code" -eq 0 ] || { echo "all stages pass but .ci/run exited $code" >&2; exit 1; }
+  else
+    [ "$code" -ne 0 ] || { echo "stage $failing failed but .ci/run exited 0" >&2; exit 1; }
+  fi
+  local ran
+  ran=$(cd "$scratch" && ls ran_* 2> /dev/null | sed 's/^ran_//' | sort | tr '\n' ' ')
+  local want
+  want=$(printf '%s\n' "$@" | sort | tr '\n' ' ')
+  [ "$ran" = "$want" ] || { echo "stage $failing failing: ran '$ran', expected '$want'" >&2; exit 1; }
+}
+expect setup setup
+expect tests setup tests
+expect sanitize setup tests sanitize
+expect fuzz setup tests sanitize fuzz
+expect none setup tests sanitize fuzz
+echo ".ci/run stops at the first failing stage"
