@@ -48,7 +48,8 @@ Action add_run(CLI::App& app) {
     if (!opt->report.empty()) {
       nlohmann::json doc{{"tool", "enrich"}, {"version", version}, {"scenes", json_scenes},
                          {"summary", {{"scenes", summary.scenes}, {"pass", summary.pass},
-                                      {"fail", summary.fail}, {"not_applicable", summary.not_applicable}}}};
+                                      {"fail", summary.fail}, {"not_applicable", summary.not_applicable},
+                                      {"partial", summary.partial}}}};
       write_file_atomically(opt->report, doc.dump(2) + "\n");
     }
     return summary.fail > 0 ? exit_check_failed : exit_ok;
