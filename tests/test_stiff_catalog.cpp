@@ -107,6 +107,24 @@ TEST_CASE("tiny_rho - unit_scale - huge_rho: same C^M - N_j^rho exactly equal in
   }
 }
 
+TEST_CASE("every regular point has an error figure or is counted and named with its reason") {
+  const auto a = run_audit("unit_scale", 2);
+  const auto s = audit::summarize(a, Basis::scaled);
+  long measured = 0;
+  for (const auto& p : a.points) measured += p.bases.at(Basis::scaled).engine.N.has_value();
+  // The five FE nodes, where every N_j^ρ = 0 exactly (Remark 2.4), have no
+  // relative figure: they are listed, with double's largest |N| there.
+  REQUIRE(s.unmeasured.size() == 1);
+  const auto& zero = s.unmeasured.at(audit::Unmeasured::reference_zero);
+  CHECK(zero == std::vector<std::string>{"0", "1/4", "1/2", "3/4", "1"});
+  CHECK(measured + static_cast<long>(zero.size()) == s.regular);
+  REQUIRE(s.zero_reference_N_abs);
+  CHECK(*s.zero_reference_N_abs == 0);
+  const auto j = audit::to_json(a)["unmeasured_points"]["reference zero"];
+  CHECK(j["count"] == 5);
+  CHECK(j["x"].size() == 5);
+}
+
 TEST_CASE("on_breakpoints: phi = 0 at x_j plus-minus rho - finite everywhere - hierarchy holds") {
   const auto a = run_audit("on_breakpoints", 2);
   int edges = 0;

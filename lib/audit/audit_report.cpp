@@ -167,7 +167,8 @@ void print_audit(std::ostream& os, const SceneAudit& a) {
      << s.regular << " regular points redone in wider precision); goal "
      << (s.goal_met ? "met" : "NOT met: " + s.goal_violation) << "\n";
   os << "  regular points without an error figure: " << unmeasured_text(s);
-  if (s.zero_reference_N_abs) os << " (where N_j^rho = 0 exactly, double gives |N| <= " << sci(*s.zero_reference_N_abs) << ")";
+  if (s.zero_reference_N_abs)
+    os << "; where every exact d^kN_j^rho = 0 (FE nodes), double's max |d^kN_j^rho| = " << sci(*s.zero_reference_N_abs);
   os << "\n";
   os << "  basis     C^M         kappa_inf max  N err plain  N err QR  N err engine\n";
   for (Basis b : all_bases()) {
