@@ -98,3 +98,11 @@ TEST_CASE("identity (3.9) with sums beyond double's range is 'partial' in double
   fs::remove(scene);
   fs::remove(report);
 }
+
+TEST_CASE("solve --levels beyond the size limits is refused before level 0 is computed") {
+  const Outcome o = run("solve data/scenes/solve/sin_p1_m2.toml --levels 20");
+  CHECK(o.code == 2);
+  CHECK(o.out.empty());
+  CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
+  CHECK(o.err.find("--levels = 20: level 19 would have 4194304 elements") != std::string::npos);
+}

@@ -80,6 +80,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
   if (opt.engine.exact() && !spec.target.is_rational())
     throw BadInput("--engine", "exact", "the exact engine needs a polynomial solution (" + spec.target.name() + " is not rational)");
   const int levels = opt.levels.value_or(spec.levels);
+  check_refinement_limits(spec.scene, levels, "--levels");
   show_progress() = opt.verbose;
   json report{{"scene", spec.scene.path},
               {"engine", opt.engine.name()},

@@ -3,6 +3,7 @@
 #include "toml_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
@@ -10,6 +11,15 @@
 namespace enrich::solve {
 
 namespace {
+
+// The elements [first, last) that lie inside [lo, hi].
+std::pair<std::size_t, std::size_t> elements_inside(const std::vector<Rational>& vertices, const Rational& lo,
+                                                    const Rational& hi) {
+  const auto first = std::lower_bound(vertices.begin(), vertices.end(), lo);
+  auto last = first;
+  while (last + 1 < vertices.end() && *(last + 1) <= hi) ++last;
+  return {static_cast<std::size_t>(first - vertices.begin()), static_cast<std::size_t>(last - vertices.begin())};
+}
 
 Boundary boundary(const TomlReader& in, const std::string& key) {
   const auto v = in.string("problem", key);
@@ -53,10 +63,20 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
   } else if (s.target.kind == TargetKind::polynomial) {
     in.fail("problem.coefficients", "(missing)", "a polynomial solution needs its coefficients c_0, c_1, ...");
   }
-  if (auto v = in.number("problem", "wave_number")) s.target.k = *v;
-  if (auto v = in.number("problem", "rate")) s.target.lambda = *v;
-  if (auto v = in.number("problem", "steepness")) s.target.steepness = *v;
-  if (auto v = in.number("problem", "centre")) s.target.centre = *v;
+  // Each parameter belongs to one solution: given with another it would be
+  // ignored, so it is refused.
+  auto parameter = [&](const char* key, TargetKind owner, const char* solution) -> std::optional<Rational> {
+    const auto* node = in.find("problem", key);
+    if (!node) return std::nullopt;
+    if (s.target.kind != owner)
+      in.fail(std::string("problem.") + key, in.literal(*node),
+              std::string("only for solution = \"") + solution + "\" (solution is \"" + sol + "\")");
+    return in.number("problem", key);
+  };
+  if (auto v = parameter("wave_number", TargetKind::sin, "sin")) s.target.k = *v;
+  if (auto v = parameter("rate", TargetKind::exp, "exp")) s.target.lambda = *v;
+  if (auto v = parameter("steepness", TargetKind::atan_layer, "atan-layer")) s.target.steepness = *v;
+  if (auto v = parameter("centre", TargetKind::atan_layer, "atan-layer")) s.target.centre = *v;
   s.left = boundary(in, "left");
   s.right = boundary(in, "right");
   if (s.left == Boundary::neumann && s.right == Boundary::neumann && s.c == 0)
@@ -68,6 +88,7 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
   s.error_quadrature = static_cast<int>(
       in.integer("solve", "error_quadrature", 1, SolveLimits::max_quadrature).value_or(s.quadrature + 4));
   s.levels = static_cast<int>(in.integer("solve", "levels", 1, SolveLimits::max_levels).value_or(1));
+  check_refinement_limits(s.scene, s.levels, "solve.levels");
   const bool has_intervals = in.find("solve", "enriched_intervals") != nullptr;
   const std::string enriched = in.string("solve", "enriched").value_or(has_intervals ? "intervals" : "all");
   if (enriched == "all") s.enriched = SolveSpec::Enriched::all;
@@ -86,8 +107,20 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
       const auto* pair = (*arr)[i].as_array();
       if (!pair || pair->size() != 2) in.fail(f, in.literal((*arr)[i]), "must be [lo, hi]");
       Rational lo = in.number((*pair)[0], f + "[0]"), hi = in.number((*pair)[1], f + "[1]");
-      if (!(lo < hi)) in.fail(f, rational_string(lo) + ".." + rational_string(hi), "needs lo < hi");
+      const std::string value = "[" + rational_string(lo) + ", " + rational_string(hi) + "]";
+      if (!(lo < hi)) in.fail(f, value, "needs lo < hi");
+      const Rational a = s.scene.vertices.front(), b = s.scene.vertices.back();
+      if (lo < a || hi > b)
+        in.fail(f, value, "lies outside the domain [" + rational_string(a) + ", " + rational_string(b) + "]");
+      for (std::size_t j = 0; j < s.intervals.size(); ++j)
+        if (lo < s.intervals[j].second && s.intervals[j].first < hi)
+          in.fail(f, value, "overlaps solve.enriched_intervals[" + std::to_string(j) + "]");
       s.intervals.emplace_back(lo, hi);
+      // An element is enriched when it lies inside an interval: one that
+      // holds no whole element would enrich nothing.
+      const auto [first, last] = elements_inside(s.scene.vertices, lo, hi);
+      if (first == last)
+        in.fail(f, value, "holds no whole element (an element is enriched when it lies inside the interval)");
     }
   }
   if (auto t = in.string("solve", "twin"); t && *t != "none") {
@@ -116,7 +149,31 @@ SolveSpec read_solve_scene(const std::string& path) {
   return parse_solve_scene(read_scene_text(path), path);
 }
 
+namespace {
+// Elements and particles of refinement level ℓ: each bisection doubles the
+// elements and puts a particle between every two neighbours.
+std::pair<long double, long double> sizes_at(const SceneSpec& scene, int level) {
+  const long double twice = std::ldexp(1.0L, level);
+  return {static_cast<long double>(scene.vertices.size() - 1) * twice,
+          static_cast<long double>(scene.particles.size() - 1) * twice + 1};
+}
+}  // namespace
+
+void check_refinement_limits(const SceneSpec& scene, int levels, const std::string& field) {
+  const SceneLimits limits;
+  const auto [elements, particles] = sizes_at(scene, levels - 1);
+  auto refuse = [&](const char* what, long double count, long limit) {
+    throw BadInput(scene.path + ": " + field, std::to_string(levels),
+                   "level " + std::to_string(levels - 1) + " would have " +
+                       std::to_string(static_cast<long long>(count)) + " " + what + ", more than the limit of " +
+                       std::to_string(limit));
+  };
+  if (elements > limits.max_elements) refuse("elements", elements, limits.max_elements);
+  if (particles > limits.max_particles) refuse("particles", particles, limits.max_particles);
+}
+
 SceneSpec refine(const SceneSpec& scene, int level) {
+  check_refinement_limits(scene, level + 1, "level");
   SceneSpec out = scene;
   for (int l = 0; l < level; ++l) {
     auto bisect = [](const std::vector<Rational>& v) {
@@ -133,10 +190,6 @@ SceneSpec refine(const SceneSpec& scene, int level) {
     out.particles = bisect(out.particles);
     out.rho /= 2;
   }
-  if (static_cast<long>(out.vertices.size()) - 1 > SceneLimits{}.max_elements ||
-      static_cast<long>(out.particles.size()) > SceneLimits{}.max_particles)
-    throw BadInput(scene.path + ": level", std::to_string(level),
-                   "refines beyond the limit of " + std::to_string(SceneLimits{}.max_elements) + " elements");
   return out;
 }
 
@@ -145,9 +198,8 @@ std::vector<char> enriched_elements(const SolveSpec& spec, const SceneSpec& scen
   std::vector<char> out(N, spec.enriched == SolveSpec::Enriched::all ? 1 : 0);
   if (spec.enriched != SolveSpec::Enriched::intervals) return out;
   for (const auto& [lo, hi] : spec.intervals) {
-    auto first = std::lower_bound(scene.vertices.begin(), scene.vertices.end(), lo);
-    for (auto it = first; it + 1 < scene.vertices.end() && *(it + 1) <= hi; ++it)
-      out[static_cast<std::size_t>(it - scene.vertices.begin())] = 1;
+    const auto [first, last] = elements_inside(scene.vertices, lo, hi);
+    std::fill(out.begin() + static_cast<long>(first), out.begin() + static_cast<long>(last), 1);
   }
   return out;
 }
