@@ -33,7 +33,7 @@ TEST_CASE("the default suite meets the figures its documentation states") {
   const std::map<std::string, double> measured_ratio{
       {"consistency", 0.0209}, {"lemma-3.3", 0.0732}, {"lemma-3.4", 0.0543}, {"identity-3.9", 0.00662}};
   std::map<std::string, double> largest_ratio;
-  int scenes = 0, floating_results = 0;
+  int scenes = 0, floating_results = 0, partial = 0, zero_reference_results = 0;
   for (const auto& entry : std::filesystem::directory_iterator("data/scenes")) {
     if (entry.path().extension() != ".toml") continue;
     const SceneSpec spec = read_scene(entry.path().string());
@@ -42,7 +42,13 @@ TEST_CASE("the default suite meets the figures its documentation states") {
     for (const auto& r : report.results) {
       INFO(entry.path().filename().string() << ": " << r.check << " in " << r.engine);
       CHECK(r.status != CheckStatus::fail);
-      CHECK(r.status != CheckStatus::partial);
+      if (r.status == CheckStatus::partial) {
+        // Only lemma-3.5 where some (point, k) pairs lie outside h ≤ Q_k ρ
+        // (p1_m5: 36 of them), counted in its details.
+        CHECK(r.check == "lemma-3.5");
+        CHECK(r.details.value("hypothesis_not_met", 0) > 0);
+        ++partial;
+      }
       if (r.status == CheckStatus::not_applicable) {
         CHECK(r.check == "lemma-3.5");  // h > Q_k ρ on that scene (the only n/a the docs list)
         continue;
@@ -55,6 +61,14 @@ TEST_CASE("the default suite meets the figures its documentation states") {
       if (r.check == "consistency" && (r.engine == "double" || r.engine == "long-double")) {
         REQUIRE(r.forward_error_eps);
         CHECK(*r.forward_error_eps <= 10);
+        // (point, k) pairs left out of that maximum (N_j^ρ^(k) = 0 exactly at
+        // an FE node) are counted and named, never dropped silently.
+        if (r.details.contains("forward_error_zero_reference")) {
+          const auto& zero = r.details["forward_error_zero_reference"];
+          CHECK(zero["count"].get<long>() >= static_cast<long>(zero["x"].size()));
+          CHECK(!zero["x"].empty());
+          ++zero_reference_results;
+        }
       }
       if (r.check == "lemma-3.3") {
         REQUIRE(r.sharpness);
@@ -64,6 +78,8 @@ TEST_CASE("the default suite meets the figures its documentation states") {
     }
   }
   CHECK(scenes == 9);
+  CHECK(zero_reference_results > 0);
+  CHECK(partial == 2);  // the summary line the docs show: 113 pass, 0 fail, 11 n/a, 2 partial
   CHECK(floating_results > 0);
   for (const auto& [check, ratio] : largest_ratio) {
     INFO(check << ": largest residual / allowance " << ratio);

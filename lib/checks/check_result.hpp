@@ -141,4 +141,18 @@ inline void keep_max(std::optional<double>& into, std::optional<double> v) {
   if (v && (!into || *v > *into)) into = v;
 }
 
+/// Keeps the largest forward error of a check; a (point, k) pair whose
+/// reference is exactly zero has no relative figure and is counted and
+/// named instead (details.forward_error_zero_reference: count and x).
+inline void keep_forward_error(CheckResult& out, std::optional<double> v, const std::string& x) {
+  if (v) {
+    keep_max(out.forward_error_eps, v);
+    return;
+  }
+  auto& zero = out.details["forward_error_zero_reference"];
+  if (zero.is_null()) zero = {{"count", 0}, {"x", nlohmann::json::array()}};
+  zero["count"] = zero["count"].get<long>() + 1;
+  if (zero["x"].empty() || zero["x"].back() != x) zero["x"].push_back(x);
+}
+
 }  // namespace enrich

@@ -41,7 +41,7 @@ CheckResult check_consistency(const CheckContext<S>& ctx) {
         const S allowance = S(roundoff::consistency(p, m, ev.K, n, r)) * ctx.epsilon() * (terms + abs(expected));
         tally.add(sum, expected, allowance, ctx.x_text(pt), at_rk(r, k));
       }
-      if (ctx.reference) keep_max(out.forward_error_eps, particle_error_eps(ev, (*ctx.reference)[pt], k));
+      if (ctx.reference) keep_forward_error(out, particle_error_eps(ev, (*ctx.reference)[pt], k), ctx.x_text(pt));
     }
     ++out.points;
   }

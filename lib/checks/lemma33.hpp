@@ -44,7 +44,7 @@ CheckResult check_lemma33(const CheckContext<S>& ctx) {
       if (ctx.reference) {
         const auto& rev = (*ctx.reference)[pt];
         const auto rsums = fe_moment_sums(ctx.ref_problem->mesh, rev.fe, rev.x, rmax);
-        keep_max(out.forward_error_eps, normwise_error_eps<S>(sums.value.col(k), rsums.value.col(k)));
+        keep_forward_error(out, normwise_error_eps<S>(sums.value.col(k), rsums.value.col(k)), ctx.x_text(pt));
       }
     }
     ++out.points;

@@ -48,7 +48,7 @@ CheckResult check_lemma34(const CheckContext<S>& ctx) {
         const auto& rev = (*ctx.reference)[pt];
         const auto rt = t_derivatives(fe_moment_sums(ctx.ref_problem->mesh, rev.fe, rev.x, rmax),
                                       ctx.ref_problem->particles.rho(), rmax);
-        keep_max(out.forward_error_eps, normwise_error_eps<S>(t.value.col(k), rt.value.col(k)));
+        keep_forward_error(out, normwise_error_eps<S>(t.value.col(k), rt.value.col(k)), ctx.x_text(pt));
       }
     }
     ++out.points;

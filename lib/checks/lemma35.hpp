@@ -45,7 +45,7 @@ CheckResult check_lemma35(const CheckContext<S>& ctx) {
         bounds.add(ev.T[k](r), bound, allowance, ctx.x_text(pt), "(3.19) " + at_rk(r, k));
       }
       if (ctx.reference)
-        keep_max(out.forward_error_eps, normwise_error_eps<S>(ev.T[k], (*ctx.reference)[pt].T[k]));
+        keep_forward_error(out, normwise_error_eps<S>(ev.T[k], (*ctx.reference)[pt].T[k]), ctx.x_text(pt));
     }
     if (judged) ++out.points;
   }
@@ -62,9 +62,11 @@ CheckResult check_lemma35(const CheckContext<S>& ctx) {
         return hmax;
       }() / ctx.scene.rho));
   if (outside > 0) {
+    // The bound was not judged at those pairs: not a pass.
     out.details["hypothesis_not_met"] = outside;
     out.note = std::to_string(outside) + " (point, k) pair(s) with h > Q_k ρ (h/ρ up to " +
                std::to_string(worst_h_over_rho) + "): Lemma 3.5 does not apply there";
+    if (out.status == CheckStatus::pass) out.status = CheckStatus::partial;
   }
   if (out.values == 0) {
     out.status = CheckStatus::not_applicable;
