@@ -1,7 +1,9 @@
-// Reliability of the `enrich` binary (issue 8): a SIGKILL in the middle of a
-// report write leaves the previous file intact; the same scene gives the same
-// report bytes on every run; `golden generate` refuses to replace a different
-// golden file without --update; a 1 GB scene is refused before it is read.
+// Reliability of the `enrich` binary (issues 8 and 11): a SIGKILL in the
+// middle of a report write leaves the previous file intact and the next write
+// removes the killed writer's temporary; the rename is made durable by an
+// fsync of the directory; the same scene gives the same report bytes on every
+// run; `golden generate` refuses to replace a different golden file without
+// --update; a 1 GB scene is refused before it is read.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
@@ -11,11 +13,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 namespace fs = std::filesystem;
 using enrich::test::enrich_bin;
@@ -31,13 +36,51 @@ void spit(const fs::path& p, const std::string& text) {
   f << text;
 }
 
-// The temporary files write_file_atomically leaves next to `target`.
-std::vector<fs::path> temporaries(const fs::path& target) {
+// The temporary files write_file_atomically leaves next to `target`
+// (.NAME.tmp.PID.XXXXXX); with `pid`, only that writer's.
+std::vector<fs::path> temporaries(const fs::path& target, pid_t pid = 0) {
   std::vector<fs::path> out;
-  const std::string prefix = "." + target.filename().string() + ".tmp.";
+  const std::string name = target.filename().string();
+  std::string prefix = "." + name + ".tmp.";
+  if (pid) prefix += std::to_string(pid) + ".";
   for (const auto& e : fs::directory_iterator(target.parent_path()))
     if (e.path().filename().string().rfind(prefix, 0) == 0) out.push_back(e.path());
   return out;
+}
+
+using Env = std::vector<std::pair<std::string, std::string>>;
+
+// Starts `enrich ARGS` with `env` added, its output discarded.
+pid_t start_enrich(const std::vector<std::string>& args, const Env& env = {}) {
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    for (const auto& [name, value] : env) ::setenv(name.c_str(), value.c_str(), 1);
+    (void)!std::freopen("/dev/null", "w", stdout);
+    (void)!std::freopen("/dev/null", "w", stderr);
+    std::vector<char*> argv{const_cast<char*>("enrich")};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(enrich_bin(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
+
+// Waits until `ready()` holds (polling every 20 ms, at most 60 s), then
+// SIGKILLs `pid`; returns whether it was ready and the wait status.
+template <class Ready>
+std::pair<bool, int> kill_when(pid_t pid, Ready ready) {
+  bool reached = false;
+  for (int i = 0; i < 3000 && !(reached = ready()); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::kill(pid, SIGKILL);
+  return {reached, wait_for(pid)};
 }
 
 }  // namespace
@@ -49,26 +92,14 @@ TEST_CASE("SIGKILL in the middle of writing a report leaves the previous report 
   spit(report, previous);
   const std::string scene = "data/scenes/p1_m2_cubic_uniform.toml";
 
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    // The writer pauses for 20 s after half the bytes (ENRICH_TEST_PAUSE_MID_WRITE).
-    ::setenv("ENRICH_TEST_PAUSE_MID_WRITE", "20000", 1);
-    const fs::path null = "/dev/null";
-    (void)!std::freopen(null.c_str(), "w", stdout);
-    (void)!std::freopen(null.c_str(), "w", stderr);
-    ::execl(enrich_bin(), "enrich", "run", scene.c_str(), "--report", report.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
+  // The writer pauses for 20 s after half the bytes (ENRICH_TEST_PAUSE_MID_WRITE).
+  const pid_t pid = start_enrich({"run", scene, "--report", report.string()}, {{"ENRICH_TEST_PAUSE_MID_WRITE", "20000"}});
   // Wait until the temporary file holds part of the new report, then kill.
-  bool mid_write = false;
-  for (int i = 0; i < 1200 && !mid_write; ++i) {
-    for (const auto& t : temporaries(report)) mid_write = mid_write || fs::file_size(t) > 0;
-    if (!mid_write) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  const auto [mid_write, status] = kill_when(pid, [&] {
+    for (const auto& t : temporaries(report))
+      if (fs::file_size(t) > 0) return true;
+    return false;
+  });
   REQUIRE_MESSAGE(mid_write, "the run never reached the middle of its report write");
   CHECK(WIFSIGNALED(status));
   CHECK(WTERMSIG(status) == SIGKILL);
@@ -79,10 +110,12 @@ TEST_CASE("SIGKILL in the middle of writing a report leaves the previous report 
   CHECK(!partial.empty());
   CHECK_THROWS(nlohmann::json::parse(partial));  // the part written really was a part
 
-  // Without the pause the same run replaces the report by a complete one.
+  // Without the pause the same run replaces the report by a complete one,
+  // and removes the temporary of the killed run.
   const Outcome o = run("run " + scene + " --report '" + report.string() + "'", s.dir);
   CHECK(o.code == 0);
   CHECK(nlohmann::json::parse(slurp(report))["summary"]["fail"] == 0);
+  CHECK(temporaries(report).empty());
 }
 
 TEST_CASE("SIGKILL at any moment of a run leaves either the old report or a whole new one") {
@@ -107,6 +140,54 @@ TEST_CASE("SIGKILL at any moment of a run leaves either the old report or a whol
     INFO("killed after " << delay_ms << " ms");
     if (now != previous) CHECK(nlohmann::json::parse(now).contains("summary"));
   }
+}
+
+TEST_CASE("a write removes the temporaries of killed writers of its file, never a live writer's") {
+  Scratch s("stale");
+  const fs::path report = s.dir / "report.json";
+  const pid_t dead = ::fork();
+  REQUIRE(dead >= 0);
+  if (dead == 0) ::_exit(0);
+  wait_for(dead);  // reaped: no process has this pid now
+  const std::string live = std::to_string(::getpid());
+  const std::vector<std::string> names{".report.json.tmp." + std::to_string(dead) + ".Ab12Cd",
+                                       ".report.json.tmp." + live + ".Ef34Gh",  // a live writer's
+                                       ".report.json.tmp.Ij56Kl",               // no pid: not recognisable
+                                       ".other.json.tmp." + std::to_string(dead) + ".Mn78Op"};  // another file's
+  for (const auto& n : names) spit(s.dir / n, "part");
+  REQUIRE(wait_for(start_enrich({"run", "data/scenes/p1_m2_cubic_uniform.toml", "--report", report.string()})) == 0);
+  CHECK(!fs::exists(s.dir / names[0]));
+  CHECK(fs::exists(s.dir / names[1]));
+  CHECK(fs::exists(s.dir / names[2]));
+  CHECK(fs::exists(s.dir / names[3]));
+  CHECK(nlohmann::json::parse(slurp(report)).contains("summary"));
+}
+
+TEST_CASE("the rename of a report is followed by an fsync of its directory") {
+  REQUIRE_MESSAGE(std::system("command -v strace > /dev/null") == 0, "this test needs strace (apt-get install strace)");
+  Scratch s("dirsync");
+  const fs::path report = s.dir / "report.json", trace = s.dir / "trace";
+  const std::string cmd = "strace -f -o '" + trace.string() + "' -e trace=rename,renameat,renameat2,openat,open,fsync '" +
+                          enrich_bin() + "' run data/scenes/p1_m2_cubic_uniform.toml --report '" + report.string() +
+                          "' > /dev/null 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  // After the rename onto report.json: the directory opened (fd N), fsync(N).
+  std::istringstream lines(slurp(trace));
+  std::string line, fd;
+  bool renamed = false, synced = false;
+  const std::regex opened("open(at)?\\(.*\"" + s.dir.string() + "\".*O_DIRECTORY.*\\) = ([0-9]+)");
+  while (std::getline(lines, line) && !synced) {
+    std::smatch m;
+    if (line.find("rename") != std::string::npos && line.find(report.string() + "\"") != std::string::npos)
+      renamed = line.find(" = 0") != std::string::npos;
+    else if (renamed && std::regex_search(line, m, opened))
+      fd = m[2];
+    else if (renamed && !fd.empty() && std::regex_search(line, std::regex("fsync\\(" + fd + "\\) +=  *0")))
+      synced = true;
+  }
+  INFO(slurp(trace));
+  CHECK(renamed);
+  CHECK(synced);
 }
 
 TEST_CASE("the same scenes give the same report bytes on every run") {
