@@ -1,8 +1,9 @@
-// Reliability of the `enrich` binary (issues 8 and 11): a SIGKILL in the
-// middle of a report write leaves the previous file intact and the next write
-// removes the killed writer's temporary; the rename is made durable by an
-// fsync of the directory; the same scene gives the same report bytes on every
-// run; `golden generate` refuses to replace a different golden file without
+// Reliability of the `enrich` binary (issues 8 and 11): a SIGKILL at any
+// moment of a run, in the middle of its report write included, leaves the
+// previous file or the whole new one, and the next write removes the killed
+// writer's temporary; the rename is made durable by an fsync of the
+// directory; the same scene gives the same report bytes on every run;
+// `golden generate` refuses to replace a different golden file without
 // --update; a 1 GB scene is refused before it is read.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
@@ -83,6 +84,16 @@ std::pair<bool, int> kill_when(pid_t pid, Ready ready) {
   return {reached, wait_for(pid)};
 }
 
+// Whether `pid` has exited (it stays to be waited for).
+bool has_exited(pid_t pid) {
+  siginfo_t info{};
+  return ::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid;
+}
+
+double milliseconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 }  // namespace
 
 TEST_CASE("SIGKILL in the middle of writing a report leaves the previous report intact") {
@@ -122,24 +133,52 @@ TEST_CASE("SIGKILL at any moment of a run leaves either the old report or a whol
   Scratch s("killany");
   const fs::path report = s.dir / "report.json";
   const std::string previous = "{\"previous\": \"report\"}\n";
-  const std::string scene = "data/scenes/p2_m4_quartic_graded_mesh.toml";
-  for (int delay_ms : {5, 20, 60, 150, 400}) {
+  const std::vector<std::string> args{"run", "data/scenes/p1_m2_cubic_uniform.toml", "--report", report.string()};
+  // The whole new report, and how long the run computes before it writes.
+  const auto t0 = std::chrono::steady_clock::now();
+  REQUIRE(wait_for(start_enrich(args)) == 0);
+  const double compute_ms = milliseconds_since(t0);
+  const std::string whole = slurp(report);
+  REQUIRE(nlohmann::json::parse(whole).contains("summary"));
+  // The report is written in microseconds: the writer pauses halfway for
+  // twice as long as the run computes (ENRICH_TEST_PAUSE_MID_WRITE), so the
+  // last two thirds of the run are the write, and kills at fractions of the
+  // whole run land before, during and after it (during: unless a run
+  // computes 2.7 times longer than the one measured).
+  const long pause_ms = std::max(300L, static_cast<long>(2 * compute_ms));
+  const double run_ms = compute_ms + static_cast<double>(pause_ms);
+  int before = 0, during = 0, after = 0;
+  for (double at : {0.05, 0.25, 0.45, 0.6, 0.7, 0.8, 0.9, 3.0}) {
     spit(report, previous);
-    const pid_t pid = ::fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      (void)!std::freopen("/dev/null", "w", stdout);
-      (void)!std::freopen("/dev/null", "w", stderr);
-      ::execl(enrich_bin(), "enrich", "run", scene.c_str(), "--report", report.c_str(), static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    ::kill(pid, SIGKILL);
-    ::waitpid(pid, nullptr, 0);
+    const pid_t pid = start_enrich(args, {{"ENRICH_TEST_PAUSE_MID_WRITE", std::to_string(pause_ms)}});
+    const auto started = std::chrono::steady_clock::now();
+    const int status = kill_when(pid, [&] { return milliseconds_since(started) >= at * run_ms || has_exited(pid); }).second;
     const std::string now = slurp(report);
-    INFO("killed after " << delay_ms << " ms");
-    if (now != previous) CHECK(nlohmann::json::parse(now).contains("summary"));
+    const auto mine = temporaries(report, pid);
+    INFO("killed at " << at << " of " << run_ms << " ms (pause " << pause_ms << " ms)");
+    if (WIFEXITED(status)) {
+      ++after;  // it finished before the kill
+      CHECK(WEXITSTATUS(status) == 0);
+      CHECK(now == whole);
+    } else if (!mine.empty()) {
+      ++during;  // its temporary is there: the kill landed inside the write
+      CHECK(now == previous);
+      REQUIRE(mine.size() == 1);
+      const std::string partial = slurp(mine.front());
+      CHECK(partial.size() < whole.size());
+      CHECK(whole.compare(0, partial.size(), partial) == 0);
+    } else {
+      ++before;  // killed before its temporary existed (or in the instant after its rename)
+      CHECK((now == previous || now == whole));
+    }
   }
+  CHECK(before >= 1);
+  CHECK(during >= 1);
+  CHECK(after >= 1);
+  // A clean run replaces the report and removes the killed writers' temporaries.
+  REQUIRE(wait_for(start_enrich(args)) == 0);
+  CHECK(slurp(report) == whole);
+  CHECK(temporaries(report).empty());
 }
 
 TEST_CASE("a write removes the temporaries of killed writers of its file, never a live writer's") {
