@@ -6,6 +6,7 @@ add_library(enrich_lib STATIC
   lemmas.cpp
   runner.cpp
   report.cpp
+  gnuplot_runner.cpp
   eval_json.cpp
   checks/check_result.cpp)
 target_include_directories(enrich_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

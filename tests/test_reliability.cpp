@@ -2,9 +2,10 @@
 // moment of a run, in the middle of its report write included, leaves the
 // previous file or the whole new one, and the next write removes the killed
 // writer's temporary; the rename is made durable by an fsync of the
-// directory; the same scene gives the same report bytes on every run;
-// `golden generate` refuses to replace a different golden file without
-// --update; a 1 GB scene is refused before it is read.
+// directory; gnuplot failures are exit 3 and leave no partial PNG; the same
+// scene gives the same report bytes on every run; `golden generate` refuses
+// to replace a different golden file without --update; a 1 GB scene is
+// refused before it is read.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
@@ -92,6 +93,26 @@ bool has_exited(pid_t pid) {
 
 double milliseconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// A file in PATH's place: `gnuplot` that prints a message, scribbles into
+// every temporary of `plot_dir` (as a gnuplot dying halfway would) and
+// exits 1.
+fs::path failing_gnuplot(const fs::path& bin_dir, const fs::path& plot_dir) {
+  fs::create_directories(bin_dir);
+  const fs::path script = bin_dir / "gnuplot";
+  spit(script, "#!/bin/sh\nfor f in '" + plot_dir.string() +
+                   "'/.*.tmp.*; do [ -e \"$f\" ] && printf 'half a PNG' > \"$f\"; done\n"
+                   "echo 'fake gnuplot: cannot open terminal' >&2\nexit 1\n");
+  fs::permissions(script, fs::perms::owner_all);
+  return bin_dir;
+}
+
+std::vector<std::string> files_in(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace
@@ -227,6 +248,56 @@ TEST_CASE("the rename of a report is followed by an fsync of its directory") {
   INFO(slurp(trace));
   CHECK(renamed);
   CHECK(synced);
+}
+
+TEST_CASE("a failing gnuplot makes solve --plot and audit --plot exit 3 with its message, leaving no PNG") {
+  Scratch s("gnuplotfail");
+  const fs::path plots = s.dir / "plots";
+  fs::create_directories(plots);
+  const fs::path bin = failing_gnuplot(s.dir / "bin", plots);
+  const std::string path = "PATH='" + bin.string() + ":" + std::getenv("PATH") + "' ";
+  const std::vector<std::string> commands{
+      "solve data/scenes/solve/sin_p1_m2.toml --levels 2 --quiet --plot '" + plots.string() + "'",
+      "audit data/scenes/p1_m2_cubic_uniform.toml --samples 2 --plot '" + plots.string() + "'"};
+  for (const auto& c : commands) {
+    const std::string cmd = path + "'" + enrich_bin() + "' " + c + " > /dev/null 2> '" + (s.dir / "err").string() + "'";
+    const int status = std::system(cmd.c_str());
+    const std::string err = slurp(s.dir / "err");
+    INFO(c << "\n" << err);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 3);
+    CHECK(std::count(err.begin(), err.end(), '\n') == 1);
+    CHECK(err.find("gnuplot failed on " + plots.string()) != std::string::npos);
+    CHECK(err.find("fake gnuplot: cannot open terminal") != std::string::npos);
+    for (const auto& f : files_in(plots)) {
+      CAPTURE(f);
+      CHECK(f.find(".png") == std::string::npos);  // neither a PNG nor a temporary of one
+      CHECK(f.find(".log") == std::string::npos);
+    }
+    fs::remove_all(plots);
+    fs::create_directories(plots);
+  }
+}
+
+TEST_CASE("solve --plot and audit --plot leave their PNGs and no temporary or log beside them") {
+  Scratch s("gnuplotok");
+  const fs::path plots = s.dir / "plots";
+  const Outcome solve = run("solve data/scenes/solve/sin_p1_m2.toml --levels 3 --quiet --plot '" + plots.string() + "'", s.dir);
+  INFO(solve.err);
+  CHECK(solve.code == 0);
+  CHECK(solve.out.find("wrote " + plots.string() + "/convergence.png") != std::string::npos);
+  const Outcome audit = run("audit data/scenes/p1_m2_cubic_uniform.toml --samples 2 --plot '" + plots.string() + "'", s.dir);
+  INFO(audit.err);
+  CHECK(audit.code == 0);
+  CHECK(files_in(plots) == std::vector<std::string>{"convergence.dat", "convergence.gp", "convergence.png",
+                                                     "p1_m2_cubic_uniform_error.png", "p1_m2_cubic_uniform_errors.dat",
+                                                     "p1_m2_cubic_uniform_kappa.dat", "p1_m2_cubic_uniform_kappa.png",
+                                                     "p1_m2_cubic_uniform_marks.dat", "p1_m2_cubic_uniform_plots.gp",
+                                                     "p1_m2_cubic_uniform_singular.dat"});
+  for (const char* png : {"convergence.png", "p1_m2_cubic_uniform_kappa.png", "p1_m2_cubic_uniform_error.png"}) {
+    CAPTURE(png);
+    CHECK(slurp(plots / png).substr(1, 3) == "PNG");
+  }
 }
 
 TEST_CASE("the same scenes give the same report bytes on every run") {

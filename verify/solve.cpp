@@ -1,7 +1,8 @@
 // `enrich solve SCENE [--levels L] [--engine E] [--report FILE] [--plot DIR] [--csv FILE]`:
 // the enriched Galerkin solve of −(κu′)′ + cu = f on every refinement level;
 // a table on stdout, JSON / CSV / plot on request (written atomically).
-// Exit 0, or 1 when an expected order of the scene is not reached.
+// Exit 0, or 1 when an expected order of the scene is not reached; 3 when a
+// file cannot be written, the plot included (gnuplot missing or failing).
 #include "commands.hpp"
 #include "errors.hpp"
 #include "report.hpp"
@@ -38,7 +39,10 @@ Action add_solve(CLI::App& app) {
     solve::print_solve_table(std::cout, report);
     if (!opt->report.empty()) write_file_atomically(opt->report, report.dump(2) + "\n");
     if (!opt->csv.empty()) write_file_atomically(opt->csv, solve::solve_csv(report));
-    if (!opt->plot.empty()) std::cout << solve::write_solve_plot(opt->plot, report) << "\n";
+    if (!opt->plot.empty()) {
+      solve::write_solve_plot(opt->plot, report);
+      std::cout << "wrote " << solve::solve_plot_png(opt->plot) << "\n";
+    }
     return holds ? exit_ok : exit_check_failed;
   };
 }

@@ -1,9 +1,9 @@
 #include "audit_plots.hpp"
 
+#include "../gnuplot_runner.hpp"
 #include "../report.hpp"
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -62,31 +62,29 @@ void write_plots(const std::string& dir, const SceneAudit& a) {
   write_file_atomically(base + "_errors.dat", errors.str());
   write_file_atomically(base + "_singular.dat", singular.str().empty() ? "NaN\n" : singular.str());
 
-  std::ostringstream gp;
-  gp << "set terminal pngcairo size 900,560 noenhanced\n"
-     << "set output '" << base << "_kappa.png'\n"
-     << "set title 'kappa_inf(M(x)) for " << stem << " (log10); FE vertices (|) and particles (o) on the axis'\n"
-     << "set xlabel 'x'\nset ylabel 'log10 kappa_inf(M(x))'\nset key outside right\nset grid\n"
-     << "stats '" << base << "_kappa.dat' using 2 nooutput\nymin = STATS_min - 1\n"
-     << "plot '" << base << "_kappa.dat' using 1:2 with linespoints pt 7 ps 0.4 title 'scaled', "
-     << "'' using 1:3 with linespoints pt 7 ps 0.4 title 'global', "
-     << "'' using 1:4 with linespoints pt 7 ps 0.4 title 'legendre', "
-     << "'" << base << "_marks.dat' index 0 using 1:(ymin) with points pt '|' ps 2 lc 'black' title 'FE vertices', "
-     << "'' index 1 using 1:(ymin + 0.3) with points pt 6 ps 1 lc 'dark-green' title 'particles', "
-     << "'" << base << "_singular.dat' using 1:(ymin) with points pt 2 ps 2 lc 'red' title 'M singular'\n"
-     << "set output '" << base << "_error.png'\n"
-     << "set title 'double error of N_j^rho against kappa_inf(M), " << stem << " (log10, units of eps)'\n"
-     << "set xlabel 'log10 kappa_inf(M(x))'\nset ylabel 'log10 (error / eps)'\n"
-     << "plot x title 'kappa eps' lc 'gray' dt 2, "
-     << "'" << base << "_errors.dat' index 0 using 1:2 pt 6 title 'scaled, plain LU', "
-     << "'' index 0 using 1:3 pt 7 ps 0.6 title 'scaled, engine', "
-     << "'' index 1 using 1:2 pt 4 title 'global, plain LU', '' index 1 using 1:3 pt 5 ps 0.6 title 'global, engine', "
-     << "'' index 2 using 1:2 pt 8 title 'legendre, plain LU', '' index 2 using 1:3 pt 9 ps 0.6 title 'legendre, engine'\n";
-  const std::string script = base + "_plots.gp";
-  write_file_atomically(script, gp.str());
-  const std::string cmd = "gnuplot '" + script + "' 2>'" + base + "_gnuplot.log'";
-  if (std::system(cmd.c_str()) != 0)
-    throw WriteFailed("--plot " + dir + ": gnuplot failed (is gnuplot-nox installed?); see " + base + "_gnuplot.log");
+  // Paths and titles are gnuplot strings: quoted, so any file name works.
+  const auto q = [](const std::string& text) { return gnuplot_quoted(text); };
+  std::ostringstream kappa_plot, error_plot;
+  kappa_plot << "set title " << q("kappa_inf(M(x)) for " + stem + " (log10); FE vertices (|) and particles (o) on the axis")
+             << "\n"
+             << "set xlabel 'x'\nset ylabel 'log10 kappa_inf(M(x))'\nset key outside right\nset grid\n"
+             << "stats " << q(base + "_kappa.dat") << " using 2 nooutput\nymin = STATS_min - 1\n"
+             << "plot " << q(base + "_kappa.dat") << " using 1:2 with linespoints pt 7 ps 0.4 title 'scaled', "
+             << "'' using 1:3 with linespoints pt 7 ps 0.4 title 'global', "
+             << "'' using 1:4 with linespoints pt 7 ps 0.4 title 'legendre', " << q(base + "_marks.dat")
+             << " index 0 using 1:(ymin) with points pt '|' ps 2 lc 'black' title 'FE vertices', "
+             << "'' index 1 using 1:(ymin + 0.3) with points pt 6 ps 1 lc 'dark-green' title 'particles', "
+             << q(base + "_singular.dat") << " using 1:(ymin) with points pt 2 ps 2 lc 'red' title 'M singular'\n";
+  error_plot << "set title " << q("double error of N_j^rho against kappa_inf(M), " + stem + " (log10, units of eps)")
+             << "\n"
+             << "set xlabel 'log10 kappa_inf(M(x))'\nset ylabel 'log10 (error / eps)'\n"
+             << "plot x title 'kappa eps' lc 'gray' dt 2, " << q(base + "_errors.dat")
+             << " index 0 using 1:2 pt 6 title 'scaled, plain LU', "
+             << "'' index 0 using 1:3 pt 7 ps 0.6 title 'scaled, engine', "
+             << "'' index 1 using 1:2 pt 4 title 'global, plain LU', '' index 1 using 1:3 pt 5 ps 0.6 title 'global, engine', "
+             << "'' index 2 using 1:2 pt 8 title 'legendre, plain LU', '' index 2 using 1:3 pt 9 ps 0.6 title 'legendre, engine'\n";
+  run_gnuplot({base + "_plots.gp", "set terminal pngcairo size 900,560 noenhanced\n",
+               {{base + "_kappa.png", kappa_plot.str()}, {base + "_error.png", error_plot.str()}}});
 }
 
 }  // namespace enrich::audit

@@ -1,7 +1,7 @@
-// Log–log PNG plots through gnuplot (Debian gnuplot-nox): the data are
-// written inline into a script (gnuplot 5 datablocks), gnuplot renders to a
-// temporary file and the PNG is renamed into place, so no half-written plot
-// is ever left. Reference slopes are dashed lines y = y0 (x/x0)^order.
+// Log–log PNG plots of the convergence studies through the gnuplot runner
+// (lib/gnuplot_runner.hpp: a temporary renamed into place, never a half-drawn plot):
+// the data are written inline into the script (gnuplot 5 datablocks).
+// Reference slopes are dashed lines y = y0 (x/x0)^order.
 #pragma once
 
 #include <string>

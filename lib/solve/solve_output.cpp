@@ -1,9 +1,8 @@
 #include "solve/solve_output.hpp"
 
+#include "gnuplot_runner.hpp"
 #include "report.hpp"
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -86,7 +85,9 @@ std::string solve_csv(const json& r) {
   return os.str();
 }
 
-std::string write_solve_plot(const std::string& dir, const json& r) {
+std::string solve_plot_png(const std::string& dir) { return dir + "/convergence.png"; }
+
+void write_solve_plot(const std::string& dir, const json& r) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw WriteFailed("cannot create the plot directory " + dir + ": " + ec.message());
@@ -98,20 +99,17 @@ std::string write_solve_plot(const std::string& dir, const json& r) {
     dat << "\n";
   }
   const bool fe = !r["levels"].empty() && r["levels"][0].contains("fe_equal_dofs");
-  std::ostringstream gp;
-  gp << "set terminal pngcairo size 800,600\nset output '" << dir << "/convergence.png'\n"
-     << "set logscale xy\nset xlabel 'DOFs'\nset ylabel 'error'\nset key bottom left\nset grid\n"
-     << "set title '" << r["scene"].get<std::string>() << " (p = " << r["p"] << ", m = " << r["m"] << ")'\n"
-     << "plot '" << dir << "/convergence.dat' using 1:3 with linespoints title 'L2, enriched', '' using 1:4 with "
-        "linespoints title 'H1 seminorm, enriched'"
-     << (fe ? ", '' using 5:6 with linespoints title 'L2, FE alone, equal DOFs'" : "") << "\n";
-  write_file_atomically(dir + "/convergence.dat", dat.str());
-  write_file_atomically(dir + "/convergence.gp", gp.str());
-  const std::string cmd = "gnuplot '" + dir + "/convergence.gp' 2>/dev/null";
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
-    return "gnuplot not found (apt-get install gnuplot-nox): wrote " + dir + "/convergence.{dat,gp}";
-  if (std::system(cmd.c_str()) != 0) return "gnuplot failed on " + dir + "/convergence.gp";
-  return "wrote " + dir + "/convergence.png";
+  const std::string data = dir + "/convergence.dat";
+  std::ostringstream figure;
+  figure << "set logscale xy\nset xlabel 'DOFs'\nset ylabel 'error'\nset key bottom left\nset grid\n"
+         << "set title "
+         << gnuplot_quoted(r["scene"].get<std::string>() + " (p = " + r["p"].dump() + ", m = " + r["m"].dump() + ")")
+         << "\nplot " << gnuplot_quoted(data)
+         << " using 1:3 with linespoints title 'L2, enriched', '' using 1:4 with linespoints title 'H1 seminorm, enriched'"
+         << (fe ? ", '' using 5:6 with linespoints title 'L2, FE alone, equal DOFs'" : "") << "\n";
+  write_file_atomically(data, dat.str());
+  run_gnuplot({dir + "/convergence.gp", "set terminal pngcairo size 800,600\n",
+               {{solve_plot_png(dir), figure.str()}}});
 }
 
 bool check_expected_orders(json& r) {

@@ -12,9 +12,13 @@ namespace enrich::solve {
 void print_solve_table(std::ostream& os, const nlohmann::json& report);
 std::string solve_csv(const nlohmann::json& report);
 
-/// Writes DIR/convergence.dat, DIR/convergence.gp and, if gnuplot is on the
-/// PATH, DIR/convergence.png (errors against h, log–log). Returns a note.
-std::string write_solve_plot(const std::string& dir, const nlohmann::json& report);
+/// Writes DIR/convergence.dat, DIR/convergence.gp and DIR/convergence.png
+/// (errors against DOFs, log–log) through the gnuplot runner. Throws
+/// WriteFailed when gnuplot is missing or fails: a plot asked for and not
+/// drawn is a failed write, not a note.
+void write_solve_plot(const std::string& dir, const nlohmann::json& report);
+/// The PNG that write_solve_plot draws in `dir`.
+std::string solve_plot_png(const std::string& dir);
 
 /// Adds report["checks"]: each expected order against the last observed
 /// order, holding when observed ≥ expected − order_slack. True if all hold.
