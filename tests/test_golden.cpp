@@ -1,6 +1,8 @@
-// Golden values (issue 6): reproducible generation, checks that catch a
-// perturbed value at its point, and `golden compare` on a CSV written by a
-// separate program (golden_other_code.cpp, which shares no code with enrich).
+// Golden values (issue 6): reproducible generation, each JSON naming its CSV
+// by digest, checks that catch a perturbed value at its point, and `golden
+// compare` on a CSV written by a separate program (golden_other_code.cpp,
+// which shares no code with enrich). The pair's kill safety is tested in
+// test_reliability.cpp.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -15,8 +17,6 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -53,6 +53,13 @@ Run run(const std::string& command) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, golden::read_bytes(log.string())};
 }
 
+// `g` as a golden pair in scratch()/DIR; returns the JSON's path.
+std::string write_pair(const std::string& dir, const golden::GoldenFile& g) {
+  fs::create_directories(scratch() / dir);
+  golden::write_golden_pair((scratch() / dir).string(), g);
+  return golden::json_path((scratch() / dir).string(), g.name);
+}
+
 const char* scenes[] = {"p1_cubic_uniform", "p2_quartic_nonuniform", "p3_cubic_nonuniform_mesh",
                         "p4_quartic_uniform_mesh"};
 
@@ -83,6 +90,16 @@ TEST_CASE("regenerating the catalogue reproduces the committed files byte for by
       CHECK(golden::read_bytes((scratch() / (std::string(name) + ext)).string()) ==
             golden::read_bytes("data/golden/" + std::string(name) + ext));
     }
+  }
+}
+
+TEST_CASE("each committed golden JSON records the SHA-256 of the CSV beside it") {
+  for (const char* name : scenes) {
+    CAPTURE(name);
+    const std::string base = "data/golden/" + std::string(name);
+    const auto doc = nlohmann::json::parse(golden::read_bytes(base + ".json"));
+    CHECK(doc["format"] == "enrich-golden-2");
+    CHECK(doc["csv_sha256"] == golden::sha256_hex(golden::read_bytes(base + ".csv")));
   }
 }
 
@@ -126,8 +143,7 @@ TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbe
         done = true;
       }
   REQUIRE(done);
-  const std::string perturbed = (scratch() / "perturbed.json").string();
-  std::ofstream(perturbed) << golden::to_json_text(g);
+  const std::string perturbed = write_pair("perturbed", g);
   for (const char* engine : {"double", "mpfr:128", "exact"}) {
     CAPTURE(engine);
     const auto r = run(enrich_tool() + " golden check " + perturbed + " --engine " + engine);
@@ -140,7 +156,7 @@ TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbe
   // A hand edit of the double column alone is named too.
   g = golden::read_golden(golden);
   g.points[2].values[0].rounded = std::nextafter(g.points[2].values[0].rounded, 2.0);
-  std::ofstream(perturbed) << golden::to_json_text(g);
+  write_pair("perturbed", g);
   const auto r = run(enrich_tool() + " golden check " + perturbed + " --engine exact");
   CHECK(r.code == 1);
   CHECK(r.out.find("PROBLEM x=11/32 N_h") != std::string::npos);
@@ -149,8 +165,7 @@ TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbe
 TEST_CASE("a golden file whose scene has changed is refused with exit 2") {
   auto g = golden::read_golden("data/golden/p1_cubic_uniform.json");
   g.scene_sha256 = std::string(64, '0');
-  const std::string stale = (scratch() / "stale.json").string();
-  std::ofstream(stale) << golden::to_json_text(g);
+  const std::string stale = write_pair("stale", g);
   const auto r = run(enrich_tool() + " golden check " + stale);
   CHECK(r.code == 2);
   CHECK(r.out.find("has changed since the golden file was made") != std::string::npos);

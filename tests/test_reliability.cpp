@@ -2,13 +2,16 @@
 // moment of a run, in the middle of its report write included, leaves the
 // previous file or the whole new one, and the next write removes the killed
 // writer's temporary; the rename is made durable by an fsync of the
-// directory; gnuplot failures are exit 3 and leave no partial PNG; the same
-// scene gives the same report bytes on every run; `golden generate` refuses
-// to replace a different golden file without --update; a 1 GB scene is
-// refused before it is read.
+// directory; gnuplot failures are exit 3 and leave no partial PNG; a golden
+// JSON/CSV pair interrupted between its renames is completed or refused by
+// the next reader, never used mismatched; the same scene gives the same
+// report bytes on every run; `golden generate` refuses to replace a different
+// golden file without --update; a 1 GB scene is refused before it is read.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
+#include "errors.hpp"
+#include "golden/golden_file.hpp"
 #include "run_enrich.hpp"
 
 #include <signal.h>
@@ -47,6 +50,17 @@ std::vector<fs::path> temporaries(const fs::path& target, pid_t pid = 0) {
   if (pid) prefix += std::to_string(pid) + ".";
   for (const auto& e : fs::directory_iterator(target.parent_path()))
     if (e.path().filename().string().rfind(prefix, 0) == 0) out.push_back(e.path());
+  return out;
+}
+
+// Every file in `dir` whose name holds ".tmp." or ".pending." (left by an
+// interrupted writer).
+std::vector<std::string> leftovers(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".tmp.") != std::string::npos || name.find(".pending.") != std::string::npos) out.push_back(name);
+  }
   return out;
 }
 
@@ -113,6 +127,36 @@ std::vector<std::string> files_in(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
   std::sort(out.begin(), out.end());
   return out;
+}
+
+const std::string golden_name = "p1_cubic_uniform";
+
+// Two versions of the golden scene p1_cubic_uniform with other sample points
+// (so other JSON and CSV bytes), DIR/v1/ and DIR/v2/p1_cubic_uniform.toml.
+std::pair<std::string, std::string> golden_scene_versions(const fs::path& dir) {
+  const std::string text = slurp("data/scenes/golden/" + golden_name + ".toml");
+  const std::string points = "points = [\"0\", \"5/16\", \"1/2\", \"13/16\", \"1\"]";
+  const auto at = text.find(points);
+  REQUIRE(at != std::string::npos);
+  std::vector<std::string> paths;
+  for (const auto& [version, chosen] : std::vector<std::pair<std::string, std::string>>{
+           {"v1", "points = [\"0\", \"1/2\", \"1\"]"}, {"v2", "points = [\"0\", \"5/16\", \"1\"]"}}) {
+    fs::create_directories(dir / version);
+    paths.push_back((dir / version / (golden_name + ".toml")).string());
+    spit(paths.back(), std::string(text).replace(at, points.size(), chosen));
+  }
+  return {paths[0], paths[1]};
+}
+
+// The message of the BadInput that `f` throws ("" if none).
+template <class F>
+std::string bad_input_of(F f) {
+  try {
+    f();
+  } catch (const enrich::BadInput& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace
@@ -349,6 +393,99 @@ TEST_CASE("golden generate is deterministic and never replaces a different golde
   // ...unless --update says so.
   CHECK(run("golden generate " + scene + " --out '" + one.string() + "' --update", s.dir).code == 0);
   CHECK(slurp(json) == generated);
+}
+
+TEST_CASE("a golden pair whose CSV is not the one its JSON records is refused by every reader, naming both files") {
+  Scratch s("goldenpair");
+  const auto [v1, v2] = golden_scene_versions(s.dir);
+  const fs::path out = s.dir / "pair", other = s.dir / "other";
+  REQUIRE(run("golden generate '" + v1 + "' --out '" + out.string() + "'", s.dir).code == 0);
+  REQUIRE(run("golden generate '" + v2 + "' --out '" + other.string() + "'", s.dir).code == 0);
+  const fs::path json = out / (golden_name + ".json"), csv = out / (golden_name + ".csv");
+  const std::string old_csv = slurp(csv);
+  // The new JSON beside the old CSV, no pending CSV: what a kill between two
+  // plain renames leaves.
+  fs::copy_file(other / (golden_name + ".json"), json, fs::copy_options::overwrite_existing);
+  for (const std::string& reader :
+       {"golden check '" + json.string() + "' --engine exact",
+        "golden compare '" + json.string() + "' '" + (other / (golden_name + ".csv")).string() + "'",
+        "golden generate '" + v2 + "' --out '" + out.string() + "'"}) {
+    const Outcome o = run(reader, s.dir);
+    INFO(reader << "\n" << o.err);
+    CHECK(o.code == 2);
+    CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
+    CHECK(o.err.find("mismatched golden pair") != std::string::npos);
+    CHECK(o.err.find(json.string()) != std::string::npos);
+    CHECK(o.err.find(csv.string()) != std::string::npos);
+    CHECK(o.err.find("--update") != std::string::npos);
+    CHECK(slurp(csv) == old_csv);
+  }
+  CHECK(bad_input_of([&] { enrich::golden::read_golden(json.string()); }).find("mismatched golden pair") !=
+        std::string::npos);
+
+  // A JSON edited alone (one index changed) no longer renders to the CSV it records.
+  REQUIRE(run("golden generate '" + v1 + "' --out '" + out.string() + "' --update", s.dir).code == 0);
+  std::string edited = slurp(json);
+  const std::string index = "\"indices\":[0,0]";
+  const auto at = edited.find(index);
+  REQUIRE(at != std::string::npos);
+  spit(json, edited.replace(at, index.size(), "\"indices\":[0,9]"));
+  const Outcome o = run("golden check '" + json.string() + "' --engine exact", s.dir);
+  INFO(o.err);
+  CHECK(o.code == 2);
+  CHECK(o.err.find(json.string() + ": csv_sha256") != std::string::npos);
+  CHECK(o.err.find("do not render to the CSV it records") != std::string::npos);
+}
+
+TEST_CASE("SIGKILL between the golden JSON and CSV renames: the next reader completes the pair or refuses it") {
+  Scratch s("goldenkill");
+  const auto [v1, v2] = golden_scene_versions(s.dir);
+  const fs::path out = s.dir / "pair", ref1 = s.dir / "ref1", ref2 = s.dir / "ref2";
+  REQUIRE(run("golden generate '" + v1 + "' --out '" + ref1.string() + "'", s.dir).code == 0);
+  REQUIRE(run("golden generate '" + v2 + "' --out '" + ref2.string() + "'", s.dir).code == 0);
+  const fs::path json = out / (golden_name + ".json"), csv = out / (golden_name + ".csv");
+  const auto ref = [&](const fs::path& dir, const char* ext) { return slurp(dir / (golden_name + ext)); };
+  // `golden generate SCENE --update` killed once its JSON is in place, its
+  // CSV not yet (ENRICH_TEST_PAUSE_BETWEEN_GOLDEN_RENAMES).
+  const auto interrupted = [&](const std::string& scene, const fs::path& expected) {
+    const pid_t pid = start_enrich({"golden", "generate", scene, "--out", out.string(), "--update"},
+                                   {{"ENRICH_TEST_PAUSE_BETWEEN_GOLDEN_RENAMES", "20000"}});
+    const auto [reached, status] = kill_when(pid, [&] { return slurp(json) == ref(expected, ".json"); });
+    REQUIRE_MESSAGE(reached, "the new JSON never appeared");
+    CHECK(WIFSIGNALED(status));
+    CHECK(leftovers(out).size() == 1);  // the pending CSV
+  };
+
+  // The first write into an empty directory: read_golden puts the CSV in place.
+  interrupted(v1, ref1);
+  CHECK(!fs::exists(csv));
+  CHECK(enrich::golden::read_golden(json.string()).points.size() == 3);
+  CHECK(slurp(csv) == ref(ref1, ".csv"));
+  CHECK(leftovers(out).empty());
+
+  // v2 over v1: the new JSON beside the old CSV; `golden check` completes it.
+  interrupted(v2, ref2);
+  CHECK(slurp(csv) == ref(ref1, ".csv"));
+  const Outcome checked = run("golden check '" + json.string() + "' --engine exact", s.dir);
+  INFO(checked.err);
+  CHECK(checked.code == 0);
+  CHECK(slurp(csv) == ref(ref2, ".csv"));
+  CHECK(leftovers(out).empty());
+
+  // v1 over v2: `golden generate` of the same values, without --update, completes it.
+  interrupted(v1, ref1);
+  CHECK(run("golden generate '" + v1 + "' --out '" + out.string() + "'", s.dir).code == 0);
+  CHECK(slurp(csv) == ref(ref1, ".csv"));
+  CHECK(leftovers(out).empty());
+
+  // v2 over v1 again, and the pending CSV lost: refused, never used.
+  interrupted(v2, ref2);
+  for (const auto& f : leftovers(out)) fs::remove(out / f);
+  const Outcome refused = run("golden compare '" + json.string() + "' '" + (ref2 / (golden_name + ".csv")).string() + "'", s.dir);
+  INFO(refused.err);
+  CHECK(refused.code == 2);
+  CHECK(refused.err.find("mismatched golden pair") != std::string::npos);
+  CHECK(slurp(csv) == ref(ref1, ".csv"));
 }
 
 TEST_CASE("a 1 GB scene is refused by its size before it is read, naming the file") {

@@ -58,14 +58,23 @@ Action add_golden(CLI::App& app) {
         writes.emplace_back(golden::json_path(opt->out, g.name), golden::to_json_text(g));
         writes.emplace_back(golden::csv_path(opt->out, g.name), golden::to_csv_text(g));
       }
-      if (!opt->update)
+      if (!opt->update) {
+        // An unchanged JSON whose write was interrupted before its CSV was
+        // renamed into place has that CSV pending: finish it first.
+        for (const auto& g : files) {
+          const std::string json = golden::json_path(opt->out, g.name);
+          if (std::filesystem::exists(json) && read_text(json) == golden::to_json_text(g))
+            golden::complete_golden_pair(json);
+        }
         for (const auto& [path, text] : writes)
           if (std::filesystem::exists(path) && read_text(path) != text)
             throw BadInput("golden file", path, "exists with different content (pass --update to overwrite it)");
-      std::filesystem::create_directories(opt->out);
+      }
+      std::error_code ec;
+      std::filesystem::create_directories(opt->out, ec);
+      if (ec) throw WriteFailed("--out " + opt->out + ": cannot create the directory: " + ec.message());
       for (const auto& g : files) {
-        write_file_atomically(golden::json_path(opt->out, g.name), golden::to_json_text(g));
-        write_file_atomically(golden::csv_path(opt->out, g.name), golden::to_csv_text(g));
+        golden::write_golden_pair(opt->out, g);
         std::size_t n = 0;
         for (const auto& p : g.points) n += p.values.size();
         std::cout << golden::json_path(opt->out, g.name) << ", " << golden::csv_path(opt->out, g.name) << ": "

@@ -51,11 +51,4 @@ GoldenFile generate_golden(const std::string& scene_path, const std::string& ver
   return g;
 }
 
-std::string json_path(const std::string& dir, const std::string& name) {
-  return (std::filesystem::path(dir) / (name + ".json")).string();
-}
-std::string csv_path(const std::string& dir, const std::string& name) {
-  return (std::filesystem::path(dir) / (name + ".csv")).string();
-}
-
 }  // namespace enrich::golden

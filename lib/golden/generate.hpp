@@ -11,8 +11,4 @@ namespace enrich::golden {
 /// as given: run from the repository root for paths that reproduce).
 GoldenFile generate_golden(const std::string& scene_path, const std::string& version);
 
-/// The JSON and CSV file names of a golden set in `dir`.
-std::string json_path(const std::string& dir, const std::string& name);
-std::string csv_path(const std::string& dir, const std::string& name);
-
 }  // namespace enrich::golden

@@ -1,11 +1,18 @@
 #include "golden_file.hpp"
 
 #include "errors.hpp"
+#include "report.hpp"
 #include "sha256.hpp"
 
 #include <charconv>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 namespace enrich::golden {
 
@@ -50,6 +57,7 @@ std::string to_json_text(const GoldenFile& g) {
   os << "{\n"
      << "  \"format\": " << ojson(format_name).dump() << ",\n"
      << "  \"name\": " << ojson(g.name).dump() << ",\n"
+     << "  \"csv_sha256\": " << ojson(sha256_hex(to_csv_text(g))).dump() << ",\n"
      << "  \"provenance\": " << provenance.dump() << ",\n"
      << "  \"problem\": " << g.problem.dump() << ",\n"
      << "  \"points\": [";
@@ -75,6 +83,115 @@ std::string to_csv_text(const GoldenFile& g) {
   return os.str();
 }
 
+std::string json_path(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / (name + ".json")).string();
+}
+std::string csv_path(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / (name + ".csv")).string();
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string directory_of(const std::string& path) {
+  const fs::path p(path);
+  return p.has_parent_path() ? p.parent_path().string() : std::string(".");
+}
+
+// Where write_golden_pair keeps a new CSV until its JSON is committed: keyed
+// by the digest, so a second interrupted write never replaces the pending
+// CSV of the first.
+std::string pending_prefix(const std::string& name) { return "." + name + ".csv.pending."; }
+std::string pending_csv_path(const std::string& dir, const std::string& name, const std::string& sha256) {
+  return (fs::path(dir) / (pending_prefix(name) + sha256)).string();
+}
+
+// The SHA-256 of a file's bytes, or nothing when it cannot be read.
+std::optional<std::string> file_sha256(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return std::nullopt;
+  std::ostringstream os;
+  os << f.rdbuf();
+  return sha256_hex(os.str());
+}
+
+// Pending CSVs of writes killed before their commit point: the JSON now
+// names another CSV, so none of them will ever be put in place.
+void remove_orphan_pendings(const std::string& dir, const std::string& name) {
+  const std::string prefix = pending_prefix(name);
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code ignored;
+    if (it->path().filename().string().rfind(prefix, 0) == 0) fs::remove(it->path(), ignored);
+  }
+}
+
+// Test hook (tests/test_reliability.cpp): ENRICH_TEST_PAUSE_BETWEEN_GOLDEN_RENAMES=MS
+// pauses after the JSON is committed and before its CSV is renamed into
+// place, so a test can SIGKILL the writer there.
+void pause_between_renames() {
+  if (const char* ms = std::getenv("ENRICH_TEST_PAUSE_BETWEEN_GOLDEN_RENAMES"))
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(ms)));
+}
+
+// A golden JSON document of this format (BadInput naming the file if not).
+nlohmann::json parse_golden_json(const std::string& path) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(read_bytes(path));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw BadInput(path, "(JSON)", e.what());
+  }
+  if (doc.value("format", std::string()) != format_name)
+    throw BadInput(path + ": format", doc.value("format", std::string("(missing)")),
+                   std::string("not a golden file (expected \"") + format_name + "\")");
+  return doc;
+}
+
+std::string regenerate_hint(const std::string& scene) {
+  return "regenerate both with `enrich golden generate " + scene + " --update`";
+}
+
+// The pair check of complete_golden_pair, given what the JSON records.
+void complete_pair(const std::string& json, const std::string& name, const std::string& sha256,
+                   const std::string& scene) {
+  const std::string dir = directory_of(json), csv = csv_path(dir, name);
+  const auto found = file_sha256(csv);
+  if (found == sha256) return;
+  const std::string pending = pending_csv_path(dir, name, sha256);
+  if (file_sha256(pending) == sha256) {
+    rename_durably(pending, csv);  // the interrupted write_golden_pair, finished
+    return;
+  }
+  throw BadInput(json + ": csv_sha256", sha256,
+                 "mismatched golden pair: " + csv + (found ? " has SHA-256 " + *found : std::string(" is missing")) +
+                     " and no pending CSV " + pending + " completes it; " + regenerate_hint(scene));
+}
+
+}  // namespace
+
+void write_golden_pair(const std::string& dir, const GoldenFile& g) {
+  const std::string csv_text = to_csv_text(g);
+  const std::string pending = pending_csv_path(dir, g.name, sha256_hex(csv_text));
+  const std::string csv = csv_path(dir, g.name);
+  commit_temporary(write_temporary(csv, csv_text), pending);  // on disk before the commit point
+  write_file_atomically(json_path(dir, g.name), to_json_text(g));  // the commit point
+  pause_between_renames();
+  rename_durably(pending, csv);
+  remove_orphan_pendings(dir, g.name);
+}
+
+void complete_golden_pair(const std::string& path) {
+  const nlohmann::json doc = parse_golden_json(path);
+  try {
+    complete_pair(path, doc.at("name").get<std::string>(), doc.at("csv_sha256").get<std::string>(),
+                  doc.at("provenance").at("scene").get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw BadInput(path, "(golden file)", std::string("malformed: ") + e.what());
+  }
+}
+
 namespace {
 
 Rational rational_field(const nlohmann::json& j, const std::string& path, const std::string& field) {
@@ -87,16 +204,8 @@ Rational rational_field(const nlohmann::json& j, const std::string& path, const 
 }  // namespace
 
 GoldenFile read_golden(const std::string& path) {
-  nlohmann::json doc;
+  const nlohmann::json doc = parse_golden_json(path);
   try {
-    doc = nlohmann::json::parse(read_bytes(path));
-  } catch (const nlohmann::json::parse_error& e) {
-    throw BadInput(path, "(JSON)", e.what());
-  }
-  try {
-    if (doc.value("format", std::string()) != format_name)
-      throw BadInput(path + ": format", doc.value("format", std::string("(missing)")),
-                     std::string("not a golden file (expected \"") + format_name + "\")");
     GoldenFile g;
     g.name = doc.at("name").get<std::string>();
     const auto& prov = doc.at("provenance");
@@ -120,6 +229,14 @@ GoldenFile read_golden(const std::string& path) {
       }
       g.points.push_back(std::move(pt));
     }
+    // The recorded digest must be that of these values' CSV (it is not when
+    // the JSON was edited alone), and the CSV beside it must have it.
+    const std::string csv_sha256 = doc.at("csv_sha256").get<std::string>();
+    if (sha256_hex(to_csv_text(g)) != csv_sha256)
+      throw BadInput(path + ": csv_sha256", csv_sha256,
+                     "mismatched golden pair: the values of this JSON do not render to the CSV it records (edited "
+                     "alone?); " + regenerate_hint(g.scene));
+    complete_pair(path, g.name, csv_sha256, g.scene);
     return g;
   } catch (const nlohmann::json::exception& e) {
     throw BadInput(path, "(golden file)", std::string("malformed: ") + e.what());

@@ -2,14 +2,19 @@
 // provenance that makes it reproducible byte for byte. Two renderings of the
 // same data, both language-neutral:
 //
-//   JSON  {"format": "enrich-golden-1", "name", "provenance": {scene,
-//         scene_sha256, generator, version, engine}, "problem": {...},
-//         "points": [{"x", "element", "values": [{"quantity", "indices",
-//         "exact", "double"}, ...]}, ...]}, one value per line;
-//   CSV   scene,x,quantity,indices,exact,double — one value per row, indices
-//         joined by ';', exact as a reduced rational "n/d", double as the
-//         shortest decimal that reads back as the correctly rounded double.
+//   JSON  {"format": "enrich-golden-2", "name", "csv_sha256", "provenance":
+//         {scene, scene_sha256, generator, version, engine}, "problem":
+//         {...}, "points": [{"x", "element", "values": [{"quantity",
+//         "indices", "exact", "double"}, ...]}, ...]}, one value per line;
+//   CSV   NAME.csv beside it: scene,x,quantity,indices,exact,double — one
+//         value per row, indices joined by ';', exact as a reduced rational
+//         "n/d", double as the shortest decimal that reads back as the
+//         correctly rounded double.
 //
+// The JSON records the SHA-256 of its CSV's bytes, which is what makes the
+// two one pair: write_golden_pair puts the new CSV on disk under a pending
+// name before it commits the JSON, and every reader (read_golden) completes
+// an interrupted write or refuses a mismatched pair.
 // No date and no host name: the same scene bytes give the same file bytes.
 #pragma once
 
@@ -22,7 +27,7 @@
 
 namespace enrich::golden {
 
-inline constexpr const char* format_name = "enrich-golden-1";
+inline constexpr const char* format_name = "enrich-golden-2";
 inline constexpr const char* csv_header = "scene,x,quantity,indices,exact,double";
 
 struct GoldenValue {
@@ -52,10 +57,32 @@ std::string indices_text(const std::vector<int>& indices);
 /// Shortest decimal that reads back as v (std::to_chars).
 std::string double_text(double v);
 
+/// The JSON (recording the SHA-256 of to_csv_text) and the CSV of `g`.
 std::string to_json_text(const GoldenFile& g);
 std::string to_csv_text(const GoldenFile& g);
 
-/// Reads a golden JSON file; throws BadInput naming the file and field.
+/// The JSON and CSV file names of a golden pair in `dir`.
+std::string json_path(const std::string& dir, const std::string& name);
+std::string csv_path(const std::string& dir, const std::string& name);
+
+/// Writes DIR/NAME.json and DIR/NAME.csv so that a kill at any moment leaves
+/// the old pair, the new pair, or the new JSON with its CSV pending (which
+/// the next reader puts in place): the CSV goes to a temporary, fsync, and
+/// the name .NAME.csv.pending.SHA256; then the JSON is written atomically
+/// (the commit point); then the pending CSV is renamed into place. One
+/// writer per pair at a time. Throws WriteFailed naming the file.
+void write_golden_pair(const std::string& dir, const GoldenFile& g);
+
+/// Checks that the CSV beside a golden JSON has the SHA-256 the JSON
+/// records; if not, puts in place the pending CSV of an interrupted
+/// write_golden_pair when its bytes have that SHA-256, else throws BadInput
+/// ("mismatched golden pair", naming both files and the command that
+/// regenerates them).
+void complete_golden_pair(const std::string& json_path);
+
+/// Reads a golden JSON file after complete_golden_pair, and checks that its
+/// values render to the CSV it records; throws BadInput naming the file and
+/// field.
 GoldenFile read_golden(const std::string& path);
 
 /// One data row of a CSV in the golden layout (for `golden compare`).
