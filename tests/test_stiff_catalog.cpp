@@ -94,13 +94,35 @@ TEST_CASE("tiny_rho - unit_scale - huge_rho: same C^M - N_j^rho exactly equal in
       REQUIRE(a.N.rows() == b.N.rows());
       CHECK(a.N.col(0) == b.N.col(0));
       CHECK(Vector<Rational>(a.N.col(1)) == Vector<Rational>(b.N.col(1) * factor));
-      // Double: the scaled scene's N against the exact unit values, within 1e3 ε.
+      // Double: the scaled scene's N against the exact unit values, within
+      // 1e3 ε normwise; where the exact values are all 0 (x an FE node,
+      // Remark 2.4) within 1e3 ε absolutely (N_j^ρ is O(1) on these scenes).
       const auto d = evaluate(pd, round_to_double(x * factor), 0, xt);
+      REQUIRE(d.N.rows() == a.N.rows());
       const auto err = normwise_error_eps<double>(d.N.col(0), a.N.col(0));
-      if (err) CHECK(*err <= 1e3);
+      if ((a.N.col(0).array() == Rational(0)).all()) CHECK(d.N.col(0).cwiseAbs().maxCoeff() <= 1e3 * DBL_EPSILON);
+      else CHECK(*err <= 1e3);
       (void)ud;
     }
   }
+}
+
+TEST_CASE("every regular point has an error figure or is counted and named with its reason") {
+  const auto a = run_audit("unit_scale", 2);
+  const auto s = audit::summarize(a, Basis::scaled);
+  long measured = 0;
+  for (const auto& p : a.points) measured += p.bases.at(Basis::scaled).engine.N.has_value();
+  // The five FE nodes, where every N_j^ρ = 0 exactly (Remark 2.4), have no
+  // relative figure: they are listed, with double's largest |N| there.
+  REQUIRE(s.unmeasured.size() == 1);
+  const auto& zero = s.unmeasured.at(audit::Unmeasured::reference_zero);
+  CHECK(zero == std::vector<std::string>{"0", "1/4", "1/2", "3/4", "1"});
+  CHECK(measured + static_cast<long>(zero.size()) == s.regular);
+  REQUIRE(s.zero_reference_N_abs);
+  CHECK(*s.zero_reference_N_abs == 0);
+  const auto j = audit::to_json(a)["unmeasured_points"]["reference zero"];
+  CHECK(j["count"] == 5);
+  CHECK(j["x"].size() == 5);
 }
 
 TEST_CASE("on_breakpoints: phi = 0 at x_j plus-minus rho - finite everywhere - hierarchy holds") {
