@@ -76,3 +76,8 @@ enrich_test(test_solve_guards enrich_solve)
 target_sources(test_solve_guards PRIVATE guards_main.cpp)
 enrich_test(test_allowance_guards)
 target_sources(test_allowance_guards PRIVATE guards_main.cpp)
+
+# The mutation list still applies to the sources (each original text found
+# exactly once): a refactor that rots it fails here, not silently in a
+# later harness run. The harness itself (tests/mutation/run) is run by hand.
+add_test(NAME mutation_list_applies COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mutation/run --list)
