@@ -48,7 +48,7 @@ enrich_test(test_audit)
 enrich_test(test_stiff_catalog)
 
 # Enriched Galerkin solve (issue 5).
-enrich_test(solve_shape_fast enrich_solve)
+enrich_test(solve_shape_values enrich_solve)
 enrich_test(solve_convergence enrich_solve)
 
 # Reliability (issue 8): fuzz corpus and findings replayed in every build,

@@ -3,12 +3,16 @@
 // Corollary 3.3) within ±0.2; the degree-m polynomial is reproduced exactly
 // in rationals at every level; refinement, fits, targets and bad input.
 #include "converge/fit.hpp"
+#include "converge/interpolant.hpp"
 #include "converge/refine.hpp"
+#include "converge/sample.hpp"
 #include "converge/settings.hpp"
 #include "converge/sweep.hpp"
 #include "converge/sweep_report.hpp"
 #include "converge/target.hpp"
+#include "enrichment.hpp"
 #include "errors.hpp"
+#include "scene.hpp"
 
 #include <doctest/doctest.h>
 
@@ -223,4 +227,72 @@ TEST_CASE("bad input is refused with BadInput") {
   cs.settings.engine = *EngineSpec::parse("exact");
   cs.settings.targets = {"sin"};
   CHECK_THROWS_AS(run_sweep(cs.scene, cs.settings, nullptr), BadInput);
+}
+
+namespace {
+// measure_level (the batch call, with the engine for the points it hands
+// over) against the same figures computed point by point with evaluate() and
+// combine(): the sample, the targets and the maxima written out again here.
+template <class S>
+LevelResult engine_level(const SceneSpec& spec, const std::vector<Target>& targets, int per_element) {
+  using std::abs;
+  const Problem<S> pb = instantiate<S>(spec);
+  LevelResult out;
+  out.targets.resize(targets.size());
+  std::vector<S> exact(static_cast<std::size_t>(spec.K + 1));
+  std::vector<std::vector<S>> err(targets.size(), std::vector<S>(spec.K + 1, S(0)));
+  std::vector<S> N_sup(spec.K + 1, S(0)), alpha_sup(spec.K + 1, S(0));
+  for (const auto& xq : dense_sample(spec.vertices, per_element)) {
+    const S x = ScalarTraits<S>::from_rational(xq);
+    const auto ev = evaluate(pb, x, spec.K, "x");
+    for (int k = 0; k <= spec.K; ++k) {
+      N_sup[k] = std::max(N_sup[k], S(ev.N.col(k).cwiseAbs().maxCoeff()));
+      alpha_sup[k] = std::max(alpha_sup[k], S(ev.alpha[k].cwiseAbs().maxCoeff()));
+    }
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      const auto v = combine(ev, nodal_values(pb, targets[t]));
+      targets[t].derivatives(x, spec.K, exact.data());
+      for (int k = 0; k <= spec.K; ++k) err[t][k] = std::max(err[t][k], S(abs(exact[k] - v.value[k])));
+    }
+  }
+  for (int k = 0; k <= spec.K; ++k) {
+    out.N_sup.push_back(to_double(N_sup[k]));
+    out.alpha_sup.push_back(to_double(alpha_sup[k]));
+  }
+  for (std::size_t t = 0; t < targets.size(); ++t)
+    for (int k = 0; k <= spec.K; ++k) out.targets[t].error.push_back(to_double(err[t][k]));
+  return out;
+}
+}  // namespace
+
+TEST_CASE("a converge level on the batch call gives the engine's figures: equal in rationals, to round-off in double") {
+  for (const char* name : {"both.toml", "engines_stiff.toml"}) {
+    CAPTURE(name);
+    const ConvergeScene cs = read_converge_scene(dir + name);
+    const SceneSpec spec = refine(cs.scene, cs.settings.regime, 1);
+    const std::vector<Target> targets{Target::parse("poly-m+1", spec.m, "target"), Target::parse("poly-m", spec.m, "target")};
+    const int per_element = 7;
+    LevelResult batch;
+    measure_level<double>(spec, targets, per_element, batch);
+    const LevelResult engine = engine_level<double>(spec, targets, per_element);
+    REQUIRE(batch.points == static_cast<long>(dense_sample(spec.vertices, per_element).size()));
+    for (int k = 0; k <= spec.K; ++k) {
+      CAPTURE(k);
+      // Round-off of a few hundred ε of the values' scale apart (the engine's
+      // goal is 1e3 ε; both paths meet it).
+      CHECK(std::abs(batch.N_sup[k] - engine.N_sup[k]) <= 1e3 * 2.2e-16 * engine.N_sup[k]);
+      CHECK(std::abs(batch.alpha_sup[k] - engine.alpha_sup[k]) <= 1e-6 * engine.alpha_sup[k]);
+      // The degree-(m+1) target's error is far above round-off: the same.
+      CHECK(std::abs(batch.targets[0].error[k] - engine.targets[0].error[k]) <= 1e-6 * engine.targets[0].error[k]);
+    }
+  }
+  const ConvergeScene cs = read_converge_scene(dir + "both.toml");
+  const SceneSpec spec = refine(cs.scene, cs.settings.regime, 0);
+  const std::vector<Target> targets{Target::parse("poly-m+1", spec.m, "target")};
+  LevelResult batch;
+  measure_level<Rational>(spec, targets, 3, batch);
+  const LevelResult engine = engine_level<Rational>(spec, targets, 3);
+  CHECK(batch.N_sup == engine.N_sup);  // doubles rounded from equal rationals
+  CHECK(batch.alpha_sup == engine.alpha_sup);
+  CHECK(batch.targets[0].error == engine.targets[0].error);
 }

@@ -22,6 +22,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -219,4 +221,65 @@ TEST_CASE("fast batch refuses what it does not cover and reports a singular M") 
   fast::Batch out;
   const std::vector<double> x{0.5};
   CHECK_THROWS_AS(fe.evaluate(x, out, 1), SingularGram);
+}
+
+TEST_CASE("the batch's running-error bound η certifies the points it keeps, on data/scenes and data/scenes/stiff") {
+  // Where η ≤ extension_threshold (needs_engine = 0, in double or after the
+  // batch's own widening to long double) the batch's N_j^ρ(k) are within a
+  // small multiple of η ε of the exact values of the same rounded problem,
+  // normwise per k (‖δN^(k)‖∞ / ‖N^(k)‖∞, the audit's measure); elsewhere the
+  // commands redo the point with evaluate().
+  SceneOptions options;
+  options.gram_everywhere = false;
+  std::vector<std::string> paths = files("data/scenes", ".toml");
+  for (const auto& p : files("data/scenes/stiff", ".toml")) paths.push_back(p);
+  long kept = 0, widened = 0, handed_over = 0;
+  double worst_ratio = 0;
+  for (const auto& path : paths) {
+    if (path.ends_with("gaussian_derivatives.toml")) continue;  // refused by the reader on purpose
+    const SceneSpec scene = read_scene(path, options);
+    if (scene.m > fast::max_consistency || !scene.window.is_rational()) continue;
+    CAPTURE(path);
+    const Problem<double> pb = instantiate<double>(scene);
+    const Problem<Rational> rounded = instantiate<Rational>(rounded_scene(scene, pb));
+    const int K = fast_K(scene);
+    const std::vector<double> x = points_of<double>(scene);
+    const fast::BatchEvaluator fe(pb, K, fast::BatchOptions{false, true});
+    fast::Batch out;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      try {  // one point per call: a singular point (stiff/singular_one_point) is skipped alone
+        fe.evaluate(std::span<const double>(&x[i], 1), out, 1);
+      } catch (const SingularGram&) {
+        continue;
+      }
+      const std::size_t q = 0;
+      REQUIRE(out.eta[q] >= 0);
+      if (out.needs_engine[q]) {
+        ++handed_over;
+        continue;
+      }
+      CHECK(out.eta[q] <= extension_threshold);
+      widened += out.widened[q];
+      const auto ex = evaluate(rounded, ScalarTraits<double>::to_rational(x[i]), K, "");
+      if (out.count[q] != ex.N.rows() || out.first[q] != ex.first_particle) continue;  // I_x^ρ moved on rounding
+      for (int k = 0; k <= K; ++k) {
+        Rational err(0), scale(0);
+        for (int j = 0; j < ex.N.rows(); ++j) {
+          err = std::max(err, Rational(abs(Rational(ScalarTraits<double>::to_rational(out.shape(q, j, k)) - ex.N(j, k)))));
+          scale = std::max(scale, Rational(abs(ex.N(j, k))));
+        }
+        if (scale == 0) continue;
+        const double err_eps = to_double(Rational(err / scale)) / std::numeric_limits<double>::epsilon();
+        INFO("x = ", x[i], ", k = ", k, ", error ", err_eps, " ε, η = ", out.eta[q]);
+        CHECK(err_eps <= 4 * out.eta[q] + 1);
+        worst_ratio = std::max(worst_ratio, err_eps / (out.eta[q] + 1));
+      }
+      ++kept;
+    }
+  }
+  MESSAGE("kept ", kept, " (", widened, " of them widened to long double), handed over ", handed_over,
+          ", largest error/(η + 1) ", worst_ratio);
+  CHECK(kept >= 100);   // measured 137, 102 of them widened
+  CHECK(widened >= 50);
+  CHECK(worst_ratio <= 1);  // measured 0.41: η bounds the error with room to spare
 }

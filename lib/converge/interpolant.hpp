@@ -50,22 +50,34 @@ struct CombinedValue {
   std::vector<S> magnitude;  ///< Σ of |terms| of value[k]
 };
 
-template <class S>
-CombinedValue<S> combine(const PointEvaluation<S>& ev, const Coefficients<S>& c) {
+/// The combination from the FE values `fe` at x and the particle values
+/// N(j, k) = d^k N_(first_particle + j)^ρ/dx^k, j < n (wherever they were
+/// computed: evaluate() or the batch call), into `out` (sized K + 1).
+template <class S, class ParticleShapes>
+void combine_into(const LagrangeValues<S>& fe, int first_particle, int n, ParticleShapes&& N,
+                  const Coefficients<S>& c, int K, CombinedValue<S>& out) {
   using std::abs;
-  CombinedValue<S> out{std::vector<S>(ev.K + 1, S(0)), std::vector<S>(ev.K + 1, S(0))};
-  for (int k = 0; k <= ev.K; ++k) {
-    for (int l = 0; l < ev.fe.d.rows(); ++l) {
-      const S term = c.fe[static_cast<std::size_t>(ev.fe.first_node + l)] * ev.fe.d(l, k);
+  out.value.assign(static_cast<std::size_t>(K + 1), S(0));
+  out.magnitude.assign(static_cast<std::size_t>(K + 1), S(0));
+  for (int k = 0; k <= K; ++k) {
+    for (int l = 0; l < fe.d.rows(); ++l) {
+      const S term = c.fe[static_cast<std::size_t>(fe.first_node + l)] * fe.d(l, k);
       out.value[k] += term;
       out.magnitude[k] += abs(term);
     }
-    for (int j = 0; j < ev.N.rows(); ++j) {
-      const S term = c.particles[static_cast<std::size_t>(ev.first_particle + j)] * ev.N(j, k);
+    for (int j = 0; j < n; ++j) {
+      const S term = c.particles[static_cast<std::size_t>(first_particle + j)] * N(j, k);
       out.value[k] += term;
       out.magnitude[k] += abs(term);
     }
   }
+}
+
+template <class S>
+CombinedValue<S> combine(const PointEvaluation<S>& ev, const Coefficients<S>& c) {
+  CombinedValue<S> out;
+  combine_into(ev.fe, ev.first_particle, static_cast<int>(ev.N.rows()), [&](int j, int k) { return ev.N(j, k); },
+               c, ev.K, out);
   return out;
 }
 

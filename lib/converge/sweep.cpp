@@ -7,6 +7,7 @@
 #include "converge/target.hpp"
 #include "engine_dispatch.hpp"
 #include "errors.hpp"
+#include "fast/batch_evaluator.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -15,35 +16,73 @@
 namespace enrich::converge {
 
 namespace {
+// Sample points per batch call: the batch's set-up is negligible, the chunk's
+// values stay in cache.
+constexpr std::size_t sweep_chunk = 4096;
+}  // namespace
 
-// One level in scalar S: every sample point is evaluated once
-// (evaluate(), enrichment.hpp) and serves every target.
+// One level in scalar S: every sample point is evaluated once and serves
+// every target. The particle functions and α^(k) come from the library's
+// batch call (fast/batch_evaluator.hpp); in double and long double a point
+// whose running-error bound η exceeds the engine's threshold is redone with
+// evaluate(), which widens it (enrichment.hpp), so every point meets the
+// engine's accuracy. Beyond the batch's limits (K ≤ 2, m ≤ 12) every point
+// goes through evaluate().
 template <class S>
 void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, int per_element,
                    LevelResult& out) {
   using std::abs;
   const auto start = std::chrono::steady_clock::now();
   const Problem<S> pb = instantiate<S>(spec);
-  const int K = spec.K;
+  const int K = spec.K, m1 = pb.m + 1;
   std::vector<Coefficients<S>> coeffs;
   for (const auto& u : targets) coeffs.push_back(nodal_values(pb, u));
   std::vector<std::vector<S>> err(targets.size(), std::vector<S>(K + 1, S(0)));
   std::vector<std::vector<S>> mag = err;
   std::vector<S> alpha_sup(K + 1, S(0)), N_sup(K + 1, S(0)), exact(K + 1);
-  const auto xs = dense_sample(spec.vertices, per_element);
-  for (const auto& xq : xs) {
-    const S x = ScalarTraits<S>::from_rational(xq);
-    const PointEvaluation<S> ev = evaluate(pb, x, K, rational_string(xq));
+  CombinedValue<S> v;
+  // The figures of one point from its FE values, α^(k) (alpha(k, r)) and
+  // particle values (N(j, k), j < n, from first_particle).
+  auto measure = [&](const S& x, const LagrangeValues<S>& fe, int first_particle, int n, auto&& alpha, auto&& N) {
     for (int k = 0; k <= K; ++k) {
-      for (int r = 0; r < ev.alpha[k].size(); ++r) alpha_sup[k] = std::max(alpha_sup[k], S(abs(ev.alpha[k](r))));
-      for (int j = 0; j < ev.N.rows(); ++j) N_sup[k] = std::max(N_sup[k], S(abs(ev.N(j, k))));
+      for (int r = 0; r < m1; ++r) alpha_sup[k] = std::max(alpha_sup[k], S(abs(alpha(k, r))));
+      for (int j = 0; j < n; ++j) N_sup[k] = std::max(N_sup[k], S(abs(N(j, k))));
     }
     for (std::size_t t = 0; t < targets.size(); ++t) {
-      const CombinedValue<S> v = combine(ev, coeffs[t]);
+      combine_into(fe, first_particle, n, N, coeffs[t], K, v);
       targets[t].derivatives(x, K, exact.data());
       for (int k = 0; k <= K; ++k) {
         err[t][k] = std::max(err[t][k], S(abs(exact[k] - v.value[k])));
         mag[t][k] = std::max(mag[t][k], v.magnitude[k]);
+      }
+    }
+  };
+  auto through_engine = [&](const S& x, const Rational& xq) {
+    const PointEvaluation<S> ev = evaluate(pb, x, K, rational_string(xq));
+    measure(x, ev.fe, ev.first_particle, static_cast<int>(ev.N.rows()),
+            [&](int k, int r) -> const S& { return ev.alpha[k](r); }, [&](int j, int k) -> const S& { return ev.N(j, k); });
+  };
+  const auto xs = dense_sample(spec.vertices, per_element);
+  const bool batched = K <= fast::max_derivative && pb.m <= fast::max_consistency && pb.p() <= fast::max_fe_order;
+  if (!batched) {
+    for (const auto& xq : xs) through_engine(ScalarTraits<S>::from_rational(xq), xq);
+  } else {
+    const fast::BatchEvaluatorOf<S> batch(pb, K, fast::BatchOptions{true, true});
+    fast::BatchOf<S> b;
+    std::vector<S> x;
+    for (std::size_t c0 = 0; c0 < xs.size(); c0 += sweep_chunk) {
+      const std::size_t c1 = std::min(xs.size(), c0 + sweep_chunk);
+      x.clear();
+      for (std::size_t i = c0; i < c1; ++i) x.push_back(ScalarTraits<S>::from_rational(xs[i]));
+      batch.evaluate(x, b);
+      for (std::size_t q = 0; q < x.size(); ++q) {
+        if (b.needs_engine[q]) {
+          through_engine(x[q], xs[c0 + q]);
+          continue;
+        }
+        const LagrangeValues<S> fe = lagrange(pb.mesh, pb.mesh.element_of(x[q]), x[q], K);
+        measure(x[q], fe, b.first[q], b.count[q], [&](int k, int r) -> const S& { return b.alpha_of(q, k, r); },
+                [&](int j, int k) -> const S& { return b.shape(q, j, k); });
       }
     }
   }
@@ -74,7 +113,10 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-}  // namespace
+template void measure_level<double>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&);
+template void measure_level<long double>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&);
+template void measure_level<Mpfr>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&);
+template void measure_level<Rational>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&);
 
 double SweepResult::parameter(const LevelResult& l) const {
   return to_double(settings.regime == Regime::rho ? l.rho : l.h);

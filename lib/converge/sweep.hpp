@@ -5,6 +5,7 @@
 
 #include "converge/regime.hpp"
 #include "converge/settings.hpp"
+#include "converge/target.hpp"
 
 #include <optional>
 #include <ostream>
@@ -65,5 +66,13 @@ struct SweepResult {
 /// when it is not null. Throws BadInput when a target cannot be evaluated in
 /// the engine (exact: polynomials only; muparser expressions: double only).
 SweepResult run_sweep(const SceneSpec& base, const Settings& settings, std::ostream* progress);
+
+/// One level of the sweep in scalar S (double, long double, Mpfr at the
+/// calling thread's precision, Rational): the errors of every target and the
+/// suprema of α^(k) and N_j^ρ(k) over `per_element` points per element, into
+/// `out` (level, h, ρ are the caller's). The library call `enrich converge`
+/// makes per level; enrich-bench times it as the command path.
+template <class S>
+void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, int per_element, LevelResult& out);
 
 }  // namespace enrich::converge

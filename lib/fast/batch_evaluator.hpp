@@ -1,6 +1,8 @@
-// A batched path for the particle shape functions N_j^ρ(x) and their
-// derivatives (3.24), for users who sweep many points, in every scalar the
-// engine has: double for speed, Mpfr and Rational for a fast twin. The same
+// The batch call for the particle shape functions N_j^ρ(x) and their
+// derivatives (3.24) at many points, in every scalar the engine has (double,
+// long double, Mpfr, Rational). `enrich converge` (lib/converge/sweep.cpp)
+// and the Galerkin solve's shape values (lib/solve/shape_values.hpp) run on
+// it; enrich-bench times it beside the baseline. The same
 // mathematics as evaluate() in enrichment.hpp — M^(k) by Lemma 3.2, T^(k) with
 // T_r = 0 for r ≤ p (Lemma 3.4) and the product form of S_{r,0}
 // (remainder_product.hpp), α^(k) by the recursion in the proof of Lemma 3.6 —
@@ -15,42 +17,71 @@
 //     previous point when the points ascend (binary search otherwise), with
 //     the same predicates as Particles::neighbours and FeMesh::element_of, so
 //     the sets are those evaluate() uses;
-//   * only N_j^ρ(k) is returned (no running-error companions);
+//   * N_j^ρ(k) is returned, α^(k) on request, and in double and long double
+//     on request the running-error bound η with a per-point status saying
+//     where it exceeds the engine's threshold (BatchOptions);
 //   * M^(0) is factored by an unpivoted LDLᵀ (it is symmetric positive
 //     definite when regular, Remark 2.3), partial-pivoting LU if a pivot is
 //     not positive.
 // In double and MPFR the results agree with evaluate() within the per-value
 // round-off allowances of lib/golden/allowance.hpp; in rationals they are
-// equal (tests/test_fast_batch.cpp). evaluate() is untouched and stays the
-// reference.
+// equal (tests/test_fast_batch.cpp). The other commands evaluate
+// point by point with evaluate(), the reference.
 #pragma once
 
 #include "numeric_types.hpp"
 #include "problem.hpp"
 
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
 namespace enrich::fast {
 
+namespace detail {
+template <class S>
+struct WideTwin;  // batch_kernel.hpp
+}  // namespace detail
+
 inline constexpr int max_consistency = 12;  ///< m ≤ 12
 inline constexpr int max_derivative = 2;    ///< K ≤ 2 (the splines are C²)
 inline constexpr int max_fe_order = 12;     ///< p ≤ 12 (SceneLimits::max_order)
+
+/// What a batch keeps beside N_j^ρ(k).
+struct BatchOptions {
+  bool alpha = false;        ///< α^(k) of every point (BatchOf::alpha)
+  bool error_bound = false;  ///< hardware floats: η of every point and needs_engine (BatchOf::eta)
+};
 
 /// The output of a batch: for point q, N_j^ρ(k) for j = first[q] + i,
 /// i < count[q], at N[(q · stride + i) · (K + 1) + k]; pivoted[q] = 1 where
 /// the unpivoted LDLᵀ met a pivot that was not positive and partial-pivoting
 /// LU solved instead (round-off on a nearly singular M(x); never in rationals).
+/// With BatchOptions::alpha, α^(k)_a at alpha[(q · (K + 1) + k) · (m + 1) + a].
+/// With BatchOptions::error_bound (double, long double), eta[q] is the
+/// first-order running-error bound η of evaluate_direct (enrichment.hpp), in
+/// units of ε, for the batch's own M, T and α (lanes.hpp, error_bound), and
+/// needs_engine[q] = 1 where η > extension_threshold: there the batch's
+/// values are not certified to the engine's goal and the point must be
+/// redone with evaluate(), which widens it (evaluate_engine). A double batch
+/// first redoes such points itself in long double, on the problem converted
+/// exactly (the engine's first widening step, at the batch's speed); where
+/// that meets the same absolute bound, 128 double ε, its values are rounded
+/// back, widened[q] = 1 and needs_engine[q] = 0.
 template <class S>
 struct BatchOf {
-  int K = 0, stride = 0;
+  int K = 0, stride = 0, m = 0;
   std::vector<int> first, count;
-  std::vector<unsigned char> pivoted;
-  std::vector<S> N;
+  std::vector<unsigned char> pivoted, needs_engine, widened;
+  std::vector<S> N, alpha, eta;
   const S& shape(std::size_t q, int i, int k) const {
     return N[(q * static_cast<std::size_t>(stride) + static_cast<std::size_t>(i)) *
                  static_cast<std::size_t>(K + 1) + static_cast<std::size_t>(k)];
+  }
+  const S& alpha_of(std::size_t q, int k, int a) const {
+    return alpha[(q * static_cast<std::size_t>(K + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(m + 1) +
+                 static_cast<std::size_t>(a)];
   }
 };
 
@@ -58,11 +89,12 @@ template <class S>
 class BatchEvaluatorOf {
  public:
   /// Throws BadInput when m is outside 2..12, K > min(2, smoothness of φ) or p > 12.
-  BatchEvaluatorOf(const Problem<S>& pb, int K);
+  BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options = {});
 
   /// The most particles any point can have in I_x^ρ (the batch stride).
   int max_neighbours() const { return stride_; }
   int K() const { return K_; }
+  const BatchOptions& options() const { return options_; }
 
   /// Evaluates every x (best ascending: the searches are then shared) into
   /// `out`, resized only when it is too small. `threads` > 1 splits the batch
@@ -75,12 +107,19 @@ class BatchEvaluatorOf {
   void evaluate_range(const S* x, std::size_t begin, std::size_t end, BatchOf<S>& out) const;
 
  private:
+  /// The points of `x` with needs_engine set, again in long double (double
+  /// batches with error_bound; see BatchOf).
+  void widen(std::span<const S> x, BatchOf<S>& out) const;
+
   const Problem<S>& pb_;
   int K_, stride_;
+  BatchOptions options_;
+  std::shared_ptr<const detail::WideTwin<S>> wide_;
 };
 
-// Instantiated in batch_evaluator.cpp (double) and batch_twins.cpp.
+// Instantiated in batch_evaluator.cpp (double, long double) and batch_twins.cpp.
 extern template class BatchEvaluatorOf<double>;
+extern template class BatchEvaluatorOf<long double>;
 extern template class BatchEvaluatorOf<Mpfr>;
 extern template class BatchEvaluatorOf<Rational>;
 

@@ -53,10 +53,19 @@ namespace enrich::fast {
 
 namespace detail {
 
+/// α^(k), k = 0..K, of point q into out.alpha.
+template <class S>
+void keep_alpha(BatchOf<S>& out, std::size_t q, int m1, const S (&alpha)[max_derivative + 1][capacity]) {
+  for (int k = 0; k <= out.K; ++k)
+    for (int a = 0; a < m1; ++a)
+      out.alpha[(q * static_cast<std::size_t>(out.K + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(m1) +
+                static_cast<std::size_t>(a)] = alpha[k][a];
+}
+
 /// The chain for the points [begin, end) of xs into out (already sized).
 template <class S, int M1, int KK>
-void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, std::size_t end,
-            BatchOf<S>& out) {
+void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t begin,
+            std::size_t end, BatchOf<S>& out) {
   const int m1 = M1 > 0 ? M1 : pb.m + 1, m = m1 - 1, n_moments = 2 * m + 1;
   const S& rho = pb.particles.rho();
   const std::vector<S>& xp = pb.particles.positions();
@@ -131,12 +140,18 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
             for (int t = 1; t <= std::min(k, nn); ++t) hk += W.hankel_coef[k][t][nn] * W.nu[k - t][nn - t];
             sl.hankel[k][nn] = hk / W.rho_pow[k];
           }
-        remainder_terms<S, KK>(pb, x, e, m1, W);
+        if (opt.error_bound) {
+          remainder_terms<S, KK, true>(pb, x, e, m1, W);
+          for (int k = 0; k <= KK; ++k)
+            for (int a = 0; a < m1; ++a) sl.T_bound[k][a] = W.T_bound[k][a];
+        } else {
+          remainder_terms<S, KK>(pb, x, e, m1, W);
+        }
         for (int k = 0; k <= KK; ++k)
           for (int a = 0; a < m1; ++a) sl.T[k][a] = W.T[k][a];
       }
       bool pivoted[lanes];
-      solve_slots<S, M1, KK>(pivoted, slots, count, m1, W);
+      solve_slots<S, M1, KK>(pivoted, slots, count, m1, W, opt.error_bound);
       for (int l = 0; l < count; ++l) {
         const std::size_t q = qb + static_cast<std::size_t>(l);
         Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
@@ -148,7 +163,13 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
         out.first[q] = sl.lo;
         out.count[q] = sl.n;
         out.pivoted[q] = pivoted[l];
-        shapes_lanes<S, KK, M1>(sl.n, m, W, sl.L, out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1));
+        S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
+        shapes_lanes<S, KK, M1>(sl.n, m, W, sl.L, Nq);
+        if (opt.alpha) keep_alpha(out, q, m1, W.alpha);
+        if (opt.error_bound) {
+          out.eta[q] = error_bound<S, KK>(sl, W, m, Nq);
+          out.needs_engine[q] = !(out.eta[q] <= S(extension_threshold));
+        }
       }
     }
     return;
@@ -233,6 +254,7 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
     out.first[q] = lo;
     out.count[q] = n;
     out.pivoted[q] = !spd;
+    if (opt.alpha) keep_alpha(out, q, m1, W.alpha);
     S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
     if constexpr (is_exact_v<S>) {
       exact_moments.shapes([&](int s, int t) { return t == 0 ? W.alpha[s] : W.beta[s][t]; }, m, rho, n, Nq);
@@ -265,33 +287,53 @@ void kernel(const Problem<S>& pb, int stride, const S* xs, std::size_t begin, st
 }
 
 template <class S, int M1>
-void run_K(int K, const Problem<S>& pb, int stride, const S* xs, std::size_t b, std::size_t e, BatchOf<S>& out) {
+void run_K(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t b,
+           std::size_t e, BatchOf<S>& out) {
   switch (K) {
-    case 0: return kernel<S, M1, 0>(pb, stride, xs, b, e, out);
-    case 1: return kernel<S, M1, 1>(pb, stride, xs, b, e, out);
-    default: return kernel<S, M1, 2>(pb, stride, xs, b, e, out);
+    case 0: return kernel<S, M1, 0>(pb, stride, opt, xs, b, e, out);
+    case 1: return kernel<S, M1, 1>(pb, stride, opt, xs, b, e, out);
+    default: return kernel<S, M1, 2>(pb, stride, opt, xs, b, e, out);
   }
 }
 
 /// Compile-time sizes where the compiler can use them (floating hardware
 /// types, m = 2, 3, 4); one run-time-size kernel otherwise.
 template <class S>
-void run(int K, const Problem<S>& pb, int stride, const S* xs, std::size_t b, std::size_t e, BatchOf<S>& out) {
+void run(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t b,
+         std::size_t e, BatchOf<S>& out) {
   if constexpr (std::is_floating_point_v<S>) {
     switch (pb.m + 1) {
-      case 3: return run_K<S, 3>(K, pb, stride, xs, b, e, out);
-      case 4: return run_K<S, 4>(K, pb, stride, xs, b, e, out);
-      case 5: return run_K<S, 5>(K, pb, stride, xs, b, e, out);
+      case 3: return run_K<S, 3>(K, pb, stride, opt, xs, b, e, out);
+      case 4: return run_K<S, 4>(K, pb, stride, opt, xs, b, e, out);
+      case 5: return run_K<S, 5>(K, pb, stride, opt, xs, b, e, out);
       default: break;
     }
   }
-  run_K<S, 0>(K, pb, stride, xs, b, e, out);
+  run_K<S, 0>(K, pb, stride, opt, xs, b, e, out);
 }
+
+/// A double problem converted exactly into long double (the element nodes
+/// and particles as the double engine has them, as evaluate_wider does) and
+/// its batch with the error bound on.
+template <class S>
+struct WideTwin {
+  using W = long double;
+  static Problem<W> convert(const Problem<S>& pb) {
+    auto wide = [](const std::vector<S>& v) { return std::vector<W>(v.begin(), v.end()); };
+    return Problem<W>{FeMesh<W>(wide(pb.mesh.vertices()), pb.p(), wide(pb.mesh.nodes())),
+                      Particles<W>(wide(pb.particles.positions()), W(pb.particles.rho())), pb.window, pb.m};
+  }
+  WideTwin(const Problem<S>& narrow, int K, bool alpha) : pb(convert(narrow)), batch(pb, K, BatchOptions{alpha, true}) {}
+  Problem<W> pb;
+  BatchEvaluatorOf<W> batch;
+};
 
 }  // namespace detail
 
 template <class S>
-BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K) : pb_(pb), K_(K) {
+BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options)
+    : pb_(pb), K_(K), options_(options) {
+  if constexpr (!std::is_floating_point_v<S>) options_.error_bound = false;  // no wider engine to hand over to
   if (pb.m < 2 || pb.m > max_consistency)
     throw BadInput("consistency", std::to_string(pb.m), "the fast batch path takes 2 ≤ m ≤ 12");
   if (K < 0 || K > std::min(max_derivative, pb.window.smoothness()))
@@ -309,11 +351,51 @@ BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K) : pb_(pb), K_
     widest = std::max(widest, static_cast<int>(j - i));
   }
   stride_ = widest + 1;
+  if constexpr (std::is_same_v<S, double>)
+    if (options_.error_bound) wide_ = std::make_shared<const detail::WideTwin<S>>(pb, K, options_.alpha);
+}
+
+template <class S>
+void BatchEvaluatorOf<S>::widen(std::span<const S> x, BatchOf<S>& out) const {
+  if constexpr (std::is_same_v<S, double>) {
+    using W = long double;
+    std::vector<std::size_t> flagged;
+    std::vector<W> xw;
+    for (std::size_t q = 0; q < x.size(); ++q)
+      if (out.needs_engine[q]) {
+        flagged.push_back(q);
+        xw.push_back(W(x[q]));
+      }
+    if (flagged.empty()) return;
+    BatchOf<W> wide;
+    wide_->batch.evaluate(xw, wide, 1);
+    // The engine's allowance kept in absolute terms: 128 double ε in long double ε.
+    const W ratio = W(ScalarTraits<S>::epsilon()) / ScalarTraits<W>::epsilon();
+    const W allowed = W(extension_threshold) * ratio;
+    const int m1 = pb_.m + 1;
+    for (std::size_t i = 0; i < flagged.size(); ++i) {
+      const std::size_t q = flagged[i];
+      // A point whose I_x^ρ moves in the wider arithmetic goes to the engine.
+      if (!(wide.eta[i] <= allowed) || wide.first[i] != out.first[q] || wide.count[i] != out.count[q]) continue;
+      for (int j = 0; j < out.count[q]; ++j)
+        for (int k = 0; k <= K_; ++k)
+          out.N[(q * static_cast<std::size_t>(stride_) + static_cast<std::size_t>(j)) * static_cast<std::size_t>(K_ + 1) +
+                static_cast<std::size_t>(k)] = static_cast<S>(wide.shape(i, j, k));
+      if (options_.alpha)
+        for (int k = 0; k <= K_; ++k)
+          for (int a = 0; a < m1; ++a)
+            out.alpha[(q * static_cast<std::size_t>(K_ + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(m1) +
+                      static_cast<std::size_t>(a)] = static_cast<S>(wide.alpha_of(i, k, a));
+      out.eta[q] = static_cast<S>(wide.eta[i] / ratio);
+      out.needs_engine[q] = 0;
+      out.widened[q] = 1;
+    }
+  }
 }
 
 template <class S>
 void BatchEvaluatorOf<S>::evaluate_range(const S* x, std::size_t begin, std::size_t end, BatchOf<S>& out) const {
-  detail::run<S>(K_, pb_, stride_, x, begin, end, out);
+  detail::run<S>(K_, pb_, stride_, options_, x, begin, end, out);
 }
 
 template <class S>
@@ -321,13 +403,25 @@ void BatchEvaluatorOf<S>::evaluate(std::span<const S> x, BatchOf<S>& out, int th
   const std::size_t n = x.size();
   out.K = K_;
   out.stride = stride_;
+  out.m = pb_.m;
   if (out.first.size() < n) out.first.resize(n);
   if (out.count.size() < n) out.count.resize(n);
   if (out.pivoted.size() < n) out.pivoted.resize(n);
+  if (out.needs_engine.size() < n) out.needs_engine.resize(n);
+  if (out.widened.size() < n) out.widened.resize(n);
+  std::fill_n(out.widened.begin(), n, 0);
+  if (!options_.error_bound) std::fill_n(out.needs_engine.begin(), n, 0);
+  if (options_.error_bound && out.eta.size() < n) out.eta.resize(n);
   const std::size_t values = n * static_cast<std::size_t>(stride_) * static_cast<std::size_t>(K_ + 1);
   if (out.N.size() < values) out.N.resize(values);
+  const std::size_t alphas = n * static_cast<std::size_t>(K_ + 1) * static_cast<std::size_t>(pb_.m + 1);
+  if (options_.alpha && out.alpha.size() < alphas) out.alpha.resize(alphas);
   threads = std::max(1, std::min<int>(threads, static_cast<int>(n / 64) + 1));
-  if (threads == 1) return evaluate_range(x.data(), 0, n, out);
+  if (threads == 1) {
+    evaluate_range(x.data(), 0, n, out);
+    if (wide_) widen(x, out);
+    return;
+  }
   std::vector<std::thread> pool;
   std::vector<std::exception_ptr> failure(static_cast<std::size_t>(threads));
   for (int t = 0; t < threads; ++t) {
@@ -343,6 +437,7 @@ void BatchEvaluatorOf<S>::evaluate(std::span<const S> x, BatchOf<S>& out, int th
   for (auto& th : pool) th.join();
   for (auto& f : failure)
     if (f) std::rethrow_exception(f);
+  if (wide_) widen(x, out);
 }
 
 }  // namespace enrich::fast

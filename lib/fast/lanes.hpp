@@ -9,6 +9,7 @@
 #include <Eigen/LU>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace enrich::fast::detail {
@@ -153,6 +154,8 @@ struct Slot {
   int lo = 0, n = 0;
   LaneWork<S, KK> L;
   S nu0[moments], hankel[KK + 1][moments], T[KK + 1][capacity], alpha[KK + 1][capacity];
+  S T_bound[KK + 1][capacity];  ///< Σ of |terms| of T^(k) (with BatchOptions::error_bound)
+  S inverse[capacity][capacity];  ///< M^(0)⁻¹ (with BatchOptions::error_bound)
 };
 
 /// Entry a of the right-hand side T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s) of
@@ -170,9 +173,11 @@ S recursion_rhs(const Slot<S, KK>& sl, const Work<S>& W, int k, int a, int m1) {
 
 /// α^(k) of the recursion for slots[0..count), side by side (LDLᵀ without
 /// pivoting per lane; a lane with a pivot that is not positive is redone
-/// with Eigen's partial-pivoting LU and flagged in `pivoted`).
+/// with Eigen's partial-pivoting LU and flagged in `pivoted`). With
+/// `inverse`, M^(0)⁻¹ as well, column by column from the same factor.
 template <class S, int M1, int KK>
-void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int count, int m1_run, const Work<S>& W) {
+void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int count, int m1_run, const Work<S>& W,
+                 bool inverse) {
   const int m1 = M1 > 0 ? M1 : m1_run;
   S F[capacity][capacity][lanes], inv_d[capacity][lanes], w[capacity][lanes];
   bool spd[lanes];
@@ -201,11 +206,8 @@ void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int co
         F[i][j][l] = v * inv_d[j][l];
       }
   }
-  for (int k = 0; k <= KK; ++k) {
-    S b[capacity][lanes];
-    for (int a = 0; a < m1; ++a)
-      for (int l = 0; l < lanes; ++l)
-        b[a][l] = recursion_rhs(slots[static_cast<std::size_t>(l < count ? l : 0)], W, k, a, m1);
+  // L D Lᵀ y = b in place, every lane.
+  auto solve_in_place = [&](S (&b)[capacity][lanes]) {
     for (int i = 1; i < m1; ++i)
       for (int c = 0; c < i; ++c)
         for (int l = 0; l < lanes; ++l) b[i][l] -= F[i][c][l] * b[c][l];
@@ -214,8 +216,23 @@ void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int co
     for (int i = m1 - 2; i >= 0; --i)
       for (int c = i + 1; c < m1; ++c)
         for (int l = 0; l < lanes; ++l) b[i][l] -= F[c][i][l] * b[c][l];
+  };
+  for (int k = 0; k <= KK; ++k) {
+    S b[capacity][lanes];
+    for (int a = 0; a < m1; ++a)
+      for (int l = 0; l < lanes; ++l)
+        b[a][l] = recursion_rhs(slots[static_cast<std::size_t>(l < count ? l : 0)], W, k, a, m1);
+    solve_in_place(b);
     for (int l = 0; l < count; ++l)
       for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].alpha[k][a] = b[a][l];
+  }
+  for (int c = 0; inverse && c < m1; ++c) {
+    S b[capacity][lanes];
+    for (int a = 0; a < m1; ++a)
+      for (int l = 0; l < lanes; ++l) b[a][l] = S(a == c);
+    solve_in_place(b);
+    for (int l = 0; l < count; ++l)
+      for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].inverse[a][c] = b[a][l];
   }
   for (int l = 0; l < count; ++l) {
     pivoted[l] = !spd[l];
@@ -231,7 +248,67 @@ void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int co
       const Eigen::Matrix<S, Eigen::Dynamic, 1> y = lu.solve(rhs);
       for (int a = 0; a < m1; ++a) sl.alpha[k][a] = y(a);
     }
+    if (inverse) {
+      const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> inv = lu.inverse();
+      for (int a = 0; a < m1; ++a)
+        for (int c = 0; c < m1; ++c) sl.inverse[a][c] = inv(a, c);
+    }
   }
+}
+
+/// The running-error bound η of evaluate_direct (enrichment.hpp), in units
+/// of ε, for one solved slot whose N_j^ρ(k) are at Nq:
+///   e^(k) = |M⁻¹| (T_bound^(k) + |M| |α^(k)| + Σ_{s<k} C(k,s) |M^(k−s)| (|α^(s)| + e^(s))),
+///   δN_j^(k) ≤ Σ_s C(k,s) ρ^(s−k) (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|,
+///   η = max_k max_j δN_j^(k) / ‖N^(k)‖∞ (k with N^(k) = 0 skipped: nothing to lose),
+/// with |G_j^(r)| = |d^r[P φ]/dz^r (z_j)| ≤ Σ_t C(r,t) |φ^(r−t)(z_j)| |P^(t)(z_j)|
+/// termwise, so that (|α| + e)ᵀ|G_j^(r)| is a Horner sum in |z_j| (as in (3.24)).
+/// A non-finite bound is returned as infinity.
+template <class S, int KK>
+S error_bound(const Slot<S, KK>& sl, const Work<S>& W, int m, const S* Nq) {
+  using std::abs;
+  const int m1 = m + 1;
+  S c[KK + 1][capacity];  // |α^(s)| + e^(s)
+  for (int k = 0; k <= KK; ++k) {
+    S v[capacity];
+    for (int a = 0; a < m1; ++a) {
+      S t = sl.T_bound[k][a];
+      for (int b = 0; b < m1; ++b) t += abs(sl.nu0[a + b]) * abs(sl.alpha[k][b]);
+      for (int s = 0; s < k; ++s) {
+        S u = 0;
+        for (int b = 0; b < m1; ++b) u += abs(sl.hankel[k - s][a + b]) * c[s][b];
+        t += W.binomial[k][s] * u;
+      }
+      v[a] = t;
+    }
+    for (int a = 0; a < m1; ++a) {
+      S t = 0;
+      for (int b = 0; b < m1; ++b) t += abs(sl.inverse[a][b]) * v[b];
+      c[k][a] = abs(sl.alpha[k][a]) + t;  // t = e^(k)_a
+    }
+  }
+  S eta = 0;
+  for (int k = 0; k <= KK; ++k) {
+    S scale = 0, worst = 0;
+    for (int j = 0; j < sl.n; ++j) scale = std::max(scale, S(abs(Nq[j * (KK + 1) + k])));
+    if (!(scale > 0)) continue;
+    for (int j = 0; j < sl.n; ++j) {
+      const S z = abs(sl.L.z[static_cast<std::size_t>(j)]);
+      S d = 0;
+      for (int s = 0; s <= k; ++s) {
+        S g = 0;  // (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|
+        for (int t = 0; t <= k - s; ++t) {
+          S h = 0;  // Σ_a c_a (a)_t |z|^(a−t)
+          for (int a = m; a >= t; --a) h = h * z + falling(a, t) * c[s][a];
+          g += W.binomial[k - s][t] * abs(sl.L.phi[static_cast<std::size_t>((k - s - t) * sl.L.padded + j)]) * h;
+        }
+        d += W.coef[k][s] * g;
+      }
+      worst = std::max(worst, d);
+    }
+    eta = std::max(eta, S(worst / scale));
+  }
+  return std::isfinite(eta) ? eta : std::numeric_limits<S>::infinity();
 }
 
 }  // namespace enrich::fast::detail

@@ -22,6 +22,7 @@ struct Work {
   S F[capacity][capacity];                          // LDLᵀ of M^(0), lower triangle
   S ldl_w[capacity], inv_d[capacity];
   S T[max_derivative + 1][capacity], alpha[max_derivative + 1][capacity];
+  S T_bound[max_derivative + 1][capacity], h_abs[capacity];  // Σ|terms| of T^(k); h_d(|y|)
   S q[max_derivative + 1][max_derivative + 1];      // q_s^(t)(z_j)
   S lagrange[max_fe_order + 1][max_derivative + 1];  // d^k N_l^h/dx^k (T, k ≥ 1)
   S h[capacity], rho_pow[max_derivative + 1], coef[max_derivative + 1][max_derivative + 1];
@@ -70,13 +71,20 @@ template <class S, int M1>
     for (int k = i + 1; k < m1; ++k) W.ops.mul_sub(b[i], F[k][i], b[k]);
 }
 
-/// T^(k)(x), k = 0..KK, on element e (see the file comment).
-template <class S, int KK>
+/// T^(k)(x), k = 0..KK, on element e (see the file comment); with Bound
+/// (hardware floats) also W.T_bound, the sum of the absolute values of the
+/// terms each entry is formed from (evaluate()'s T_bound; 0 where T_r = 0
+/// exactly, r ≤ p).
+template <class S, int KK, bool Bound = false>
 [[gnu::always_inline]] inline void remainder_terms(const Problem<S>& pb, const S& x, int e, int m1, Work<S>& W) {
+  using std::abs;
   const int m = m1 - 1, p = pb.p();
   const int first_node = pb.mesh.first_node(e);
   for (int k = 0; k <= KK; ++k)
-    for (int r = 0; r < m1; ++r) W.T[k][r] = 0;
+    for (int r = 0; r < m1; ++r) {
+      W.T[k][r] = 0;
+      if constexpr (Bound) W.T_bound[k][r] = 0;
+    }
   if constexpr (KK >= 1) {
     // d^k N_l^h/dx^k at x by the product rule over (x − ξ_n)/(ξ_l − ξ_n).
     for (int l = 0; l <= p; ++l) {
@@ -113,6 +121,7 @@ template <class S, int KK>
             InPlace<S>::mul(W.w, W.v, W.power[n - t]);
             scale(W.w, falling(n, t));
             W.T[k][n] -= W.w;
+            if constexpr (Bound) W.T_bound[k][n] += abs(W.w);
           }
         }
     }
@@ -121,11 +130,15 @@ template <class S, int KK>
   const int dmax = m - p - 1;
   W.v = 1;  // ω = Π (x − ξ_i)
   for (int d = 0; d <= std::max(dmax, 0); ++d) W.h[d] = d == 0 ? 1 : 0;
+  if constexpr (Bound)
+    for (int d = 0; d <= std::max(dmax, 0); ++d) W.h_abs[d] = d == 0 ? 1 : 0;
   for (int i = 0; i <= p; ++i) {
     InPlace<S>::sub(W.u, pb.mesh.node(first_node + i), x);  // y_i = ξ_i − x
     InPlace<S>::mul(W.v, W.v, W.u);
     InPlace<S>::neg(W.v);
     for (int d = 1; d <= dmax; ++d) W.ops.mul_add(W.h[d], W.u, W.h[d - 1]);
+    if constexpr (Bound)
+      for (int d = 1; d <= dmax; ++d) W.h_abs[d] += abs(W.u) * W.h_abs[d - 1];
   }
   W.w = 1;  // ρ^r
   for (int r = 1; r <= m; ++r) {
@@ -134,6 +147,7 @@ template <class S, int KK>
     InPlace<S>::mul(W.u, W.v, W.h[r - p - 1]);
     InPlace<S>::div(W.T[0][r], W.u, W.w);
     if (r % 2 == 1) InPlace<S>::neg(W.T[0][r]);
+    if constexpr (Bound) W.T_bound[0][r] = abs(W.v) * W.h_abs[r - p - 1] / W.w;  // |ω| h(|y|) / ρ^r
   }
 }
 

@@ -37,8 +37,16 @@ inline void element_dofs(const EnrichedSpace& space, int e, std::vector<int>& do
     for (int j = space.first[e]; j < space.last[e]; ++j) dofs.push_back(space.dof_of_particle[j]);
 }
 
-/// Calls body(e, cell_lo, cell_hi, x, w, shapes, dofs-offsets) at every
-/// quadrature point; `local(j)` maps a particle to its local index.
+/// Quadrature points per batch call of the shape functions: enough that the
+/// batch's set-up per call is negligible, few enough that a chunk's values
+/// stay in cache.
+inline constexpr std::size_t quadrature_chunk = 1024;
+
+/// Calls body(e, x, w, shapes) at every quadrature point x (weight w) of
+/// every element e, in order (element, cell, Gauss point), and element_done(e)
+/// after an element's last point. The particle functions of a run of
+/// elements holding about quadrature_chunk points are evaluated in one batch
+/// call (ShapeEvaluator::evaluate_particles).
 template <class S, class Body>
 void for_each_quadrature_point(const Problem<S>& pb, const EnrichedSpace& space, int points,
                                Body&& body, const std::function<void(int)>& element_done = {}) {
@@ -46,17 +54,38 @@ void for_each_quadrature_point(const Problem<S>& pb, const EnrichedSpace& space,
   CellSplitter<S> cells(pb);
   ShapeEvaluator<S> shapes(pb);
   ShapeValues<S> sv;
-  for (int e = 0; e < space.elements; ++e) {
-    const auto& c = cells(space, e);
-    for (std::size_t k = 0; k + 1 < c.size(); ++k) {
-      const S half = (c[k + 1] - c[k]) / S(2), mid = (c[k + 1] + c[k]) / S(2);
-      for (int q = 0; q < points; ++q) {
-        const S x = mid + half * rule.nodes[q];
-        shapes(e, x, space.enriched[e] != 0, sv);
-        body(e, x, S(half * rule.weights[q]), sv);
+  std::vector<S> xs, ws, enriched_x;  // the run's points and weights; its points on enriched elements
+  std::vector<std::size_t> element_end;  // where each element of the run ends in xs
+  for (int e0 = 0; e0 < space.elements;) {
+    xs.clear();
+    ws.clear();
+    enriched_x.clear();
+    element_end.clear();
+    int e1 = e0;
+    for (; e1 < space.elements && (e1 == e0 || xs.size() < quadrature_chunk); ++e1) {
+      const auto& c = cells(space, e1);
+      for (std::size_t k = 0; k + 1 < c.size(); ++k) {
+        const S half = (c[k + 1] - c[k]) / S(2), mid = (c[k + 1] + c[k]) / S(2);
+        for (int q = 0; q < points; ++q) {
+          xs.push_back(mid + half * rule.nodes[q]);
+          ws.push_back(half * rule.weights[q]);
+          if (space.enriched[e1]) enriched_x.push_back(xs.back());
+        }
       }
+      element_end.push_back(xs.size());
     }
-    if (element_done) element_done(e);
+    if (!enriched_x.empty()) shapes.evaluate_particles(enriched_x);
+    std::size_t i = 0;
+    std::ptrdiff_t q = 0;  // index in enriched_x
+    for (int e = e0; e < e1; ++e) {
+      const bool enriched = space.enriched[e] != 0;
+      for (; i < element_end[static_cast<std::size_t>(e - e0)]; ++i) {
+        shapes.fill(e, xs[i], enriched ? q++ : -1, sv);
+        body(e, xs[i], ws[i], sv);
+      }
+      if (element_done) element_done(e);
+    }
+    e0 = e1;
   }
 }
 

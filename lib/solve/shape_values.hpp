@@ -3,16 +3,17 @@
 // e, (2.2), and, on an enriched element, the particle functions N_j^ρ with
 // j ∈ I_x^ρ, (2.4) and (3.24) with k ≤ 1.
 //
-// The generic path calls the foundation's evaluate(); in double the lean
-// fast path of shape_fast.hpp computes the same quantities without heap
-// allocations (it is tested against evaluate() in tests/solve_shape_fast).
+// The particle functions come from the library's batch evaluation
+// (lib/fast/batch_evaluator.hpp: M^(k) by Lemma 3.2, T^(k) by (2.7) with the
+// product form of S_(r,0), α^(k) by the recursion in the proof of Lemma 3.6),
+// many quadrature points per call and in every engine of the solve; the
+// Lagrange functions from lagrange.hpp.
 #pragma once
 
-#include "enrichment.hpp"
-#include "solve/shape_fast.hpp"
+#include "fast/batch_evaluator.hpp"
+#include "lagrange.hpp"
 
-#include <string>
-#include <type_traits>
+#include <span>
 #include <vector>
 
 namespace enrich::solve {
@@ -28,46 +29,46 @@ struct ShapeValues {
 template <class S>
 class ShapeEvaluator {
  public:
-  explicit ShapeEvaluator(const Problem<S>& pb) : pb_(pb) {}
+  explicit ShapeEvaluator(const Problem<S>& pb) : pb_(pb), batch_(pb, 1) {}
 
-  /// Fills `out` at x ∈ element e (x interior to e). `enriched` chooses
-  /// whether the particle functions are evaluated.
-  void operator()(int e, const S& x, bool enriched, ShapeValues<S>& out) {
-    if constexpr (std::is_same_v<S, double>) {
-      fast_.evaluate(pb_, e, x, enriched, out.first_node, out.fe0, out.fe1, out.first_particle, out.pa0,
-                     out.pa1);
-    } else {
-      if (!enriched) {
-        const auto fe = lagrange(pb_.mesh, e, x, 1);
-        copy_fe(fe, out);
-        out.pa0.clear();
-        out.pa1.clear();
-        return;
-      }
-      const auto ev = evaluate(pb_, x, 1, "quadrature point");
-      copy_fe(ev.fe, out);
-      out.first_particle = ev.first_particle;
-      out.pa0.resize(ev.N.rows());
-      out.pa1.resize(ev.N.rows());
-      for (Eigen::Index j = 0; j < ev.N.rows(); ++j) {
-        out.pa0[j] = ev.N(j, 0);
-        out.pa1[j] = ev.N(j, 1);
-      }
+  /// N_j^ρ and dN_j^ρ/dx at every point of xs (ascending is fastest: the
+  /// neighbour searches are then shared), in one batch call; fill() reads
+  /// them back. Throws SingularGram where M(x) is singular.
+  void evaluate_particles(std::span<const S> xs) { batch_.evaluate(xs, particles_); }
+
+  /// Fills `out` at x ∈ element e (x interior to e): the Lagrange functions,
+  /// and, when q ≥ 0, the particle functions of point q of the last
+  /// evaluate_particles() call (which must have been at x).
+  void fill(int e, const S& x, std::ptrdiff_t q, ShapeValues<S>& out) const {
+    const LagrangeValues<S> fe = lagrange(pb_.mesh, e, x, 1);
+    out.first_node = fe.first_node;
+    out.fe0.resize(static_cast<std::size_t>(fe.d.rows()));
+    out.fe1.resize(static_cast<std::size_t>(fe.d.rows()));
+    for (Eigen::Index i = 0; i < fe.d.rows(); ++i) {
+      out.fe0[static_cast<std::size_t>(i)] = fe.d(i, 0);
+      out.fe1[static_cast<std::size_t>(i)] = fe.d(i, 1);
     }
+    out.pa0.clear();
+    out.pa1.clear();
+    if (q < 0) return;
+    const auto point = static_cast<std::size_t>(q);
+    out.first_particle = particles_.first[point];
+    for (int t = 0; t < particles_.count[point]; ++t) {
+      out.pa0.push_back(particles_.shape(point, t, 0));
+      out.pa1.push_back(particles_.shape(point, t, 1));
+    }
+  }
+
+  /// One point: evaluate_particles() on {x} (when `enriched`), then fill().
+  void operator()(int e, const S& x, bool enriched, ShapeValues<S>& out) {
+    if (enriched) evaluate_particles(std::span<const S>(&x, 1));
+    fill(e, x, enriched ? 0 : -1, out);
   }
 
  private:
-  static void copy_fe(const LagrangeValues<S>& fe, ShapeValues<S>& out) {
-    out.first_node = fe.first_node;
-    out.fe0.resize(fe.d.rows());
-    out.fe1.resize(fe.d.rows());
-    for (Eigen::Index i = 0; i < fe.d.rows(); ++i) {
-      out.fe0[i] = fe.d(i, 0);
-      out.fe1[i] = fe.d(i, 1);
-    }
-  }
   const Problem<S>& pb_;
-  FastShapes fast_;
+  fast::BatchEvaluatorOf<S> batch_;
+  fast::BatchOf<S> particles_;
 };
 
 }  // namespace enrich::solve

@@ -16,6 +16,8 @@
 #include "bench/bench_problem.hpp"
 #include "bench/flops.hpp"
 #include "bench/peak.hpp"
+#include "converge/sweep.hpp"
+#include "converge/target.hpp"
 #include "enrichment.hpp"
 #include "fast/batch_evaluator.hpp"
 
@@ -117,6 +119,19 @@ void add_scalar_sides(std::vector<Row>& rows, Store& store, const std::string& s
           const auto ev = evaluate(pb, xq, K, "");
           benchmark::DoNotOptimize(ev.N(0, K));
         }
+      });
+  // The command path of `enrich converge`: one level of the sweep with one
+  // target, n/elements points per element (the FE values, N_j^ρ(k), α^(k),
+  // the interpolant's error and the suprema at every point).
+  const auto& scene = store.keep(bench::make_scene(spec, K));
+  const int per_element = static_cast<int>(std::max<long>(1, n / spec.elements));
+  const auto& targets = store.keep(std::vector<converge::Target>{converge::Target::parse("poly-m+1", spec.m, "target")});
+  add(rows, {base + "converge", scase, engine, "command path: converge level (poly-m+1)",
+             per_element * static_cast<long>(spec.elements) + 1, base + "baseline"},
+      repetitions, [&scene, &targets, per_element] {
+        converge::LevelResult lr;
+        converge::measure_level<S>(scene, targets, per_element, lr);
+        benchmark::DoNotOptimize(lr.N_sup.data());
       });
 }
 

@@ -6,6 +6,7 @@
 
 #include "problem.hpp"
 #include "scalar.hpp"
+#include "scene.hpp"
 
 #include <vector>
 
@@ -16,18 +17,24 @@ struct ProblemSpec {
   Rational rho_over_spacing{7, 2};  ///< ρ = 3.5 × spacing
 };
 
+/// The problem as a scene (what the commands read), K derivatives.
+inline SceneSpec make_scene(const ProblemSpec& spec, int K) {
+  SceneSpec scene;
+  scene.path = "enrich-bench";
+  const int particles = 2 * spec.elements + 1;
+  for (int e = 0; e <= spec.elements; ++e) scene.vertices.push_back(Rational(e, spec.elements));
+  for (int j = 0; j < particles; ++j) scene.particles.push_back(Rational(j, particles - 1));
+  scene.order = spec.p;
+  scene.rho = spec.rho_over_spacing / Rational(particles - 1);
+  scene.window = Window(WindowKind::cubic_spline);
+  scene.m = spec.m;
+  scene.K = K;
+  return scene;
+}
+
 template <class S>
 Problem<S> make_problem(const ProblemSpec& spec) {
-  const int particles = 2 * spec.elements + 1;
-  std::vector<S> vertices, positions;
-  for (int e = 0; e <= spec.elements; ++e)
-    vertices.push_back(ScalarTraits<S>::from_rational(Rational(e, spec.elements)));
-  for (int j = 0; j < particles; ++j)
-    positions.push_back(ScalarTraits<S>::from_rational(Rational(j, particles - 1)));
-  const Rational rho = spec.rho_over_spacing / Rational(particles - 1);
-  return Problem<S>{FeMesh<S>(std::move(vertices), spec.p),
-                    Particles<S>(std::move(positions), ScalarTraits<S>::from_rational(rho)),
-                    Window(WindowKind::cubic_spline), spec.m};
+  return instantiate<S>(make_scene(spec, 0));
 }
 
 template <class S>
