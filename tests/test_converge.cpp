@@ -12,6 +12,7 @@
 #include "converge/target.hpp"
 #include "enrichment.hpp"
 #include "errors.hpp"
+#include "fast/sweep_points.hpp"
 #include "scene.hpp"
 
 #include <doctest/doctest.h>
@@ -295,4 +296,21 @@ TEST_CASE("a converge level on the batch call gives the engine's figures: equal 
   CHECK(batch.N_sup == engine.N_sup);  // doubles rounded from equal rationals
   CHECK(batch.alpha_sup == engine.alpha_sup);
   CHECK(batch.targets[0].error == engine.targets[0].error);
+}
+
+TEST_CASE("a converge level on two threads gives the one-thread figures bit for bit") {
+  const ConvergeScene cs = read_converge_scene(dir + "both.toml");
+  const SceneSpec spec = refine(cs.scene, cs.settings.regime, 1);
+  const std::vector<Target> targets{Target::parse("sin", spec.m, "target"), Target::parse("poly-m+1", spec.m, "target")};
+  const int per_element = 4096;
+  REQUIRE(fast::sweep_parts(2, dense_sample(spec.vertices, per_element).size()) == 2);
+  LevelResult one, two;
+  measure_level<double>(spec, targets, per_element, one, 1);
+  measure_level<double>(spec, targets, per_element, two, 2);
+  CHECK(one.N_sup == two.N_sup);
+  CHECK(one.alpha_sup == two.alpha_sup);
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    CHECK(one.targets[t].error == two.targets[t].error);
+    CHECK(one.targets[t].floor == two.targets[t].floor);
+  }
 }

@@ -271,7 +271,9 @@ TEST_CASE("the rename of a report is followed by an fsync of its directory") {
   REQUIRE_MESSAGE(std::system("command -v strace > /dev/null") == 0, "this test needs strace (apt-get install strace)");
   Scratch s("dirsync");
   const fs::path report = s.dir / "report.json", trace = s.dir / "trace";
-  const std::string cmd = "strace -f -o '" + trace.string() + "' -e trace=rename,renameat,renameat2,openat,open,fsync '" +
+  // LeakSanitizer cannot run under ptrace: a sanitizer build's leak check is
+  // switched off for the traced child only.
+  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 strace -f -o '" + trace.string() + "' -e trace=rename,renameat,renameat2,openat,open,fsync '" +
                           enrich_bin() + "' run data/scenes/p1_m2_cubic_uniform.toml --report '" + report.string() +
                           "' > /dev/null 2>&1";
   REQUIRE(std::system(cmd.c_str()) == 0);

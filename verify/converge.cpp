@@ -29,7 +29,7 @@ std::string sibling(const std::string& path, const std::string& suffix) {
 Action add_converge(CLI::App& app) {
   struct Options {
     std::string scene, regime, engine, report, plot, csv;
-    int levels = 0, fit_levels = 0, per_element = 0;
+    int levels = 0, fit_levels = 0, per_element = 0, threads = 1;
     std::vector<std::string> targets;
     bool quiet = false;
   };
@@ -46,6 +46,7 @@ Action add_converge(CLI::App& app) {
   sub->add_option("--report", opt->report, "write the sweep as JSON to FILE");
   sub->add_option("--plot", opt->plot, "write PNG plots (gnuplot) into DIR");
   sub->add_option("--csv", opt->csv, "write FILE (errors), FILE-constants and FILE-fits (.csv)");
+  sub->add_option("--threads", opt->threads, "threads for the sample points (default 1; the figures do not depend on it)");
   sub->add_flag("--quiet", opt->quiet, "no progress lines on stderr");
   return [opt] {
     converge::ConvergeScene cs = converge::read_converge_scene(opt->scene);
@@ -58,6 +59,9 @@ Action add_converge(CLI::App& app) {
     }
     if (opt->levels) s.levels = opt->levels;
     if (opt->fit_levels) s.fit_levels = opt->fit_levels;
+    if (opt->threads < 1 || opt->threads > 256)
+      throw BadInput("--threads", std::to_string(opt->threads), "must be between 1 and 256");
+    s.threads = opt->threads;
     if (opt->per_element) {
       if (opt->per_element < 1 || opt->per_element > converge::max_per_element)
         throw BadInput("--per-element", std::to_string(opt->per_element),

@@ -7,6 +7,7 @@
 #include "converge/sample.hpp"
 #include "converge/target.hpp"
 #include "converge/timing.hpp"
+#include "fast/sweep_points.hpp"
 #include "report.hpp"
 
 #include <cmath>
@@ -39,10 +40,15 @@ DiscretisationCost measure(const SceneSpec& spec, const std::string& method, con
     row.dofs = pb.mesh.node_count() + pb.particles.count();
     auto run = [&](bool record) {
       const Coefficients<double> c = nodal_values(pb, u);
-      for (double x : xs) {
-        const auto v = combine(evaluate(pb, x, K, "x"), c).value;
-        if (record) error_at(x, v);
-      }
+      CombinedValue<double> v;
+      fast::sweep_points<double>(pb, K, xs, [&](std::size_t i) { return rational_string(xq[i]); },
+                                 [&](int, std::size_t i, const fast::PointValues<double>& pv) {
+                                   const double x = xs[i];
+                                   const auto fe = lagrange(pb.mesh, pb.mesh.element_of(x), x, K);
+                                   combine_into(fe, pv.first_particle(), pv.count(),
+                                                [&](int j, int k) { return pv.N(j, k); }, c, K, v);
+                                   if (record) error_at(x, v.value);
+                                 });
     };
     run(true);
     row.seconds = median_seconds(repeats, [&] { run(false); });

@@ -5,6 +5,8 @@
 #include "converge/timing.hpp"
 #include "engine_dispatch.hpp"
 #include "enrichment.hpp"
+#include "errors.hpp"
+#include "fast/sweep_points.hpp"
 #include "report.hpp"
 
 #include <Eigen/LU>
@@ -39,17 +41,18 @@ Rational max_abs(const Vector<Rational>& v) {
 // Forward errors of one engine's values against the exact ones, computed
 // in rationals (every binary float is a rational) and rounded once.
 template <class S>
-void forward_errors(const PointEvaluation<S>& ev, const Reference& ref, std::size_t i, double& ea, double& en) {
-  for (int k = 0; k <= ev.K; ++k) {
+void forward_errors(const fast::PointValues<S>& pv, int K, const Reference& ref, std::size_t i, double& ea,
+                    double& en) {
+  for (int k = 0; k <= K; ++k) {
     const auto& a = ref.alpha[i][static_cast<std::size_t>(k)];
     Vector<Rational> d(a.size());
-    for (int r = 0; r < a.size(); ++r) d(r) = ScalarTraits<S>::to_rational(ev.alpha[k](r)) - a(r);
+    for (int r = 0; r < a.size(); ++r) d(r) = ScalarTraits<S>::to_rational(pv.alpha(k, r)) - a(r);
     const Rational scale = max_abs(a);
     if (scale > 0) ea = std::max(ea, round_to_double(max_abs(d) / scale));
     const auto& N = ref.N[i];
     Vector<Rational> dn(N.rows()), col(N.rows());
     for (int j = 0; j < N.rows(); ++j) {
-      dn(j) = ScalarTraits<S>::to_rational(ev.N(j, k)) - N(j, k);
+      dn(j) = ScalarTraits<S>::to_rational(pv.N(j, k)) - N(j, k);
       col(j) = N(j, k);
     }
     const Rational ns = max_abs(col);
@@ -103,9 +106,14 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
     with_engine(engine, [&](auto tag) {
       using S = typename decltype(tag)::type;
       const Problem<S> pb = instantiate<S>(scene);
-      for (std::size_t i = 0; i < xs.size(); ++i)
-        forward_errors(evaluate(pb, ScalarTraits<S>::from_rational(xs[i]), scene.K, "x"), ref, i,
-                       row.alpha_error, row.N_error);
+      std::vector<S> xS;
+      for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
+      fast::sweep_points<S>(pb, scene.K, xS, [&](std::size_t i) { return rational_string(xs[i]); },
+                            [&](int, std::size_t i, const fast::PointValues<S>& pv) {
+                              if (pv.count() != ref.N[i].rows())
+                                throw NumericalBreakdown("converge-engines: I_x^ρ of " + engine.name() + " differs from the exact engine's at x = " + rational_string(xs[i]));
+                              forward_errors(pv, scene.K, ref, i, row.alpha_error, row.N_error);
+                            });
     });
     rows.push_back(row);
   }
@@ -118,10 +126,10 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
         std::vector<S> xS;
         for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
         times[e].push_back(median_seconds(1, [&] {
-          for (const auto& x : xS) {
-            const auto ev = evaluate(pb, x, scene.K, "x");
-            if (ev.N.rows() == 0) throw std::logic_error("no particles");  // keeps the call observable
-          }
+          fast::sweep_points<S>(pb, scene.K, xS, [](std::size_t) { return std::string("x"); },
+                                [](int, std::size_t, const fast::PointValues<S>& pv) {
+                                  if (pv.count() == 0) throw std::logic_error("no particles");  // keeps the call observable
+                                });
         }));
       });
     }
@@ -138,7 +146,7 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
 }
 
 void print_engine_costs(std::ostream& os, const std::vector<EngineCost>& rows, int points, int repeats) {
-  os << "engines: forward error against the exact engine and time per point of evaluate() (" << points
+  os << "engines: forward error against the exact engine and time per point of the commands' sweep (" << points
      << " points, derivatives 0..K, median of " << repeats << " repeats; exact: of up to 3)\n";
   std::string scene;
   for (const auto& r : rows) {

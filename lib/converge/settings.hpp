@@ -28,6 +28,7 @@ struct Settings {
   int levels = 5;
   int fit_levels = 3;
   int per_element = 16;
+  int threads = 1;  ///< threads for the sample points (command line only; the figures do not depend on it)
   std::vector<std::string> targets{"poly-m", "poly-m+1", "sin", "exp", "atan50"};
   EngineSpec engine{};
   std::vector<double> expected;

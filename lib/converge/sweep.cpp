@@ -7,7 +7,7 @@
 #include "converge/target.hpp"
 #include "engine_dispatch.hpp"
 #include "errors.hpp"
-#include "fast/batch_evaluator.hpp"
+#include "fast/sweep_points.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -15,77 +15,69 @@
 
 namespace enrich::converge {
 
-namespace {
-// Sample points per batch call: the batch's set-up is negligible, the chunk's
-// values stay in cache.
-constexpr std::size_t sweep_chunk = 4096;
-}  // namespace
-
 // One level in scalar S: every sample point is evaluated once and serves
-// every target. The particle functions and α^(k) come from the library's
-// batch call (fast/batch_evaluator.hpp); in double and long double a point
-// whose running-error bound η exceeds the engine's threshold is redone with
-// evaluate(), which widens it (enrichment.hpp), so every point meets the
-// engine's accuracy. Beyond the batch's limits (K ≤ 2, m ≤ 12) every point
-// goes through evaluate().
+// every target, on the commands' sweep (fast/sweep_points.hpp: the batch call,
+// the points it does not certify through evaluate()).
 template <class S>
-void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, int per_element,
-                   LevelResult& out) {
+void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, int per_element, LevelResult& out,
+                   int threads) {
   using std::abs;
   const auto start = std::chrono::steady_clock::now();
   const Problem<S> pb = instantiate<S>(spec);
   const int K = spec.K, m1 = pb.m + 1;
   std::vector<Coefficients<S>> coeffs;
   for (const auto& u : targets) coeffs.push_back(nodal_values(pb, u));
-  std::vector<std::vector<S>> err(targets.size(), std::vector<S>(K + 1, S(0)));
-  std::vector<std::vector<S>> mag = err;
-  std::vector<S> alpha_sup(K + 1, S(0)), N_sup(K + 1, S(0)), exact(K + 1);
-  CombinedValue<S> v;
-  // The figures of one point from its FE values, α^(k) (alpha(k, r)) and
-  // particle values (N(j, k), j < n, from first_particle).
-  auto measure = [&](const S& x, const LagrangeValues<S>& fe, int first_particle, int n, auto&& alpha, auto&& N) {
+  // muparser's parser keeps its evaluation state in the object: one thread.
+  for (const auto& u : targets)
+    if (u.double_only()) threads = 1;
+  const auto xq = dense_sample(spec.vertices, per_element);
+  std::vector<S> xs;
+  xs.reserve(xq.size());
+  for (const auto& x : xq) xs.push_back(ScalarTraits<S>::from_rational(x));
+  // Maxima per part of the sweep, joined at the end (max is exact, so the
+  // figures do not depend on the number of threads).
+  struct Maxima {
+    std::vector<std::vector<S>> err, mag;
+    std::vector<S> alpha_sup, N_sup, exact;
+    CombinedValue<S> v;
+  };
+  const Maxima zero{std::vector<std::vector<S>>(targets.size(), std::vector<S>(K + 1, S(0))),
+                    std::vector<std::vector<S>>(targets.size(), std::vector<S>(K + 1, S(0))),
+                    std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1), {}};
+  std::vector<Maxima> parts(static_cast<std::size_t>(fast::sweep_parts(threads, xs.size())), zero);
+  auto at_point = [&](int part, std::size_t i, const fast::PointValues<S>& pv) {
+    Maxima& mx = parts[static_cast<std::size_t>(part)];
+    const S& x = xs[i];
     for (int k = 0; k <= K; ++k) {
-      for (int r = 0; r < m1; ++r) alpha_sup[k] = std::max(alpha_sup[k], S(abs(alpha(k, r))));
-      for (int j = 0; j < n; ++j) N_sup[k] = std::max(N_sup[k], S(abs(N(j, k))));
+      for (int r = 0; r < m1; ++r) mx.alpha_sup[k] = std::max(mx.alpha_sup[k], S(abs(pv.alpha(k, r))));
+      for (int j = 0; j < pv.count(); ++j) mx.N_sup[k] = std::max(mx.N_sup[k], S(abs(pv.N(j, k))));
     }
+    const LagrangeValues<S> fe = lagrange(pb.mesh, pb.mesh.element_of(x), x, K);
     for (std::size_t t = 0; t < targets.size(); ++t) {
-      combine_into(fe, first_particle, n, N, coeffs[t], K, v);
-      targets[t].derivatives(x, K, exact.data());
+      combine_into(fe, pv.first_particle(), pv.count(), [&](int j, int k) -> const S& { return pv.N(j, k); },
+                   coeffs[t], K, mx.v);
+      targets[t].derivatives(x, K, mx.exact.data());
       for (int k = 0; k <= K; ++k) {
-        err[t][k] = std::max(err[t][k], S(abs(exact[k] - v.value[k])));
-        mag[t][k] = std::max(mag[t][k], v.magnitude[k]);
+        mx.err[t][k] = std::max(mx.err[t][k], S(abs(mx.exact[k] - mx.v.value[k])));
+        mx.mag[t][k] = std::max(mx.mag[t][k], mx.v.magnitude[k]);
       }
     }
   };
-  auto through_engine = [&](const S& x, const Rational& xq) {
-    const PointEvaluation<S> ev = evaluate(pb, x, K, rational_string(xq));
-    measure(x, ev.fe, ev.first_particle, static_cast<int>(ev.N.rows()),
-            [&](int k, int r) -> const S& { return ev.alpha[k](r); }, [&](int j, int k) -> const S& { return ev.N(j, k); });
-  };
-  const auto xs = dense_sample(spec.vertices, per_element);
-  const bool batched = K <= fast::max_derivative && pb.m <= fast::max_consistency && pb.p() <= fast::max_fe_order;
-  if (!batched) {
-    for (const auto& xq : xs) through_engine(ScalarTraits<S>::from_rational(xq), xq);
-  } else {
-    const fast::BatchEvaluatorOf<S> batch(pb, K, fast::BatchOptions{true, true});
-    fast::BatchOf<S> b;
-    std::vector<S> x;
-    for (std::size_t c0 = 0; c0 < xs.size(); c0 += sweep_chunk) {
-      const std::size_t c1 = std::min(xs.size(), c0 + sweep_chunk);
-      x.clear();
-      for (std::size_t i = c0; i < c1; ++i) x.push_back(ScalarTraits<S>::from_rational(xs[i]));
-      batch.evaluate(x, b);
-      for (std::size_t q = 0; q < x.size(); ++q) {
-        if (b.needs_engine[q]) {
-          through_engine(x[q], xs[c0 + q]);
-          continue;
-        }
-        const LagrangeValues<S> fe = lagrange(pb.mesh, pb.mesh.element_of(x[q]), x[q], K);
-        measure(x[q], fe, b.first[q], b.count[q], [&](int k, int r) -> const S& { return b.alpha_of(q, k, r); },
-                [&](int j, int k) -> const S& { return b.shape(q, j, k); });
+  fast::sweep_points<S>(pb, K, xs, [&](std::size_t i) { return rational_string(xq[i]); }, at_point, threads);
+  Maxima& all = parts.front();
+  for (std::size_t p = 1; p < parts.size(); ++p)
+    for (int k = 0; k <= K; ++k) {
+      all.alpha_sup[k] = std::max(all.alpha_sup[k], parts[p].alpha_sup[k]);
+      all.N_sup[k] = std::max(all.N_sup[k], parts[p].N_sup[k]);
+      for (std::size_t t = 0; t < targets.size(); ++t) {
+        all.err[t][k] = std::max(all.err[t][k], parts[p].err[t][k]);
+        all.mag[t][k] = std::max(all.mag[t][k], parts[p].mag[t][k]);
       }
     }
-  }
+  const auto& err = all.err;
+  const auto& mag = all.mag;
+  const auto& alpha_sup = all.alpha_sup;
+  const auto& N_sup = all.N_sup;
   out.points = static_cast<long>(xs.size());
   const double h = to_double(out.h), rho = to_double(out.rho);
   const int p = spec.order;
@@ -113,10 +105,10 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-template void measure_level<double>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&);
-template void measure_level<long double>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&);
-template void measure_level<Mpfr>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&);
-template void measure_level<Rational>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&);
+template void measure_level<double>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&, int);
+template void measure_level<long double>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&, int);
+template void measure_level<Mpfr>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&, int);
+template void measure_level<Rational>(const SceneSpec&, const std::vector<Target>&, int, LevelResult&, int);
 
 double SweepResult::parameter(const LevelResult& l) const {
   return to_double(settings.regime == Regime::rho ? l.rho : l.h);
@@ -160,7 +152,7 @@ SweepResult run_sweep(const SceneSpec& base, const Settings& settings, std::ostr
     lr.particles = static_cast<long>(spec.particles.size());
     with_engine(settings.engine, [&](auto tag) {
       using S = typename decltype(tag)::type;
-      measure_level<S>(spec, targets, settings.per_element, lr);
+      measure_level<S>(spec, targets, settings.per_element, lr, settings.threads);
     });
     if (progress)
       *progress << "converge: " << base.path << " level " << level + 1 << "/" << settings.levels << ": "

@@ -70,9 +70,11 @@ SweepResult run_sweep(const SceneSpec& base, const Settings& settings, std::ostr
 /// One level of the sweep in scalar S (double, long double, Mpfr at the
 /// calling thread's precision, Rational): the errors of every target and the
 /// suprema of α^(k) and N_j^ρ(k) over `per_element` points per element, into
-/// `out` (level, h, ρ are the caller's). The library call `enrich converge`
-/// makes per level; enrich-bench times it as the command path.
+/// `out` (level, h, ρ are the caller's), on `threads` threads (the figures
+/// do not depend on it). The library call `enrich converge` makes per level;
+/// enrich-bench times it as the command path.
 template <class S>
-void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, int per_element, LevelResult& out);
+void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, int per_element, LevelResult& out,
+                   int threads = 1);
 
 }  // namespace enrich::converge

@@ -3,9 +3,11 @@
 //
 // Cases: p = 1, m = 3, cubic spline, ρ = 3.5 × particle spacing, 64 elements,
 // 129 particles, k = 0 and k = 2; per scalar (double, MPFR at 256 bits, exact
-// rationals) the baseline over that scalar, the scalar engine evaluate(), and
-// the batched path lib/fast/ over that scalar (for double also on `--threads`
-// threads).
+// rationals) the baseline over that scalar, the scalar engine evaluate(), the
+// command path of `enrich converge` (one level, converge::measure_level: the
+// batch call with its error bound, FE values, the interpolant's error) and
+// the batch call lib/fast/ alone over that scalar (for double both also on
+// `--threads` threads).
 // Each side evaluates the same ascending points once per repetition (Google
 // Benchmark, one iteration per repetition; CPU time of the process, except
 // the thread comparison in wall-clock time); the table gives
@@ -99,7 +101,7 @@ struct Store {
 template <class S>
 void add_scalar_sides(std::vector<Row>& rows, Store& store, const std::string& scase,
                       const std::string& engine, const bench::ProblemSpec& spec, int K, long n,
-                      int repetitions) {
+                      int repetitions, int threads) {
   const auto& pb = store.keep(bench::make_problem<S>(spec));
   const auto& x = store.keep(bench::make_points<S>(n));
   const std::string base = scase + "/" + engine + "/";
@@ -126,13 +128,26 @@ void add_scalar_sides(std::vector<Row>& rows, Store& store, const std::string& s
   const auto& scene = store.keep(bench::make_scene(spec, K));
   const int per_element = static_cast<int>(std::max<long>(1, n / spec.elements));
   const auto& targets = store.keep(std::vector<converge::Target>{converge::Target::parse("poly-m+1", spec.m, "target")});
-  add(rows, {base + "converge", scase, engine, "command path: converge level (poly-m+1)",
-             per_element * static_cast<long>(spec.elements) + 1, base + "baseline"},
+  const long points = per_element * static_cast<long>(spec.elements) + 1;
+  add(rows, {base + "converge", scase, engine, "command path: converge level (poly-m+1)", points, base + "baseline"},
       repetitions, [&scene, &targets, per_element] {
         converge::LevelResult lr;
         converge::measure_level<S>(scene, targets, per_element, lr);
         benchmark::DoNotOptimize(lr.N_sup.data());
       });
+  if (threads > 1 && std::is_same_v<S, double>) {
+    for (int t : {1, threads})
+      add(rows,
+          {base + "converge" + std::to_string(t) + "_wall", scase, engine,
+           "command path: converge level, " + std::to_string(t) + " thread(s), wall clock", points, "",
+           t == 1 ? "" : base + "converge1_wall"},
+          repetitions, [&scene, &targets, per_element, t] {
+            converge::LevelResult lr;
+            converge::measure_level<S>(scene, targets, per_element, lr, t);
+            benchmark::DoNotOptimize(lr.N_sup.data());
+          }, true);
+    rows[rows.size() - 2].versus = rows.back().versus = "-";  // not compared with the baseline
+  }
 }
 
 /// The batched path over S for one case, on 1 and (double only) on
@@ -251,12 +266,12 @@ int main(int argc, char** argv) {
   bench::ProblemSpec spec;  // p = 1, m = 3, cubic spline, ρ = 3.5 × spacing
   for (int K : {0, 2}) {
     const std::string scase = "m3_k" + std::to_string(K);
-    add_scalar_sides<double>(rows, store, scase, "double", spec, K, n_double, repetitions);
+    add_scalar_sides<double>(rows, store, scase, "double", spec, K, n_double, repetitions, threads);
     add_fast_sides<double>(rows, store, scase, "double", spec, K, n_double, repetitions, threads);
     if (!skip_twins) {
-      add_scalar_sides<Mpfr>(rows, store, scase, "mpfr:256", spec, K, n_mpfr, repetitions);
+      add_scalar_sides<Mpfr>(rows, store, scase, "mpfr:256", spec, K, n_mpfr, repetitions, 1);
       add_fast_sides<Mpfr>(rows, store, scase, "mpfr:256", spec, K, n_mpfr, repetitions, 1);
-      add_scalar_sides<Rational>(rows, store, scase, "exact", spec, K, n_exact, repetitions);
+      add_scalar_sides<Rational>(rows, store, scase, "exact", spec, K, n_exact, repetitions, 1);
       add_fast_sides<Rational>(rows, store, scase, "exact", spec, K, n_exact, repetitions, 1);
     }
   }

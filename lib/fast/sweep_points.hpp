@@ -1,0 +1,122 @@
+// The commands' sweep over many points (`enrich converge`, `converge-engines`,
+// `converge-cost`): N_j^ρ(k) and α^(k) at every point, in order, from the
+// batch call (batch_evaluator.hpp) with its running-error bound, a chunk of
+// points per call. A point the batch does not certify (needs_engine: in
+// double even after its own widening to long double) is evaluated by
+// evaluate() (enrichment.hpp), which widens it further, so every point meets
+// the engine's accuracy. Beyond the batch's limits (K ≤ 2, m ≤ 12, p ≤ 12)
+// every point goes through evaluate().
+#pragma once
+
+#include "enrichment.hpp"
+#include "fast/batch_evaluator.hpp"
+#include "scalar.hpp"
+
+#include <algorithm>
+#include <exception>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+namespace enrich::fast {
+
+/// One point's values, from the batch or from evaluate().
+template <class S>
+class PointValues {
+ public:
+  PointValues(const BatchOf<S>& batch, std::size_t q) : batch_(&batch), q_(q) {}
+  explicit PointValues(const PointEvaluation<S>& ev) : engine_(&ev) {}
+
+  int first_particle() const { return engine_ ? engine_->first_particle : batch_->first[q_]; }
+  int count() const { return engine_ ? static_cast<int>(engine_->N.rows()) : batch_->count[q_]; }
+  /// d^k N_(first_particle + j)^ρ/dx^k
+  const S& N(int j, int k) const { return engine_ ? engine_->N(j, k) : batch_->shape(q_, j, k); }
+  /// α^(k)_r
+  const S& alpha(int k, int r) const { return engine_ ? engine_->alpha[k](r) : batch_->alpha_of(q_, k, r); }
+  /// The point went through evaluate() (the batch did not certify it, or the case is beyond the batch).
+  bool by_engine() const { return engine_ != nullptr; }
+
+ private:
+  const BatchOf<S>* batch_ = nullptr;
+  std::size_t q_ = 0;
+  const PointEvaluation<S>* engine_ = nullptr;
+};
+
+/// Points per batch call: the batch's set-up is negligible, a chunk's values stay in cache.
+inline constexpr std::size_t sweep_chunk = 4096;
+
+/// Whether the batch covers derivatives 0..K of this problem.
+template <class S>
+bool batch_covers(const Problem<S>& pb, int K) {
+  return K <= max_derivative && K <= pb.window.smoothness() && pb.m >= 2 && pb.m <= max_consistency &&
+         pb.p() <= max_fe_order;
+}
+
+/// How many contiguous parts sweep_points() splits n points into on
+/// `threads` threads (at least sweep_chunk points per part).
+inline int sweep_parts(int threads, std::size_t n) {
+  return static_cast<int>(std::clamp<std::size_t>(n / sweep_chunk, 1, static_cast<std::size_t>(std::max(threads, 1))));
+}
+
+/// Calls visit(part, i, PointValues) for every x[i]: the points are split
+/// into sweep_parts(threads, n) contiguous parts, each visited in order on
+/// its own thread (part 0 on the calling thread), so `visit` may touch only
+/// what belongs to its part. The values do not depend on the split. An MPFR
+/// sweep runs at the calling thread's precision in every part. `text(i)`
+/// names point i in the error raised where M(x) is singular; the first
+/// part's error (in part order) is rethrown.
+template <class S, class Visit>
+void sweep_points(const Problem<S>& pb, int K, std::span<const S> x, const std::function<std::string(std::size_t)>& text,
+                  Visit&& visit, int threads = 1) {
+  const bool batched = batch_covers(pb, K);
+  std::optional<BatchEvaluatorOf<S>> batch;
+  if (batched) batch.emplace(pb, K, BatchOptions{true, true});
+  auto run_part = [&](int part, std::size_t begin, std::size_t end) {
+    if (!batched) {
+      for (std::size_t i = begin; i < end; ++i) {
+        const PointEvaluation<S> ev = evaluate(pb, x[i], K, text(i));
+        visit(part, i, PointValues<S>(ev));
+      }
+      return;
+    }
+    BatchOf<S> values;
+    for (std::size_t c0 = begin; c0 < end; c0 += sweep_chunk) {
+      const std::size_t c1 = std::min(end, c0 + sweep_chunk);
+      batch->evaluate(x.subspan(c0, c1 - c0), values, 1);
+      for (std::size_t q = 0; q < c1 - c0; ++q) {
+        if (values.needs_engine[q]) {
+          const PointEvaluation<S> ev = evaluate(pb, x[c0 + q], K, text(c0 + q));
+          visit(part, c0 + q, PointValues<S>(ev));
+        } else {
+          visit(part, c0 + q, PointValues<S>(values, q));
+        }
+      }
+    }
+  };
+  const int parts = sweep_parts(threads, x.size());
+  if (parts == 1) return run_part(0, 0, x.size());
+  std::vector<std::exception_ptr> failure(static_cast<std::size_t>(parts));
+  const unsigned bits = mpfr_bits();
+  auto guarded = [&](int part) {
+    try {
+      std::optional<MpfrPrecisionScope> scope;
+      if constexpr (std::is_same_v<S, Mpfr>) scope.emplace(bits);
+      run_part(part, x.size() * static_cast<std::size_t>(part) / static_cast<std::size_t>(parts),
+               x.size() * static_cast<std::size_t>(part + 1) / static_cast<std::size_t>(parts));
+    } catch (...) {
+      failure[static_cast<std::size_t>(part)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int part = 1; part < parts; ++part) pool.emplace_back(guarded, part);
+  guarded(0);
+  for (auto& t : pool) t.join();
+  for (auto& f : failure)
+    if (f) std::rethrow_exception(f);
+}
+
+}  // namespace enrich::fast
