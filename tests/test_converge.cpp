@@ -314,3 +314,27 @@ TEST_CASE("a converge level on two threads gives the one-thread figures bit for 
     CHECK(one.targets[t].floor == two.targets[t].floor);
   }
 }
+
+TEST_CASE("the dense sample in double and long double is the exact sample correctly rounded, point for point") {
+  const Rational third(1, 3), tiny = Rational(1) / Rational(boost::multiprecision::pow(boost::multiprecision::mpz_int(3), 40));
+  const std::vector<std::vector<Rational>> meshes{
+      {0, Rational(1, 4), Rational(1, 2), Rational(3, 4), 1},
+      {0, third, Rational(1, 2), Rational(7, 9), 1},
+      {Rational(-3, 7), Rational(1, 1000003), Rational(2, 11)},
+      {0, tiny, 1},                                 // denominators beyond 2^53: the rational path
+      {Rational(1000000), Rational(1000001), Rational(1000003)}};
+  for (const auto& v : meshes)
+    for (int n : {1, 3, 7, 4096}) {
+      CAPTURE(n);
+      const auto exact = dense_sample(v, n);
+      const auto d = dense_sample_in<double>(v, n);
+      const auto ld = dense_sample_in<long double>(v, n);
+      REQUIRE(d.size() == exact.size());
+      REQUIRE(ld.size() == exact.size());
+      for (std::size_t i = 0; i < exact.size(); ++i) {
+        CHECK(d[i] == ScalarTraits<double>::from_rational(exact[i]));
+        CHECK(ld[i] == ScalarTraits<long double>::from_rational(exact[i]));
+        CHECK(dense_sample_point(v, n, i) == exact[i]);
+      }
+    }
+}

@@ -25,9 +25,7 @@ namespace {
 DiscretisationCost measure(const SceneSpec& spec, const std::string& method, const Target& u, int per_element,
                            int repeats) {
   const int K = spec.K;
-  const auto xq = dense_sample(spec.vertices, per_element);
-  std::vector<double> xs;
-  for (const auto& x : xq) xs.push_back(round_to_double(x));
+  const std::vector<double> xs = dense_sample_in<double>(spec.vertices, per_element);
   DiscretisationCost row{spec.path, method, u.name(), 0, 0, round_to_double(largest_gap(spec.vertices)),
                          std::vector<double>(K + 1, 0.0), 0};
   std::vector<double> exact(K + 1);
@@ -41,7 +39,7 @@ DiscretisationCost measure(const SceneSpec& spec, const std::string& method, con
     auto run = [&](bool record) {
       const Coefficients<double> c = nodal_values(pb, u);
       CombinedValue<double> v;
-      fast::sweep_points<double>(pb, K, xs, [&](std::size_t i) { return rational_string(xq[i]); },
+      fast::sweep_points<double>(pb, K, xs, [&](std::size_t i) { return rational_string(dense_sample_point(spec.vertices, per_element, i)); },
                                  [&](int, std::size_t i, const fast::PointValues<double>& pv) {
                                    const double x = xs[i];
                                    const auto fe = lagrange(pb.mesh, pb.mesh.element_of(x), x, K);

@@ -30,10 +30,7 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
   // muparser's parser keeps its evaluation state in the object: one thread.
   for (const auto& u : targets)
     if (u.double_only()) threads = 1;
-  const auto xq = dense_sample(spec.vertices, per_element);
-  std::vector<S> xs;
-  xs.reserve(xq.size());
-  for (const auto& x : xq) xs.push_back(ScalarTraits<S>::from_rational(x));
+  const std::vector<S> xs = dense_sample_in<S>(spec.vertices, per_element);
   // Maxima per part of the sweep, joined at the end (max is exact, so the
   // figures do not depend on the number of threads).
   struct Maxima {
@@ -63,7 +60,9 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
       }
     }
   };
-  fast::sweep_points<S>(pb, K, xs, [&](std::size_t i) { return rational_string(xq[i]); }, at_point, threads);
+  fast::sweep_points<S>(pb, K, xs,
+                        [&](std::size_t i) { return rational_string(dense_sample_point(spec.vertices, per_element, i)); },
+                        at_point, threads);
   Maxima& all = parts.front();
   for (std::size_t p = 1; p < parts.size(); ++p)
     for (int k = 0; k <= K; ++k) {

@@ -75,14 +75,16 @@ struct BatchOf {
   std::vector<int> first, count;
   std::vector<unsigned char> pivoted, needs_engine, widened;
   std::vector<S> N, alpha, eta;
-  const S& shape(std::size_t q, int i, int k) const {
-    return N[(q * static_cast<std::size_t>(stride) + static_cast<std::size_t>(i)) *
-                 static_cast<std::size_t>(K + 1) + static_cast<std::size_t>(k)];
+  std::size_t shape_index(std::size_t q, int i, int k) const {
+    return (q * static_cast<std::size_t>(stride) + static_cast<std::size_t>(i)) * static_cast<std::size_t>(K + 1) +
+           static_cast<std::size_t>(k);
   }
-  const S& alpha_of(std::size_t q, int k, int a) const {
-    return alpha[(q * static_cast<std::size_t>(K + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(m + 1) +
-                 static_cast<std::size_t>(a)];
+  std::size_t alpha_index(std::size_t q, int k, int a) const {
+    return (q * static_cast<std::size_t>(K + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(m + 1) +
+           static_cast<std::size_t>(a);
   }
+  const S& shape(std::size_t q, int i, int k) const { return N[shape_index(q, i, k)]; }
+  const S& alpha_of(std::size_t q, int k, int a) const { return alpha[alpha_index(q, k, a)]; }
 };
 
 template <class S>

@@ -57,9 +57,7 @@ namespace detail {
 template <class S>
 void keep_alpha(BatchOf<S>& out, std::size_t q, int m1, const S (&alpha)[max_derivative + 1][capacity]) {
   for (int k = 0; k <= out.K; ++k)
-    for (int a = 0; a < m1; ++a)
-      out.alpha[(q * static_cast<std::size_t>(out.K + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(m1) +
-                static_cast<std::size_t>(a)] = alpha[k][a];
+    for (int a = 0; a < m1; ++a) out.alpha[out.alpha_index(q, k, a)] = alpha[k][a];
 }
 
 /// The chain for the points [begin, end) of xs into out (already sized).
@@ -378,14 +376,10 @@ void BatchEvaluatorOf<S>::widen(std::span<const S> x, BatchOf<S>& out) const {
       // A point whose I_x^ρ moves in the wider arithmetic goes to the engine.
       if (!(wide.eta[i] <= allowed) || wide.first[i] != out.first[q] || wide.count[i] != out.count[q]) continue;
       for (int j = 0; j < out.count[q]; ++j)
-        for (int k = 0; k <= K_; ++k)
-          out.N[(q * static_cast<std::size_t>(stride_) + static_cast<std::size_t>(j)) * static_cast<std::size_t>(K_ + 1) +
-                static_cast<std::size_t>(k)] = static_cast<S>(wide.shape(i, j, k));
+        for (int k = 0; k <= K_; ++k) out.N[out.shape_index(q, j, k)] = static_cast<S>(wide.shape(i, j, k));
       if (options_.alpha)
         for (int k = 0; k <= K_; ++k)
-          for (int a = 0; a < m1; ++a)
-            out.alpha[(q * static_cast<std::size_t>(K_ + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(m1) +
-                      static_cast<std::size_t>(a)] = static_cast<S>(wide.alpha_of(i, k, a));
+          for (int a = 0; a < m1; ++a) out.alpha[out.alpha_index(q, k, a)] = static_cast<S>(wide.alpha_of(i, k, a));
       out.eta[q] = static_cast<S>(wide.eta[i] / ratio);
       out.needs_engine[q] = 0;
       out.widened[q] = 1;
