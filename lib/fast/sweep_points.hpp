@@ -37,8 +37,6 @@ class PointValues {
   const S& N(int j, int k) const { return engine_ ? engine_->N(j, k) : batch_->shape(q_, j, k); }
   /// α^(k)_r
   const S& alpha(int k, int r) const { return engine_ ? engine_->alpha[k](r) : batch_->alpha_of(q_, k, r); }
-  /// The point went through evaluate() (the batch did not certify it, or the case is beyond the batch).
-  bool by_engine() const { return engine_ != nullptr; }
 
  private:
   const BatchOf<S>* batch_ = nullptr;
