@@ -86,6 +86,18 @@ void add(std::vector<Row>& rows, Row row, int repetitions, std::function<void()>
   rows.push_back(std::move(row));
 }
 
+/// Wall-clock rows on 1 and `threads` threads (names NAME1_wall, NAMEt_wall),
+/// the second divided by the first, neither compared with the baseline.
+void add_thread_rows(std::vector<Row>& rows, const std::string& name, const std::string& scase,
+                     const std::string& engine, const std::string& side, long points, int repetitions, int threads,
+                     const std::function<void(int)>& body) {
+  for (int t : {1, threads})
+    add(rows,
+        {name + std::to_string(t) + "_wall", scase, engine, side + ", " + std::to_string(t) + " thread(s), wall clock",
+         points, "-", t == 1 ? "" : name + "1_wall"},
+        repetitions, [body, t] { body(t); }, true);
+}
+
 /// Keeps problems, points and outputs alive until the benchmarks have run.
 struct Store {
   std::deque<std::shared_ptr<void>> items;
@@ -135,19 +147,13 @@ void add_scalar_sides(std::vector<Row>& rows, Store& store, const std::string& s
         converge::measure_level<S>(scene, targets, per_element, lr);
         benchmark::DoNotOptimize(lr.N_sup.data());
       });
-  if (threads > 1 && std::is_same_v<S, double>) {
-    for (int t : {1, threads})
-      add(rows,
-          {base + "converge" + std::to_string(t) + "_wall", scase, engine,
-           "command path: converge level, " + std::to_string(t) + " thread(s), wall clock", points, "",
-           t == 1 ? "" : base + "converge1_wall"},
-          repetitions, [&scene, &targets, per_element, t] {
-            converge::LevelResult lr;
-            converge::measure_level<S>(scene, targets, per_element, lr, t);
-            benchmark::DoNotOptimize(lr.N_sup.data());
-          }, true);
-    rows[rows.size() - 2].versus = rows.back().versus = "-";  // not compared with the baseline
-  }
+  if (threads > 1 && std::is_same_v<S, double>)
+    add_thread_rows(rows, base + "converge", scase, engine, "command path: converge level", points, repetitions, threads,
+                    [&scene, &targets, per_element](int t) {
+                      converge::LevelResult lr;
+                      converge::measure_level<S>(scene, targets, per_element, lr, t);
+                      benchmark::DoNotOptimize(lr.N_sup.data());
+                    });
 }
 
 /// The batched path over S for one case, on 1 and (double only) on
@@ -167,19 +173,12 @@ void add_fast_sides(std::vector<Row>& rows, Store& store, const std::string& sca
         benchmark::DoNotOptimize(out.N.data());
         benchmark::ClobberMemory();
       });
-  if (threads > 1 && std::is_same_v<S, double>) {
-    for (int t : {1, threads})
-      add(rows,
-          {base + "fast" + std::to_string(t) + "_wall", scase, engine,
-           "fast batch, " + std::to_string(t) + " thread(s), wall clock", n, "",
-           t == 1 ? "" : base + "fast1_wall"},
-          repetitions, [&, t] {
-            fast->evaluate(x, out, t);
-            benchmark::DoNotOptimize(out.N.data());
-            benchmark::ClobberMemory();
-          }, true);
-    rows[rows.size() - 2].versus = rows.back().versus = "-";  // not compared with the baseline
-  }
+  if (threads > 1 && std::is_same_v<S, double>)
+    add_thread_rows(rows, base + "fast", scase, engine, "fast batch", n, repetitions, threads, [&](int t) {
+      fast->evaluate(x, out, t);
+      benchmark::DoNotOptimize(out.N.data());
+      benchmark::ClobberMemory();
+    });
 }
 
 /// Plain evaluate() and the batched path only (the baseline's size is fixed
