@@ -1,4 +1,8 @@
 add_library(enrich_lib STATIC
+  enrichment_double.cpp
+  enrichment_long_double.cpp
+  enrichment_mpfr.cpp
+  enrichment_rational.cpp
   scalar.cpp
   engine_spec.cpp
   scene.cpp
@@ -8,6 +12,7 @@ add_library(enrich_lib STATIC
   report.cpp
   gnuplot_runner.cpp
   eval_json.cpp
+  shape_plot.cpp
   checks/check_result.cpp)
 target_include_directories(enrich_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(enrich_lib PUBLIC

@@ -222,6 +222,12 @@ PointEvaluation<S> evaluate_direct(const Problem<S>& pb, const S& x, int K, cons
           worst = std::max(worst, d);
         }
         const S scale = ev.N.col(k).template lpNorm<Eigen::Infinity>();
+        // NaN or ±inf (an M(x) singular in S: the LU divides by a zero
+        // pivot) fails `abs(v) <= max`; the point must be redone wider.
+        if (!(abs(scale) <= std::numeric_limits<S>::max()) || !(abs(worst) <= std::numeric_limits<S>::max())) {
+          eta = std::numeric_limits<S>::infinity();
+          break;
+        }
         // At an FE node N(x_k) = 0 exactly (Remark 2.4): no relative error to lose.
         if (scale > S(0)) eta = std::max(eta, S(worst / scale));
       }
@@ -314,5 +320,31 @@ template <class S>
 PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::string& x_text) {
   return evaluate(pb, x, K, x_text, EvalOptions{});
 }
+
+// The chain is compiled once per engine scalar, in enrichment_<scalar>.cpp;
+// every other translation unit links those copies instead of instantiating
+// it again (in the sanitizer build six files that did so took three to four
+// minutes each). ENRICH_EVALUATE_INSTANCES(template, S) is the definition,
+// ENRICH_EVALUATE_INSTANCES(extern template, S) the declaration.
+#define ENRICH_EVALUATE_INSTANCES(KIND, S)                                                             \
+  KIND PointEvaluation<S> evaluate_direct<S>(const Problem<S>&, const S&, int, const std::string&, Basis, \
+                                             bool, S*);                                               \
+  KIND PointEvaluation<S> evaluate<S>(const Problem<S>&, const S&, int, const std::string&,             \
+                                      const EvalOptions&);                                              \
+  KIND PointEvaluation<S> evaluate<S>(const Problem<S>&, const S&, int, const std::string&);
+// The floating engines with a wider fallback also share evaluate_engine, so
+// the long double → float128 chain is compiled once, in the long double file.
+#define ENRICH_EVALUATE_ENGINE_INSTANCE(KIND, S) \
+  KIND PointEvaluation<S> evaluate_engine<S>(const Problem<S>&, const S&, int, const std::string&, Basis, const S&);
+// A file compiled with ENRICH_EVALUATE_EVERYWHERE instantiates its own copy
+// (the mutation guards, tests/mutation/: a mutant header must reach them).
+#ifndef ENRICH_EVALUATE_EVERYWHERE
+ENRICH_EVALUATE_INSTANCES(extern template, double)
+ENRICH_EVALUATE_INSTANCES(extern template, long double)
+ENRICH_EVALUATE_ENGINE_INSTANCE(extern template, double)
+ENRICH_EVALUATE_ENGINE_INSTANCE(extern template, long double)
+ENRICH_EVALUATE_INSTANCES(extern template, Mpfr)
+ENRICH_EVALUATE_INSTANCES(extern template, Rational)
+#endif
 
 }  // namespace enrich

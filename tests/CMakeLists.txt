@@ -39,6 +39,13 @@ foreach(engine double mpfr:128 exact)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
 
+# The committed deterministic reports of data/reports/ are what their commands
+# print now (data/README.md, "Reports").
+# (The audit table and the exact-twin solve take minutes: .ci/run checks them in a stage of its own.)
+add_test(NAME reports_current COMMAND bash ${PROJECT_SOURCE_DIR}/data/reports/regenerate --check
+         suite golden solve converge)
+set_tests_properties(reports_current PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>")
+
 # Convergence studies (issue 4).
 enrich_test(test_converge)
 target_compile_definitions(test_converge PRIVATE DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN)
@@ -46,6 +53,8 @@ target_compile_definitions(test_converge PRIVATE DOCTEST_CONFIG_IMPLEMENT_WITH_M
 # Conditioning audit and the stiff catalogue (issue 3).
 enrich_test(test_audit)
 enrich_test(test_stiff_catalog)
+# Its own copy of the evaluation chain, like test_core_guards, for the mutation harness.
+target_compile_definitions(test_stiff_catalog PRIVATE ENRICH_EVALUATE_EVERYWHERE)
 
 # Enriched Galerkin solve (issue 5).
 enrich_test(solve_shape_values enrich_solve)
@@ -72,6 +81,9 @@ add_test(NAME ci_run_stops_on_failure COMMAND bash ${PROJECT_SOURCE_DIR}/tests/c
 # so that a mutation recompiles only the file that instantiates it.
 enrich_test(test_core_guards)
 target_sources(test_core_guards PRIVATE guards_main.cpp)
+# Its own copy of the evaluation chain (no extern templates, enrichment.hpp):
+# a mutation of a header of the chain then reaches it by recompiling this file.
+target_compile_definitions(test_core_guards PRIVATE ENRICH_EVALUATE_EVERYWHERE)
 enrich_test(test_solve_guards enrich_solve)
 target_sources(test_solve_guards PRIVATE guards_main.cpp)
 enrich_test(test_allowance_guards)
