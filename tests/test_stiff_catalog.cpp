@@ -7,6 +7,7 @@
 #include "checks/check_result.hpp"
 #include "enrichment.hpp"
 #include "evaluation_convert.hpp"
+#include "fast/batch_evaluator.hpp"
 #include "runner.hpp"
 #include "scene.hpp"
 
@@ -41,6 +42,48 @@ TEST_CASE("minimal_dilation: worst at the ends - kappa > 1e9 - engine <= 1e3 eps
   CHECK(kappa(s) > 1e9);
   CHECK(*s.err_engine_max <= 1e3);
   CHECK(s.goal_met);
+}
+
+TEST_CASE("singular_in_double: M(x) singular once rounded - the engine widens instead of returning NaN") {
+  const auto s = audit::summarize(run_audit("singular_in_double"), Basis::scaled);
+  CHECK(s.singular == 0);
+  CHECK(kappa(s) > 1e18);
+  REQUIRE(s.err_engine_max);
+  CHECK(*s.err_engine_max <= 1e3);
+  CHECK(s.goal_met);
+  // The point itself: plain LU in double is NaN there, evaluate() is finite
+  // and redone wider (before the η of a NaN result counted as infinite, it
+  // was 0 and the NaN was kept: `enrich run` stopped with exit 4).
+  const SceneSpec scene = read_scene(stiff("singular_in_double"));
+  const Problem<double> pb = instantiate<double>(scene);
+  const auto plain = evaluate_direct(pb, 0.0, 1, "0", Basis::scaled, false);
+  CHECK_FALSE(plain.N.allFinite());
+  const auto ev = evaluate(pb, 0.0, 1, "0");
+  CHECK(ev.extended);
+  CHECK(ev.N.allFinite());
+  // The batch call the commands sweep with: η of a NaN point is infinite, so
+  // the point is handed on (widened in long double, or to evaluate()), never kept.
+  const fast::BatchEvaluator batch(pb, 1, fast::BatchOptions{.error_bound = true});
+  fast::Batch out;
+  const std::vector<double> xs{0.0, 1.0 / 64, 0.5, 1.0};
+  batch.evaluate(xs, out);
+  for (std::size_t q = 0; q < xs.size(); ++q) {
+    CAPTURE(xs[q]);
+    if (out.needs_engine[q]) continue;
+    CHECK(std::isfinite(out.eta[q]));
+    for (int i = 0; i < out.count[q]; ++i)
+      for (int k = 0; k <= 1; ++k) CHECK(std::isfinite(out.shape(q, i, k)));
+  }
+  CHECK((out.needs_engine[0] == 1 || out.widened[0] == 1));  // plain double is NaN at x = 0
+  CHECK(std::isfinite(out.eta[2]));
+  // Every check in double holds there (the scene lists none: all of them run),
+  // hierarchy included, whose allowance has no M⁻¹ at the ends.
+  const SceneReport report = run_scene(scene);
+  CHECK(report.results.size() == 6);
+  for (const auto& r : report.results) {
+    CAPTURE(r.check);
+    CHECK(r.status != CheckStatus::fail);
+  }
 }
 
 TEST_CASE("h_over_rho_small: T computed in product form keeps even plain LU accurate") {

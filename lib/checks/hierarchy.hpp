@@ -25,6 +25,10 @@ CheckResult check_hierarchy(const CheckContext<S>& ctx) {
     if (!is_exact_v<S>) {
       const Matrix<S> Minv = Eigen::PartialPivLU<Matrix<S>>(ev.gram[0]).inverse();
       propagated = Minv.cwiseAbs() * ev.T_bound[0];
+      // Where M(x) is singular once rounded to S, M⁻¹ is not finite and there
+      // is no first-order allowance: evaluate() redid the point wider, and
+      // the value must then be exactly 0 (it is: α = M⁻¹·0 there).
+      if (!propagated.allFinite()) propagated.setZero();
     }
     for (int j = 0; j < ev.N.rows(); ++j) {
       S allowance(0);

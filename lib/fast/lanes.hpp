@@ -289,8 +289,15 @@ S error_bound(const Slot<S, KK>& sl, const Work<S>& W, int m, const S* Nq) {
   }
   S eta = 0;
   for (int k = 0; k <= KK; ++k) {
+    // A NaN or ±inf value (M singular in S: a zero pivot) fails `v <= max`
+    // and makes the bound infinite; std::max alone would skip a NaN.
+    constexpr S huge = std::numeric_limits<S>::max();
     S scale = 0, worst = 0;
-    for (int j = 0; j < sl.n; ++j) scale = std::max(scale, S(abs(Nq[j * (KK + 1) + k])));
+    for (int j = 0; j < sl.n; ++j) {
+      const S v = abs(Nq[j * (KK + 1) + k]);
+      if (!(v <= huge)) return std::numeric_limits<S>::infinity();
+      scale = std::max(scale, v);
+    }
     if (!(scale > 0)) continue;
     for (int j = 0; j < sl.n; ++j) {
       const S z = abs(sl.L.z[static_cast<std::size_t>(j)]);
@@ -304,6 +311,7 @@ S error_bound(const Slot<S, KK>& sl, const Work<S>& W, int m, const S* Nq) {
         }
         d += W.coef[k][s] * g;
       }
+      if (!(d <= huge)) return std::numeric_limits<S>::infinity();
       worst = std::max(worst, d);
     }
     eta = std::max(eta, S(worst / scale));
