@@ -1,5 +1,6 @@
 #include "engine_spec.hpp"
 
+#include <algorithm>
 #include <cctype>
 
 namespace enrich {
@@ -18,6 +19,22 @@ std::optional<EngineSpec> EngineSpec::parse(const std::string& text) {
     return EngineSpec{Kind::mpfr, bits};
   }
   return std::nullopt;
+}
+
+std::string EngineSpec::refusal(const std::string& text) {
+  const std::string grammar = "double, long-double, exact or mpfr:BITS with " + std::to_string(mpfr_min_bits) +
+                              " ≤ BITS ≤ " + std::to_string(mpfr_max_bits);
+  if (text.rfind("mpfr:", 0) == 0) {
+    const std::string digits = text.substr(5);
+    const bool numeric = !digits.empty() && std::all_of(digits.begin(), digits.end(), [](char c) {
+      return std::isdigit(static_cast<unsigned char>(c)) != 0;
+    });
+    if (numeric) return "MPFR precision outside " + std::to_string(mpfr_min_bits) + " ≤ BITS ≤ " +
+                        std::to_string(mpfr_max_bits);
+    return "mpfr:BITS needs a whole number of bits, " + std::to_string(mpfr_min_bits) + " ≤ BITS ≤ " +
+           std::to_string(mpfr_max_bits);
+  }
+  return "unknown engine: expected " + grammar;
 }
 
 std::string EngineSpec::name() const {

@@ -14,6 +14,9 @@ struct EngineSpec {
   unsigned bits = 0;  ///< requested MPFR bits
 
   static std::optional<EngineSpec> parse(const std::string& text);
+  /// Why `text` is not an engine: the one message every reader of an engine
+  /// name (scene fields and command-line options alike) prints.
+  static std::string refusal(const std::string& text);
   std::string name() const;
   bool exact() const { return kind == Kind::exact; }
   /// Working bits (0 for exact): used to pick the highest-precision twin.

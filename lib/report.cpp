@@ -158,6 +158,8 @@ std::string fmt(const std::optional<double>& v) {
 
 void print_table(std::ostream& os, const SceneReport& report) {
   os << "scene " << report.scene << "\n";
+  if (report.checks_by_default)
+    os << "  note: the scene lists no checks.run: running every check its sample allows\n";
   os << std::left << "  " << std::setw(13) << "check" << std::setw(12) << "engine" << std::setw(8)
      << "status" << std::right << std::setw(7) << "points" << std::setw(8) << "values" << "  "
      << std::left << std::setw(14) << "worst x" << std::setw(20) << "at" << std::right

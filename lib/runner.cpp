@@ -91,7 +91,7 @@ void run_engine(const SceneSpec& scene, const EngineSpec& engine, std::vector<Ch
 }  // namespace
 
 SceneReport run_scene(const SceneSpec& scene) {
-  SceneReport report{scene.path, {}};
+  SceneReport report{scene.path, {}, scene.checks_by_default};
   std::vector<std::vector<CheckResult>> per_engine;
   for (const auto& engine : scene.engines) {
     per_engine.emplace_back();
@@ -123,6 +123,7 @@ nlohmann::json SceneReport::to_json(const SceneSpec& spec) const {
           {"elements", spec.vertices.size() - 1},
           {"particles", spec.particles.size()},
           {"points", spec.points.size()},
+          {"checks_by_default", checks_by_default},
           {"derivatives", spec.K},
           {"engines", engines},
           {"results", checks}};

@@ -13,6 +13,7 @@ namespace enrich {
 struct SceneReport {
   std::string scene;
   std::vector<CheckResult> results;
+  bool checks_by_default = false;  ///< the scene lists no checks: every check its sample allows ran
   nlohmann::json to_json(const SceneSpec& spec) const;
   /// No check failed (n/a counts as holding).
   bool all_hold() const;

@@ -59,6 +59,45 @@ void require_ascending(const Reader& in, const std::vector<Rational>& v, const s
 // right end of the covered run where the next J_i starts at or after it.
 // Exact and O(n), with no sort (a 10⁶-particle scene is read in well under a
 // second; the sorted-probe version timed out under fuzz_scene).
+// Distance from x to its k-th nearest particle (k ≥ 1, xs ascending, k ≤ size).
+Rational kth_nearest_distance(const std::vector<Rational>& xs, const Rational& x, std::size_t k) {
+  auto right = std::lower_bound(xs.begin(), xs.end(), x);
+  auto left = right;  // candidates: [.., left) and [right, ..)
+  Rational d = 0;
+  for (std::size_t taken = 0; taken < k; ++taken) {
+    const bool take_left =
+        right == xs.end() || (left != xs.begin() && x - *std::prev(left) <= *right - x);
+    d = take_left ? Rational(x - *--left) : Rational(*right++ - x);
+  }
+  return d;
+}
+
+}  // namespace
+
+// d_{m+1}(x) = min_i max(x − x_i, x_{i+m} − x) is a minimum of V-shaped
+// functions whose consecutive arms cross at (x_i + x_{i+m+1})/2 with value
+// (x_{i+m+1} − x_i)/2; so its supremum over [lo, hi] is the largest of those
+// crossings inside (lo, hi) and of d_{m+1}(lo), d_{m+1}(hi). Exact and O(n).
+Rational smallest_regular_dilation(const std::vector<Rational>& xs, int m, const Rational& lo, const Rational& hi) {
+  const std::size_t need = static_cast<std::size_t>(m) + 1;
+  Rational sup = std::max(kth_nearest_distance(xs, lo, need), kth_nearest_distance(xs, hi, need));
+  for (std::size_t i = 0; i + need < xs.size(); ++i) {
+    const Rational mid = (xs[i] + xs[i + need]) / 2;
+    if (mid > lo && mid < hi) sup = std::max(sup, Rational((xs[i + need] - xs[i]) / 2));
+  }
+  return sup;
+}
+
+std::string regular_dilation_advice(const std::vector<Rational>& xs, int m, const Rational& lo, const Rational& hi) {
+  if (xs.size() <= static_cast<std::size_t>(m))
+    return "add particles: there are " + std::to_string(xs.size()) + ", fewer than m + 1 whatever ρ is";
+  return "every dilation ρ > " + rational_string(smallest_regular_dilation(xs, m, lo, hi)) +
+         " makes it regular for these particles (the largest distance from a point of [" + rational_string(lo) +
+         ", " + rational_string(hi) + "] to its (m+1)-th nearest particle)";
+}
+
+namespace {
+
 void require_regular_gram(const Reader& in, const SceneSpec& s) {
   const auto& xs = s.particles;
   const std::size_t need = static_cast<std::size_t>(s.m) + 1;
@@ -75,7 +114,7 @@ void require_regular_gram(const Reader& in, const SceneSpec& s) {
   auto last = std::lower_bound(first, xs.end(), Rational(x + s.rho));
   in.fail("particles", "(at x = " + show(x) + ")",
           "M(x) is singular: " + std::to_string(last - first) + " particle(s) with |x − x_j| < ρ, m + 1 = " +
-              std::to_string(need) + " needed (Remark 2.3 (i)); add particles or raise the dilation");
+              std::to_string(need) + " needed (Remark 2.3 (i)); " + regular_dilation_advice(xs, s.m, s.a(), s.b()));
 }
 
 }  // namespace
@@ -251,12 +290,19 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
     in.fail("sample", std::to_string(s.points.size()) + " points", "more than the limit of " + std::to_string(limits.max_points));
 
   // [checks]
+  // Without `checks.run` a scene runs every check its sample allows (the
+  // report says so): a run that checks nothing would be an empty pass.
   if (in.has("checks", "run")) {
     s.checks = in.strings(*in.find("checks", "run"), "checks.run");
+    if (s.checks.empty()) in.fail("checks.run", "[]", "lists no check (leave it out to run every check)");
     for (std::size_t i = 0; i < s.checks.size(); ++i)
       if (std::find(known_checks().begin(), known_checks().end(), s.checks[i]) == known_checks().end())
         in.fail("checks.run[" + std::to_string(i) + "]", "\"" + s.checks[i] + "\"",
                 "unknown check (consistency, hierarchy, lemma-3.3, identity-3.9, lemma-3.4, lemma-3.5)");
+  } else {
+    s.checks_by_default = true;
+    for (const auto& c : known_checks())
+      if (!s.points.empty() || c == "identity-3.9" || c == "hierarchy") s.checks.push_back(c);
   }
   const bool needs_points = std::any_of(s.checks.begin(), s.checks.end(), [](const auto& c) {
     return c != "identity-3.9" && c != "hierarchy";
@@ -269,8 +315,7 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
       auto e = EngineSpec::parse(names[i]);
       if (!e)
         in.fail("checks.engines[" + std::to_string(i) + "]", "\"" + names[i] + "\"",
-                "unknown engine (double, long-double, exact, mpfr:BITS with " +
-                    std::to_string(mpfr_min_bits) + " ≤ BITS ≤ " + std::to_string(mpfr_max_bits) + ")");
+                EngineSpec::refusal(names[i]));
       if (std::find(s.engines.begin(), s.engines.end(), *e) == s.engines.end()) s.engines.push_back(*e);
     }
   } else {

@@ -44,6 +44,7 @@ struct SceneSpec {
   std::vector<SamplePoint> points;  ///< ascending, no repeats
   int K = 0;                        ///< highest derivative order asked for
   std::vector<std::string> checks;
+  bool checks_by_default = false;   ///< no `checks.run`: every check the sample allows
   std::vector<EngineSpec> engines;
   int R = 40;                       ///< identity-3.9 range
 
@@ -95,6 +96,14 @@ std::string read_scene_text(const std::string& path);
 void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine);
 /// Throws BadInput when K exceeds p or the window's smoothness.
 void check_derivative_order(const SceneSpec& scene, int K, const std::string& field);
+/// Remark 2.3 (i) for ascending particles xs (more than m of them): M(x) is
+/// regular at every x of [lo, hi] iff ρ > ρ₀ = sup_x d_{m+1}(x), the distance
+/// from x to its (m+1)-th nearest particle. Returns ρ₀, exactly.
+Rational smallest_regular_dilation(const std::vector<Rational>& xs, int m, const Rational& lo, const Rational& hi);
+/// The cure a refused regularity names: "every dilation ρ > ρ₀ makes it
+/// regular …", or that there are too few particles for any ρ.
+std::string regular_dilation_advice(const std::vector<Rational>& xs, int m, const Rational& lo, const Rational& hi);
+
 /// Parses a point given on the command line and checks it lies in [a, b].
 SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const std::string& field);
 

@@ -55,6 +55,100 @@ TEST_CASE("a missing scene file and an unknown option are bad input too") {
   CHECK(run("").code == 2);
 }
 
+TEST_CASE("command-line habits: --version, usage on a bare call, the nearest name for a typo") {
+  const Outcome v = run("--version");
+  CHECK(v.code == 0);
+  CHECK(v.out == "enrich 0.1.0\n");
+  const Outcome bare = run("");
+  CHECK(bare.code == 2);
+  CHECK(bare.out.empty());
+  CHECK(bare.err.find("Subcommands:") != std::string::npos);
+  CHECK(bare.err.find("converge-engines") != std::string::npos);
+  const Outcome runn = run("runn data/scenes/p1_m2_cubic_uniform.toml");
+  CHECK(runn.code == 2);
+  CHECK(runn.err == "enrich: unknown command 'runn'; did you mean 'run'? (enrich --help lists the commands)\n");
+  CHECK(run("golden chek").err.find("unknown command 'chek'; did you mean 'check'?") != std::string::npos);
+  CHECK(run("audti x.toml").err.find("did you mean 'audit'?") != std::string::npos);
+  const Outcome opt = run("run data/scenes/p1_m2_cubic_uniform.toml --enignes double");
+  CHECK(opt.code == 2);
+  CHECK(opt.err == "enrich: unknown option --enignes for 'enrich run'; did you mean --engines?\n");
+  CHECK(run("golden check --engin=double").err.find("for 'enrich golden check'; did you mean --engine?") !=
+        std::string::npos);
+  // Nothing near: the unknown word is named without a guess.
+  CHECK(run("frobnicate").err == "enrich: unknown command 'frobnicate' (enrich --help lists the commands)\n");
+  // A parse error that is not a typo keeps CLI11's text.
+  CHECK(run("eval data/scenes/p1_m2_cubic_uniform.toml --x").err.find("--x") != std::string::npos);
+}
+
+TEST_CASE("a scene without checks.run runs every check its sample allows, and says so") {
+  const enrich::test::Scratch s("nochecks");
+  const fs::path scene = s.dir / "nochecks.toml";
+  std::ofstream(scene) << "[mesh]\ndomain = [0, 1]\nelements = 4\norder = 1\n"
+                          "[particles]\nspacing = \"1/8\"\ndilation = \"3/8\"\nwindow = \"cubic-spline\"\n"
+                          "[enrichment]\nconsistency = 2\n[sample]\nper_element = 2\n";
+  const Outcome o = run("run '" + scene.string() + "' --report '" + (s.dir / "r.json").string() + "'");
+  CHECK(o.code == 0);
+  CHECK(o.out.find("note: the scene lists no checks.run: running every check its sample allows") != std::string::npos);
+  const auto doc = nlohmann::json::parse(slurp(s.dir / "r.json"));
+  CHECK(doc["scenes"][0]["checks_by_default"] == true);
+  CHECK(doc["scenes"][0]["results"].size() == 6);  // every known check, one engine
+  CHECK(doc["summary"]["fail"] == 0);
+}
+
+TEST_CASE("converge without a stated order says so instead of 'met'") {
+  // atan50 is not among both.toml's expected_targets: nothing is judged.
+  const Outcome none = run("converge data/scenes/converge/both.toml --levels 3 --target atan50 --quiet");
+  CHECK(none.code == 0);
+  CHECK(none.out.find("no order is stated (converge.expected): the fitted orders are not judged") != std::string::npos);
+  CHECK(none.out.find("is met") == std::string::npos);
+  const Outcome some = run("converge data/scenes/converge/both.toml --levels 3 --target sin --quiet");
+  CHECK(some.out.find("every stated order (2) is met within ±0.2") != std::string::npos);
+}
+
+TEST_CASE("audit shows progress per scene on stderr, and --quiet silences it") {
+  const Outcome loud = run("audit data/scenes/p1_m2_cubic_uniform.toml --samples 1");
+  CHECK(loud.code == 0);
+  CHECK(loud.err.rfind("audit 1/1: data/scenes/p1_m2_cubic_uniform.toml ... ", 0) == 0);
+  CHECK(loud.err.find(" points, ") != std::string::npos);
+  const Outcome quiet = run("audit data/scenes/p1_m2_cubic_uniform.toml --samples 1 --quiet");
+  CHECK(quiet.code == 0);
+  CHECK(quiet.err.empty());
+  CHECK(quiet.out == loud.out);
+}
+
+TEST_CASE("eval --grid A:B:N gives N exact equispaced points, after any --x") {
+  const Outcome o = run("eval data/scenes/p1_m2_cubic_uniform.toml --x 1/3 --grid 0:1:5 --engine exact");
+  REQUIRE(o.code == 0);
+  const auto j = nlohmann::json::parse(o.out);
+  std::vector<std::string> xs;
+  for (const auto& p : j["points"]) xs.push_back(p["x"]);
+  CHECK(xs == std::vector<std::string>{"1/3", "0", "1/4", "1/2", "3/4", "1"});
+}
+
+TEST_CASE("plot draws N_i^h and N_j^rho with their derivatives, one PNG per order") {
+  const enrich::test::Scratch s("plot");
+  const fs::path dir = s.dir / "shapes";
+  const Outcome o = run("plot data/scenes/p1_m2_cubic_uniform.toml --out '" + dir.string() + "' --derivatives 1 --per-element 16");
+  INFO(o.err);
+  REQUIRE(o.code == 0);
+  CHECK(o.out == "wrote " + (dir / "p1_m2_cubic_uniform_shapes_k0.png").string() + "\nwrote " +
+                     (dir / "p1_m2_cubic_uniform_shapes_k1.png").string() + "\n");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  CHECK(files == std::vector<std::string>{"p1_m2_cubic_uniform_shapes.gp", "p1_m2_cubic_uniform_shapes_k0.png",
+                                          "p1_m2_cubic_uniform_shapes_k1.png"});
+  CHECK(slurp(dir / "p1_m2_cubic_uniform_shapes_k1.png").substr(1, 3) == "PNG");
+  // The script holds the data: 9 FE nodes and 9 particles (p = 1, 8 elements,
+  // spacing 1/8), 16 points per element and b.
+  const std::string gp = slurp(dir / "p1_m2_cubic_uniform_shapes.gp");
+  CHECK(gp.find("plot for [c=2:10] $fe0") != std::string::npos);
+  CHECK(gp.find("plot for [c=2:10] $rho1") != std::string::npos);
+  const Outcome bad = run("plot data/scenes/p1_m2_cubic_uniform.toml --out '" + dir.string() + "' --per-element 0");
+  CHECK(bad.code == 2);
+  CHECK(bad.err == "enrich: bad input: --per-element = 0: must be between 1 and 10000\n");
+}
+
 TEST_CASE("eval prints JSON with the documented keys, run writes its report atomically") {
   const Outcome o = run("eval data/scenes/p1_m2_cubic_uniform.toml --x 1/3 --x 0.5 --engine exact --derivatives 1");
   REQUIRE(o.code == 0);

@@ -146,11 +146,26 @@ TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbe
   const std::string perturbed = write_pair("perturbed", g);
   for (const char* engine : {"double", "mpfr:128", "exact"}) {
     CAPTURE(engine);
-    const auto r = run(enrich_tool() + " golden check " + perturbed + " --engine " + engine);
+    const std::string report = (scratch() / "check.json").string();
+    const auto r = run(enrich_tool() + " golden check " + perturbed + " --engine " + engine + " --report " + report);
     CAPTURE(r.out);
     CHECK(r.code == 1);
     CHECK(r.out.find("EXCEEDED x=11/32 N_rho 3;1") != std::string::npos);
     CHECK(r.out.find("1 over their allowance") != std::string::npos);
+    // The same in the JSON report: the file fails, one value named, exactly.
+    const auto doc = nlohmann::json::parse(golden::read_bytes(report));
+    CHECK(doc["result"] == "fail");
+    REQUIRE(doc["files"].size() == 1);
+    const auto& f = doc["files"][0];
+    CHECK(f["compared"] == 564);
+    REQUIRE(f["exceeded"].size() == 1);
+    CHECK(f["exceeded"][0]["x"] == "11/32");
+    CHECK(f["exceeded"][0]["quantity"] == "N_rho");
+    CHECK(f["exceeded"][0]["indices"] == "3;1");
+    long rows = 0, exceeded = 0;
+    for (const auto& q : f["quantities"]) rows += q["values"].get<long>(), exceeded += q["exceeded"].get<long>();
+    CHECK(rows == 564);
+    CHECK(exceeded == 1);
   }
 
   // A hand edit of the double column alone is named too.
@@ -177,10 +192,16 @@ TEST_CASE("golden compare judges a CSV written by a separate program") {
     const std::string golden = "data/golden/" + std::string(name) + ".json";
     const std::string csv = (scratch() / "theirs.csv").string();
     REQUIRE(run(std::string(GOLDEN_OTHER_CODE) + " " + golden + " > " + csv).code == 0);
-    const auto ok = run(enrich_tool() + " golden compare " + golden + " " + csv);
+    const std::string report = (scratch() / "compare.json").string();
+    const auto ok = run(enrich_tool() + " golden compare " + golden + " " + csv + " --report " + report);
     CAPTURE(ok.out);
     CHECK(ok.code == 0);
     CHECK(ok.out.find("result: pass") != std::string::npos);
+    const auto doc = nlohmann::json::parse(golden::read_bytes(report));
+    CHECK(doc["command"] == "golden compare");
+    CHECK(doc["result"] == "pass");
+    CHECK(doc["exceeded"].empty());
+    CHECK(doc["compared"].get<long>() > 200);
 
     REQUIRE(run(std::string(GOLDEN_OTHER_CODE) + " " + golden + " --perturb > " + csv).code == 0);
     const auto bad = run(enrich_tool() + " golden compare " + golden + " " + csv);

@@ -304,7 +304,7 @@ TEST_CASE("a failing gnuplot makes solve --plot and audit --plot exit 3 with its
   const std::string path = "PATH='" + bin.string() + ":" + std::getenv("PATH") + "' ";
   const std::vector<std::string> commands{
       "solve data/scenes/solve/sin_p1_m2.toml --levels 2 --quiet --plot '" + plots.string() + "'",
-      "audit data/scenes/p1_m2_cubic_uniform.toml --samples 2 --plot '" + plots.string() + "'"};
+      "audit data/scenes/p1_m2_cubic_uniform.toml --samples 2 --quiet --plot '" + plots.string() + "'"};
   for (const auto& c : commands) {
     const std::string cmd = path + "'" + enrich_bin() + "' " + c + " > /dev/null 2> '" + (s.dir / "err").string() + "'";
     const int status = std::system(cmd.c_str());

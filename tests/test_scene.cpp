@@ -126,3 +126,48 @@ TEST_CASE("the regularity test of M(x) over [a, b] agrees with a direct count at
   CHECK(refused > 50);
   CHECK(accepted > 20);
 }
+
+TEST_CASE("a refused regularity names the smallest dilation: refused at ρ₀, regular just above it") {
+  // ρ₀ from the V-function supremum (scene.cpp) against the direct count at
+  // every breakpoint (first_singular_point): M(x) singular somewhere at ρ = ρ₀
+  // and regular everywhere at ρ₀ + 2⁻²⁰, on random particle sets.
+  std::mt19937 rng(20261216);
+  int trials = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int m = 2 + static_cast<int>(rng() % 4), n = m + 1 + static_cast<int>(rng() % 8);
+    std::set<int> grid;  // positions j/32 in [−1/8, 9/8], distinct
+    while (static_cast<int>(grid.size()) < n) grid.insert(static_cast<int>(rng() % 41) - 4);
+    std::vector<Rational> xs;
+    std::string list = "[";
+    for (int g : grid) {
+      xs.emplace_back(g, 32);
+      list += (list.size() > 1 ? ", \"" : "\"") + std::to_string(g) + "/32\"";
+    }
+    list += "]";
+    const Rational rho0 = smallest_regular_dilation(xs, m, 0, 1);
+    INFO("m = " << m << ", particles " << list << ", rho0 = " << rational_string(rho0));
+    CHECK(first_singular_point(xs, rho0, m).has_value());
+    CHECK_FALSE(first_singular_point(xs, rho0 + Rational(1, 1 << 20), m).has_value());
+    test::SceneParams p;
+    p.p = 1;
+    p.m = m;
+    p.rho = rational_string(rho0);
+    std::string text = test::scene_text(p);
+    text.replace(text.find("spacing = \"1/10\""), 16, "positions = " + list);
+    try {
+      parse_scene(text, "t");
+      FAIL("expected a singular M(x) at rho0");
+    } catch (const BadInput& e) {
+      CHECK(std::string(e.what()).find("every dilation ρ > " + rational_string(rho0) + " makes it regular") !=
+            std::string::npos);
+    }
+    ++trials;
+  }
+  CHECK(trials == 300);
+  // Uniform particles 1/8 apart on [0, 1] with m = 2: the third nearest
+  // particle of x = 0 is 1/4 away, more than any interior point's 3/16.
+  std::vector<Rational> uniform;
+  for (int j = 0; j <= 8; ++j) uniform.emplace_back(j, 8);
+  CHECK(smallest_regular_dilation(uniform, 2, 0, 1) == Rational(1, 4));
+  CHECK(smallest_regular_dilation(uniform, 2, Rational(1, 4), Rational(3, 4)) == Rational(3, 16));
+}

@@ -70,6 +70,12 @@ TEST_CASE("the default suite meets the figures its documentation states") {
           ++zero_reference_results;
         }
       }
+      if (r.check == "lemma-3.4" && r.forward_error_eps) {
+        // d^k t_r measured against the magnitude of its terms where it cancels
+        // (next to an FE node): at most 0.53 ε in every floating engine;
+        // against its own tiny value it read up to 2.6e155 ε in MPFR-512.
+        CHECK(*r.forward_error_eps <= 1);
+      }
       if (r.check == "lemma-3.3") {
         REQUIRE(r.sharpness);
         // The table gives three digits.

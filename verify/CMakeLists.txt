@@ -1,4 +1,4 @@
-add_executable(enrich main.cpp run.cpp eval.cpp)
+add_executable(enrich main.cpp run.cpp eval.cpp plot.cpp)
 target_sources(enrich PRIVATE converge.cpp converge_engines.cpp converge_cost.cpp)
 target_sources(enrich PRIVATE audit.cpp)
 target_include_directories(enrich PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,4 +1,4 @@
-// `enrich audit SCENE... [--samples N] [--refine 1,2,4] [--basis B] [--report FILE] [--plot DIR]`:
+// `enrich audit SCENE... [--samples N] [--refine 1,2,4] [--basis B] [--report FILE] [--plot DIR] [--table] [--quiet]`:
 // the conditioning audit of M(x) (lib/audit/scene_audit.hpp). Scenes whose
 // M(x) is singular somewhere are read too: the audit finds and explains
 // those points (Remark 2.3). Exit 0 when every scene meets the engine's
@@ -10,6 +10,7 @@
 #include "report.hpp"
 #include "version.hpp"
 
+#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -21,7 +22,7 @@ Action add_audit(CLI::App& app) {
     int samples = 4;
     std::vector<int> refine{1};
     std::string basis = "scaled", report, plot;
-    bool table = false;
+    bool table = false, quiet = false;
   };
   auto opt = std::make_shared<Options>();
   auto* sub = app.add_subcommand("audit", "conditioning audit of the Gram matrix M(x): rank, C^M, kappa, double errors");
@@ -32,6 +33,7 @@ Action add_audit(CLI::App& app) {
   sub->add_option("--report", opt->report, "write a JSON report to FILE (atomically)");
   sub->add_option("--plot", opt->plot, "write PNG plots (gnuplot) into DIR");
   sub->add_flag("--table", opt->table, "end with a markdown table of kappa against the double errors");
+  sub->add_flag("--quiet", opt->quiet, "no progress lines on stderr");
   return [opt] {
     audit::AuditOptions options;
     if (opt->samples < 1 || opt->samples > SceneLimits{}.max_per_element)
@@ -48,7 +50,13 @@ Action add_audit(CLI::App& app) {
     std::vector<audit::SceneAudit> audits;
     bool goal = true;
     for (const auto& scene : scenes) {
+      const auto start = std::chrono::steady_clock::now();
+      if (!opt->quiet)
+        std::cerr << "audit " << audits.size() + 1 << "/" << scenes.size() << ": " << scene.path << " ..." << std::flush;
       audits.push_back(audit::audit_scene(scene, options));
+      if (!opt->quiet)
+        std::cerr << " " << audits.back().points.size() << " points, "
+                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
       audit::print_audit(std::cout, audits.back());
       goal = goal && audit::summarize(audits.back(), options.basis).goal_met;
       if (!opt->plot.empty()) audit::write_plots(opt->plot, audits.back());

@@ -12,6 +12,7 @@ namespace enrich::cli {
 using Action = std::function<int()>;
 Action add_run(CLI::App& app);
 Action add_eval(CLI::App& app);
+Action add_plot(CLI::App& app);
 Action add_golden(CLI::App& app);
 Action add_converge(CLI::App& app);
 Action add_converge_engines(CLI::App& app);

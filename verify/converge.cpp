@@ -12,6 +12,7 @@
 #include "report.hpp"
 
 #include <iostream>
+#include <limits>
 #include <memory>
 
 namespace enrich::cli {
@@ -31,7 +32,7 @@ Action add_converge(CLI::App& app) {
     std::string scene, regime, engine, report, plot, csv;
     int levels = 0, fit_levels = 0, per_element = 0, threads = 1;
     std::vector<std::string> targets;
-    bool quiet = false;
+    bool quiet = false, no_times = false;
   };
   auto opt = std::make_shared<Options>();
   auto* sub = app.add_subcommand(
@@ -48,6 +49,7 @@ Action add_converge(CLI::App& app) {
   sub->add_option("--csv", opt->csv, "write FILE (errors), FILE-constants and FILE-fits (.csv)");
   sub->add_option("--threads", opt->threads, "threads for the sample points (default 1; the figures do not depend on it)");
   sub->add_flag("--quiet", opt->quiet, "no progress lines on stderr");
+  sub->add_flag("--no-times", opt->no_times, "leave the run times out of the table and report (byte-identical reruns)");
   return [opt] {
     converge::ConvergeScene cs = converge::read_converge_scene(opt->scene);
     auto& s = cs.settings;
@@ -70,7 +72,7 @@ Action add_converge(CLI::App& app) {
     }
     if (!opt->engine.empty()) {
       const auto e = EngineSpec::parse(opt->engine);
-      if (!e) throw BadInput("--engine", opt->engine, "unknown engine (double, long-double, exact, mpfr:BITS)");
+      if (!e) throw BadInput("--engine", opt->engine, EngineSpec::refusal(opt->engine));
       s.engine = *e;
     }
     if (!opt->targets.empty()) {
@@ -82,7 +84,9 @@ Action add_converge(CLI::App& app) {
                                               }),
                                s.expected_targets.end());
     }
-    const converge::SweepResult r = converge::run_sweep(cs.scene, s, opt->quiet ? nullptr : &std::cerr);
+    converge::SweepResult r = converge::run_sweep(cs.scene, s, opt->quiet ? nullptr : &std::cerr);
+    if (opt->no_times)
+      for (auto& l : r.levels) l.seconds = std::numeric_limits<double>::quiet_NaN();
     // Everything is computed before anything is written.
     if (!opt->report.empty()) write_file_atomically(opt->report, converge::sweep_json(r).dump(2) + "\n");
     if (!opt->csv.empty()) {
@@ -94,7 +98,14 @@ Action add_converge(CLI::App& app) {
     converge::print_sweep(std::cout, r);
     const bool exact_ok = converge::polynomials_reproduced(r);
     const bool met = converge::expectations_met(r, 0.2);
-    std::cout << "\n" << (met ? "every stated order is met within ±0.2" : "a stated order is NOT met within ±0.2");
+    const auto stated = std::count_if(r.fits.begin(), r.fits.end(), [](const auto& f) { return f.expected.has_value(); });
+    // Without a stated order nothing is judged, and the line says so rather
+    // than "met" (an empty pass); the exit code then reflects exactness only.
+    if (stated == 0)
+      std::cout << "\nno order is stated (converge.expected): the fitted orders are not judged";
+    else
+      std::cout << "\n" << (met ? "every stated order (" + std::to_string(stated) + ") is met within ±0.2"
+                                 : std::string("a stated order is NOT met within ±0.2"));
     if (r.engine == "exact")
       std::cout << "; degree ≤ m polynomials " << (exact_ok ? "reproduced exactly (error 0) at every level"
                                                            : "NOT reproduced exactly");

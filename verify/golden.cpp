@@ -29,7 +29,7 @@ std::string read_text(const std::string& path) {
 Action add_golden(CLI::App& app) {
   struct Options {
     std::vector<std::string> scenes, goldens;
-    std::string out = "data/golden", engine = "double", golden, theirs;
+    std::string out = "data/golden", engine = "double", golden, theirs, report;
     bool update = false;
   };
   auto opt = std::make_shared<Options>();
@@ -42,9 +42,11 @@ Action add_golden(CLI::App& app) {
   auto* chk = sub->add_subcommand("check", "recompute every golden value; exit 1 when one exceeds its allowance");
   chk->add_option("goldens", opt->goldens, "golden JSON files (default: data/golden/*.json)");
   chk->add_option("--engine", opt->engine, "double (default), long-double, exact, mpfr:BITS");
+  chk->add_option("--report", opt->report, "also write the results as JSON to FILE (atomically)");
   auto* cmp = sub->add_subcommand("compare", "compare another code's CSV (golden layout) with a golden file");
   cmp->add_option("golden", opt->golden, "golden JSON file")->required();
   cmp->add_option("theirs", opt->theirs, "CSV: scene,x,quantity,indices,exact,double")->required();
+  cmp->add_option("--report", opt->report, "also write the results as JSON to FILE (atomically)");
 
   return [opt, gen, chk] {
     if (gen->parsed()) {
@@ -84,7 +86,7 @@ Action add_golden(CLI::App& app) {
     }
     if (chk->parsed()) {
       const auto engine = EngineSpec::parse(opt->engine);
-      if (!engine) throw BadInput("--engine", opt->engine, "unknown engine (double, long-double, exact, mpfr:BITS)");
+      if (!engine) throw BadInput("--engine", opt->engine, EngineSpec::refusal(opt->engine));
       std::vector<std::string> goldens = opt->goldens;
       if (goldens.empty()) {
         if (!std::filesystem::is_directory("data/golden"))
@@ -94,17 +96,31 @@ Action add_golden(CLI::App& app) {
         std::sort(goldens.begin(), goldens.end());
       }
       bool failed = false;
+      nlohmann::json files = nlohmann::json::array();
       for (const auto& path : goldens) {
         const auto out = golden::check_golden(path, *engine);
         golden::print_outcome(std::cout, out);
+        files.push_back(golden::outcome_json(out));
         failed = failed || out.failed();
       }
+      if (!opt->report.empty())
+        write_file_atomically(opt->report, nlohmann::json{{"tool", "enrich"}, {"version", version},
+                                                          {"command", "golden check"}, {"engine", engine->name()},
+                                                          {"files", files}, {"result", failed ? "fail" : "pass"}}
+                                                   .dump(2) + "\n");
       std::cout << "summary: " << goldens.size() << " golden file(s) checked in " << engine->name() << ": "
                 << (failed ? "FAIL" : "all values within their allowances") << "\n";
       return failed ? exit_check_failed : exit_ok;
     }
     const auto out = golden::compare_golden(opt->golden, opt->theirs);
     golden::print_outcome(std::cout, out);
+    if (!opt->report.empty()) {
+      nlohmann::json doc = golden::outcome_json(out);
+      doc["tool"] = "enrich";
+      doc["version"] = version;
+      doc["command"] = "golden compare";
+      write_file_atomically(opt->report, doc.dump(2) + "\n");
+    }
     return out.failed() ? exit_check_failed : exit_ok;
   };
 }

@@ -3,6 +3,8 @@
 #include "commands.hpp"
 #include "errors.hpp"
 #include "report.hpp"
+#include "suggest.hpp"
+#include "version.hpp"
 
 #include <iostream>
 #include <map>
@@ -12,6 +14,7 @@ int main(int argc, char** argv) {
   CLI::App app{"enrich: finite elements enriched with mesh-less (EFG/MLS) particle shape functions "
                "(Fernández-Méndez, Díez, Huerta)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("enrich ") + version);
   std::map<CLI::App*, cli::Action> actions;
   auto add = [&](cli::Action (*make)(CLI::App&)) {
     const std::size_t before = app.get_subcommands({}).size();
@@ -20,20 +23,30 @@ int main(int argc, char** argv) {
   };
   add(cli::add_run);
   add(cli::add_eval);
+  add(cli::add_plot);
   add(cli::add_golden);
   add(cli::add_converge);
   add(cli::add_converge_engines);
   add(cli::add_converge_cost);
   add(cli::add_audit);
   add(cli::add_solve);
+  if (argc == 1) {  // a bare call: the usage, as a bad command line
+    std::cerr << app.help();
+    return exit_bad_input;
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "enrich: " << e.what() << "\n";
+    // A mistyped command or option is named with the nearest known one;
+    // other parse errors (a missing value, a bad number) keep CLI11's text.
+    const std::string typo = cli::diagnose(app, argc, argv);
+    std::cerr << "enrich: " << (typo.empty() ? std::string(e.what()) : typo) << "\n";
     return exit_bad_input;
   }
   try {

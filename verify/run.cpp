@@ -30,7 +30,7 @@ Action add_run(CLI::App& app) {
         scenes.back().engines.clear();
         for (const auto& name : opt->engines) {
           auto e = EngineSpec::parse(name);
-          if (!e) throw BadInput("--engines", name, "unknown engine (double, long-double, exact, mpfr:BITS)");
+          if (!e) throw BadInput("--engines", name, EngineSpec::refusal(name));
           check_engine_allowed(scenes.back(), *e);
           scenes.back().engines.push_back(*e);
         }

@@ -18,7 +18,7 @@ Action add_solve(CLI::App& app) {
   struct Options {
     std::string scene, engine = "double", report, plot, csv;
     int levels = 0;
-    bool quiet = false;
+    bool quiet = false, no_times = false;
   };
   auto opt = std::make_shared<Options>();
   auto* sub = app.add_subcommand("solve", "enriched Galerkin solve of -(k u')' + c u = f with the scene's manufactured solution");
@@ -29,12 +29,15 @@ Action add_solve(CLI::App& app) {
   sub->add_option("--plot", opt->plot, "write convergence.{dat,gp,png} into DIR");
   sub->add_option("--csv", opt->csv, "write one CSV row per level to FILE");
   sub->add_flag("--quiet", opt->quiet, "no progress on stderr");
+  sub->add_flag("--no-times", opt->no_times,
+                "leave run times and memory out of the table, CSV and report (byte-identical reruns)");
   return [opt] {
     const solve::SolveSpec spec = solve::read_solve_scene(opt->scene);
     const auto engine = EngineSpec::parse(opt->engine);
-    if (!engine) throw BadInput("--engine", opt->engine, "unknown engine (double, long-double, exact, mpfr:BITS)");
+    if (!engine) throw BadInput("--engine", opt->engine, EngineSpec::refusal(opt->engine));
     solve::SolveRunOptions run{opt->levels > 0 ? std::optional<int>(opt->levels) : std::nullopt, *engine, !opt->quiet};
     nlohmann::json report = solve::run_solve(spec, run);
+    if (opt->no_times) solve::drop_times(report);
     const bool holds = solve::check_expected_orders(report);
     solve::print_solve_table(std::cout, report);
     if (!opt->report.empty()) write_file_atomically(opt->report, report.dump(2) + "\n");

@@ -136,6 +136,23 @@ std::optional<double> normwise_error_eps(const VecS& computed, const VecR& refer
   return to_double(Rational(diff / (scale * ScalarTraits<S>::to_rational(ScalarTraits<S>::epsilon()))));
 }
 
+/// The same relative to the larger of max_i |v_i| and max_i floor_i, where
+/// floor is the magnitude of the terms v̂ was summed from (Σ|terms|): a value
+/// that cancels to almost 0 (d^k t_r next to an FE node) is measured against
+/// what it cancelled from, not against its own tiny size, which would report
+/// the conditioning of the cancellation (10¹⁵⁵ ε in MPFR-512) as an error.
+template <class S, class VecS, class VecR, class VecF>
+std::optional<double> normwise_error_eps(const VecS& computed, const VecR& reference, const VecF& floor) {
+  Rational diff(0), scale(0);
+  for (Eigen::Index i = 0; i < reference.size(); ++i) {
+    const Rational r = reference(i);
+    diff = std::max(diff, Rational(abs(Rational(ScalarTraits<S>::to_rational(computed(i)) - r))));
+    scale = std::max({scale, Rational(abs(r)), Rational(abs(ScalarTraits<S>::to_rational(floor(i))))});
+  }
+  if (scale == 0) return std::nullopt;
+  return to_double(Rational(diff / (scale * ScalarTraits<S>::to_rational(ScalarTraits<S>::epsilon()))));
+}
+
 /// Keeps the largest of several optional figures.
 inline void keep_max(std::optional<double>& into, std::optional<double> v) {
   if (v && (!into || *v > *into)) into = v;

@@ -48,14 +48,18 @@ CheckResult check_lemma34(const CheckContext<S>& ctx) {
         const auto& rev = (*ctx.reference)[pt];
         const auto rt = t_derivatives(fe_moment_sums(ctx.ref_problem->mesh, rev.fe, rev.x, rmax),
                                       ctx.ref_problem->particles.rho(), rmax);
-        keep_forward_error(out, normwise_error_eps<S>(t.value.col(k), rt.value.col(k)), ctx.x_text(pt));
+        keep_forward_error(out, normwise_error_eps<S>(t.value.col(k), rt.value.col(k), t.bound.col(k)),
+                           ctx.x_text(pt));
       }
     }
     ++out.points;
   }
   identities.fill(out);
   bounds.fill(out);
-  if (ctx.reference) out.details["forward_error_quantity"] = "d^k t_r, normwise over r per point and k";
+  if (ctx.reference)
+    out.details["forward_error_quantity"] =
+        "d^k t_r, normwise over r per point and k, relative to the larger of |d^k t_r| and the sum of the absolute "
+        "values of its terms (d^k t_r cancels to almost 0 next to an FE node)";
   return out;
 }
 

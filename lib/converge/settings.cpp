@@ -71,7 +71,7 @@ ConvergeScene parse_converge_scene(const std::string& text, const std::string& o
   if (const auto* n = t->get("engine")) {
     const std::string name = string(*n, at + "engine");
     const auto e = EngineSpec::parse(name);
-    if (!e) throw BadInput(at + "engine", shown(*n), "unknown engine (double, long-double, exact, mpfr:BITS)");
+    if (!e) throw BadInput(at + "engine", shown(*n), EngineSpec::refusal(name));
     s.engine = *e;
   }
   if (const auto* n = t->get("expected")) {

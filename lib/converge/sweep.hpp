@@ -38,7 +38,7 @@ struct LevelResult {
   std::vector<TargetErrors> targets;
   std::vector<double> alpha_sup, N_sup;            ///< per k: sup_x ‖α^(k)‖_∞, sup_{x,j} |d^k N_j^ρ|
   std::vector<double> alpha_constant, N_constant;  ///< the same · ρ^{p+1}/h^{p+1−k} (3.20), Theorem 3.1
-  double seconds = 0;                              ///< wall time of the level's sampling
+  double seconds = 0;                              ///< wall time of the level's sampling (NaN: left out)
 };
 
 struct Fit {

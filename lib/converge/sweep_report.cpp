@@ -49,9 +49,11 @@ void print_sweep(std::ostream& os, const SweepResult& r) {
   os << "level  elements particles       h          rho        h/rho   Cor3.2  points   seconds\n";
   for (const auto& l : r.levels) {
     char line[200];
-    std::snprintf(line, sizeof line, "%5d %9ld %9ld  %s  %s  %8.4f  %-6s %7ld  %8.3f\n", l.level, l.elements,
+    char seconds[32] = "       -";  // left out (converge --no-times)
+    if (!std::isnan(l.seconds)) std::snprintf(seconds, sizeof seconds, "%8.3f", l.seconds);
+    std::snprintf(line, sizeof line, "%5d %9ld %9ld  %s  %s  %8.4f  %-6s %7ld  %s\n", l.level, l.elements,
                   l.particles, num(to_double(l.h)).c_str(), num(to_double(l.rho)).c_str(),
-                  to_double(l.h) / to_double(l.rho), l.restriction ? "holds" : "fails", l.points, l.seconds);
+                  to_double(l.h) / to_double(l.rho), l.restriction ? "holds" : "fails", l.points, seconds);
     os << line;
   }
   for (std::size_t t = 0; t < s.targets.size(); ++t) {
@@ -126,7 +128,7 @@ nlohmann::json sweep_json(const SweepResult& r) {
             {"elements", l.elements},
             {"particles", l.particles},
             {"points", l.points},
-            {"seconds", l.seconds},
+            {"seconds", std::isnan(l.seconds) ? json(nullptr) : json(l.seconds)},
             {"alpha_sup", l.alpha_sup},
             {"N_sup", l.N_sup},
             {"alpha_constant", l.alpha_constant},

@@ -21,6 +21,10 @@ long Outcome::exceeded() const {
   return std::count_if(values.begin(), values.end(), [](const Comparison& c) { return c.exceeded(); });
 }
 
+long Outcome::compared() const {
+  return std::count_if(values.begin(), values.end(), [](const Comparison& c) { return c.provided; });
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -272,6 +276,37 @@ std::string fmt(double v) {
 
 }  // namespace
 
+std::vector<QuantitySummary> summarise(const Outcome& out) {
+  std::vector<QuantitySummary> rows;
+  for (const auto& q : quantity_names()) {
+    QuantitySummary row;
+    row.quantity = q;
+    std::vector<double> ulps;
+    for (const auto& c : out.values) {
+      if (c.quantity != q || !c.provided) continue;
+      const Rational err = abs(Rational(c.computed - c.exact));
+      const double u = out.bits ? error_ulps(err, c.exact, c.scale, out.bits) : (err == 0 ? 0.0 : INFINITY);
+      ulps.push_back(u);
+      if (c.exact == 0) ++row.zeros;
+      if (c.exceeded()) ++row.exceeded;
+      const double ratio = c.allowance > 0 ? to_double(Rational(err / c.allowance)) : (err == 0 ? 0.0 : INFINITY);
+      row.max_error_over_allowance = std::max(row.max_error_over_allowance, ratio);
+      if (u > row.max_ulps || ulps.size() == 1) {
+        row.max_ulps = u;
+        row.worst_x = c.x;
+        row.worst_indices = c.indices;
+        row.worst_allowance_ulps = out.bits ? error_ulps(c.allowance, c.exact, c.scale, out.bits) : 0.0;
+      }
+    }
+    if (ulps.empty()) continue;
+    row.values = static_cast<long>(ulps.size());
+    std::sort(ulps.begin(), ulps.end());
+    row.median_ulps = ulps.size() % 2 ? ulps[ulps.size() / 2] : (ulps[ulps.size() / 2 - 1] + ulps[ulps.size() / 2]) / 2;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 void print_outcome(std::ostream& os, const Outcome& out) {
   os << "golden " << out.golden << ": " << (out.bits ? "" : "engine ") << out.engine;
   if (out.bits) os << " (ulps at " << out.bits << " bits)";
@@ -280,35 +315,12 @@ void print_outcome(std::ostream& os, const Outcome& out) {
      << "zeros" << std::setw(11) << "max ulps" << std::setw(9) << "median" << "  " << std::left << std::setw(26)
      << "worst point" << std::right << std::setw(12) << "allow ulps" << std::setw(11) << "err/allow" << std::setw(9)
      << "exceed" << "\n";
-  for (const auto& q : quantity_names()) {
-    std::vector<double> ulps;
-    long zeros = 0, exceeded = 0;
-    double worst = -1, worst_allow = 0, worst_ratio = 0;
-    std::string where;
-    for (const auto& c : out.values) {
-      if (c.quantity != q || !c.provided) continue;
-      const Rational err = abs(Rational(c.computed - c.exact));
-      const double u = out.bits ? error_ulps(err, c.exact, c.scale, out.bits) : (err == 0 ? 0.0 : INFINITY);
-      ulps.push_back(u);
-      if (c.exact == 0) ++zeros;
-      if (c.exceeded()) ++exceeded;
-      const double ratio = c.allowance > 0 ? to_double(Rational(err / c.allowance)) : (err == 0 ? 0.0 : INFINITY);
-      worst_ratio = std::max(worst_ratio, ratio);
-      if (u > worst) {
-        worst = u;
-        where = "x=" + c.x + " " + c.indices;
-        worst_allow = out.bits ? error_ulps(c.allowance, c.exact, c.scale, out.bits) : 0.0;
-      }
-    }
-    if (ulps.empty()) continue;
-    std::sort(ulps.begin(), ulps.end());
-    const double median = ulps.size() % 2 ? ulps[ulps.size() / 2]
-                                          : (ulps[ulps.size() / 2 - 1] + ulps[ulps.size() / 2]) / 2;
-    os << "  " << std::left << std::setw(8) << q << std::right << std::setw(7) << ulps.size() << std::setw(7) << zeros
-       << std::setw(11) << fmt(worst) << std::setw(9) << fmt(median) << "  " << std::left << std::setw(26) << where
-       << std::right << std::setw(12) << (out.bits ? fmt(worst_allow) : "0") << std::setw(11)
-       << (out.bits ? fmt(worst_ratio) : "-") << std::setw(9) << exceeded << "\n";
-  }
+  for (const auto& r : summarise(out))
+    os << "  " << std::left << std::setw(8) << r.quantity << std::right << std::setw(7) << r.values << std::setw(7)
+       << r.zeros << std::setw(11) << fmt(r.max_ulps) << std::setw(9) << fmt(r.median_ulps) << "  " << std::left
+       << std::setw(26) << "x=" + r.worst_x + " " + r.worst_indices << std::right << std::setw(12)
+       << (out.bits ? fmt(r.worst_allowance_ulps) : "0") << std::setw(11)
+       << (out.bits ? fmt(r.max_error_over_allowance) : "-") << std::setw(9) << r.exceeded << "\n";
   long shown = 0;
   for (const auto& c : out.values) {
     if (!c.exceeded()) continue;
@@ -326,9 +338,33 @@ void print_outcome(std::ostream& os, const Outcome& out) {
   if (shown > 20) os << "  ... and " << shown - 20 << " more value(s) over their allowance\n";
   for (const auto& p : out.problems) os << "  PROBLEM " << p << "\n";
   for (const auto& n : out.notes) os << "  note: " << n << "\n";
-  const auto compared = std::count_if(out.values.begin(), out.values.end(), [](const Comparison& c) { return c.provided; });
-  os << "  result: " << (out.failed() ? "FAIL" : "pass") << " (" << compared << " values compared, "
+  os << "  result: " << (out.failed() ? "FAIL" : "pass") << " (" << out.compared() << " values compared, "
      << out.exceeded() << " over their allowance, " << out.problems.size() << " problem(s))\n";
+}
+
+nlohmann::json outcome_json(const Outcome& out) {
+  // JSON has no infinity: an unbounded ratio (a non-zero error against a zero
+  // allowance, or any error in the exact engine) is written as null.
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  nlohmann::json quantities = nlohmann::json::array();
+  for (const auto& r : summarise(out))
+    quantities.push_back({{"quantity", r.quantity}, {"values", r.values}, {"zeros", r.zeros},
+                          {"max_ulps", number(r.max_ulps)}, {"median_ulps", number(r.median_ulps)},
+                          {"worst_x", r.worst_x}, {"worst_indices", r.worst_indices},
+                          {"worst_allowance_ulps", number(r.worst_allowance_ulps)},
+                          {"max_error_over_allowance", number(r.max_error_over_allowance)},
+                          {"exceeded", r.exceeded}});
+  nlohmann::json exceeded = nlohmann::json::array();
+  for (const auto& c : out.values)
+    if (c.exceeded())
+      exceeded.push_back({{"x", c.x}, {"quantity", c.quantity}, {"indices", c.indices},
+                          {"computed", rational_string(c.computed)}, {"exact", rational_string(c.exact)},
+                          {"allowance", rational_string(c.allowance)}});
+  return {{"golden", out.golden},       {"engine", out.engine},
+          {"bits", out.bits},           {"points", out.points},
+          {"compared", out.compared()}, {"result", out.failed() ? "fail" : "pass"},
+          {"quantities", quantities},   {"exceeded", exceeded},
+          {"problems", out.problems},   {"notes", out.notes}};
 }
 
 }  // namespace enrich::golden

@@ -7,6 +7,8 @@
 #include "engine_spec.hpp"
 #include "golden_file.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <ostream>
 #include <string>
 #include <vector>
@@ -29,6 +31,7 @@ struct Outcome {
   std::vector<std::string> problems;  ///< failures that are not a value (stale file, missing rows)
   std::vector<std::string> notes;     ///< informative lines
   long exceeded() const;
+  long compared() const;  ///< values given (all for check, the CSV's for compare)
   bool failed() const { return exceeded() > 0 || !problems.empty(); }
 };
 
@@ -44,9 +47,24 @@ Outcome check_golden(const std::string& golden_path, const EngineSpec& engine);
 /// engine at the same points.
 Outcome compare_golden(const std::string& golden_path, const std::string& csv_path);
 
+/// Per quantity: how many values, their largest and median error in ulps
+/// (where the largest is, and its allowance), the largest error/allowance.
+struct QuantitySummary {
+  std::string quantity;
+  long values = 0, zeros = 0, exceeded = 0;
+  double max_ulps = 0, median_ulps = 0, worst_allowance_ulps = 0, max_error_over_allowance = 0;
+  std::string worst_x, worst_indices;
+};
+std::vector<QuantitySummary> summarise(const Outcome& out);
+
 /// The per-quantity table (values, max and median ulps, worst point, largest
 /// error/allowance), then every value over its allowance (the first 20) and
 /// the problems.
 void print_outcome(std::ostream& os, const Outcome& out);
+
+/// The same as JSON (`golden check|compare --report FILE`): the per-quantity
+/// summaries, every value over its allowance (exact rationals as "n/d"), the
+/// problems and notes.
+nlohmann::json outcome_json(const Outcome& out);
 
 }  // namespace enrich::golden

@@ -24,6 +24,15 @@ std::string num(const json& j, int precision = 3, bool fixed = false) {
 json at(const json& j, const std::string& key) { return j.contains(key) ? j[key] : json(); }
 }  // namespace
 
+void drop_times(json& report) {
+  if (report.is_array())
+    for (auto& v : report) drop_times(v);
+  if (!report.is_object()) return;
+  report.erase("seconds");
+  report.erase("peak_rss_mib");
+  for (auto& [key, v] : report.items()) drop_times(v);
+}
+
 void print_solve_table(std::ostream& os, const json& r) {
   os << r["scene"].get<std::string>() << ": " << r["problem"]["solution"].get<std::string>() << ", p = " << r["p"]
      << ", m = " << r["m"] << ", enriched " << r["enriched"].get<std::string>() << ", engine "
@@ -43,9 +52,9 @@ void print_solve_table(std::ostream& os, const json& r) {
        << L["nnz"].get<long>() << std::setw(11) << num(L["error_l2"], 2) << std::setw(7)
        << num(at(L, "order_l2"), 2, true) << std::setw(11) << num(L["error_h1"], 2) << std::setw(7)
        << num(at(L, "order_h1"), 2, true) << std::setw(10) << cond << std::setw(26)
-       << (num(L["seconds"]["assembly"], 2, true) + "/" + num(L["seconds"]["factorisation"], 2, true) + "/" +
-           num(L["seconds"]["solve"], 2, true))
-       << num(L["peak_rss_mib"], 0, true) << "\n";
+       << (num(at(at(L, "seconds"), "assembly"), 2, true) + "/" + num(at(at(L, "seconds"), "factorisation"), 2, true) + "/" +
+           num(at(at(L, "seconds"), "solve"), 2, true))
+       << num(at(L, "peak_rss_mib"), 0, true) << "\n";
     if (L.contains("twin"))
       os << "    twin " << L["twin"]["engine"].get<std::string>() << ": L2 error " << num(L["twin"]["error_l2"], 3)
          << ", |u_double − u_twin|: L2 " << num(L["twin"]["difference_l2"], 2) << ", coefficients max "
@@ -77,9 +86,9 @@ std::string solve_csv(const json& r) {
        << L["dofs_fe"] << "," << L["dofs_particle"] << "," << L["dropped"] << "," << L["nullity"]["value"] << ","
        << v(at(L["nullity"], "spqr_double")) << "," << L["nnz"] << "," << v(L["error_l2"]) << ","
        << v(at(L, "order_l2")) << "," << v(L["error_h1"]) << "," << v(at(L, "order_h1")) << ","
-       << v(at(L, "cond1_estimate")) << "," << v(at(L, "cond1_estimate_fe")) << "," << v(L["seconds"]["assembly"])
-       << "," << v(L["seconds"]["factorisation"]) << "," << v(L["seconds"]["solve"]) << ","
-       << v(L["seconds"]["total"]) << "," << v(L["peak_rss_mib"]) << ","
+       << v(at(L, "cond1_estimate")) << "," << v(at(L, "cond1_estimate_fe")) << "," << v(at(at(L, "seconds"), "assembly"))
+       << "," << v(at(at(L, "seconds"), "factorisation")) << "," << v(at(at(L, "seconds"), "solve")) << ","
+       << v(at(at(L, "seconds"), "total")) << "," << v(at(L, "peak_rss_mib")) << ","
        << (L.contains("twin") ? v(L["twin"]["difference_l2"]) : "") << ","
        << (L.contains("fe_equal_dofs") ? v(L["fe_equal_dofs"]["error_l2"]) : "") << "\n";
   return os.str();

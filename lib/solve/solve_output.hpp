@@ -10,6 +10,10 @@
 namespace enrich::solve {
 
 void print_solve_table(std::ostream& os, const nlohmann::json& report);
+/// Removes the run times ("seconds", at every depth) and the memory
+/// ("peak_rss_mib") from a report (`solve --no-times`): what is left is the
+/// same bytes on every run of the same build.
+void drop_times(nlohmann::json& report);
 std::string solve_csv(const nlohmann::json& report);
 
 /// Writes DIR/convergence.dat, DIR/convergence.gp and DIR/convergence.png

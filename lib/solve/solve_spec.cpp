@@ -125,7 +125,7 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
   }
   if (auto t = in.string("solve", "twin"); t && *t != "none") {
     auto e = EngineSpec::parse(*t);
-    if (!e) in.fail("solve.twin", "\"" + *t + "\"", "unknown engine (exact, mpfr:BITS, long-double, none)");
+    if (!e) in.fail("solve.twin", "\"" + *t + "\"", EngineSpec::refusal(*t) + " (or none)");
     s.twin = *e;
   }
   s.twin_max_dofs = in.integer("solve", "twin_max_dofs", 0, 10'000'000).value_or(s.twin_max_dofs);
@@ -225,11 +225,24 @@ void require_regular_gram_on(const SceneSpec& scene, const std::vector<char>& en
         return true;
     return false;
   };
+  // The cure names the dilation that every enriched run of elements needs.
+  auto advice = [&] {
+    if (n <= static_cast<std::size_t>(scene.m)) return regular_dilation_advice(xs, scene.m, v.front(), v.back());
+    Rational rho0 = 0;
+    for (std::size_t k = 0; k + 1 < v.size();) {
+      if (!enriched[k]) { ++k; continue; }
+      std::size_t end = k;
+      while (end + 1 < v.size() && enriched[end]) ++end;
+      rho0 = std::max(rho0, smallest_regular_dilation(xs, scene.m, v[k], v[end]));
+      k = end;
+    }
+    return "every dilation ρ > " + rational_string(rho0) + " makes it regular on the enriched elements";
+  };
   auto fail = [&](const Rational& x, long count) {
     throw BadInput(where + ": particles", "(at x = " + rational_string(x) + ")",
                    "M(x) is singular on an enriched element: " + std::to_string(count) +
                        " particle(s) with |x − x_j| < ρ, m + 1 = " + std::to_string(scene.m + 1) +
-                       " needed (Remark 2.3 (i)); add particles, raise the dilation or enrich fewer elements");
+                       " needed (Remark 2.3 (i)); " + advice() + "; or add particles or enrich fewer elements");
   };
   Rational y = v.front();
   while (true) {

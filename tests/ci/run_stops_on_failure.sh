@@ -8,7 +8,7 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 mkdir -p "$scratch/.ci" "$scratch/bin"
 cp "$source_root/.ci/run" "$scratch/.ci/run"
-for stage in setup sanitize fuzz; do
+for stage in setup reports sanitize fuzz; do
   printf '#!/usr/bin/env bash\ntouch "%s/ran_%s"\nexit "${FAIL_%s:-0}"\n' "$scratch" "$stage" "$stage" > "$scratch/.ci/$stage"
 done
 printf '#!/usr/bin/env bash\ntouch "%s/ran_tests"\nexit "${FAIL_tests:-0}"\n' "$scratch" > "$scratch/bin/ctest"
@@ -34,7 +34,8 @@ expect() {
 }
 expect setup setup
 expect tests setup tests
-expect sanitize setup tests sanitize
-expect fuzz setup tests sanitize fuzz
-expect none setup tests sanitize fuzz
+expect reports setup tests reports
+expect sanitize setup tests reports sanitize
+expect fuzz setup tests reports sanitize fuzz
+expect none setup tests reports sanitize fuzz
 echo ".ci/run stops at the first failing stage"

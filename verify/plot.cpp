@@ -1,0 +1,34 @@
+// `enrich plot SCENE --out DIR [--per-element N] [--derivatives K]`: the FE
+// and particle basis functions of a scene and their derivatives, as PNGs.
+#include "commands.hpp"
+#include "errors.hpp"
+#include "shape_plot.hpp"
+
+#include <iostream>
+#include <memory>
+
+namespace enrich::cli {
+
+Action add_plot(CLI::App& app) {
+  struct Options {
+    std::string scene, out;
+    int per_element = 64, K = -1;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* sub = app.add_subcommand("plot", "draw N_i^h and N_j^rho with their derivatives over the scene (PNG, gnuplot)");
+  sub->add_option("scene", opt->scene, "scene file (TOML)")->required();
+  sub->add_option("--out", opt->out, "directory for <scene>_shapes_k<k>.png and the script")->required();
+  sub->add_option("--per-element", opt->per_element, "points per element (default 64)");
+  sub->add_option("--derivatives", opt->K, "highest derivative order drawn (default: the scene's)");
+  return [opt] {
+    const SceneSpec scene = read_scene(opt->scene);
+    if (opt->per_element < 1 || opt->per_element > 10000)
+      throw BadInput("--per-element", std::to_string(opt->per_element), "must be between 1 and 10000");
+    const int K = opt->K < 0 ? scene.K : opt->K;
+    check_derivative_order(scene, K, "--derivatives");
+    for (const auto& png : plot_shapes(scene, {opt->per_element, K}, opt->out)) std::cout << "wrote " << png << "\n";
+    return exit_ok;
+  };
+}
+
+}  // namespace enrich::cli
