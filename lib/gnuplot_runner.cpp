@@ -131,4 +131,10 @@ void run_gnuplot(const GnuplotScript& s) {
   }
 }
 
+std::string gnuplot_number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
 }  // namespace enrich

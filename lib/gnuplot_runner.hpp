@@ -33,4 +33,7 @@ void run_gnuplot(const GnuplotScript& script);
 /// A gnuplot string literal: in single quotes, a quote doubled.
 std::string gnuplot_quoted(const std::string& s);
 
+/// A number for a gnuplot data block or expression: 10 significant digits.
+std::string gnuplot_number(double v);
+
 }  // namespace enrich

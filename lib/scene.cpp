@@ -50,15 +50,6 @@ void require_ascending(const Reader& in, const std::vector<Rational>& v, const s
                   std::to_string(i - 1) + "] = " + show(v[i - 1]) + " (must be strictly ascending)");
 }
 
-// Remark 2.3 over the whole domain: M(x) is regular iff at least m + 1
-// particles have |x − x_j| < ρ (φ > 0 exactly there; 1D patterns of distinct
-// particles are never degenerate). With the particles ascending, m + 1 of them
-// lie in (x − ρ, x + ρ) iff some m + 1 consecutive ones x_i … x_{i+m} do,
-// i.e. iff x ∈ J_i = (x_{i+m} − ρ, x_i + ρ). Both ends of J_i increase with
-// i, so one pass finds the smallest uncovered point of [a, b]: a, or the
-// right end of the covered run where the next J_i starts at or after it.
-// Exact and O(n), with no sort (a 10⁶-particle scene is read in well under a
-// second; the sorted-probe version timed out under fuzz_scene).
 // Distance from x to its k-th nearest particle (k ≥ 1, xs ascending, k ≤ size).
 Rational kth_nearest_distance(const std::vector<Rational>& xs, const Rational& x, std::size_t k) {
   auto right = std::lower_bound(xs.begin(), xs.end(), x);
@@ -98,6 +89,15 @@ std::string regular_dilation_advice(const std::vector<Rational>& xs, int m, cons
 
 namespace {
 
+// Remark 2.3 over the whole domain: M(x) is regular iff at least m + 1
+// particles have |x − x_j| < ρ (φ > 0 exactly there; 1D patterns of distinct
+// particles are never degenerate). With the particles ascending, m + 1 of them
+// lie in (x − ρ, x + ρ) iff some m + 1 consecutive ones x_i … x_{i+m} do,
+// i.e. iff x ∈ J_i = (x_{i+m} − ρ, x_i + ρ). Both ends of J_i increase with
+// i, so one pass finds the smallest uncovered point of [a, b]: a, or the
+// right end of the covered run where the next J_i starts at or after it.
+// Exact and O(n), with no sort (a 10⁶-particle scene is read in well under a
+// second; the sorted-probe version timed out under fuzz_scene).
 void require_regular_gram(const Reader& in, const SceneSpec& s) {
   const auto& xs = s.particles;
   const std::size_t need = static_cast<std::size_t>(s.m) + 1;

@@ -13,11 +13,7 @@ namespace enrich {
 
 namespace {
 
-std::string g(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string g(double v) { return gnuplot_number(v); }
 
 }  // namespace
 

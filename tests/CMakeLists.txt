@@ -46,6 +46,11 @@ add_test(NAME reports_current COMMAND bash ${PROJECT_SOURCE_DIR}/data/reports/re
          suite golden solve converge)
 set_tests_properties(reports_current PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>")
 
+# The README's tutorial gives the results it shows (python3, jq: .ci/setup).
+add_test(NAME readme_tutorial COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/tutorial/check_readme.py
+         ${PROJECT_SOURCE_DIR}/README.md WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(readme_tutorial PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>")
+
 # Convergence studies (issue 4).
 enrich_test(test_converge)
 target_compile_definitions(test_converge PRIVATE DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN)

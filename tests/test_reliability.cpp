@@ -331,16 +331,16 @@ TEST_CASE("solve --plot and audit --plot leave their PNGs and no temporary or lo
   const Outcome solve = run("solve data/scenes/solve/sin_p1_m2.toml --levels 3 --quiet --plot '" + plots.string() + "'", s.dir);
   INFO(solve.err);
   CHECK(solve.code == 0);
-  CHECK(solve.out.find("wrote " + plots.string() + "/convergence.png") != std::string::npos);
+  CHECK(solve.out.find("wrote " + plots.string() + "/sin_p1_m2_convergence.png") != std::string::npos);
   const Outcome audit = run("audit data/scenes/p1_m2_cubic_uniform.toml --samples 2 --plot '" + plots.string() + "'", s.dir);
   INFO(audit.err);
   CHECK(audit.code == 0);
-  CHECK(files_in(plots) == std::vector<std::string>{"convergence.dat", "convergence.gp", "convergence.png",
-                                                     "p1_m2_cubic_uniform_error.png", "p1_m2_cubic_uniform_errors.dat",
+  CHECK(files_in(plots) == std::vector<std::string>{"p1_m2_cubic_uniform_error.png", "p1_m2_cubic_uniform_errors.dat",
                                                      "p1_m2_cubic_uniform_kappa.dat", "p1_m2_cubic_uniform_kappa.png",
                                                      "p1_m2_cubic_uniform_marks.dat", "p1_m2_cubic_uniform_plots.gp",
-                                                     "p1_m2_cubic_uniform_singular.dat"});
-  for (const char* png : {"convergence.png", "p1_m2_cubic_uniform_kappa.png", "p1_m2_cubic_uniform_error.png"}) {
+                                                     "p1_m2_cubic_uniform_singular.dat", "sin_p1_m2_convergence.dat",
+                                                     "sin_p1_m2_convergence.gp", "sin_p1_m2_convergence.png"});
+  for (const char* png : {"sin_p1_m2_convergence.png", "p1_m2_cubic_uniform_kappa.png", "p1_m2_cubic_uniform_error.png"}) {
     CAPTURE(png);
     CHECK(slurp(plots / png).substr(1, 3) == "PNG");
   }

@@ -85,6 +85,24 @@ std::optional<Rational> first_singular_point(const std::vector<Rational>& xs, co
   return std::nullopt;
 }
 
+// n distinct random particles j/den, j in [lo, lo + span): the positions and
+// their TOML list.
+struct RandomParticles {
+  std::vector<Rational> xs;
+  std::string list;
+};
+RandomParticles random_particles(std::mt19937& rng, int n, int lo, int span, int den) {
+  std::set<int> grid;
+  while (static_cast<int>(grid.size()) < n) grid.insert(static_cast<int>(rng() % span) + lo);
+  RandomParticles out{{}, "["};
+  for (int g : grid) {
+    out.xs.emplace_back(g, den);
+    out.list += (out.list.size() > 1 ? ", \"" : "\"") + std::to_string(g) + "/" + std::to_string(den) + "\"";
+  }
+  out.list += "]";
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("the regularity test of M(x) over [a, b] agrees with a direct count at every breakpoint") {
@@ -92,15 +110,7 @@ TEST_CASE("the regularity test of M(x) over [a, b] agrees with a direct count at
   int refused = 0, accepted = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const int n = 1 + static_cast<int>(rng() % 9), m = static_cast<int>(rng() % 4);
-    std::set<int> grid;  // positions j/16 in [−1/4, 5/4], distinct
-    while (static_cast<int>(grid.size()) < n) grid.insert(static_cast<int>(rng() % 25) - 4);
-    std::vector<Rational> xs;
-    std::string list = "[";
-    for (int g : grid) {
-      xs.emplace_back(g, 16);
-      list += (list.size() > 1 ? ", \"" : "\"") + std::to_string(g) + "/16\"";
-    }
-    list += "]";
+    const auto [xs, list] = random_particles(rng, n, -4, 25, 16);  // in [−1/4, 5/4]
     const Rational rho(1 + static_cast<int>(rng() % 12), 16);
     test::SceneParams p;
     p.p = 1;
@@ -135,15 +145,7 @@ TEST_CASE("a refused regularity names the smallest dilation: refused at ρ₀, r
   int trials = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const int m = 2 + static_cast<int>(rng() % 4), n = m + 1 + static_cast<int>(rng() % 8);
-    std::set<int> grid;  // positions j/32 in [−1/8, 9/8], distinct
-    while (static_cast<int>(grid.size()) < n) grid.insert(static_cast<int>(rng() % 41) - 4);
-    std::vector<Rational> xs;
-    std::string list = "[";
-    for (int g : grid) {
-      xs.emplace_back(g, 32);
-      list += (list.size() > 1 ? ", \"" : "\"") + std::to_string(g) + "/32\"";
-    }
-    list += "]";
+    const auto [xs, list] = random_particles(rng, n, -4, 41, 32);  // in [−1/8, 9/8]
     const Rational rho0 = smallest_regular_dilation(xs, m, 0, 1);
     INFO("m = " << m << ", particles " << list << ", rho0 = " << rational_string(rho0));
     CHECK(first_singular_point(xs, rho0, m).has_value());

@@ -38,7 +38,8 @@ Action add_eval(CLI::App& app) {
       const auto a = g.find(':'), b = a == std::string::npos ? a : g.find(':', a + 1);
       if (b == std::string::npos || g.find(':', b + 1) != std::string::npos)
         throw BadInput("--grid", g, "expected A:B:N (two points of [a, b] and a count)");
-      const SamplePoint lo = parse_point(scene, g.substr(0, a), "--grid"), hi = parse_point(scene, g.substr(a + 1, b - a - 1), "--grid");
+      const SamplePoint lo = parse_point(scene, g.substr(0, a), "--grid");
+      const SamplePoint hi = parse_point(scene, g.substr(a + 1, b - a - 1), "--grid");
       const std::string count = g.substr(b + 1);
       const long max_points = SceneLimits{}.max_points;
       long n = 0;

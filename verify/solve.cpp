@@ -44,7 +44,7 @@ Action add_solve(CLI::App& app) {
     if (!opt->csv.empty()) write_file_atomically(opt->csv, solve::solve_csv(report));
     if (!opt->plot.empty()) {
       solve::write_solve_plot(opt->plot, report);
-      std::cout << "wrote " << solve::solve_plot_png(opt->plot) << "\n";
+      std::cout << "wrote " << solve::solve_plot_png(opt->plot, report) << "\n";
     }
     return holds ? exit_ok : exit_check_failed;
   };

@@ -179,17 +179,23 @@ void plot_engine_costs(const std::vector<EngineCost>& rows, const std::string& d
   std::filesystem::create_directories(dir, ec);
   if (ec) throw WriteFailed("cannot create " + dir + ": " + ec.message());
   LogLogPlot plot;
-  plot.title = "engines: forward error of N_j^rho vs time per point (exact engine = reference, not shown)";
+  plot.title = "engines: forward error of N_j^rho against the exact engine vs time per point";
   plot.xlabel = "time per point [s]";
   plot.ylabel = "max relative forward error of d^k N_j^rho";
   std::string scene;
   for (const auto& r : rows) {
+    const std::string name = std::filesystem::path(r.scene).stem().string();
+    if (!(r.N_error > 0)) {  // the exact engine (error 0): its time as a vertical mark
+      plot.marks.push_back({r.seconds_per_point, r.engine + " (error 0), " + name});
+      continue;
+    }
     if (r.scene != scene) {
       scene = r.scene;
-      plot.series.push_back({std::filesystem::path(scene).stem().string(), {}, {}});
+      plot.series.push_back({name, {}, {}});
     }
     plot.series.back().x.push_back(r.seconds_per_point);
     plot.series.back().y.push_back(r.N_error);
+    plot.series.back().labels.push_back(r.engine);
   }
   render_png(plot, (std::filesystem::path(dir) / "engines-error-vs-time.png").string());
 }

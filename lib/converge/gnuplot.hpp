@@ -12,6 +12,14 @@ namespace enrich::converge {
 struct Series {
   std::string title;
   std::vector<double> x, y;  ///< points with y ≤ 0 or non-finite are left out (log axes)
+  std::vector<std::string> labels = {};  ///< optional text drawn beside each point
+};
+
+/// A vertical line at x with a label: a value with no place on a log y axis
+/// (the exact engine's time, whose error is 0).
+struct VerticalMark {
+  double x;
+  std::string label;
 };
 
 struct ReferenceSlope {
@@ -23,6 +31,7 @@ struct LogLogPlot {
   std::string title, xlabel, ylabel;
   std::vector<Series> series;
   std::vector<ReferenceSlope> slopes;
+  std::vector<VerticalMark> marks = {};
   bool reverse_x = false;  ///< refinement reads left to right when x is h or ρ
 };
 

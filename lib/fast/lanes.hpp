@@ -290,7 +290,10 @@ S error_bound(const Slot<S, KK>& sl, const Work<S>& W, int m, const S* Nq) {
   S eta = 0;
   for (int k = 0; k <= KK; ++k) {
     // A NaN or ±inf value (M singular in S: a zero pivot) fails `v <= max`
-    // and makes the bound infinite; std::max alone would skip a NaN.
+    // and makes the bound infinite; std::max alone would skip a NaN. No test
+    // reaches this: where evaluate_direct's M rounds to a singular matrix
+    // (stiff/singular_in_double), the batch's Hankel M does not, and its LU
+    // fallback gives finite values with η ≈ 4e32 (test_stiff_catalog).
     constexpr S huge = std::numeric_limits<S>::max();
     S scale = 0, worst = 0;
     for (int j = 0; j < sl.n; ++j) {

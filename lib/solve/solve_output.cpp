@@ -94,7 +94,15 @@ std::string solve_csv(const json& r) {
   return os.str();
 }
 
-std::string solve_plot_png(const std::string& dir) { return dir + "/convergence.png"; }
+namespace {
+// DIR/<scene>_convergence: one set of files per scene, so that several
+// scenes can be plotted into one directory.
+std::string solve_plot_stem(const std::string& dir, const json& r) {
+  return dir + "/" + std::filesystem::path(r["scene"].get<std::string>()).stem().string() + "_convergence";
+}
+}  // namespace
+
+std::string solve_plot_png(const std::string& dir, const json& r) { return solve_plot_stem(dir, r) + ".png"; }
 
 void write_solve_plot(const std::string& dir, const json& r) {
   std::error_code ec;
@@ -108,17 +116,35 @@ void write_solve_plot(const std::string& dir, const json& r) {
     dat << "\n";
   }
   const bool fe = !r["levels"].empty() && r["levels"][0].contains("fe_equal_dofs");
-  const std::string data = dir + "/convergence.dat";
+  const std::string stem = solve_plot_stem(dir, r), data = stem + ".dat";
   std::ostringstream figure;
-  figure << "set logscale xy\nset xlabel 'DOFs'\nset ylabel 'error'\nset key bottom left\nset grid\n"
-         << "set title "
+  figure << "set logscale xy\nset format x '10^{%L}'\nset format y '10^{%L}'\nset xlabel 'DOFs'\n"
+         << "set ylabel 'error'\nset key bottom left noenhanced\nset grid\nset title "
          << gnuplot_quoted(r["scene"].get<std::string>() + " (p = " + r["p"].dump() + ", m = " + r["m"].dump() + ")")
-         << "\nplot " << gnuplot_quoted(data)
-         << " using 1:3 with linespoints title 'L2, enriched', '' using 1:4 with linespoints title 'H1 seminorm, enriched'"
-         << (fe ? ", '' using 5:6 with linespoints title 'L2, FE alone, equal DOFs'" : "") << "\n";
+         << " noenhanced\nplot " << gnuplot_quoted(data)
+         << " using 1:3 with linespoints lw 2 pt 7 title 'L2, enriched', '' using 1:4 with linespoints lw 2 pt 7 "
+            "title 'H1 seminorm, enriched'"
+         << (fe ? ", '' using 5:6 with linespoints lw 2 pt 7 title 'L2, FE alone, equal DOFs'" : "");
+  // Theorem 3.2's orders as reference slopes, DOFs^(−order) in 1D (h ∝ 1/DOFs),
+  // a factor 4 below the last level so they do not hide the data.
+  const auto& levels = r["levels"];
+  if (levels.size() >= 2) {
+    const auto& last = levels.back();
+    const double x0 = last["dofs"].get<double>(), m = r["m"].get<double>();
+    const struct { double order, y0; const char* name; } refs[] = {
+        {m + 1, last["error_l2"].get<double>(), "L2"}, {m, last["error_h1"].get<double>(), "H1"}};
+    int dt = 2;
+    for (const auto& ref : refs) {
+      if (!(ref.y0 > 0)) continue;
+      std::ostringstream line;
+      line << std::setprecision(10) << (ref.y0 / 4) << "*(x/" << x0 << ")**(" << -ref.order << ")";
+      figure << ", \\\n     " << line.str() << " with lines dt " << dt++ << " lw 1.5 lc rgb 'gray30' title '"
+             << ref.name << " reference slope " << -ref.order << " (Theorem 3.2)'";
+    }
+  }
+  figure << "\n";
   write_file_atomically(data, dat.str());
-  run_gnuplot({dir + "/convergence.gp", "set terminal pngcairo size 800,600\n",
-               {{solve_plot_png(dir), figure.str()}}});
+  run_gnuplot({stem + ".gp", "set terminal pngcairo size 800,600 enhanced\n", {{solve_plot_png(dir, r), figure.str()}}});
 }
 
 bool check_expected_orders(json& r) {

@@ -22,7 +22,7 @@ std::string solve_csv(const nlohmann::json& report);
 /// drawn is a failed write, not a note.
 void write_solve_plot(const std::string& dir, const nlohmann::json& report);
 /// The PNG that write_solve_plot draws in `dir`.
-std::string solve_plot_png(const std::string& dir);
+std::string solve_plot_png(const std::string& dir, const nlohmann::json& report);
 
 /// Adds report["checks"]: each expected order against the last observed
 /// order, holding when observed ≥ expected − order_slack. True if all hold.
