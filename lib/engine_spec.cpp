@@ -1,5 +1,7 @@
 #include "engine_spec.hpp"
 
+#include "errors.hpp"
+
 #include <algorithm>
 #include <cctype>
 
@@ -35,6 +37,12 @@ std::string EngineSpec::refusal(const std::string& text) {
            std::to_string(mpfr_max_bits);
   }
   return "unknown engine: expected " + grammar;
+}
+
+EngineSpec EngineSpec::parse_or_throw(const std::string& field, const std::string& text) {
+  const auto e = parse(text);
+  if (!e) throw BadInput(field, text, refusal(text));
+  return *e;
 }
 
 std::string EngineSpec::name() const {

@@ -17,6 +17,8 @@ struct EngineSpec {
   /// Why `text` is not an engine: the one message every reader of an engine
   /// name (scene fields and command-line options alike) prints.
   static std::string refusal(const std::string& text);
+  /// parse(), or BadInput naming `field`, `text` and refusal(text).
+  static EngineSpec parse_or_throw(const std::string& field, const std::string& text);
   std::string name() const;
   bool exact() const { return kind == Kind::exact; }
   /// Working bits (0 for exact): used to pick the highest-precision twin.

@@ -71,9 +71,7 @@ Action add_converge(CLI::App& app) {
       s.per_element = opt->per_element;
     }
     if (!opt->engine.empty()) {
-      const auto e = EngineSpec::parse(opt->engine);
-      if (!e) throw BadInput("--engine", opt->engine, EngineSpec::refusal(opt->engine));
-      s.engine = *e;
+      s.engine = EngineSpec::parse_or_throw("--engine", opt->engine);
     }
     if (!opt->targets.empty()) {
       s.targets = opt->targets;

@@ -27,9 +27,8 @@ Action add_eval(CLI::App& app) {
     if (opt->xs.empty() && opt->grids.empty())
       throw BadInput("--x", "(none)", "give the points with --x X (repeatable) or --grid A:B:N");
     const SceneSpec scene = read_scene(opt->scene);
-    const auto engine = EngineSpec::parse(opt->engine);
-    if (!engine) throw BadInput("--engine", opt->engine, EngineSpec::refusal(opt->engine));
-    check_engine_allowed(scene, *engine);
+    const auto engine = EngineSpec::parse_or_throw("--engine", opt->engine);
+    check_engine_allowed(scene, engine);
     const int K = opt->K < 0 ? scene.K : opt->K;
     check_derivative_order(scene, K, "--derivatives");
     std::vector<SamplePoint> points;
@@ -56,7 +55,7 @@ Action add_eval(CLI::App& app) {
       throw BadInput("--x/--grid", std::to_string(points.size()) + " points",
                      "more than the limit of " + std::to_string(SceneLimits{}.max_points));
     // Everything is computed before anything is printed.
-    const std::string out = evaluate_to_json(scene, points, *engine, K).dump(2);
+    const std::string out = evaluate_to_json(scene, points, engine, K).dump(2);
     std::cout << out << "\n";
     return exit_ok;
   };

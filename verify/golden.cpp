@@ -85,8 +85,7 @@ Action add_golden(CLI::App& app) {
       return exit_ok;
     }
     if (chk->parsed()) {
-      const auto engine = EngineSpec::parse(opt->engine);
-      if (!engine) throw BadInput("--engine", opt->engine, EngineSpec::refusal(opt->engine));
+      const auto engine = EngineSpec::parse_or_throw("--engine", opt->engine);
       std::vector<std::string> goldens = opt->goldens;
       if (goldens.empty()) {
         if (!std::filesystem::is_directory("data/golden"))
@@ -98,17 +97,17 @@ Action add_golden(CLI::App& app) {
       bool failed = false;
       nlohmann::json files = nlohmann::json::array();
       for (const auto& path : goldens) {
-        const auto out = golden::check_golden(path, *engine);
+        const auto out = golden::check_golden(path, engine);
         golden::print_outcome(std::cout, out);
         files.push_back(golden::outcome_json(out));
         failed = failed || out.failed();
       }
       if (!opt->report.empty())
         write_file_atomically(opt->report, nlohmann::json{{"tool", "enrich"}, {"version", version},
-                                                          {"command", "golden check"}, {"engine", engine->name()},
+                                                          {"command", "golden check"}, {"engine", engine.name()},
                                                           {"files", files}, {"result", failed ? "fail" : "pass"}}
                                                    .dump(2) + "\n");
-      std::cout << "summary: " << goldens.size() << " golden file(s) checked in " << engine->name() << ": "
+      std::cout << "summary: " << goldens.size() << " golden file(s) checked in " << engine.name() << ": "
                 << (failed ? "FAIL" : "all values within their allowances") << "\n";
       return failed ? exit_check_failed : exit_ok;
     }

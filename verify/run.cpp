@@ -29,10 +29,9 @@ Action add_run(CLI::App& app) {
       if (!opt->engines.empty()) {
         scenes.back().engines.clear();
         for (const auto& name : opt->engines) {
-          auto e = EngineSpec::parse(name);
-          if (!e) throw BadInput("--engines", name, EngineSpec::refusal(name));
-          check_engine_allowed(scenes.back(), *e);
-          scenes.back().engines.push_back(*e);
+          const auto e = EngineSpec::parse_or_throw("--engines", name);
+          check_engine_allowed(scenes.back(), e);
+          scenes.back().engines.push_back(e);
         }
       }
     }

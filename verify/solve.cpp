@@ -33,9 +33,8 @@ Action add_solve(CLI::App& app) {
                 "leave run times and memory out of the table, CSV and report (byte-identical reruns)");
   return [opt] {
     const solve::SolveSpec spec = solve::read_solve_scene(opt->scene);
-    const auto engine = EngineSpec::parse(opt->engine);
-    if (!engine) throw BadInput("--engine", opt->engine, EngineSpec::refusal(opt->engine));
-    solve::SolveRunOptions run{opt->levels > 0 ? std::optional<int>(opt->levels) : std::nullopt, *engine, !opt->quiet};
+    const auto engine = EngineSpec::parse_or_throw("--engine", opt->engine);
+    solve::SolveRunOptions run{opt->levels > 0 ? std::optional<int>(opt->levels) : std::nullopt, engine, !opt->quiet};
     nlohmann::json report = solve::run_solve(spec, run);
     if (opt->no_times) solve::drop_times(report);
     const bool holds = solve::check_expected_orders(report);

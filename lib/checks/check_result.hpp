@@ -124,19 +124,7 @@ class BoundTally {
 /// Normwise forward error of a computed vector against the reference, in
 /// units of ε: max_i |v̂_i − v_i| / (ε max_i |v_i|). Differences are taken
 /// exactly, in rationals. Skips an all-zero reference (returns nullopt).
-template <class S, class VecS, class VecR>
-std::optional<double> normwise_error_eps(const VecS& computed, const VecR& reference) {
-  Rational diff(0), scale(0);
-  for (Eigen::Index i = 0; i < reference.size(); ++i) {
-    const Rational r = reference(i);
-    diff = std::max(diff, Rational(abs(Rational(ScalarTraits<S>::to_rational(computed(i)) - r))));
-    scale = std::max(scale, Rational(abs(r)));
-  }
-  if (scale == 0) return std::nullopt;
-  return to_double(Rational(diff / (scale * ScalarTraits<S>::to_rational(ScalarTraits<S>::epsilon()))));
-}
-
-/// The same relative to the larger of max_i |v_i| and max_i floor_i, where
+/// With `floor`, relative to the larger of max_i |v_i| and max_i floor_i, where
 /// floor is the magnitude of the terms v̂ was summed from (Σ|terms|): a value
 /// that cancels to almost 0 (d^k t_r next to an FE node) is measured against
 /// what it cancelled from, not against its own tiny size, which would report
@@ -151,6 +139,11 @@ std::optional<double> normwise_error_eps(const VecS& computed, const VecR& refer
   }
   if (scale == 0) return std::nullopt;
   return to_double(Rational(diff / (scale * ScalarTraits<S>::to_rational(ScalarTraits<S>::epsilon()))));
+}
+
+template <class S, class VecS, class VecR>
+std::optional<double> normwise_error_eps(const VecS& computed, const VecR& reference) {
+  return normwise_error_eps<S>(computed, reference, Eigen::Matrix<S, Eigen::Dynamic, 1>::Zero(reference.size()));
 }
 
 /// Keeps the largest of several optional figures.
