@@ -54,7 +54,7 @@ struct PointEvaluation {
   bool extended = false;         ///< the engine redid this point in Wider<S> (see evaluate)
 };
 
-/// How α = M⁻¹ T is solved (measured by `enrich audit`, README "Conditioning audit").
+/// How α = M⁻¹ T is solved (measured by `enrich audit`, verify/README.md "audit").
 ///   engine      — plain_lu, then, where the running-error bound η says the
 ///                 result may be off by more than extension_threshold·ε, the
 ///                 whole point again in Wider<S> (long double, then float128
@@ -73,7 +73,7 @@ struct EvalOptions {
 /// The engine redoes a point in Wider<S> when the first-order error bound η
 /// of evaluate_direct (running errors of T, M and αᵀG_j carried through
 /// |M⁻¹|) exceeds this many ε. Measured over data/scenes and
-/// data/scenes/stiff (`enrich audit`, README "Conditioning audit"), the plain
+/// data/scenes/stiff (`enrich audit`, data/reports/audit/table.txt), the plain
 /// error stayed below 4η; 128 keeps it below the audit's goal of 1e3·ε, and
 /// the benign scenes mostly stay on the plain path.
 inline constexpr int extension_threshold = 128;

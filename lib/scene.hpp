@@ -55,7 +55,7 @@ struct SceneSpec {
 /// The checks `enrich run` knows, in report order.
 const std::vector<std::string>& known_checks();
 
-/// Limits that keep a scene's cost bounded (README, "Limits"). Reading is
+/// Limits that keep a scene's cost bounded (data/README.md, "Limits"). Reading is
 /// exact: every vertex and particle is a GMP rational (≈ 0.4 µs and ≈ 100 bytes
 /// each to build), so 10⁷ particles took 4 s and 1 GB just to read, and timed
 /// out under fuzz_scene's sanitizers; 2·10⁶ still holds the 10⁶-element solve.
