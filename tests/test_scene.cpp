@@ -110,7 +110,9 @@ TEST_CASE("the regularity test of M(x) over [a, b] agrees with a direct count at
   int refused = 0, accepted = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const int n = 1 + static_cast<int>(rng() % 9), m = static_cast<int>(rng() % 4);
-    const auto [xs, list] = random_particles(rng, n, -4, 25, 16);  // in [−1/4, 5/4]
+    const RandomParticles drawn = random_particles(rng, n, -4, 25, 16);  // in [−1/4, 5/4]
+    const auto& xs = drawn.xs;
+    const auto& list = drawn.list;  // (no structured binding: clang 14 cannot capture one in INFO)
     const Rational rho(1 + static_cast<int>(rng() % 12), 16);
     test::SceneParams p;
     p.p = 1;
@@ -145,7 +147,9 @@ TEST_CASE("a refused regularity names the smallest dilation: refused at ρ₀, r
   int trials = 0;
   for (int trial = 0; trial < 300; ++trial) {
     const int m = 2 + static_cast<int>(rng() % 4), n = m + 1 + static_cast<int>(rng() % 8);
-    const auto [xs, list] = random_particles(rng, n, -4, 41, 32);  // in [−1/8, 9/8]
+    const RandomParticles drawn = random_particles(rng, n, -4, 41, 32);  // in [−1/8, 9/8]
+    const auto& xs = drawn.xs;
+    const auto& list = drawn.list;  // (no structured binding: clang 14 cannot capture one in INFO)
     const Rational rho0 = smallest_regular_dilation(xs, m, 0, 1);
     INFO("m = " << m << ", particles " << list << ", rho0 = " << rational_string(rho0));
     CHECK(first_singular_point(xs, rho0, m).has_value());
