@@ -10,7 +10,7 @@
 #include "extended_precision.hpp"
 #include "lagrange.hpp"
 #include "problem.hpp"
-#include "remainder_product.hpp"
+#include "right_hand_side.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/QR>
@@ -125,40 +125,23 @@ PointEvaluation<S> evaluate_direct(const Problem<S>& pb, const S& x, int K, cons
     ev.gram[k] /= rho_pow[k];
   }
 
-  // T^(k) = d^k b(x; x)/dx^k − Σ_i Σ_t C(k,t) ρ^(−t) b_i^(t) d^(k−t)N_i^h/dx^(k−t)  (2.7);
-  // in the scaled basis b(x; x) = P(0) and b_i = P((x − x_i)/ρ).
-  const Matrix<S> self = basis_at_self(basis, x, m, K);
-  ev.T.assign(K + 1, Vector<S>::Zero(m + 1));
-  ev.T_bound.assign(K + 1, Vector<S>::Zero(m + 1));
-  for (int k = 0; k <= K; ++k) {
-    ev.T[k] = self.col(k);
-    ev.T_bound[k] = self.col(k).cwiseAbs();
-  }
-  for (int i = 0; i < ev.fe.d.rows(); ++i) {
-    const Matrix<S> Pi = basis_at(basis, pb.mesh.node(ev.fe.first_node + i), x, rho, m, K);
+  // T^(k) of (2.7) in product form, every basis (right_hand_side.hpp):
+  // T_r^(k) = 0 for r ≤ p (Lemma 3.4, (3.14)) and, for r > p, an
+  // interpolation error ω(x)·(divided difference), accurate to a few ε
+  // relative even where x is next to an FE node and the direct sum cancels.
+  {
+    const int m1 = m + 1;
+    std::vector<S> t_values(static_cast<std::size_t>((K + 1) * m1)), t_bounds(t_values.size());
+    RightHandSide<S> rhs(pb.p(), m, K, basis);
+    rhs.template operator()<true>(&pb.mesh.nodes()[static_cast<std::size_t>(ev.fe.first_node)], x, rho,
+                                  t_values.data(), t_bounds.data(), m1);
+    ev.T.assign(K + 1, Vector<S>(m1));
+    ev.T_bound.assign(K + 1, Vector<S>(m1));
     for (int k = 0; k <= K; ++k)
-      for (int t = 0; t <= k; ++t) {
-        const S c = binomial<S>(k, t) / rho_pow[t];
-        ev.T[k] -= (c * ev.fe.d(i, k - t)) * Pi.col(t);
-        ev.T_bound[k] += (c * ev.fe.bound(i, k - t)) * Pi.col(t).cwiseAbs();
+      for (int r = 0; r < m1; ++r) {
+        ev.T[k](r) = t_values[static_cast<std::size_t>(k * m1 + r)];
+        ev.T_bound[k](r) = t_bounds[static_cast<std::size_t>(k * m1 + r)];
       }
-  }
-  // Exact structure, used in every scalar: T_r^(k) = 0 for r ≤ p (Lemma 3.4,
-  // (3.14); in every basis the first p + 1 functions span the degree-p
-  // polynomials, which the FE basis reproduces), and, in the scaled basis,
-  // for k = 0, r > p, T_r = −ρ^(−r) S_{r,0} in product form
-  // (remainder_product.hpp), accurate to a few ε relative even where x is
-  // next to an FE node and the sum above cancels.
-  for (int k = 0; k <= K; ++k) ev.T[k].head(std::min(pb.p(), m) + 1).setZero();
-  if (basis == Basis::scaled) {
-    const auto [S0, S0_bound] = remainder_sums(pb.mesh, ev.fe.element, x, m);
-    S rho_r(1);
-    for (int r = 1; r <= m; ++r) {
-      rho_r *= rho;
-      if (r <= pb.p()) continue;
-      ev.T[0](r) = -S0[r] / rho_r;
-      ev.T_bound[0](r) = S0_bound[r] / rho_r;
-    }
   }
 
   // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)]  (proof of Lemma 3.6).

@@ -13,6 +13,8 @@
 // allowance is exactly 0 and an identity holds only with a zero residual.
 #pragma once
 
+#include "basis_kind.hpp"
+
 namespace enrich::roundoff {
 
 /// d^k N_i^h by lagrange(): p factors, two operations each on the running
@@ -28,9 +30,22 @@ constexpr int moment_sum(int p, int r) { return lagrange(p) + 1 + r + 1 + (p + 1
 /// product with an exact integer and a sum of at most K + 1 terms.
 constexpr int t_from_sums(int p, int r, int K) { return moment_sum(p, r) + r + 1 + 1 + (K + 1); }
 
-/// T^(k) in evaluate(): z_i = (x − x_i)/ρ (2), z^(n−t) (m), C/ρ^t (t + 1 ≤
-/// K + 1), the product with N_i^(k−t) (1), and a sum of (p+1)(K+1) terms.
-constexpr int rhs(int p, int m, int K) { return lagrange(p) + 2 + m + (K + 1) + 1 + (p + 1) * (K + 1); }
+/// T^(k) in product form (right_hand_side.hpp), the longest chain of one
+/// term: y_i = x_i − x (1); ω^(s) over p + 1 factors, a product, a scaling
+/// and a sum each (3(p + 1) + 1 with u_i = x − x_i); h_d over p + 1 values,
+/// a product and a sum per level and value (2(d + p + 1) ≤ 2m); ω·h and the
+/// integer factor (2); the sum over t (K + 1); ρ^r and the division (m + 1).
+/// The global basis has no ρ but absorbs x K + 1 more times into h
+/// (3p + 2m + 3K + 9); the Legendre basis adds its coefficients (2m + 2,
+/// Bonnet's recursion and a division), a product and a sum of m + 1 terms.
+constexpr int rhs(int p, int m, int K, Basis basis = Basis::scaled) {
+  switch (basis) {
+    case Basis::global: return 3 * p + 2 * m + 3 * K + 9;
+    case Basis::legendre: return 3 * p + 3 * m + K + 9 + 3 * m + 4;
+    case Basis::scaled: break;
+  }
+  return 3 * p + 3 * m + K + 9;
+}
 
 /// The consistency sums of Lemma 3.1. Through (2.4), Σ_j (x_j − x)^r N_j^ρ(k)
 /// reproduces the rows of M α^(k) (and of the Leibniz terms M^(k−s) α^(s)),

@@ -85,3 +85,20 @@ TEST_CASE("the audit points include every breakpoint kind") {
     CHECK(kinds.count(k) == 1);
   for (std::size_t i = 1; i < pts.size(); ++i) CHECK(pts[i - 1].point.x < pts[i].point.x);
 }
+
+TEST_CASE("T in product form in every basis: plain LU on p3_m4_cubic_shifted_domain stays near kappa eps") {
+  // The direct sum of (2.7) cancelled from terms of size 1 to T = O((h/ρ)^4):
+  // plain LU errors of 8.1e16 ε (Legendre) and 1.9e17 ε (global) at
+  // κ∞ = 2.9e6 and 3.6e12. With the product form of right_hand_side.hpp the
+  // measured errors are 2.5e5 ε and 4.1e9 ε (data/reports/audit/table.txt).
+  const SceneSpec s = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p3_m4_cubic_shifted_domain.toml",
+                                 SceneOptions{.gram_everywhere = false});
+  const auto a = audit::audit_scene(s, audit::AuditOptions{});
+  const auto legendre = audit::summarize(a, Basis::legendre), global = audit::summarize(a, Basis::global);
+  REQUIRE(legendre.err_plain_max);
+  REQUIRE(global.err_plain_max);
+  CHECK(*legendre.err_plain_max <= 1e6);
+  CHECK(*global.err_plain_max <= 1e11);
+  CHECK(*legendre.err_plain_max <= 0.2 * to_double(*legendre.kappa_max));
+  CHECK(*global.err_plain_max <= 0.01 * to_double(*global.kappa_max));
+}

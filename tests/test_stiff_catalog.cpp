@@ -88,7 +88,7 @@ TEST_CASE("singular_in_double: M(x) singular once rounded - the engine widens in
 
 TEST_CASE("h_over_rho_small: T computed in product form keeps even plain LU accurate") {
   // With h/ρ = 1e-4 the direct sum for T cancels to ~1e7 ε; the product form
-  // of S_{r,0} (remainder_product.hpp) removes that loss for every solve.
+  // of T (right_hand_side.hpp) removes that loss for every solve.
   const auto s = audit::summarize(run_audit("h_over_rho_small"), Basis::scaled);
   CHECK(kappa(s) <= 1e6);
   CHECK(*s.err_plain_max <= 1e3);

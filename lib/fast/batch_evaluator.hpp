@@ -5,7 +5,7 @@
 // it; enrich-bench times it beside the baseline. The same
 // mathematics as evaluate() in enrichment.hpp — M^(k) by Lemma 3.2, T^(k) with
 // T_r = 0 for r ≤ p (Lemma 3.4) and the product form of S_{r,0}
-// (remainder_product.hpp), α^(k) by the recursion in the proof of Lemma 3.6 —
+// (right_hand_side.hpp), α^(k) by the recursion in the proof of Lemma 3.6 —
 // but
 //   * M^(k) are Hankel matrices in 1D with the scaled basis, so a point
 //     accumulates 2m + 1 window moments per derivative instead of (m+1)²

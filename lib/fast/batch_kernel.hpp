@@ -16,8 +16,7 @@
 // Likewise (3.24) needs α^(s)ᵀ P^(t)(z_j) = q_s^(t)(z_j) for the polynomial
 // q_s(z) = Σ_a α^(s)_a z^a, one Horner sweep of degree m − t, so
 //     d^k N_j^ρ/dx^k = Σ_s C(k,s) ρ^(s−k) Σ_t C(k−s,t) φ^(k−s−t)(z_j) q_s^(t)(z_j).
-// T^(k) is evaluate()'s: zero for r ≤ p (Lemma 3.4), the product form of
-// S_(r,0) for k = 0 (remainder_product.hpp), the direct sum of (2.7) for k ≥ 1.
+// T^(k) is evaluate()'s: the product form of right_hand_side.hpp.
 // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)] (proof of Lemma 3.6) with
 // an unpivoted LDLᵀ of the symmetric positive definite M^(0) (Remark 2.3),
 // Eigen's partial-pivoting LU if a pivot is not positive (round-off only: in
@@ -70,7 +69,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
   const std::vector<S>& vertices = pb.mesh.vertices();
   const int np = static_cast<int>(xp.size()), nv = static_cast<int>(vertices.size());
   const WindowTables<S> window(pb.window);
-  Work<S> W(stride, KK);
+  Work<S> W(stride, KK, pb.p(), pb.m);
   constexpr bool hardware = std::is_floating_point_v<S>;
   struct NoExactMoments {
     NoExactMoments(const Window&, int) {}
@@ -139,11 +138,11 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
             sl.hankel[k][nn] = hk / W.rho_pow[k];
           }
         if (opt.error_bound) {
-          remainder_terms<S, KK, true>(pb, x, e, m1, W);
+          remainder_terms<S, KK, true>(pb, x, e, W);
           for (int k = 0; k <= KK; ++k)
             for (int a = 0; a < m1; ++a) sl.T_bound[k][a] = W.T_bound[k][a];
         } else {
-          remainder_terms<S, KK>(pb, x, e, m1, W);
+          remainder_terms<S, KK>(pb, x, e, W);
         }
         for (int k = 0; k <= KK; ++k)
           for (int a = 0; a < m1; ++a) sl.T[k][a] = W.T[k][a];
@@ -222,7 +221,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
     }
 
     // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)].
-    remainder_terms<S, KK>(pb, x, e, m1, W);
+    remainder_terms<S, KK>(pb, x, e, W);
     for (int k = 0; k <= KK; ++k) {
       S* rhs = W.alpha[k];
       for (int a = 0; a < m1; ++a) rhs[a] = W.T[k][a];

@@ -12,9 +12,14 @@
 // magnitudes being themselves computed in floating point.
 //
 // How each quantity is bounded:
-//   N_i^h, S_{r,k}, T^(k)  the engine's own companions LagrangeValues::bound,
-//                          FeMomentSums::bound, PointEvaluation::T_bound with
-//                          the counts of roundoff.hpp;
+//   N_i^h, S_{r,k}         the engine's own companions LagrangeValues::bound,
+//                          FeMomentSums::bound with the counts of roundoff.hpp;
+//   T^(k)                  the engine's product form (PointEvaluation::T_bound,
+//                          roundoff::rhs) plus the direct sum of the definition
+//                          (2.7), |T|_def^(k) = Σ_i Σ_t C(k,t) ρ^(−t) |P^(t)(z_i)| |N_i^h|^(k−t)
+//                          (count::rhs_definition): another code may evaluate T
+//                          either way, and the first carries no error at the
+//                          entries r ≤ p that the second rounds;
 //   M^(k)                  |M|^(k) = ρ^(−k) Σ_j Σ_t C(k,t) |P^(t)(z_j)| |G|_j^(k−t)ᵀ,
 //                          |G|_j^(s) = Σ_t C(s,t) |φ|^(s−t)(z_j) |P^(t)(z_j)|
 //                          (Lemma 3.2), |φ| from window_magnitude.hpp;
@@ -73,6 +78,10 @@ constexpr int window() { return 17; }
 constexpr int leibniz(int m, int K) { return basis(m) + window() + 2 + (K + 1); }
 /// M^(k): two products P^(t) G^(k−t) C(k,t), a sum of n (K + 1) terms, ρ^k and the division.
 constexpr int gram(int m, int K, int n) { return basis(m) + leibniz(m, K) + 2 + n * (K + 1) + (K + 1); }
+/// T^(k) by the direct sum of (2.7): z_i = (x − x_i)/ρ (2), z^(n−t) (m),
+/// C/ρ^t (t + 1 ≤ K + 1), the product with N_i^(k−t) (1) and a sum of
+/// (p + 1)(K + 1) terms, on top of N_i^h's own count.
+constexpr int rhs_definition(int p, int m, int K) { return roundoff::lagrange(p) + 2 + m + (K + 1) + 1 + (p + 1) * (K + 1); }
 /// Gaussian elimination with partial pivoting and the two substitutions: γ_{3(m+1)}.
 constexpr int solve(int m) { return 3 * (m + 1); }
 /// r^(k) = T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s): a product of m + 1 terms, the
@@ -114,8 +123,24 @@ PointAllowances<S> point_allowances(const Problem<S>& pb, const PointEvaluation<
   for (int r = 0; r <= m + 1; ++r)
     out.sums.allowance.row(r) *= S(roundoff::moment_sum(p, r)) * eps;
 
-  for (int k = 0; k <= K; ++k)
-    out.T.push_back({S(roundoff::rhs(p, m, K)) * eps * ev.T_bound[k], ev.T_bound[k]});
+  // T^(k): the product form's companion and the definition's, |T|_def.
+  std::vector<Vector<S>> T_magnitude(K + 1);
+  for (int k = 0; k <= K; ++k) {
+    Vector<S> definition = Vector<S>::Zero(m + 1);
+    definition(0) = k == 0 ? S(1) : S(0);  // |P(0)|
+    for (int i = 0; i <= p; ++i) {
+      const S z = (ev.x - pb.mesh.node(ev.fe.first_node + i)) / rho;
+      const Matrix<S> Pi = monomial_derivatives(z, m, k).cwiseAbs();
+      S rho_t(1);
+      for (int t = 0; t <= k; ++t) {
+        definition += (binomial<S>(k, t) / rho_t * ev.fe.bound(i, k - t)) * Pi.col(t);
+        rho_t *= rho;
+      }
+    }
+    T_magnitude[k] = ev.T_bound[k] + definition;
+    out.T.push_back({S(roundoff::rhs(p, m, K)) * eps * ev.T_bound[k] + S(count::rhs_definition(p, m, K)) * eps * definition,
+                     T_magnitude[k]});
+  }
 
   // |P^(t)(z_j)| and |G|_j^(s) per neighbour; |M|^(k) from them (Lemma 3.2).
   std::vector<Matrix<S>> Pabs(n), Gabs(n);
@@ -161,7 +186,7 @@ PointAllowances<S> point_allowances(const Problem<S>& pb, const PointEvaluation<
     const Vector<S> a = ev.alpha[k].cwiseAbs();
     local[k] = out.T[k].allowance.col(0) + E0 * a;
     Vector<S> terms = ev.T[k].cwiseAbs();  // magnitude of r^(k), for its own rounding
-    magnitude[k] = ev.T_bound[k] + Mabs[0] * a;
+    magnitude[k] = T_magnitude[k] + Mabs[0] * a;
     for (int s = 0; s < k; ++s) {
       const S c = binomial<S>(k, s);
       const Vector<S> as = ev.alpha[s].cwiseAbs();
