@@ -43,24 +43,13 @@
 
 #include "basis_kind.hpp"
 #include "fast/inplace.hpp"
+#include "integer_factors.hpp"
 #include "legendre_basis.hpp"
 
 #include <algorithm>
 #include <vector>
 
 namespace enrich {
-
-/// C(n, k) and the falling factorial (n)_t as exact small integers.
-inline long rhs_binomial(int n, int k) {
-  long c = 1;
-  for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
-  return c;
-}
-inline long rhs_falling(int n, int t) {
-  long f = 1;
-  for (int i = 0; i < t; ++i) f *= n - i;
-  return f;
-}
 
 /// Scratch for right_hand_side for one (p, m, K, basis), made once and reused
 /// across points (no allocation per point, none per operation for MPFR or
@@ -192,7 +181,7 @@ class RightHandSide {
         if constexpr (Bound) T_bound[k * stride + r] = 0;
         for (int t = 0; t <= std::min(k, d); ++t) {
           fast::InPlace<S>::mul(w_, om(k - t), h(0, d - t));
-          const long c = rhs_binomial(k, t) * rhs_falling(p_ + d, t);
+          const long c = binom(k, t) * falling(p_ + d, t);
           if (c != 1) w_ *= c;
           if (t % 2 == 0) out += w_; else out -= w_;
           if constexpr (Bound) T_bound[k * stride + r] += S(c) * om_abs(k - t) * h_abs(0, d - t);
@@ -218,7 +207,7 @@ class RightHandSide {
       for (int k = 0; k <= K_; ++k)
         for (int t = 0; t <= std::min(k, d); ++t) {
           fast::InPlace<S>::mul(w_, om(k - t), h(t, d - t));
-          const long c = rhs_binomial(k, t) * rhs_falling(t, t);
+          const long c = binom(k, t) * falling(t, t);
           if (c != 1) w_ *= c;
           T[k * stride + n] += w_;
           if constexpr (Bound) T_bound[k * stride + n] += S(c) * om_abs(k - t) * h_abs(t, d - t);

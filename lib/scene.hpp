@@ -116,8 +116,13 @@ Problem<S> instantiate(const SceneSpec& scene) {
     for (const auto& q : v) out.push_back(ScalarTraits<S>::from_rational(q));
     return out;
   };
-  auto mesh = scene.fe_nodes.empty() ? FeMesh<S>(convert(scene.vertices), scene.order)
-                                     : FeMesh<S>(convert(scene.vertices), scene.order, convert(scene.fe_nodes));
+  // Interior FE nodes are derived inputs: each is rounded once from its exact
+  // value, not computed in S as v_e + h_e·l/p, so a point the scene gives
+  // exactly at a node is the engine's node and there N_i^h = δ_il and
+  // N_j^ρ = 0 exactly (Remark 2.4).
+  const std::vector<Rational> nodes =
+      scene.fe_nodes.empty() ? FeMesh<Rational>(scene.vertices, scene.order).nodes() : scene.fe_nodes;
+  FeMesh<S> mesh(convert(scene.vertices), scene.order, convert(nodes));
   return Problem<S>{std::move(mesh),
                     Particles<S>(convert(scene.particles), ScalarTraits<S>::from_rational(scene.rho)),
                     scene.window, scene.m};

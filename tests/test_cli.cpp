@@ -116,6 +116,21 @@ TEST_CASE("audit shows progress per scene on stderr, and --quiet silences it") {
   CHECK(quiet.out == loud.out);
 }
 
+TEST_CASE("run shows progress per scene on stderr for several scenes, and --quiet silences it") {
+  const std::string two = "run data/scenes/p1_m2_cubic_uniform.toml data/scenes/p1_m3_cubic_uniform.toml";
+  const Outcome loud = run(two);
+  CHECK(loud.code == 0);
+  CHECK(loud.err.rfind("run 1/2: data/scenes/p1_m2_cubic_uniform.toml ... ", 0) == 0);
+  CHECK(loud.err.find("run 2/2: data/scenes/p1_m3_cubic_uniform.toml ... ") != std::string::npos);
+  CHECK(loud.err.find(" check result(s), ") != std::string::npos);
+  const Outcome quiet = run(two + " --quiet");
+  CHECK(quiet.code == 0);
+  CHECK(quiet.err.empty());
+  CHECK(quiet.out == loud.out);
+  const Outcome one = run("run data/scenes/p1_m2_cubic_uniform.toml");  // one scene: no progress line
+  CHECK(one.err.empty());
+}
+
 TEST_CASE("eval --grid A:B:N gives N exact equispaced points, after any --x") {
   const Outcome o = run("eval data/scenes/p1_m2_cubic_uniform.toml --x 1/3 --grid 0:1:5 --engine exact");
   REQUIRE(o.code == 0);

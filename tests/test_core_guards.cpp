@@ -101,7 +101,7 @@ Rational ipow(const Rational& x, int n) {
 }
 
 /// n (n − 1) ··· (n − k + 1)
-Rational falling(int n, int k) {
+Rational falling_exact(int n, int k) {
   Rational f(1);
   for (int i = 0; i < k; ++i) f *= n - i;
   return f;
@@ -278,7 +278,7 @@ TEST_CASE("core: the shape functions reproduce x^r, r ≤ m, with every derivati
           for (int i = 0; i < ev.fe.d.rows(); ++i) sum += ipow(pb.mesh.node(ev.fe.first_node + i), r) * ev.fe.d(i, k);
           for (int j = 0; j < ev.N.rows(); ++j) sum += ipow(pb.particles.position(ev.first_particle + j), r) * ev.N(j, k);
           INFO("r = " << r << ", k = " << k);
-          CHECK(sum == (k > r ? Rational(0) : Rational(falling(r, k) * ipow(x0, r - k))));
+          CHECK(sum == (k > r ? Rational(0) : Rational(falling_exact(r, k) * ipow(x0, r - k))));
         }
     }
   }

@@ -143,3 +143,41 @@ TEST_CASE("double agrees with exact within 10 ε in N_j^ρ on every default scen
   MESSAGE(compared << " (point, k) pairs, " << zero_references << " with N_j^rho = 0 exactly; worst N error "
                    << worst_N << " eps, worst alpha error " << worst_alpha << " of kappa eps (k + 1)");
 }
+
+TEST_CASE("interior FE nodes are the correctly rounded exact nodes: N_i^h = δ_il and N_j^ρ = 0 exactly there") {
+  // A floating engine rounds each derived input once from its exact value
+  // (instantiate<S>), so a sample point the scene gives exactly at a node is
+  // the engine's node. Computing the node in double instead,
+  // v_e + h_e·l/p, misses the correctly rounded value at some nodes (counted
+  // below: the test sees the difference it guards).
+  int naive_misses = 0, nodes_checked = 0;
+  for (int p = 2; p <= 4; ++p)
+    for (const char* domain : {"[0.1, 0.7]", "[-0.3, 1.9]", "[1000.1, 1003.7]"}) {
+      test::SceneParams params;
+      params.p = p;
+      params.m = p + 1;
+      params.elements = 7;
+      params.domain = domain;
+      params.spacing = "0.05";
+      params.rho = "0.27";
+      SceneSpec s = test::make_scene(params);
+      const Problem<double> pb = instantiate<double>(s);
+      const FeMesh<Rational> exact(s.vertices, p);
+      const FeMesh<double> naive(pb.mesh.vertices(), p);
+      for (int e = 0; e < exact.elements(); ++e)
+        for (int l = 1; l < p; ++l) {
+          const int node = exact.first_node(e) + l;
+          const double x = ScalarTraits<double>::from_rational(exact.node(node));
+          CHECK(pb.mesh.node(node) == x);
+          if (naive.node(node) != x) ++naive_misses;
+          const PointEvaluation<double> ev = evaluate(pb, x, 0, "node");
+          REQUIRE(ev.fe.element == e);
+          for (int i = 0; i <= p; ++i) CHECK(ev.fe.d(i, 0) == (i == l ? 1.0 : 0.0));
+          for (int j = 0; j < ev.N.rows(); ++j) CHECK(ev.N(j, 0) == 0.0);
+          ++nodes_checked;
+        }
+    }
+  MESSAGE(nodes_checked << " interior nodes; the naive computation misses " << naive_misses);
+  CHECK(nodes_checked == 7 * (1 + 2 + 3) * 3);
+  CHECK(naive_misses > 0);
+}

@@ -344,6 +344,11 @@ TEST_CASE("solve --plot and audit --plot leave their PNGs and no temporary or lo
     CAPTURE(png);
     CHECK(slurp(plots / png).substr(1, 3) == "PNG");
   }
+  // Errors of exactly 0 (this scene has some: log10 1e-2 = -2 in the data)
+  // sit on a floor that the error plot draws and names.
+  CHECK(slurp(plots / "p1_m2_cubic_uniform_errors.dat").find(" -2.000000") != std::string::npos);
+  CHECK(slurp(plots / "p1_m2_cubic_uniform_plots.gp").find("set label 'error exactly 0: drawn at 1e-2 eps'") !=
+        std::string::npos);
 }
 
 TEST_CASE("the same scenes give the same report bytes on every run") {

@@ -44,7 +44,7 @@ std::pair<std::vector<Vector<S>>, std::vector<Vector<S>>> direct_sum(const FeMes
     for (int k = 0; k <= K; ++k) {
       S rho_t(1);
       for (int t = 0; t <= k; ++t) {
-        const S c = S(rhs_binomial(k, t)) / rho_t * fe.d(i, k - t);
+        const S c = S(binom(k, t)) / rho_t * fe.d(i, k - t);
         T[k] -= c * Pi.col(t);
         bound[k] += abs(c) * Pi.col(t).cwiseAbs();
         rho_t *= rho;

@@ -1,10 +1,12 @@
-// `enrich run SCENE... [--report FILE] [--engines E,...]`: the checks of each
-// scene, a table on stdout, JSON with --report (written atomically).
+// `enrich run SCENE... [--report FILE] [--engines E,...] [--quiet]`: the checks
+// of each scene, a table on stdout, JSON with --report (written atomically);
+// with more than one scene a progress line per scene on stderr.
 #include "commands.hpp"
 #include "errors.hpp"
 #include "report.hpp"
 #include "version.hpp"
 
+#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -14,6 +16,7 @@ Action add_run(CLI::App& app) {
   struct Options {
     std::vector<std::string> scenes, engines;
     std::string report;
+    bool quiet = false;
   };
   auto opt = std::make_shared<Options>();
   auto* sub = app.add_subcommand("run", "run the checks each scene lists; exit 0 all hold, 1 a check fails, 2 bad input");
@@ -21,6 +24,7 @@ Action add_run(CLI::App& app) {
   sub->add_option("--report", opt->report, "write a JSON report to FILE (atomically)");
   sub->add_option("--engines", opt->engines, "override the scenes' engines: double, long-double, exact, mpfr:BITS")
       ->delimiter(',');
+  sub->add_flag("--quiet", opt->quiet, "no progress lines on stderr (printed when more than one scene is given)");
   return [opt] {
     // Read and validate every scene before computing anything.
     std::vector<SceneSpec> scenes;
@@ -37,8 +41,15 @@ Action add_run(CLI::App& app) {
     }
     RunSummary summary;
     nlohmann::json json_scenes = nlohmann::json::array();
-    for (const auto& scene : scenes) {
+    const bool progress = !opt->quiet && scenes.size() > 1;
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+      const SceneSpec& scene = scenes[i];
+      const auto start = std::chrono::steady_clock::now();
+      if (progress) std::cerr << "run " << i + 1 << "/" << scenes.size() << ": " << scene.path << " ..." << std::flush;
       const SceneReport report = run_scene(scene);
+      if (progress)
+        std::cerr << " " << report.results.size() << " check result(s), "
+                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
       print_table(std::cout, report);
       summary.add(report);
       json_scenes.push_back(report.to_json(scene));

@@ -21,8 +21,17 @@ double log10_of(const Rational& q) {
   return digits(numerator(q)) - digits(denominator(q));
 }
 
-// Errors of 0 (exact agreement) are drawn at 1e-2 ε to stay on the log axis.
-double floor_err(double e) { return std::max(e, 1e-2); }
+// Errors of 0 (exact agreement) are drawn at 1e-2 ε to stay on the log axis,
+// on a labelled line (error_floor_lines).
+constexpr double error_floor = 1e-2;
+double floor_err(double e) { return std::max(e, error_floor); }
+
+/// The gnuplot lines that draw and name the floor of floor_err.
+std::string error_floor_lines() {
+  const std::string y = std::to_string(std::log10(error_floor));
+  return "set arrow from graph 0, first " + y + " to graph 1, first " + y + " nohead dt 3 lc 'gray'\n" +
+         "set label 'error exactly 0: drawn at 1e-2 eps' at graph 0.02, first " + y + " offset 0,0.8 tc 'gray40'\n";
+}
 
 }  // namespace
 
@@ -33,6 +42,7 @@ void write_plots(const std::string& dir, const SceneAudit& a) {
   const std::string stem = stem_of(a.scene.path), base = (std::filesystem::path(dir) / stem).string();
 
   std::ostringstream kappa, marks, errors, singular;
+  bool on_floor = false;  // an error of exactly 0 is drawn
   for (const auto& p : a.points) {
     const double x = to_double(p.at.point.x);
     kappa << x;
@@ -52,6 +62,7 @@ void write_plots(const std::string& dir, const SceneAudit& a) {
       const auto& ba = p.bases.at(b);
       if (!ba.gram.regular()) continue;
       const double lk = log10_of(*ba.gram.kappa_inf);
+      on_floor = on_floor || (ba.plain.N && *ba.plain.N < error_floor) || (ba.engine.N && *ba.engine.N < error_floor);
       errors << lk << " " << (ba.plain.N ? std::to_string(std::log10(floor_err(*ba.plain.N))) : "NaN") << " "
              << (ba.engine.N ? std::to_string(std::log10(floor_err(*ba.engine.N))) : "NaN") << "\n";
     }
@@ -78,7 +89,7 @@ void write_plots(const std::string& dir, const SceneAudit& a) {
   error_plot << "set title " << q("double error of N_j^rho against kappa_inf(M), " + stem + " (log10, units of eps)")
              << "\n"
              << "set xlabel 'log10 kappa_inf(M(x))'\nset ylabel 'log10 (error / eps)'\n"
-             << "plot x title 'kappa eps' lc 'gray' dt 2, " << q(base + "_errors.dat")
+             << (on_floor ? error_floor_lines() : "") << "plot x title 'kappa eps' lc 'gray' dt 2, " << q(base + "_errors.dat")
              << " index 0 using 1:2 pt 6 title 'scaled, plain LU', "
              << "'' index 0 using 1:3 pt 7 ps 0.6 title 'scaled, engine', "
              << "'' index 1 using 1:2 pt 4 title 'global, plain LU', '' index 1 using 1:3 pt 5 ps 0.6 title 'global, engine', "

@@ -2,22 +2,13 @@
 #pragma once
 
 #include "fast/batch_evaluator.hpp"
+#include "integer_factors.hpp"  // binom, falling
 
 namespace enrich::fast::detail {
 
 inline constexpr int capacity = max_consistency + 1;  // m + 1 ≤ 13
 inline constexpr int moments = 2 * max_consistency + 1;  // z^0 … z^(2m)
 
-inline long binom(int n, int k) {
-  long c = 1;
-  for (int i = 1; i <= k; ++i) c = c * (n - k + i) / i;
-  return c;
-}
-inline long falling(int n, int t) {
-  long f = 1;
-  for (int i = 0; i < t; ++i) f *= n - i;
-  return f;
-}
 /// v ← c·v for a small integer c, skipped when c = 1.
 template <class S>
 void scale(S& v, long c) {
