@@ -53,14 +53,24 @@ namespace enrich {
 
 /// Scratch for right_hand_side for one (p, m, K, basis), made once and reused
 /// across points (no allocation per point, none per operation for MPFR or
-/// GMP; see fast/inplace.hpp).
-template <class S>
+/// GMP; see fast/inplace.hpp). KK ≥ 0 fixes K at compile time (the batch
+/// kernel's loops then unroll); KK = −1 takes it at run time.
+template <class S, int KK = -1>
 class RightHandSide {
  public:
   RightHandSide(int p, int m, int K, Basis basis)
       : p_(p), m_(m), K_(K), d_max_(m - p - 1), basis_(basis), omega_(2 * (K + 1)),
         h_(static_cast<std::size_t>(2 * (K + 2) * std::max(d_max_ + 1, 1))),
-        scaled_(static_cast<std::size_t>(2 * (K + 1) * (m + 1))) {
+        scaled_(static_cast<std::size_t>(2 * (K + 1) * (m + 1))),
+        factor_(static_cast<std::size_t>((K + 1) * (K + 1) * std::max(d_max_ + 1, 1))) {
+    // The integer factors of the sums over t below, signs included: scaled
+    // C(k,t) (−1)^t (p + d)_t, global C(k,t) t!.
+    for (int k = 0; k <= K; ++k)
+      for (int t = 0; t <= k; ++t)
+        for (int d = 0; d <= d_max_; ++d) {
+          const long c = basis == Basis::global ? binom(k, t) * falling(t, t) : binom(k, t) * falling(p_ + d, t);
+          factor(k, t, d) = t % 2 == 0 || basis == Basis::global ? S(c) : S(-c);
+        }
     if (basis == Basis::legendre) {
       const Matrix<S> D = legendre_derivatives(S(0), m, m);
       legendre_.assign(static_cast<std::size_t>((m + 1) * (m + 1)), S(0));
@@ -76,9 +86,9 @@ class RightHandSide {
   /// with nodes x_0..x_p = nodes[0..p]; with Bound also the companion into
   /// T_bound (same layout). ρ is the dilation (scaled and Legendre bases).
   template <bool Bound>
-  void operator()(const S* nodes, const S& x, const S& rho, S* T, S* T_bound, int stride) {
+  [[gnu::always_inline]] void operator()(const S* nodes, const S& x, const S& rho, S* T, S* T_bound, int stride) {
     using std::abs;
-    for (int k = 0; k <= K_; ++k)
+    for (int k = 0; k <= K(); ++k)
       for (int r = 0; r <= m_; ++r) {
         T[k * stride + r] = 0;
         if constexpr (Bound) T_bound[k * stride + r] = 0;
@@ -95,7 +105,7 @@ class RightHandSide {
     S* Ts = scaled_.data();
     S* Ts_bound = Ts + (K_ + 1) * m1;
     scaled<Bound>(nodes, x, rho, Ts, Ts_bound, m1);
-    for (int k = 0; k <= K_; ++k)
+    for (int k = 0; k <= K(); ++k)
       for (int n = p_ + 1; n <= m_; ++n)
         for (int r = p_ + 1; r <= n; ++r) {
           const S& a = legendre_[static_cast<std::size_t>(n * m1 + r)];
@@ -105,6 +115,8 @@ class RightHandSide {
   }
 
  private:
+  int K() const { return KK >= 0 ? KK : K_; }
+  S& factor(int k, int t, int d) { return factor_[static_cast<std::size_t>((k * (K_ + 1) + t) * (d_max_ + 1) + d)]; }
   S& om(int s) { return omega_[static_cast<std::size_t>(s)]; }
   S& om_abs(int s) { return omega_[static_cast<std::size_t>(K_ + 1 + s)]; }
   /// h[t][d], and its companion, in the scratch of (K + 2) rows.
@@ -113,16 +125,16 @@ class RightHandSide {
 
   /// ω^(s)(x), s = 0..K: (f·(x − x_i))^(s) = f^(s)·(x − x_i) + s·f^(s−1).
   template <bool Bound>
-  void omega_derivatives(const S* nodes, const S& x) {
+  [[gnu::always_inline]] void omega_derivatives(const S* nodes, const S& x) {
     using std::abs;
-    for (int s = 0; s <= K_; ++s) {
+    for (int s = 0; s <= K(); ++s) {
       om(s) = s == 0 ? 1 : 0;
       if constexpr (Bound) om_abs(s) = s == 0 ? 1 : 0;
     }
     for (int i = 0; i <= p_; ++i) {
       fast::InPlace<S>::sub(u_, x, nodes[i]);
       if constexpr (Bound) ua_ = abs(u_);
-      for (int s = std::min(K_, i + 1); s >= 1; --s) {
+      for (int s = std::min(K(), i + 1); s >= 1; --s) {
         v_ = om(s - 1);
         if (s != 1) v_ *= s;  // s·f^(s−1)
         ops_.mul_add_to(om(s), om(s), u_, v_);
@@ -140,7 +152,7 @@ class RightHandSide {
   /// Row t of h: h_d over the values `y` seen so far, d = 0..d_max, advanced
   /// by one more value: h_d(Y ∪ {y}) = h_d(Y) + y h_{d−1}(Y ∪ {y}).
   template <bool Bound>
-  void absorb(int t, const S& y) {
+  [[gnu::always_inline]] void absorb(int t, const S& y) {
     using std::abs;
     for (int d = 1; d <= d_max_; ++d) ops_.mul_add(h(t, d), y, h(t, d - 1));
     if constexpr (Bound) {
@@ -164,7 +176,8 @@ class RightHandSide {
   }
 
   template <bool Bound>
-  void scaled(const S* nodes, const S& x, const S& rho, S* T, S* T_bound, int stride) {
+  [[gnu::always_inline]] void scaled(const S* nodes, const S& x, const S& rho, S* T, S* T_bound, int stride) {
+    using std::abs;
     start_row<Bound>(0);
     for (int i = 0; i <= p_; ++i) {
       fast::InPlace<S>::sub(y_, nodes[i], x);  // y_i = x_i − x
@@ -175,16 +188,14 @@ class RightHandSide {
       fast::InPlace<S>::mul(rho_r_, rho_r_, rho);
       if (r <= p_) continue;
       const int d = r - p_ - 1;
-      for (int k = 0; k <= K_; ++k) {
+      for (int k = 0; k <= K(); ++k) {
         S& out = T[k * stride + r];
         out = 0;
         if constexpr (Bound) T_bound[k * stride + r] = 0;
         for (int t = 0; t <= std::min(k, d); ++t) {
           fast::InPlace<S>::mul(w_, om(k - t), h(0, d - t));
-          const long c = binom(k, t) * falling(p_ + d, t);
-          if (c != 1) w_ *= c;
-          if (t % 2 == 0) out += w_; else out -= w_;
-          if constexpr (Bound) T_bound[k * stride + r] += S(c) * om_abs(k - t) * h_abs(0, d - t);
+          ops_.mul_add(out, factor(k, t, d), w_);
+          if constexpr (Bound) T_bound[k * stride + r] += abs(factor(k, t, d)) * om_abs(k - t) * h_abs(0, d - t);
         }
         fast::InPlace<S>::div(out, out, rho_r_);
         if (r % 2 == 1) fast::InPlace<S>::neg(out);
@@ -198,26 +209,24 @@ class RightHandSide {
     // Row K + 1 holds h_d(x_0..x_p); row t, h_d(x_0..x_p, x^(t+1)).
     start_row<Bound>(K_ + 1);
     for (int i = 0; i <= p_; ++i) absorb<Bound>(K_ + 1, nodes[i]);
-    for (int t = 0; t <= K_; ++t) {
+    for (int t = 0; t <= K(); ++t) {
       copy_row<Bound>(t, t == 0 ? K_ + 1 : t - 1);
       absorb<Bound>(t, x);
     }
     for (int n = p_ + 1; n <= m_; ++n) {
       const int d = n - p_ - 1;
-      for (int k = 0; k <= K_; ++k)
+      for (int k = 0; k <= K(); ++k)
         for (int t = 0; t <= std::min(k, d); ++t) {
           fast::InPlace<S>::mul(w_, om(k - t), h(t, d - t));
-          const long c = binom(k, t) * falling(t, t);
-          if (c != 1) w_ *= c;
-          T[k * stride + n] += w_;
-          if constexpr (Bound) T_bound[k * stride + n] += S(c) * om_abs(k - t) * h_abs(t, d - t);
+          ops_.mul_add(T[k * stride + n], factor(k, t, d), w_);
+          if constexpr (Bound) T_bound[k * stride + n] += factor(k, t, d) * om_abs(k - t) * h_abs(t, d - t);
         }
     }
   }
 
   int p_, m_, K_, d_max_;
   Basis basis_;
-  std::vector<S> omega_, h_, scaled_, legendre_;
+  std::vector<S> omega_, h_, scaled_, factor_, legendre_;
   S u_, ua_, v_, w_, y_, ya_, rho_r_;
   fast::InPlace<S> ops_;
 };

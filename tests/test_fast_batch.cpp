@@ -279,7 +279,7 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
   }
   MESSAGE("kept ", kept, " (", widened, " of them widened to long double), handed over ", handed_over,
           ", largest error/(η + 1) ", worst_ratio);
-  CHECK(kept >= 100);   // measured 137, 102 of them widened
+  CHECK(kept >= 100);   // measured 148, 104 of them widened
   CHECK(widened >= 50);
-  CHECK(worst_ratio <= 1);  // measured 0.41: η bounds the error with room to spare
+  CHECK(worst_ratio <= 1);  // measured 0.42: η bounds the error with room to spare
 }

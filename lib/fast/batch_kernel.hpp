@@ -69,7 +69,8 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
   const std::vector<S>& vertices = pb.mesh.vertices();
   const int np = static_cast<int>(xp.size()), nv = static_cast<int>(vertices.size());
   const WindowTables<S> window(pb.window);
-  Work<S> W(stride, KK, pb.p(), pb.m);
+  Work<S> W(stride, KK);
+  RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, Basis::scaled);  // T^(k)
   constexpr bool hardware = std::is_floating_point_v<S>;
   struct NoExactMoments {
     NoExactMoments(const Window&, int) {}
@@ -138,11 +139,11 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
             sl.hankel[k][nn] = hk / W.rho_pow[k];
           }
         if (opt.error_bound) {
-          remainder_terms<S, KK, true>(pb, x, e, W);
+          remainder_terms<S, KK, true>(pb, x, e, rhs, W);
           for (int k = 0; k <= KK; ++k)
             for (int a = 0; a < m1; ++a) sl.T_bound[k][a] = W.T_bound[k][a];
         } else {
-          remainder_terms<S, KK>(pb, x, e, W);
+          remainder_terms<S, KK>(pb, x, e, rhs, W);
         }
         for (int k = 0; k <= KK; ++k)
           for (int a = 0; a < m1; ++a) sl.T[k][a] = W.T[k][a];
@@ -221,7 +222,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
     }
 
     // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)].
-    remainder_terms<S, KK>(pb, x, e, W);
+    remainder_terms<S, KK>(pb, x, e, rhs, W);
     for (int k = 0; k <= KK; ++k) {
       S* rhs = W.alpha[k];
       for (int a = 0; a < m1; ++a) rhs[a] = W.T[k][a];

@@ -15,9 +15,8 @@ namespace enrich::fast::detail {
 /// One chunk's work space: every S the kernel writes, created once.
 template <class S>
 struct Work {
-  Work(int stride, int K, int p, int m)
-      : z(static_cast<std::size_t>(stride)), phi(static_cast<std::size_t>(stride) * (K + 1)),
-        rhs(p, m, K, Basis::scaled) {}
+  Work(int stride, int K)
+      : z(static_cast<std::size_t>(stride)), phi(static_cast<std::size_t>(stride) * (K + 1)) {}
   std::vector<S> z, phi;                            // z_j, φ^(i)(z_j) per neighbour
   S power[moments], nu[max_derivative + 1][moments];  // powers (scratch); ν_(i,n)
   S hankel[max_derivative + 1][moments];            // M^(k)_ab = hankel[k][a + b], k ≥ 1
@@ -33,7 +32,6 @@ struct Work {
   S beta[max_derivative + 1][max_derivative + 1][capacity];
   S r, t, u, v, w;
   InPlace<S> ops;
-  RightHandSide<S> rhs;  // T^(k)
 };
 
 /// In-place LDLᵀ of F (lower triangle; unit L below the diagonal, D on it),
@@ -77,9 +75,10 @@ template <class S, int M1>
 /// product form evaluate() uses); with Bound (hardware floats) also W.T_bound,
 /// the running-error companion.
 template <class S, int KK, bool Bound = false>
-[[gnu::always_inline]] inline void remainder_terms(const Problem<S>& pb, const S& x, int e, Work<S>& W) {
+[[gnu::always_inline]] inline void remainder_terms(const Problem<S>& pb, const S& x, int e, RightHandSide<S, KK>& rhs,
+                                                   Work<S>& W) {
   const S* nodes = &pb.mesh.nodes()[static_cast<std::size_t>(pb.mesh.first_node(e))];
-  W.rhs.template operator()<Bound>(nodes, x, pb.particles.rho(), &W.T[0][0], &W.T_bound[0][0], capacity);
+  rhs.template operator()<Bound>(nodes, x, pb.particles.rho(), &W.T[0][0], &W.T_bound[0][0], capacity);
 }
 
 }  // namespace enrich::fast::detail
