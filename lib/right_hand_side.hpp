@@ -3,10 +3,13 @@
 // (enrichment.hpp) and the batch kernel (fast/point_work.hpp) call.
 //
 // Why a product form. T = b(x; x) − Σ_i b_i N_i^h(x) is an interpolation
-// error, so it vanishes at the FE nodes; its direct sum has terms of size
-// h^r and loses all relative accuracy as x nears a node (plain-LU errors of
-// 10¹⁶–10¹⁸ ε in the global and Legendre bases on
-// p3_m4_cubic_shifted_domain before this form served those bases too).
+// error: of size (h/ρ)^(p+1), and 0 at the FE nodes. Its direct sum is formed
+// from terms of size 1 (the constant parts of b(x; x) and b_i in the Legendre
+// basis, x^n and x_i^n in the global one) and cancels to that size: ‖T_bound‖
+// of the sum is 10²–10⁶ ‖T‖ where the product form's is ‖T‖
+// (tests/test_right_hand_side.cpp); plain-LU errors reached 10¹⁶–10¹⁷ ε in
+// the global and Legendre bases on p3_m4_cubic_shifted_domain before this
+// form served those bases.
 //
 // Scaled basis, b_i = P((x − x_i)/ρ), b(x; x) = P(0). T_r = 0 for r ≤ p
 // (Lemma 3.4, (3.14): the FE basis reproduces degree p). For r > p,
@@ -51,7 +54,7 @@
 
 namespace enrich {
 
-/// Scratch for right_hand_side for one (p, m, K, basis), made once and reused
+/// T^(k) for one (p, m, K, basis), with its scratch made once and reused
 /// across points (no allocation per point, none per operation for MPFR or
 /// GMP; see fast/inplace.hpp). KK ≥ 0 fixes K at compile time (the batch
 /// kernel's loops then unroll); KK = −1 takes it at run time.
