@@ -29,6 +29,11 @@ std::vector<std::string> plot_shapes(const SceneSpec& scene, const ShapePlotOpti
   // (0 outside its support). Elements are separated by a blank line so that a
   // derivative's jump at an interface is not drawn as a steep segment.
   std::vector<std::ostringstream> fe(K + 1), rho(K + 1);
+  const auto row = [&](std::ostringstream& out, double x, const std::vector<double>& values) {
+    out << g(x);
+    for (double v : values) out << ' ' << g(v);
+    out << '\n';
+  };
   for (int e = 0; e < E; ++e) {
     const int n = options.per_element + (e + 1 == E ? 1 : 0);  // b closes the last element
     for (int i = 0; i < n; ++i) {
@@ -39,16 +44,14 @@ std::vector<std::string> plot_shapes(const SceneSpec& scene, const ShapePlotOpti
         std::vector<double> f(static_cast<std::size_t>(nodes), 0.0), r(static_cast<std::size_t>(particles), 0.0);
         for (int l = 0; l < ev.fe.d.rows(); ++l) f[static_cast<std::size_t>(ev.fe.first_node + l)] = ev.fe.d(l, k);
         for (int j = 0; j < ev.N.rows(); ++j) r[static_cast<std::size_t>(ev.first_particle + j)] = ev.N(j, k);
-        fe[k] << g(x);
-        for (double v : f) fe[k] << ' ' << g(v);
-        fe[k] << '\n';
-        rho[k] << g(x);
-        for (double v : r) rho[k] << ' ' << g(v);
-        rho[k] << '\n';
+        row(fe[k], x, f);
+        row(rho[k], x, r);
       }
     }
-    if (K > 0)
-      for (int k = 1; k <= K; ++k) fe[k] << '\n', rho[k] << '\n';
+    for (int k = 1; k <= K; ++k) {
+      fe[k] << '\n';
+      rho[k] << '\n';
+    }
   }
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
