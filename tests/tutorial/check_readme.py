@@ -35,7 +35,8 @@ def main():
         for i, (lang, body) in enumerate(found):
             if lang != "sh":
                 continue
-            command = body.strip().replace("build/bin/enrich", enrich).replace("/tmp/", scratch + "/")
+            # /tmp/ first: the binary's own path may lie under /tmp (a clone there).
+            command = body.strip().replace("/tmp/", scratch + "/").replace("build/bin/enrich", enrich)
             run = subprocess.run(command, shell=True, capture_output=True, text=True)
             printed = (run.stdout + run.stderr).replace(scratch + "/", "/tmp/").splitlines()
             if i + 1 >= len(found) or found[i + 1][0] != "":
