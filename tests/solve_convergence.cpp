@@ -21,7 +21,7 @@ json run(const SolveSpec& s, int levels) { return run_solve(s, SolveRunOptions{l
 TEST_CASE("Theorem 3.2, p = 1, m = 2: L2 order m + 1 = 3, H1 order m = 2; nullity exact = SPQR; MPFR twin") {
   const SolveSpec s = scene("sin_p1_m2.toml");
   json r = run(s, 4);
-  CHECK(check_expected_orders(r));
+  CHECK(check_solve_report(r));
   const auto& last = r["levels"].back();
   CHECK(last["order_l2"].get<double>() >= 3.0 - order_slack);
   CHECK(last["order_h1"].get<double>() >= 2.0 - order_slack);
@@ -45,7 +45,7 @@ TEST_CASE("Theorem 3.2, p = 1, m = 2: L2 order m + 1 = 3, H1 order m = 2; nullit
 
 TEST_CASE("Theorem 3.2, p = 2, m = 3, Neumann end: L2 order 4, H1 order 3") {
   json r = run(scene("exp_neumann_p2_m3.toml"), 4);
-  CHECK(check_expected_orders(r));
+  CHECK(check_solve_report(r));
   CHECK(r["levels"].back()["order_l2"].get<double>() >= 4.0 - order_slack);
   CHECK(r["levels"].back()["order_h1"].get<double>() >= 3.0 - order_slack);
   CHECK(r["levels"][0]["nullity"]["value"] == 3);  // p + 1

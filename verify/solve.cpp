@@ -37,7 +37,7 @@ Action add_solve(CLI::App& app) {
     solve::SolveRunOptions run{opt->levels > 0 ? std::optional<int>(opt->levels) : std::nullopt, engine, !opt->quiet};
     nlohmann::json report = solve::run_solve(spec, run);
     if (opt->no_times) solve::drop_times(report);
-    const bool holds = solve::check_expected_orders(report);
+    const bool holds = solve::check_solve_report(report);
     solve::print_solve_table(std::cout, report);
     if (!opt->report.empty()) write_file_atomically(opt->report, report.dump(2) + "\n");
     if (!opt->csv.empty()) write_file_atomically(opt->csv, solve::solve_csv(report));

@@ -1,5 +1,6 @@
-// One Galerkin solve of a refinement level in scalar S: assemble, impose the
-// ends and the dropped functions, solve, measure the errors.
+// One Galerkin solve of a refinement level in scalar S with one quadrature
+// rule: assemble, impose the ends and the dropped functions, solve. Which
+// rule, and what its error is, is quadrature_choice.hpp's business.
 #pragma once
 
 #include "solve/constraints.hpp"
@@ -11,23 +12,14 @@
 
 namespace enrich::solve {
 
-template <class S>
-struct GalerkinResult {
-  Vector<S> coeff;
-  ErrorNorms<S> error;
-  long nnz = 0;
-  SolveInfo info;
-  double assembly_seconds = 0, error_seconds = 0;
-  SparseMatrix<S> A;  ///< the constrained matrix (kept only when asked)
-};
-
-/// The constrained system; `dropped` are DOFs fixed to zero.
+/// The constrained system assembled with `points` Gauss points per cell;
+/// `dropped` are DOFs fixed to zero.
 template <class S>
 LinearSystem<S> constrained_system(const SolveSpec& spec, const Problem<S>& pb, const EnrichedSpace& space,
-                                   const std::vector<int>& dropped) {
+                                   const std::vector<int>& dropped, int points) {
   const Target<S> u(spec.target);
   const S kappa = ScalarTraits<S>::from_rational(spec.kappa), c = ScalarTraits<S>::from_rational(spec.c);
-  LinearSystem<S> sys = assemble(pb, space, u, kappa, c, spec.quadrature);
+  LinearSystem<S> sys = assemble(pb, space, u, kappa, c, points);
   std::map<int, S> fixed;
   const int last = space.nodes - 1;
   if (spec.left == Boundary::dirichlet) fixed[0] = u(pb.mesh.a())[0];
@@ -39,13 +31,21 @@ LinearSystem<S> constrained_system(const SolveSpec& spec, const Problem<S>& pb, 
   return sys;
 }
 
+/// The discrete solution of one rule, and what it cost.
 template <class S>
-GalerkinResult<S> galerkin_solve(const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
-                                 const std::vector<int>& dropped, bool keep_matrix = false) {
-  GalerkinResult<S> r;
-  const Problem<S> pb = instantiate<S>(level);
+struct RuleSolution {
+  Vector<S> coeff;
+  long nnz = 0;
+  SolveInfo info;
+  double assembly_seconds = 0;
+};
+
+template <class S>
+RuleSolution<S> solve_with_rule(const SolveSpec& spec, const Problem<S>& pb, const EnrichedSpace& space,
+                                const std::vector<int>& dropped, int points) {
+  RuleSolution<S> r;
   auto t0 = std::chrono::steady_clock::now();
-  LinearSystem<S> sys = constrained_system(spec, pb, space, dropped);
+  const LinearSystem<S> sys = constrained_system(spec, pb, space, dropped, points);
   r.assembly_seconds = seconds_since(t0);
   r.nnz = sys.A.nonZeros();
   r.coeff = solve_system(sys, r.info);
@@ -53,11 +53,6 @@ GalerkinResult<S> galerkin_solve(const SolveSpec& spec, const SceneSpec& level, 
     for (Eigen::Index i = 0; i < r.coeff.size(); ++i)
       if (!ScalarTraits<S>::is_finite(r.coeff(i)))
         throw NumericalBreakdown("the " + ScalarTraits<S>::name() + " solution is not finite");
-  t0 = std::chrono::steady_clock::now();
-  const Target<S> u(spec.target);
-  r.error = error_norms(pb, space, r.coeff, &u, spec.error_quadrature);
-  r.error_seconds = seconds_since(t0);
-  if (keep_matrix) r.A = std::move(sys.A);
   return r;
 }
 

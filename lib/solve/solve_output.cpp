@@ -36,13 +36,17 @@ void drop_times(json& report) {
 void print_solve_table(std::ostream& os, const json& r) {
   os << r["scene"].get<std::string>() << ": " << r["problem"]["solution"].get<std::string>() << ", p = " << r["p"]
      << ", m = " << r["m"] << ", enriched " << r["enriched"].get<std::string>() << ", engine "
-     << r["engine"].get<std::string>() << ", " << r["quadrature"] << " Gauss points per cell\n";
+     << r["engine"].get<std::string>() << ", quadrature "
+     << (r["quadrature"].is_string() ? std::string("chosen per level") : r["quadrature"].dump() + " Gauss points per cell")
+     << "\n";
   os << std::left << std::setw(4) << "lvl" << std::setw(9) << "elems" << std::setw(16) << "dofs fe+part"
      << std::setw(12) << "null ex/qr" << std::setw(10) << "nnz" << std::setw(11) << "L2 error" << std::setw(7)
-     << "order" << std::setw(11) << "H1 error" << std::setw(7) << "order" << std::setw(10) << "cond/FE"
+     << "order" << std::setw(11) << "H1 error" << std::setw(7) << "order" << std::setw(14) << "quad (status)" << std::setw(19) << "quad est L2/H1"
+     << std::setw(10) << "cond/FE"
      << std::setw(26) << "asm/fact/solve s" << "MiB\n";
   for (const auto& L : r["levels"]) {
     const auto& n = L["nullity"];
+    const auto& q = L["quadrature"];
     std::string cond = "-";
     if (L.contains("cond1_estimate"))
       cond = num(json(L["cond1_estimate"].get<double>() / L["cond1_estimate_fe"].get<double>()), 1);
@@ -51,7 +55,9 @@ void print_solve_table(std::ostream& os, const json& r) {
        << std::setw(12) << (num(at(n, "exact")) + "/" + num(at(n, "spqr_double"))) << std::setw(10)
        << L["nnz"].get<long>() << std::setw(11) << num(L["error_l2"], 2) << std::setw(7)
        << num(at(L, "order_l2"), 2, true) << std::setw(11) << num(L["error_h1"], 2) << std::setw(7)
-       << num(at(L, "order_h1"), 2, true) << std::setw(10) << cond << std::setw(26)
+       << num(at(L, "order_h1"), 2, true) << std::setw(14)
+       << (std::to_string(q["points"].get<int>()) + " (" + q["status"].get<std::string>() + ")") << std::setw(19)
+       << (num(at(q, "estimate_l2"), 1) + "/" + num(at(q, "estimate_h1"), 1)) << std::setw(10) << cond << std::setw(26)
        << (num(at(at(L, "seconds"), "assembly"), 2, true) + "/" + num(at(at(L, "seconds"), "factorisation"), 2, true) + "/" +
            num(at(at(L, "seconds"), "solve"), 2, true))
        << num(at(L, "peak_rss_mib"), 0, true) << "\n";
@@ -64,16 +70,24 @@ void print_solve_table(std::ostream& os, const json& r) {
          << num(L["fe_equal_dofs"]["error_l2"], 3) << ", H1 error " << num(L["fe_equal_dofs"]["error_h1"], 3) << "\n";
   }
   if (r.contains("checks"))
-    for (const auto& [name, c] : r["checks"].items())
-      os << "check " << name << ": expected " << c["expected"] << ", observed " << num(c["observed"], 2, true)
-         << (c["holds"].get<bool>() ? "  holds" : "  FAILS") << "\n";
+    for (const auto& [name, c] : r["checks"].items()) {
+      os << "check " << name << ": ";
+      if (c.contains("levels_off")) {
+        os << c["expected"].get<std::string>();
+        if (!c["holds"].get<bool>()) os << ", not at levels " << c["levels_off"].dump();
+      } else {
+        os << "expected " << c["expected"] << ", observed " << num(c["observed"], 2, true);
+      }
+      os << (c["holds"].get<bool>() ? "  holds" : "  FAILS") << "\n";
+    }
 }
 
 std::string solve_csv(const json& r) {
   std::ostringstream os;
   os << "level,elements,h,rho,dofs,dofs_fe,dofs_particle,dropped,nullity,nullity_spqr_double,nnz,error_l2,order_l2,"
         "error_h1,order_h1,cond1,cond1_fe,seconds_assembly,seconds_factorisation,seconds_solve,seconds_total,"
-        "peak_rss_mib,twin_difference_l2,fe_equal_dofs_error_l2\n";
+        "peak_rss_mib,twin_difference_l2,fe_equal_dofs_error_l2,quadrature_points,quadrature_estimate_l2,"
+        "quadrature_estimate_h1,quadrature_status\n";
   os << std::setprecision(17);
   auto v = [&](const json& j) {
     if (j.is_null()) return std::string();
@@ -90,7 +104,9 @@ std::string solve_csv(const json& r) {
        << "," << v(at(at(L, "seconds"), "factorisation")) << "," << v(at(at(L, "seconds"), "solve")) << ","
        << v(at(at(L, "seconds"), "total")) << "," << v(at(L, "peak_rss_mib")) << ","
        << (L.contains("twin") ? v(L["twin"]["difference_l2"]) : "") << ","
-       << (L.contains("fe_equal_dofs") ? v(L["fe_equal_dofs"]["error_l2"]) : "") << "\n";
+       << (L.contains("fe_equal_dofs") ? v(L["fe_equal_dofs"]["error_l2"]) : "") << "," << L["quadrature"]["points"]
+       << "," << v(at(L["quadrature"], "estimate_l2")) << "," << v(at(L["quadrature"], "estimate_h1")) << ","
+       << L["quadrature"]["status"].get<std::string>() << "\n";
   return os.str();
 }
 
@@ -147,8 +163,17 @@ void write_solve_plot(const std::string& dir, const json& r) {
   run_gnuplot({stem + ".gp", "set terminal pngcairo size 800,600 enhanced\n", {{solve_plot_png(dir, r), figure.str()}}});
 }
 
-bool check_expected_orders(json& r) {
+bool check_solve_report(json& r) {
   bool all = true;
+  // The quadrature: within its share of the error, or at round-off, at every level.
+  json off = json::array();
+  for (const auto& L : r["levels"])
+    if (const auto st = L["quadrature"]["status"].get<std::string>(); st != "met" && st != "round-off")
+      off.push_back(L["level"]);
+  r["checks"]["quadrature"] = {{"expected", "estimate within 1/100 of the error, or at round-off, at every level"},
+                               {"levels_off", off},
+                               {"holds", off.empty()}};
+  all = all && off.empty();
   for (const std::string norm : {"l2", "h1"}) {
     const std::string key = "expected_order_" + norm;
     if (!r.contains(key) || r["levels"].size() < 2) continue;

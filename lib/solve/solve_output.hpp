@@ -24,9 +24,11 @@ void write_solve_plot(const std::string& dir, const nlohmann::json& report);
 /// The PNG that write_solve_plot draws in `dir`.
 std::string solve_plot_png(const std::string& dir, const nlohmann::json& report);
 
-/// Adds report["checks"]: each expected order against the last observed
-/// order, holding when observed ≥ expected − order_slack. True if all hold.
-bool check_expected_orders(nlohmann::json& report);
+/// Adds report["checks"]: the quadrature (every level's status "met" or
+/// "round-off", quadrature_choice.hpp) and each expected order against the
+/// last observed order, holding when observed ≥ expected − order_slack.
+/// True if all hold.
+bool check_solve_report(nlohmann::json& report);
 inline constexpr double order_slack = 0.2;  ///< asymptotic orders are approached, not met exactly
 
 }  // namespace enrich::solve

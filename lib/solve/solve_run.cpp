@@ -1,7 +1,7 @@
 #include "solve/solve_run.hpp"
 
 #include "engine_dispatch.hpp"
-#include "solve/galerkin.hpp"
+#include "solve/quadrature_choice.hpp"
 #include "solve/nullity.hpp"
 
 #include <sys/resource.h>
@@ -54,14 +54,26 @@ SceneSpec fe_scene_with_dofs(const SceneSpec& like, long dofs) {
 }
 
 json engine_solution(const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
-                     const std::vector<int>& dropped, const EngineSpec& engine, Vector<double>& coeff) {
+                     const std::vector<int>& dropped, const EngineSpec& engine, const QuadraturePlan& plan,
+                     Vector<double>& coeff, QuadratureOutcome* outcome = nullptr) {
   return with_engine(engine, [&](auto tag) {
     using S = typename decltype(tag)::type;
-    const auto r = galerkin_solve<S>(spec, level, space, dropped);
+    const auto r = galerkin_solve<S>(spec, level, space, dropped, plan);
     coeff = to_double_vector(r.coeff);
+    if (outcome) *outcome = r.quadrature;
+    json q{{"points", r.quadrature.points},
+           {"error_points", r.quadrature.error_points},
+           {"status", r.quadrature.status},
+           {"tried", r.quadrature.tried}};
+    if (r.estimate) {
+      q["compared_with"] = r.quadrature.compared_with;
+      q["estimate_l2"] = root(r.estimate->l2_sq);
+      q["estimate_h1"] = root(r.estimate->h1_sq);
+    }
     return json{{"engine", engine.name()},
                 {"solver", r.info.solver},
                 {"nnz", r.nnz},
+                {"quadrature", q},
                 {"error_l2", root(r.error.l2_sq)},
                 {"error_h1", root(r.error.h1_sq)},
                 {"error_l2_squared", ScalarTraits<S>::to_json(r.error.l2_sq)},
@@ -93,14 +105,15 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
               {"p", spec.scene.order},
               {"m", spec.scene.m},
               {"window", spec.scene.window.name()},
-              {"quadrature", spec.quadrature},
-              {"error_quadrature", spec.error_quadrature},
+              {"quadrature", spec.quadrature ? json(*spec.quadrature) : json("auto")},
               {"enriched", spec.enriched == SolveSpec::Enriched::all ? "all"
                            : spec.enriched == SolveSpec::Enriched::none ? "none" : "intervals"},
               {"levels", json::array()}};
   if (spec.expected_order_l2) report["expected_order_l2"] = *spec.expected_order_l2;
   if (spec.expected_order_h1) report["expected_order_h1"] = *spec.expected_order_h1;
+  if (spec.error_quadrature) report["error_quadrature"] = *spec.error_quadrature;
   json* prev = nullptr;
+  QuadraturePlan plan{spec.quadrature, 1, spec.error_quadrature, true};
   for (int l = 0; l < levels; ++l) {
     const auto t_level = std::chrono::steady_clock::now();
     const SceneSpec level = refine(spec.scene, l);
@@ -134,7 +147,11 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
 
     // The primary solve.
     Vector<double> coeff;
-    json primary = engine_solution(spec, level, space, dropped, opt.engine, coeff);
+    QuadratureOutcome quad;
+    json primary = engine_solution(spec, level, space, dropped, opt.engine, plan, coeff, &quad);
+    plan.start = quad.next_start;
+    // The twin and the diagnostics use the reported solution's rule.
+    const QuadraturePlan reported{quad.points, 1, quad.error_points, false};
     json L{{"level", l},
            {"elements", space.elements},
            {"enriched_elements", space.enriched_count()},
@@ -148,6 +165,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
            {"nullity", nullity},
            {"nnz", primary["nnz"]},
            {"solver", primary["solver"]},
+           {"quadrature", primary["quadrature"]},
            {"error_l2", primary["error_l2"]},
            {"error_h1", primary["error_h1"]},
            {"seconds", primary["seconds"]}};
@@ -158,10 +176,10 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
     if (space.dofs() <= spec.spqr_max_dofs) {
       t0 = std::chrono::steady_clock::now();
       const Problem<double> pb = instantiate<double>(level);
-      const auto full = constrained_system(spec, pb, space, {});
+      const auto full = constrained_system(spec, pb, space, {}, quad.points);
       double tol = 0;
       const long rank_full = spqr_rank(full.A, tol);
-      const auto kept = constrained_system(spec, pb, space, dropped);
+      const auto kept = constrained_system(spec, pb, space, dropped, quad.points);
       double tol_kept = 0;
       const long rank_kept = spqr_rank(kept.A, tol_kept);
       L["nullity"]["spqr_double"] = full.A.rows() - rank_full;
@@ -170,7 +188,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
       L["seconds"]["spqr"] = seconds_since(t0);
       t0 = std::chrono::steady_clock::now();
       const EnrichedSpace fe_space = build_space(level, std::vector<char>(space.elements, 0));
-      const auto fe = constrained_system(spec, pb, fe_space, {});
+      const auto fe = constrained_system(spec, pb, fe_space, {}, quad.points);
       L["cond1_estimate"] = cond1_estimate(kept.A);
       L["cond1_estimate_fe"] = cond1_estimate(fe.A);
       L["seconds"]["condition"] = seconds_since(t0);
@@ -179,10 +197,10 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
     // The twin: the same discrete problem in more precision.
     if (spec.twin && L["dofs"].get<long>() <= spec.twin_max_dofs) {
       Vector<double> twin_coeff;
-      json twin = engine_solution(spec, level, space, dropped, *spec.twin, twin_coeff);
+      json twin = engine_solution(spec, level, space, dropped, *spec.twin, reported, twin_coeff);
       const Vector<double> diff = coeff - twin_coeff;
       const Problem<double> pb = instantiate<double>(level);
-      const auto dn = error_norms<double>(pb, space, diff, nullptr, spec.error_quadrature);
+      const auto dn = error_norms<double>(pb, space, diff, nullptr, quad.error_points);
       twin["coefficient_difference_max"] = diff.cwiseAbs().maxCoeff();
       twin["difference_l2"] = std::sqrt(dn.l2_sq);
       twin["difference_h1"] = std::sqrt(dn.h1_sq);
@@ -193,9 +211,10 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
     if (spec.compare_fe) {
       const SceneSpec fe_level = fe_scene_with_dofs(level, L["dofs"].get<long>());
       const EnrichedSpace fe_space = build_space(fe_level, std::vector<char>(fe_level.vertices.size() - 1, 0));
-      const auto r = galerkin_solve<double>(spec, fe_level, fe_space, {});
+      const auto r = galerkin_solve<double>(spec, fe_level, fe_space, {}, QuadraturePlan{spec.quadrature, 1, spec.error_quadrature, true});
       L["fe_equal_dofs"] = {{"elements", fe_space.elements}, {"dofs", fe_space.nodes},
-                            {"error_l2", std::sqrt(r.error.l2_sq)}, {"error_h1", std::sqrt(r.error.h1_sq)}};
+                            {"error_l2", std::sqrt(r.error.l2_sq)}, {"error_h1", std::sqrt(r.error.h1_sq)},
+                            {"quadrature_points", r.quadrature.points}};
     }
 
     if (prev) {

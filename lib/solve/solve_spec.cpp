@@ -84,9 +84,14 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
             "u is then fixed only up to a constant: make one end Dirichlet or c > 0");
 
   // [solve]
-  s.quadrature = static_cast<int>(in.integer("solve", "quadrature", 1, SolveLimits::max_quadrature).value_or(4));
-  s.error_quadrature = static_cast<int>(
-      in.integer("solve", "error_quadrature", 1, SolveLimits::max_quadrature).value_or(s.quadrature + 4));
+  if (const auto* q = in.find("solve", "quadrature"); q && q->is_string()) {
+    if (in.string(*q, "solve.quadrature") != "auto")
+      in.fail("solve.quadrature", in.literal(*q), "must be \"auto\" or a number of Gauss points per cell");
+  } else if (auto n = in.integer("solve", "quadrature", 1, SolveLimits::max_quadrature - 2)) {
+    s.quadrature = static_cast<int>(*n);  // ≤ max − 2: its estimate compares with n + 2 points
+  }
+  if (auto n = in.integer("solve", "error_quadrature", 1, SolveLimits::max_quadrature))
+    s.error_quadrature = static_cast<int>(*n);
   s.levels = static_cast<int>(in.integer("solve", "levels", 1, SolveLimits::max_levels).value_or(1));
   check_refinement_limits(s.scene, s.levels, "solve.levels");
   const bool has_intervals = in.find("solve", "enriched_intervals") != nullptr;

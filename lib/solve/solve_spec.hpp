@@ -5,7 +5,7 @@
 //              coefficients = [...] (polynomial), wave_number = k (sin(kπx)), rate = λ (exp(λx)),
 //              steepness = s, centre = x₀ (atan(s(x − x₀))),
 //              left = "dirichlet" | "neumann", right = "dirichlet" | "neumann"
-//   [solve]    quadrature = points per cell, error_quadrature = points per cell for the errors,
+//   [solve]    quadrature = "auto" | points per cell, error_quadrature = points per cell for the errors,
 //              enriched = "all" | "none", enriched_intervals = [[lo, hi], ...] (elements inside),
 //              levels = L, twin = "mpfr:BITS" | "exact" | "none", twin_max_dofs = n,
 //              exact_rank_max_particles = n, spqr_max_dofs = n, compare_fe = true|false,
@@ -34,7 +34,9 @@ struct SolveSpec {
   Rational kappa = 1, c = 0;
   TargetSpec target;
   Boundary left = Boundary::dirichlet, right = Boundary::dirichlet;
-  int quadrature = 4, error_quadrature = 8;
+  /// Gauss points per integration cell: none = "auto", chosen per level
+  /// (quadrature_choice.hpp); error_quadrature none = the level's + 4.
+  std::optional<int> quadrature, error_quadrature;
   enum class Enriched { all, none, intervals } enriched = Enriched::all;
   std::vector<std::pair<Rational, Rational>> intervals;
   int levels = 1;

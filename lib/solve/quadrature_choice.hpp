@@ -1,0 +1,170 @@
+// How many Gauss points per integration cell, and what the quadrature costs
+// the solution: the quadrature error estimated at every level.
+//
+// Why a fixed rule is not enough. The cells (cells.hpp) end at every
+// breakpoint of the integrand, so on a cell N_j^ρ is a smooth rational
+// function, a polynomial over det M(x), and Gauss–Legendre converges
+// geometrically in the number of points n. But under homothetic refinement
+// (Hypothesis 2.1) a cell's integrand is the same function of (x − x_j)/ρ at
+// every level, so a fixed n keeps the same relative error while the
+// discretisation error falls like h^(m+1) (Theorem 3.2): the quadrature
+// error becomes the error, and the observed orders fall to H¹ ½ and L² 3/2
+// (the boundary particles' ∫N_j^ρ′ does not cancel by symmetry).
+//
+// The estimate. Two solutions u_a, u_b of the same level with n and n + 2
+// points per cell differ by about the quadrature error of u_a (the
+// convergence in n is geometric, so u_b's own error is far smaller):
+// ‖u_a − u_b‖ in L² and H¹ is reported as the quadrature error estimate.
+//
+// The choice ("auto"). From a start n (p + 1 at the first level, the last
+// level's n after), the level is solved with n and n + 2 until the estimate
+// is at most 1/100 of the error of u_b in both norms, so that the observed
+// orders move by at most log₂(101/99) ≈ 0.03; u_b is reported. When the
+// estimate stops falling (the next one is more than half the last in a norm
+// not yet within its share) the two rules differ by round-off only and the
+// rule is accepted as "round-off", and the next level starts one rule lower
+// (round-off grows with the level). The number of points is capped by
+// SolveLimits::max_quadrature ("limit", which `enrich solve` reports as a
+// failed check). Because n only grows while the quadrature error is above
+// the level's error or round-off, it stays bounded for a given precision:
+// the cost stays linear in the DOFs.
+//
+// A fixed rule (quadrature = n) reports u_a and the same estimate. The twin
+// solves with the primary's rule and no comparison: it separates round-off
+// from the rest for the same discrete problem.
+#pragma once
+
+#include "solve/galerkin.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace enrich::solve {
+
+/// Points added for the comparison rule.
+inline constexpr int quadrature_step = 2;
+
+struct QuadraturePlan {
+  std::optional<int> fixed;         ///< the scene's points per cell; none: auto
+  int start = 1;                    ///< auto: the first rule tried (at least p + 1)
+  std::optional<int> error_points;  ///< the scene's error_quadrature; none: the rule's + 4
+  bool compare = true;              ///< false: one solve with `fixed` (the twin)
+};
+
+struct QuadratureOutcome {
+  int points = 0;         ///< the rule of the reported solution
+  int compared_with = 0;  ///< the other rule of the estimate (0: none)
+  int error_points = 0;   ///< the rule of the error norms
+  int next_start = 0;     ///< where the next level's auto choice starts
+  /// "met": the estimate is within its share of the error in both norms;
+  /// "round-off" (auto): it stopped falling first; "limit" (auto): the
+  /// largest rule was reached first; "not met" (fixed rule): above its
+  /// share; "single": no comparison.
+  std::string status;
+  std::vector<int> tried;
+};
+
+template <class S>
+struct GalerkinResult {
+  Vector<S> coeff;
+  ErrorNorms<S> error;
+  std::optional<ErrorNorms<S>> estimate;  ///< squares of ‖u_a − u_b‖ (none: no comparison)
+  QuadratureOutcome quadrature;
+  long nnz = 0;
+  SolveInfo info;  ///< the solver; its times summed over every rule tried
+  double assembly_seconds = 0, error_seconds = 0;  ///< summed over every rule tried
+};
+
+/// The share of the error that the quadrature estimate may take: 1/100.
+inline constexpr int quadrature_share_inverse = 100;
+
+template <class S>
+GalerkinResult<S> galerkin_solve(const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
+                                 const std::vector<int>& dropped, const QuadraturePlan& plan) {
+  const Problem<S> pb = instantiate<S>(level);
+  const Target<S> u(spec.target);
+  GalerkinResult<S> r;
+  const S share_sq = S(1) / S(quadrature_share_inverse * quadrature_share_inverse);  // squares of norms
+  auto within_share = [&](const ErrorNorms<S>& d, const ErrorNorms<S>& e) {
+    return d.l2_sq <= share_sq * e.l2_sq && d.h1_sq <= share_sq * e.h1_sq;
+  };
+  auto error_points = [&](int points) {
+    return plan.error_points.value_or(std::min(points + 4, SolveLimits::max_quadrature));
+  };
+  auto solve = [&](int points) {
+    RuleSolution<S> s = solve_with_rule(spec, pb, space, dropped, points);
+    r.quadrature.tried.push_back(points);
+    r.nnz = s.nnz;
+    r.info.solver = s.info.solver;
+    r.info.factor_seconds += s.info.factor_seconds;
+    r.info.solve_seconds += s.info.solve_seconds;
+    r.assembly_seconds += s.assembly_seconds;
+    return s.coeff;
+  };
+  // The error of `coeff` and, given `other`, the estimate ‖other − coeff‖.
+  auto measure = [&](const Vector<S>& coeff, int points, const Vector<S>* other) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ErrorNorms<S> d{S(0), S(0)};
+    r.quadrature.error_points = error_points(points);
+    r.error = error_norms(pb, space, coeff, &u, r.quadrature.error_points, other, &d);
+    if (other) r.estimate = d;
+    r.error_seconds += seconds_since(t0);
+  };
+
+  if (plan.fixed) {
+    const int n = *plan.fixed;
+    r.coeff = solve(n);
+    r.quadrature.points = n;
+    r.quadrature.next_start = n;
+    if (!plan.compare) {
+      r.quadrature.status = "single";
+      measure(r.coeff, n, nullptr);
+      return r;
+    }
+    const Vector<S> b = solve(n + quadrature_step);
+    r.quadrature.compared_with = n + quadrature_step;
+    measure(r.coeff, n, &b);
+    r.quadrature.status = within_share(*r.estimate, r.error) ? "met" : "not met";
+    return r;
+  }
+
+  // auto: compare n with n + 2 until the estimate is within its share.
+  int n = std::max(plan.start, space.order + 1);
+  Vector<S> a = solve(n);
+  std::optional<ErrorNorms<S>> last;
+  for (;;) {
+    const int nb = n + quadrature_step;
+    Vector<S> b = solve(nb);
+    measure(b, nb, &a);
+    const ErrorNorms<S>& d = *r.estimate;
+    const bool l2_met = d.l2_sq <= share_sq * r.error.l2_sq, h1_met = d.h1_sq <= share_sq * r.error.h1_sq;
+    // Stalled: more than half the last estimate (squares: a quarter).
+    const bool l2_stalled = last && d.l2_sq * S(4) > last->l2_sq, h1_stalled = last && d.h1_sq * S(4) > last->h1_sq;
+    r.coeff = std::move(b);
+    r.quadrature.points = nb;
+    r.quadrature.compared_with = n;
+    r.quadrature.next_start = n;
+    if (l2_met && h1_met) {
+      r.quadrature.status = "met";
+      return r;
+    }
+    if ((l2_met || l2_stalled) && (h1_met || h1_stalled)) {
+      r.quadrature.status = "round-off";
+      // Round-off grows with the level while the quadrature's relative error
+      // stays: the next level tries one rule fewer, so that it can see the
+      // estimate stall again instead of adding points that round-off hides.
+      r.quadrature.next_start = std::max(n - quadrature_step, space.order + 1);
+      return r;
+    }
+    if (nb + quadrature_step > SolveLimits::max_quadrature) {
+      r.quadrature.status = "limit";
+      return r;
+    }
+    last = d;
+    a = std::move(r.coeff);
+    n = nb;
+  }
+}
+
+}  // namespace enrich::solve
