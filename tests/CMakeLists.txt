@@ -66,6 +66,7 @@ target_compile_definitions(test_stiff_catalog PRIVATE ENRICH_EVALUATE_EVERYWHERE
 enrich_test(solve_shape_values enrich_solve)
 enrich_test(solve_convergence enrich_solve)
 enrich_test(solve_quadrature enrich_solve)
+enrich_test(solve_nullity enrich_solve)
 
 # Reliability (issue 8): fuzz corpus and findings replayed in every build,
 # the SIGKILL, determinism, golden --update and size-limit tests.

@@ -26,7 +26,7 @@ TEST_CASE("Theorem 3.2, p = 1, m = 2: L2 order m + 1 = 3, H1 order m = 2; nullit
   CHECK(last["order_l2"].get<double>() >= 3.0 - order_slack);
   CHECK(last["order_h1"].get<double>() >= 2.0 - order_slack);
   for (const auto& L : r["levels"]) {
-    // (p + 1) · clusters = 2: exact, certified, and the dropped set is the structural one.
+    // One cluster, structural nullity p + 1 = 2: exact, certified, and the dropped set is the structural one.
     CHECK(L["nullity"]["method"] == "exact");
     CHECK(L["nullity"]["value"] == 2);
     CHECK(L["nullity"]["certified"] == true);

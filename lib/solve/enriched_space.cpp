@@ -9,12 +9,18 @@ int EnrichedSpace::enriched_count() const {
 }
 
 std::vector<int> EnrichedSpace::structural_drop() const {
-  std::vector<int> out;
-  const int c = candidates();
-  for (int k = 0; k < c; ++k) {
-    const bool last_of_cluster = k + order + 1 >= c || cluster_of_candidate[k + order + 1] != cluster_of_candidate[k];
-    if (last_of_cluster) out.push_back(nodes + k);
+  // A candidate k starts a window when k, ..., k + p + 1 all lie in the
+  // particle set I_e of one enriched element (candidate indices: the
+  // particles of I_e are consecutive candidates).
+  std::vector<char> starts(static_cast<std::size_t>(candidates()), 0);
+  for (int e = 0; e < elements; ++e) {
+    if (!enriched[e] || last[e] - first[e] < order + 2) continue;
+    const int k0 = dof_of_particle[first[e]] - nodes;
+    for (int k = k0; k + order + 1 < k0 + last[e] - first[e]; ++k) starts[k] = 1;
   }
+  std::vector<int> out;
+  for (int k = 0; k < candidates(); ++k)
+    if (!starts[k]) out.push_back(nodes + k);
   return out;
 }
 

@@ -32,8 +32,11 @@ struct EnrichedSpace {
   int candidates() const { return static_cast<int>(particle_of_candidate.size()); }
   int dofs() const { return nodes + candidates(); }
   int enriched_count() const;
-  /// The structural kernel (see nullity.hpp): the last p + 1 candidates of
-  /// every cluster, as DOF indices.
+  /// The functions dropped for the structural kernel (nullity.hpp), as DOF
+  /// indices: the candidates that start no window of p + 2 consecutive
+  /// candidates inside one enriched element's particle set. Their number is
+  /// the structural nullity; on one cluster whose neighbouring elements
+  /// share at least p + 1 particles they are its last p + 1 candidates.
   std::vector<int> structural_drop() const;
 };
 

@@ -33,7 +33,7 @@ NullityResult sample_rank(const SceneSpec& scene, const EnrichedSpace& space, co
                           int fixed_points) {
   NullityResult out;
   out.candidates = space.candidates();
-  out.structural = (space.order + 1) * space.clusters;
+  out.structural = static_cast<int>(space.structural_drop().size());
   std::vector<std::optional<Row>> basis(space.candidates());
   CellSplitter<Rational> cells(pb);
   int most_points = 0;

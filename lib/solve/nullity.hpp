@@ -5,14 +5,22 @@
 // x^r = Σ_i x_i^r N_i^h(x) + Σ_j x_j^r N_j^ρ(x) for r ≤ m. For r ≤ p the FE
 // part alone already reproduces x^r, hence
 //     Σ_j x_j^r N_j^ρ(x) = 0   for every x and r = 0..p:
-// p + 1 independent (Vandermonde) vectors in the kernel of the particle
-// family, on each cluster of enriched elements (enriched_space.hpp). The FE
-// functions take no part: N_j^ρ vanishes at the FE nodes (Remark 2.4), so a
-// combination that vanishes has zero FE coefficients. So
-//     nullity ≥ structural = (p + 1) · clusters,
-// and dropping the last p + 1 candidates of each cluster removes exactly
-// that kernel (its restriction to any p + 1 particles is an invertible
-// Vandermonde matrix).
+// on each enriched element e, for its particle set I_e. The FE functions
+// take no part: N_j^ρ vanishes at the FE nodes (Remark 2.4), so a
+// combination that vanishes has zero FE coefficients.
+//
+// The structural kernel. So every coefficient vector c with c|I_e = (q_e(x_j))
+// for a polynomial q_e of degree ≤ p, on every enriched e, is in the kernel.
+// c|I_e is such a polynomial's values exactly when every (p + 1)-th divided
+// difference of c over p + 2 consecutive particles of I_e vanishes. Those
+// rows, one per window of p + 2 consecutive candidates inside some I_e,
+// have distinct first columns, so they are independent and
+//     nullity ≥ structural = candidates − windows,
+// and the candidates that start no window parametrise the kernel: dropping
+// them removes it (EnrichedSpace::structural_drop). On a cluster whose
+// neighbouring elements share at least p + 1 particles that is p + 1, its
+// last p + 1 candidates; two zones that share s < p + 1 particles add
+// p + 1 − s (counting (p + 1) per cluster got such zones wrong).
 //
 // Exact rank. On one integration cell every N_j^ρ is q_j(x)/det M(x) with
 // deg q_j ≤ D = m(2m + w) + 2m + p + w (w the window's degree: φ(z_j) of
@@ -37,7 +45,7 @@ namespace enrich::solve {
 
 struct NullityResult {
   int candidates = 0;
-  int structural = 0;          ///< (p + 1) · clusters
+  int structural = 0;          ///< candidates − windows (above)
   int rank = 0;                ///< exact rank of the particle family
   int nullity = 0;             ///< candidates − rank
   int points_per_cell = 0;     ///< sample points used in the certifying pass

@@ -22,6 +22,11 @@ std::string num(const json& j, int precision = 3, bool fixed = false) {
   return os.str();
 }
 json at(const json& j, const std::string& key) { return j.contains(key) ? j[key] : json(); }
+// The nullity: exact, or structural ("s"), unverified without SuiteSparseQR ("s?").
+std::string nullity_cell(const json& n) {
+  if (n["method"] == "exact") return num(n["exact"]);
+  return num(n["value"]) + (n["verified"].get<bool>() ? "s" : "s?");
+}
 }  // namespace
 
 void drop_times(json& report) {
@@ -52,7 +57,7 @@ void print_solve_table(std::ostream& os, const json& r) {
       cond = num(json(L["cond1_estimate"].get<double>() / L["cond1_estimate_fe"].get<double>()), 1);
     os << std::left << std::setw(4) << L["level"].get<int>() << std::setw(9) << L["elements"].get<long>()
        << std::setw(16) << (std::to_string(L["dofs_fe"].get<long>()) + "+" + std::to_string(L["dofs_particle"].get<long>()))
-       << std::setw(12) << (num(at(n, "exact")) + "/" + num(at(n, "spqr_double"))) << std::setw(10)
+       << std::setw(12) << (nullity_cell(n) + "/" + num(at(n, "spqr_double"))) << std::setw(10)
        << L["nnz"].get<long>() << std::setw(11) << num(L["error_l2"], 2) << std::setw(7)
        << num(at(L, "order_l2"), 2, true) << std::setw(11) << num(L["error_h1"], 2) << std::setw(7)
        << num(at(L, "order_h1"), 2, true) << std::setw(14)

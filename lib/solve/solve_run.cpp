@@ -129,7 +129,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
     json nullity;
     std::vector<int> dropped;
     auto t0 = std::chrono::steady_clock::now();
-    const int structural = (space.order + 1) * space.clusters;
+    const int structural = static_cast<int>(space.structural_drop().size());
     if (space.candidates() > 0 && space.candidates() <= spec.exact_rank_max_particles) {
       const NullityResult nr = exact_nullity(level, space);
       dropped = nr.dropped;
@@ -138,7 +138,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
                  {"kernel_identity_failures", nr.kernel_residual_nonzero}};
     } else {
       dropped = space.structural_drop();
-      nullity = {{"value", structural}, {"method", "structural"}, {"exact", nullptr}};
+      nullity = {{"value", structural}, {"method", "structural"}, {"exact", nullptr}, {"verified", false}};
     }
     nullity["structural"] = structural;
     nullity["clusters"] = space.clusters;
@@ -185,6 +185,18 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
       L["nullity"]["spqr_double"] = full.A.rows() - rank_full;
       L["nullity"]["spqr_double_after_drop"] = kept.A.rows() - rank_kept;
       L["nullity"]["spqr_tolerance"] = tol;
+      // A structural nullity is a lower bound (nullity.hpp): verified when the
+      // kept family has full rank, else the solve was of a singular system.
+      if (nullity["method"] == "structural") {
+        L["nullity"]["verified"] = true;
+        if (rank_kept != kept.A.rows())
+          throw NumericalBreakdown(
+              spec.scene.path + " (level " + std::to_string(l) + "): the structural nullity " +
+              std::to_string(structural) + " leaves " + std::to_string(kept.A.rows() - rank_kept) +
+              " dependent function(s) that SuiteSparseQR finds after the drop: raise "
+              "solve.exact_rank_max_particles to at least " + std::to_string(space.candidates()) +
+              " (the candidates) so that the nullity is computed exactly");
+      }
       L["seconds"]["spqr"] = seconds_since(t0);
       t0 = std::chrono::steady_clock::now();
       const EnrichedSpace fe_space = build_space(level, std::vector<char>(space.elements, 0));
