@@ -185,15 +185,21 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
       L["nullity"]["spqr_double"] = full.A.rows() - rank_full;
       L["nullity"]["spqr_double_after_drop"] = kept.A.rows() - rank_kept;
       L["nullity"]["spqr_tolerance"] = tol;
-      // A structural nullity is a lower bound (nullity.hpp): verified when the
-      // kept family has full rank, else the solve was of a singular system.
+      // A structural nullity is a lower bound (nullity.hpp), verified when the
+      // kept family has full rank. SuiteSparseQR's rank is numerical: at a
+      // large condition number it can find "dependent" columns in a correct
+      // drop (p = 2, m = 3, level 6: 2 after the drop, 3 = structural before
+      // it). So the solve stops only when SPQR also finds more dependence
+      // than the structural count before the drop; else the value stays
+      // unverified.
       if (nullity["method"] == "structural") {
-        L["nullity"]["verified"] = true;
-        if (rank_kept != kept.A.rows())
+        const long before = full.A.rows() - rank_full, after = kept.A.rows() - rank_kept;
+        L["nullity"]["verified"] = after == 0;
+        if (after > 0 && before > structural)
           throw NumericalBreakdown(
               spec.scene.path + " (level " + std::to_string(l) + "): the structural nullity " +
-              std::to_string(structural) + " leaves " + std::to_string(kept.A.rows() - rank_kept) +
-              " dependent function(s) that SuiteSparseQR finds after the drop: raise "
+              std::to_string(structural) + " is below SuiteSparseQR's " + std::to_string(before) + ", which finds " +
+              std::to_string(after) + " dependent function(s) left after the drop: raise "
               "solve.exact_rank_max_particles to at least " + std::to_string(space.candidates()) +
               " (the candidates) so that the nullity is computed exactly");
       }
