@@ -17,24 +17,11 @@ using nlohmann::json;
 
 namespace {
 
-// u = 1 + x − 2x² (degree m = 2): in the enriched space, which reproduces
-// degree m on every enriched element by (2.6), so the Galerkin solution is u.
-const std::string patch_scene = R"(
-[mesh]
-domain = [0, 1]
-elements = 4
-order = 1
-[particles]
-spacing = "1/8"
-dilation = "0.3"
-window = "quartic-spline"
-[enrichment]
-consistency = 2
-[problem]
-solution = "polynomial"
-coefficients = [1, 1, -2]
-c = 1
-)";
+SolveSpec patch_scene() {
+  // u = 1 + x − 2x² (degree m = 2): in the enriched space, which reproduces
+  // degree m on every enriched element by (2.6), so the Galerkin solution is u.
+  return read_solve_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/solve/patch_p1_m2.toml");
+}
 
 // p = 2, m = 3 with the quartic spline and a Neumann end: the case whose
 // orders stopped at 3/2 and 1/2 with 5 points per cell.
@@ -61,29 +48,38 @@ expected_order_l2 = 4
 expected_order_h1 = 3
 )";
 
+json run(const SolveSpec& spec, int levels, const std::string& engine = "double") {
+  return run_solve(spec, SolveRunOptions{levels, EngineSpec::parse_or_throw("--engine", engine), false});
+}
 json run(const std::string& text, int levels, const std::string& engine = "double") {
-  return run_solve(parse_solve_scene(text, "test"),
-                   SolveRunOptions{levels, EngineSpec::parse_or_throw("--engine", engine), false});
+  return run(parse_solve_scene(text, "test"), levels, engine);
 }
 
 }  // namespace
 
 TEST_CASE("patch test: a polynomial of degree m is solved to round-off at every level, not to a fixed rule's floor") {
-  json r = run(patch_scene, 7);
+  SolveSpec spec = patch_scene();
+  json r = run(spec, 7);
   CHECK(check_solve_report(r));
+  CHECK(r["checks"]["patch_test"]["levels_judged"] == 7);
   for (const auto& L : r["levels"]) {
     INFO("level " << L["level"]);
     // Measured: L² ≤ 3.3e-12 and H¹ ≤ 2.6e-9 over the 7 levels, growing with
-    // the condition number (about 4× per level), not with the rule.
+    // the condition number (about 4× per level), not with the rule; the
+    // MPFR-128 twin, the quadrature alone, ≤ 1.4e-20.
     CHECK(L["error_l2"].get<double>() < 1e-11);
     CHECK(L["error_h1"].get<double>() < 1e-8);
+    CHECK(L["twin"]["error_l2"].get<double>() < 1e-19);
     const auto status = L["quadrature"]["status"].get<std::string>();
     CHECK((status == "met" || status == "round-off"));
   }
   // 4 points per cell: the error is the quadrature's, 1.2e-6 → 2.7e-9 in L²
   // at order 3/2, and the estimate says so at every level.
-  json f = run(patch_scene + "[solve]\nquadrature = 4\n", 7);
+  spec.quadrature = 4;
+  spec.twin.reset();
+  json f = run(spec, 7);
   CHECK_FALSE(check_solve_report(f));
+  CHECK(f["checks"]["patch_test"]["holds"] == false);  // no twin: not judged is not a pass
   for (const auto& L : f["levels"]) {
     INFO("level " << L["level"]);
     CHECK(L["quadrature"]["status"] == "not met");

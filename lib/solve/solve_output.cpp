@@ -179,6 +179,26 @@ bool check_solve_report(json& r) {
                                {"levels_off", off},
                                {"holds", off.empty()}};
   all = all && off.empty();
+  // The patch test (u in the space): the twin, free of the primary's
+  // round-off, is off u by its quadrature error alone, which the estimate
+  // bounds (the estimate compares the rule below the twin's).
+  if (r.value("patch_test", false)) {
+    json failed = json::array();
+    int judged = 0;
+    for (const auto& L : r["levels"]) {
+      if (!L.contains("twin")) continue;
+      ++judged;
+      const auto& q = L["quadrature"];
+      const bool ok = q.contains("estimate_l2") && L["twin"]["error_l2"].get<double>() <= q["estimate_l2"].get<double>() &&
+                      L["twin"]["error_h1"].get<double>() <= q["estimate_h1"].get<double>();
+      if (!ok) failed.push_back(L["level"]);
+    }
+    json c{{"expected", "u in the space: the twin's error within the quadrature estimate at every level with a twin"},
+           {"levels_off", failed}, {"levels_judged", judged}, {"holds", judged > 0 && failed.empty()}};
+    if (judged == 0) c["expected"] = "u in the space: not judged, no level has a twin (solve.twin)";
+    r["checks"]["patch_test"] = c;
+    all = all && c["holds"].get<bool>();
+  }
   for (const std::string norm : {"l2", "h1"}) {
     const std::string key = "expected_order_" + norm;
     if (!r.contains(key) || r["levels"].size() < 2) continue;

@@ -109,6 +109,16 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
               {"enriched", spec.enriched == SolveSpec::Enriched::all ? "all"
                            : spec.enriched == SolveSpec::Enriched::none ? "none" : "intervals"},
               {"levels", json::array()}};
+  // The patch test: a polynomial u of degree ≤ m lies in the space where
+  // every element is enriched (consistency (2.6)), so u_h = u up to the
+  // quadrature and round-off.
+  {
+    int degree = -1;
+    for (std::size_t i = 0; i < spec.target.coefficients.size(); ++i)
+      if (spec.target.coefficients[i] != 0) degree = static_cast<int>(i);
+    report["patch_test"] = spec.target.kind == TargetKind::polynomial && degree <= spec.scene.m &&
+                           spec.enriched == SolveSpec::Enriched::all;
+  }
   if (spec.expected_order_l2) report["expected_order_l2"] = *spec.expected_order_l2;
   if (spec.expected_order_h1) report["expected_order_h1"] = *spec.expected_order_h1;
   if (spec.error_quadrature) report["error_quadrature"] = *spec.error_quadrature;
