@@ -68,6 +68,7 @@ enrich_test(solve_convergence enrich_solve)
 enrich_test(solve_quadrature enrich_solve)
 enrich_test(solve_nullity enrich_solve)
 enrich_test(solve_orders enrich_solve)
+enrich_test(solve_particle_basis enrich_solve)
 
 # Reliability (issue 8): fuzz corpus and findings replayed in every build,
 # the SIGKILL, determinism, golden --update and size-limit tests.

@@ -63,6 +63,7 @@ TEST_CASE("structural nullity = exact rank for two zones sharing s particles") {
     CHECK(exact.structural == c.expected);
     CHECK(exact.matches_structural_drop);
     CHECK(static_cast<int>(space.structural_drop().size()) == c.expected);
+    CHECK(static_cast<int>(space.summed_drop().size()) == c.expected);  // the summed basis' zeros are the kernel
   }
 }
 

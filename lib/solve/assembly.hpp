@@ -52,7 +52,7 @@ void for_each_quadrature_point(const Problem<S>& pb, const EnrichedSpace& space,
                                Body&& body, const std::function<void(int)>& element_done = {}) {
   const QuadratureRule<S> rule = gauss_legendre<S>(points);
   CellSplitter<S> cells(pb);
-  ShapeEvaluator<S> shapes(pb);
+  ShapeEvaluator<S> shapes(pb, &space);
   ShapeValues<S> sv;
   std::vector<S> xs, ws, enriched_x;  // the run's points and weights; its points on enriched elements
   std::vector<std::size_t> element_end;  // where each element of the run ends in xs

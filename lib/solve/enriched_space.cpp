@@ -24,6 +24,25 @@ std::vector<int> EnrichedSpace::structural_drop() const {
   return out;
 }
 
+std::vector<int> EnrichedSpace::summed_drop() const {
+  // Ñ_j is nonzero on e for first[e] + p < j < last[e]: mark the union of
+  // those particle ranges with a difference array.
+  const int n = static_cast<int>(dof_of_particle.size());
+  std::vector<int> cover(static_cast<std::size_t>(n) + 1, 0);
+  for (int e = 0; e < elements; ++e)
+    if (enriched[e] && first[e] + order + 1 < last[e]) {
+      ++cover[first[e] + order + 1];
+      --cover[last[e]];
+    }
+  std::vector<int> out;
+  int c = 0;
+  for (int j = 0; j < n; ++j) {
+    c += cover[j];
+    if (dof_of_particle[j] >= 0 && c == 0) out.push_back(dof_of_particle[j]);
+  }
+  return out;
+}
+
 EnrichedSpace build_space(const SceneSpec& scene, const std::vector<char>& enriched) {
   EnrichedSpace s;
   const auto& v = scene.vertices;

@@ -28,6 +28,12 @@ struct EnrichedSpace {
   std::vector<int> particle_of_candidate;
   std::vector<int> cluster_of_candidate;
   int clusters = 0;
+  /// The particle functions of the DOFs: N_k (false) or, in the summed
+  /// basis, Ñ_k = Σ_{j ≥ k} π_k(x_j) N_j with π_k(y) = ∏_{i=1}^{p}
+  /// (y − x_{k−i})/(x_k − x_{k−i}) (true). Same span (the change is
+  /// triangular with unit diagonal); Ñ_k is local, since by (2.6) the sum over
+  /// all of I_x vanishes, and Ñ_k ≡ 0 where I_x starts at or after k − p.
+  bool summed = false;
 
   int candidates() const { return static_cast<int>(particle_of_candidate.size()); }
   int dofs() const { return nodes + candidates(); }
@@ -38,6 +44,9 @@ struct EnrichedSpace {
   /// the structural nullity; on one cluster whose neighbouring elements
   /// share at least p + 1 particles they are its last p + 1 candidates.
   std::vector<int> structural_drop() const;
+  /// In the summed basis, the DOFs whose Ñ_k vanishes on every enriched
+  /// element: on element e, I_e ∩ [k, ∞) = ∅ or first[e] ≥ k − p.
+  std::vector<int> summed_drop() const;
 };
 
 /// Index sets of the scene's space. Two exact forward sweeps, O(N + n).

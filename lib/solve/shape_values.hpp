@@ -12,6 +12,7 @@
 
 #include "fast/batch_evaluator.hpp"
 #include "lagrange.hpp"
+#include "solve/enriched_space.hpp"
 
 #include <span>
 #include <vector>
@@ -29,7 +30,10 @@ struct ShapeValues {
 template <class S>
 class ShapeEvaluator {
  public:
-  explicit ShapeEvaluator(const Problem<S>& pb) : pb_(pb), batch_(pb, 1) {}
+  /// With `space` in the summed particle basis (enriched_space.hpp), fill()
+  /// gives Ñ_k instead of N_k.
+  explicit ShapeEvaluator(const Problem<S>& pb, const EnrichedSpace* space = nullptr)
+      : pb_(pb), summed_(space && space->summed), order_(space ? space->order : 0), batch_(pb, 1) {}
 
   /// N_j^ρ and dN_j^ρ/dx at every point of xs (ascending is fastest: the
   /// neighbour searches are then shared), in one batch call; fill() reads
@@ -57,6 +61,7 @@ class ShapeEvaluator {
       out.pa0.push_back(particles_.shape(point, t, 0));
       out.pa1.push_back(particles_.shape(point, t, 1));
     }
+    if (summed_) sum_up(out);
   }
 
   /// One point: evaluate_particles() on {x} (when `enriched`), then fill().
@@ -66,7 +71,31 @@ class ShapeEvaluator {
   }
 
  private:
+  // N_j → Ñ_k = Σ_{j ≥ k} π_k(x_j) N_j over I_x = [f, f + n): zero for
+  // k ≤ f + p (the whole sum, by (2.6)), else the tail from k.
+  void sum_up(ShapeValues<S>& out) const {
+    const int f = out.first_particle, n = static_cast<int>(out.pa0.size()), p = order_;
+    s0_.assign(n, S(0));
+    s1_.assign(n, S(0));
+    for (int t = p + 1; t < n; ++t) {
+      const int k = f + t;
+      for (int u = t; u < n; ++u) {
+        S w(1);  // π_k(x_{f+u}) = ∏_{i=1}^{p} (x_{f+u} − x_{k−i}) / (x_k − x_{k−i})
+        for (int i = 1; i <= p; ++i)
+          w *= (pb_.particles.position(f + u) - pb_.particles.position(k - i)) /
+               (pb_.particles.position(k) - pb_.particles.position(k - i));
+        s0_[t] += w * out.pa0[u];
+        s1_[t] += w * out.pa1[u];
+      }
+    }
+    out.pa0.swap(s0_);
+    out.pa1.swap(s1_);
+  }
+
   const Problem<S>& pb_;
+  bool summed_;
+  int order_;
+  mutable std::vector<S> s0_, s1_;
   fast::BatchEvaluatorOf<S> batch_;
   fast::BatchOf<S> particles_;
 };

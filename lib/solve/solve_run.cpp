@@ -129,7 +129,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
     const SceneSpec level = refine(spec.scene, l);
     const auto enriched = enriched_elements(spec, level);
     if (l > 0) require_regular_gram_on(level, enriched, spec.scene.path + " (level " + std::to_string(l) + ")");
-    const EnrichedSpace space = build_space(level, enriched);
+    EnrichedSpace space = build_space(level, enriched);
     const double setup_seconds = seconds_since(t_level);
     if (opt.verbose)
       std::cerr << "level " << l << ": " << space.elements << " elements, " << space.candidates()
@@ -152,6 +152,15 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
     }
     nullity["structural"] = structural;
     nullity["clusters"] = space.clusters;
+    // The summed particle basis (enriched_space.hpp) when its vanishing
+    // functions are exactly the kernel: then the rest is independent.
+    if (spec.summed_basis) {
+      const std::vector<int> zero = space.summed_drop();
+      if (static_cast<int>(zero.size()) == nullity["value"].get<int>()) {
+        space.summed = true;
+        dropped = zero;
+      }
+    }
     nullity["dropped"] = dropped;
     nullity["seconds"] = seconds_since(t0);
 
@@ -168,6 +177,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
            {"h", to_double(h_max(level))},
            {"rho", to_double(level.rho)},
            {"dofs", space.dofs() - static_cast<long>(dropped.size())},
+           {"particle_basis", space.summed ? "summed" : "plain"},
            {"dofs_fe", space.nodes},
            {"dofs_particle", space.candidates() - static_cast<long>(dropped.size())},
            {"particle_candidates", space.candidates()},

@@ -38,7 +38,7 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
   in.allow_table("problem", {"kappa", "c", "solution", "coefficients", "wave_number", "rate", "steepness",
                        "centre", "left", "right"});
   in.allow_table("solve", {"quadrature", "error_quadrature", "enriched", "enriched_intervals", "levels", "twin",
-                     "twin_max_dofs", "exact_rank_max_particles", "spqr_max_dofs", "compare_fe",
+                     "twin_max_dofs", "exact_rank_max_particles", "spqr_max_dofs", "compare_fe", "particle_basis",
                      "expected_order_l2", "expected_order_h1"});
   if (!root.get("problem")) in.fail("problem", "(missing)", "a solve scene needs a [problem] table");
 
@@ -134,6 +134,10 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
     s.twin = *e;
   }
   s.twin_max_dofs = in.integer("solve", "twin_max_dofs", 0, 10'000'000).value_or(s.twin_max_dofs);
+  if (auto b = in.string("solve", "particle_basis")) {
+    if (*b != "summed" && *b != "plain") in.fail("solve.particle_basis", "\"" + *b + "\"", "must be \"summed\" or \"plain\"");
+    s.summed_basis = *b == "summed";
+  }
   s.exact_rank_max_particles =
       in.integer("solve", "exact_rank_max_particles", 0, 100'000).value_or(s.exact_rank_max_particles);
   s.spqr_max_dofs = in.integer("solve", "spqr_max_dofs", 0, 100'000'000).value_or(s.spqr_max_dofs);

@@ -9,6 +9,7 @@
 //              enriched = "all" | "none", enriched_intervals = [[lo, hi], ...] (elements inside),
 //              levels = L, twin = "mpfr:BITS" | "exact" | "none", twin_max_dofs = n,
 //              exact_rank_max_particles = n, spqr_max_dofs = n, compare_fe = true|false,
+//              particle_basis = "summed" | "plain",
 //              expected_order_l2 = r, expected_order_h1 = r
 //
 // Why a reader of its own: the solve's tables mean nothing to `enrich run`,
@@ -43,6 +44,9 @@ struct SolveSpec {
   std::optional<EngineSpec> twin;
   long twin_max_dofs = 600, exact_rank_max_particles = 300, spqr_max_dofs = 200'000;
   bool compare_fe = false;
+  /// The particle functions as Ñ_k (enriched_space.hpp) where their
+  /// vanishing ones are the kernel; false: always N_j.
+  bool summed_basis = true;
   std::optional<double> expected_order_l2, expected_order_h1;
 };
 
