@@ -46,7 +46,7 @@ void print_solve_table(std::ostream& os, const json& r) {
      << "\n";
   os << std::left << std::setw(4) << "lvl" << std::setw(9) << "elems" << std::setw(16) << "dofs fe+part"
      << std::setw(12) << "null ex/qr" << std::setw(10) << "nnz" << std::setw(11) << "L2 error" << std::setw(7)
-     << "order" << std::setw(11) << "H1 error" << std::setw(7) << "order" << std::setw(14) << "quad (status)" << std::setw(19) << "quad est L2/H1"
+     << "order" << std::setw(11) << "H1 error" << std::setw(7) << "order" << std::setw(15) << "quad (status)" << std::setw(19) << "quad est L2/H1"
      << std::setw(10) << "cond/FE"
      << std::setw(26) << "asm/fact/solve s" << "MiB\n";
   for (const auto& L : r["levels"]) {
@@ -60,7 +60,7 @@ void print_solve_table(std::ostream& os, const json& r) {
        << std::setw(12) << (nullity_cell(n) + "/" + num(at(n, "spqr_double"))) << std::setw(10)
        << L["nnz"].get<long>() << std::setw(11) << num(L["error_l2"], 2) << std::setw(7)
        << num(at(L, "order_l2"), 2, true) << std::setw(11) << num(L["error_h1"], 2) << std::setw(7)
-       << num(at(L, "order_h1"), 2, true) << std::setw(14)
+       << num(at(L, "order_h1"), 2, true) << std::setw(15)
        << (std::to_string(q["points"].get<int>()) + " (" + q["status"].get<std::string>() + ")") << std::setw(19)
        << (num(at(q, "estimate_l2"), 1) + "/" + num(at(q, "estimate_h1"), 1)) << std::setw(10) << cond << std::setw(26)
        << (num(at(at(L, "seconds"), "assembly"), 2, true) + "/" + num(at(at(L, "seconds"), "factorisation"), 2, true) + "/" +
