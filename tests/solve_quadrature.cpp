@@ -64,11 +64,11 @@ TEST_CASE("patch test: a polynomial of degree m is solved to round-off at every 
   CHECK(r["checks"]["patch_test"]["levels_judged"] == 7);
   for (const auto& L : r["levels"]) {
     INFO("level " << L["level"]);
-    // Measured: L² ≤ 3.3e-12 and H¹ ≤ 2.6e-9 over the 7 levels, growing with
-    // the condition number (about 4× per level), not with the rule; the
+    // Measured (summed particle basis): L² ≤ 2.2e-12 and H¹ ≤ 7.5e-12 over
+    // the 7 levels, growing with FE's own round-off, not with the rule; the
     // MPFR-128 twin, the quadrature alone, ≤ 1.4e-20.
     CHECK(L["error_l2"].get<double>() < 1e-11);
-    CHECK(L["error_h1"].get<double>() < 1e-8);
+    CHECK(L["error_h1"].get<double>() < 1e-10);
     CHECK(L["twin"]["error_l2"].get<double>() < 1e-19);
     const auto status = L["quadrature"]["status"].get<std::string>();
     CHECK((status == "met" || status == "round-off"));
@@ -92,8 +92,8 @@ TEST_CASE("patch test: a polynomial of degree m is solved to round-off at every 
 }
 
 TEST_CASE("p = 2, m = 3, quartic spline, Neumann end: orders 4 and 3 with the chosen rule, 3/2 and 1/2 with 5 points") {
-  // Long double: in double this case is round-off dominated from level 5
-  // (κ grows 16× per level, h^(−2p) above FE's).
+  // Long double: in double the L2 error of this case reaches FE's own
+  // round-off (about 1e-11) at level 5.
   json r = run(p2_m3_scene, 6, "long-double");
   CHECK(check_solve_report(r));
   const auto& levels = r["levels"];
