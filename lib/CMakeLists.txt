@@ -79,3 +79,19 @@ target_link_libraries(enrich_solve PUBLIC enrich_lib
 
 # Batched path and fast twins (issue 7): lib/fast/.
 target_sources(enrich_lib PRIVATE fast/batch_evaluator.cpp fast/batch_twins.cpp)
+
+# Proofs on the whole domain (`enrich prove`): lib/prove/. FLINT 2.9 and Arb
+# 2.23 (Debian libflint-dev, libflint-arb-dev) ship no CMake or pkg-config
+# files: headers and libraries are found by name (DEPENDENCY-NOTES.md).
+find_path(ENRICH_ARB_INCLUDE_DIR arb.h)
+find_path(ENRICH_FLINT_INCLUDE_DIR flint/fmpq_poly.h)
+find_library(ENRICH_ARB_LIBRARY flint-arb)
+find_library(ENRICH_FLINT_LIBRARY flint)
+if(NOT ENRICH_ARB_LIBRARY OR NOT ENRICH_FLINT_LIBRARY)
+  set(ENRICH_ARB_INCLUDE_DIR ENRICH_ARB_INCLUDE_DIR-NOTFOUND)
+endif()
+enrich_require(ENRICH_ARB_INCLUDE_DIR libflint-arb-dev "Arb (ball arithmetic and root isolation for enrich prove)")
+enrich_require(ENRICH_FLINT_INCLUDE_DIR libflint-dev "FLINT (exact polynomials for enrich prove)")
+add_library(enrich_prove STATIC prove/exact_poly.cpp prove/prove_scene.cpp prove/prove_report.cpp)
+target_include_directories(enrich_prove PUBLIC ${ENRICH_ARB_INCLUDE_DIR} ${ENRICH_FLINT_INCLUDE_DIR})
+target_link_libraries(enrich_prove PUBLIC enrich_lib ${ENRICH_ARB_LIBRARY} ${ENRICH_FLINT_LIBRARY})

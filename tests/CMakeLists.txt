@@ -103,3 +103,7 @@ target_sources(test_allowance_guards PRIVATE guards_main.cpp)
 # exactly once): a refactor that rots it fails here, not silently in a
 # later harness run. The harness itself (tests/mutation/run) is run by hand.
 add_test(NAME mutation_list_applies COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mutation/run --list)
+
+# `enrich prove` (issue 14): the certified polynomial layer and the claims.
+enrich_test(prove_polynomials enrich_prove)
+enrich_test(prove_claims enrich_prove)

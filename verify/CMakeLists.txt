@@ -6,6 +6,8 @@ target_link_libraries(enrich PRIVATE enrich_lib CLI11::CLI11)
 target_sources(enrich PRIVATE golden.cpp)
 target_sources(enrich PRIVATE solve.cpp)
 target_link_libraries(enrich PRIVATE enrich_solve)
+target_sources(enrich PRIVATE prove.cpp)
+target_link_libraries(enrich PRIVATE enrich_prove)
 
 # Benchmarks (issue 7): build/bin/enrich-bench, Google Benchmark (libbenchmark-dev).
 find_package(benchmark QUIET)

@@ -19,5 +19,6 @@ Action add_converge_engines(CLI::App& app);
 Action add_converge_cost(CLI::App& app);
 Action add_audit(CLI::App& app);
 Action add_solve(CLI::App& app);
+Action add_prove(CLI::App& app);
 
 }  // namespace enrich::cli

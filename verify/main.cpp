@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   add(cli::add_converge_cost);
   add(cli::add_audit);
   add(cli::add_solve);
+  add(cli::add_prove);
   if (argc == 1) {  // a bare call: the usage, as a bad command line
     std::cerr << app.help();
     return exit_bad_input;

@@ -1,0 +1,85 @@
+#include "prove/prove_report.hpp"
+
+#include "prove/exact_poly.hpp"
+#include "scalar.hpp"
+
+#include <iomanip>
+#include <sstream>
+
+namespace enrich::prove {
+
+namespace {
+
+/// An exact point as "n/d", an enclosure as [lo, hi] in decimals.
+nlohmann::json located(const std::pair<Rational, Rational>& x, int digits) {
+  if (x.first == x.second) return rational_string(x.first);
+  return {{"lo", decimal(x.first, digits, false)}, {"hi", decimal(x.second, digits, true)}};
+}
+
+std::string located_text(const std::pair<Rational, Rational>& x, int digits) {
+  if (x.first == x.second) return rational_string(x.first);
+  return "[" + decimal(x.first, digits, false) + ", " + decimal(x.second, digits, true) + "]";
+}
+
+/// A sharpness enclosure: one number when it is exact.
+std::string sharpness_text(const std::pair<Rational, Rational>& s, int digits) {
+  if (s.first == s.second) return rational_string(s.first);
+  return "[" + decimal(s.first, digits, false) + ", " + decimal(s.second, digits, true) + "]";
+}
+
+}  // namespace
+
+void print_table(std::ostream& out, const SceneProof& proof, int digits, bool times) {
+  out << proof.scene << ": " << proof.intervals << " interval(s) between breakpoints";
+  if (times) out << ", " << std::fixed << std::setprecision(2) << proof.seconds << " s";
+  out << "\n";
+  out.unsetf(std::ios::fixed);
+  out << "  " << std::left << std::setw(15) << "claim" << std::setw(10) << "status" << std::setw(16) << "examined"
+      << "sharpness / what\n";
+  for (const auto& c : proof.claims) {
+    std::ostringstream seen;
+    seen << c.examined << " " << (c.unit.empty() ? "-" : c.unit.substr(0, c.unit.find(' ')));
+    std::string what;
+    if (c.status == "refuted") {
+      what = (c.counterexample ? "x = " + located_text(*c.counterexample, digits) + ": " : std::string()) +
+             c.counterexample_what;
+    } else if (c.sharpness) {
+      what = sharpness_text(*c.sharpness, digits) + " at x = " + located_text(*c.argmax, digits) + " (" +
+             c.argmax_where + ")";
+    }
+    if (!c.note.empty()) what += (what.empty() ? "" : "; ") + c.note;
+    out << "  " << std::left << std::setw(15) << c.name << std::setw(10) << c.status << std::setw(16) << seen.str()
+        << what << "\n";
+    out << "  " << std::setw(41) << "" << "method: " << c.method << "\n";
+  }
+}
+
+nlohmann::json to_json(const SceneProof& proof, int digits) {
+  nlohmann::json claims = nlohmann::json::array();
+  for (const auto& c : proof.claims) {
+    nlohmann::json j{{"name", c.name},     {"status", c.status}, {"intervals", c.examined},
+                     {"unit", c.unit},     {"skipped", c.skipped}, {"method", c.method}};
+    if (c.sharpness)
+      j["sharpness"] = {{"lo", decimal(c.sharpness->first, digits, false)},
+                        {"hi", decimal(c.sharpness->second, digits, true)},
+                        {"exact", c.sharpness->first == c.sharpness->second}};
+    if (c.argmax) {
+      j["argmax"] = located(*c.argmax, digits);
+      j["argmax_case"] = c.argmax_where;
+    }
+    if (c.status == "refuted") {
+      j["counterexample"] = {{"what", c.counterexample_what}};
+      if (c.counterexample) {
+        if (c.counterexample->first == c.counterexample->second)
+          j["counterexample"]["x"] = rational_string(c.counterexample->first);
+        else
+          j["counterexample"]["enclosure"] = located(*c.counterexample, digits);
+      }
+    }
+    if (!c.note.empty()) j["note"] = c.note;
+    claims.push_back(j);
+  }
+  return {{"scene", proof.scene}, {"intervals", proof.intervals}, {"claims", claims}};
+}
+
+}  // namespace enrich::prove

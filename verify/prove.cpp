@@ -1,0 +1,69 @@
+// `enrich prove SCENE... [--claims LIST] [--report FILE] [--digits N] [--threads T]
+// [--no-times] [--quiet]`:
+// the paper's identities and bounds proved on the whole domain of each scene
+// (lib/prove/prove_scene.hpp). Exit 0 when every claim is proved, 1 when one
+// is refuted, unproved or not applicable, 2 on bad input.
+#include "commands.hpp"
+#include "errors.hpp"
+#include "prove/prove_report.hpp"
+#include "prove/prove_scene.hpp"
+#include "report.hpp"
+#include "version.hpp"
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace enrich::cli {
+
+Action add_prove(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> scenes, claims;
+    std::string report;
+    int digits = 17, threads = 1;
+    bool no_times = false, quiet = false;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* sub = app.add_subcommand("prove", "prove the paper's identities and bounds on the whole domain, exactly");
+  sub->add_option("scenes", opt->scenes, "scene files (TOML)")->required();
+  sub->add_option("--claims", opt->claims, "claims to prove (default: all)")->delimiter(',');
+  sub->add_option("--report", opt->report, "write a JSON report to FILE (atomically)");
+  sub->add_option("--digits", opt->digits, "significant digits of printed enclosures (default 17)");
+  sub->add_option("--threads", opt->threads, "threads for the pieces of a scene (default 1; results do not depend on it)");
+  sub->add_flag("--no-times", opt->no_times, "leave the run times out of the table");
+  sub->add_flag("--quiet", opt->quiet, "no progress line per scene on stderr");
+  return [opt] {
+    const auto& known = prove::known_claims();
+    for (const auto& c : opt->claims)
+      if (std::find(known.begin(), known.end(), c) == known.end()) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        throw BadInput("--claims", c, "unknown claim (known: " + list + ")");
+      }
+    if (opt->threads < 1 || opt->threads > 256)
+      throw BadInput("--threads", std::to_string(opt->threads), "must be between 1 and 256");
+    if (opt->digits < 1 || opt->digits > 1000)
+      throw BadInput("--digits", std::to_string(opt->digits), "must be between 1 and 1000");
+    // Every scene is read (and refused) before any is proved.
+    SceneOptions read_options;
+    read_options.gram_everywhere = false;  // a singular M(x) is what `regularity` refutes
+    std::vector<SceneSpec> scenes;
+    for (const auto& s : opt->scenes) scenes.push_back(read_scene(s, read_options));
+    nlohmann::json docs = nlohmann::json::array();
+    bool all_proved = true;
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+      if (!opt->quiet && scenes.size() > 1)
+        std::cerr << "prove: scene " << i + 1 << "/" << scenes.size() << " " << scenes[i].path << "\n";
+      const prove::SceneProof proof = prove::prove_scene(scenes[i], {opt->claims, Rational(0), Rational(1), opt->threads});
+      prove::print_table(std::cout, proof, opt->digits, !opt->no_times);
+      docs.push_back(prove::to_json(proof, opt->digits));
+      for (const auto& c : proof.claims) all_proved = all_proved && c.status == "proved";
+    }
+    if (!opt->report.empty())
+      write_file_atomically(opt->report, nlohmann::json{{"version", version}, {"scenes", docs}}.dump(2) + "\n");
+    return all_proved ? exit_ok : exit_check_failed;
+  };
+}
+
+}  // namespace enrich::cli
