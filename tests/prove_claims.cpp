@@ -6,6 +6,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
+#include "prove/exact_poly.hpp"
 #include "prove/prove_report.hpp"
 #include "prove/prove_scene.hpp"
 #include "run_enrich.hpp"
@@ -182,4 +183,36 @@ TEST_CASE("enrich prove: exit codes, claim names and the JSON report") {
   CHECK(o.code == 1);
   CHECK(o.out.find("regularity     n/a") != std::string::npos);
   CHECK(o.out.find("bound-3.5      proved") != std::string::npos);
+}
+
+TEST_CASE("C_M: the enclosure holds ‖M⁻¹(x)‖∞ at every exact point tried, and is 1e-6 wide") {
+  for (const char* path : {"data/scenes/p1_m2_cubic_uniform.toml", "data/scenes/p3_m4_cubic_shifted_domain.toml"}) {
+    INFO(path);
+    const auto scene = enrich::read_scene(path);
+    const auto c = by_name(prove::prove_scene(scene, {{"C_M"}, Rational(0), Rational(1), 2}))["C_M"];
+    CHECK(c.status == "proved");
+    REQUIRE(c.enclosure);
+    const auto [lo, hi] = *c.enclosure;
+    CHECK((hi - lo) / hi <= Rational(1, 1000000));
+    const auto pb = enrich::instantiate<Rational>(scene);
+    auto norm = [&](const Rational& x) {
+      const auto inv = prove::inverse(enrich::evaluate(pb, x, 0, "x").gram[0]);
+      Rational worst(0);
+      for (Eigen::Index a = 0; a < inv.rows(); ++a) {
+        Rational row(0);
+        for (Eigen::Index b = 0; b < inv.cols(); ++b) row += abs(inv(a, b));
+        worst = std::max(worst, row);
+      }
+      return worst;
+    };
+    // At the argmax the value reaches lo; 400 points across [a, b] stay below hi.
+    CHECK(norm(c.argmax->first) >= lo);
+    for (int i = 0; i <= 400; ++i) {
+      const Rational x = scene.a() + (scene.b() - scene.a()) * Rational(i, 400);
+      CHECK(norm(x) <= hi);
+    }
+  }
+  // A singular scene has no finite C^M.
+  const auto s = by_name(prove::prove_scene(scene_text(uniform("1/4")), {{"C_M"}}));
+  CHECK(s.at("C_M").status == "n/a");
 }

@@ -6,6 +6,7 @@
 #include "test_main.hpp"
 
 #include "prove/exact_poly.hpp"
+#include "prove/inverse_norm.hpp"
 
 #include <cmath>
 
@@ -98,4 +99,37 @@ TEST_CASE("determinant and decimal: exact, and printed enclosures still enclose"
   CHECK(enrich::prove::decimal(Rational(1, 3), 5, false) == "3.3333e-01");
   CHECK(enrich::prove::decimal(Rational(1, 3), 5, true) == "3.3334e-01");
   CHECK(enrich::prove::decimal(Rational(-2, 3), 3, false) == "-6.67e-01");
+}
+
+TEST_CASE("sup_inverse_norm: an interior maximum at an irrational point, enclosed to 1e-6") {
+  // One piece, m + 1 = 1: ‖M⁻¹‖ = |2u − u³| / 1 on [0, 1], largest at
+  // u = √(2/3) with (4/3)√(2/3); a second row-free piece [1, 3] where
+  // |u/4| / 1 stays below it.
+  auto poly = [](auto f, int n) {
+    std::vector<Rational> v;
+    for (int i = 1; i <= n; ++i) v.push_back(f(Rational(i)));
+    return Poly::interpolate(v);
+  };
+  const Poly one = poly([](const Rational&) { return Rational(1); }, 1);
+  enrich::prove::InversePiece a{Rational(0), Rational(1), Rational(1),
+                                {poly([](const Rational& u) { return 2 * u - u * u * u; }, 4)}, one};
+  enrich::prove::InversePiece b{Rational(1), Rational(1), Rational(2), {poly([](const Rational& u) { return u / 4; }, 2)}, one};
+  const auto s = enrich::prove::sup_inverse_norm({a, b}, 1);
+  const double expected = 4.0 / 3.0 * std::sqrt(2.0 / 3.0);
+  CHECK(s.converged);
+  CHECK(double(s.lo) <= expected);
+  CHECK(double(s.hi) >= expected);
+  CHECK(double((s.hi - s.lo) / s.hi) <= 1e-6);
+  CHECK(double(s.argmax) == doctest::Approx(std::sqrt(2.0 / 3.0)).epsilon(1e-3));
+  // Two rows: the norm is the larger row sum, |u| + |1 − u| = 1 on row 0 and
+  // (2u − u³) + 1/10 on row 1.
+  enrich::prove::InversePiece c{Rational(0), Rational(1), Rational(1),
+                                {poly([](const Rational& u) { return u; }, 2), poly([](const Rational& u) { return 1 - u; }, 2),
+                                 poly([](const Rational& u) { return 2 * u - u * u * u; }, 4),
+                                 poly([](const Rational&) { return Rational(1, 10); }, 1)},
+                                one};
+  const auto t = enrich::prove::sup_inverse_norm({c}, 2);
+  CHECK(double(t.lo) <= expected + 0.1);
+  CHECK(double(t.hi) >= expected + 0.1);
+  CHECK(double((t.hi - t.lo) / t.hi) <= 1e-6);
 }

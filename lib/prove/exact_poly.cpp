@@ -300,6 +300,21 @@ Rational determinant(const Matrix<Rational>& A) {
   return det.rational();
 }
 
+Matrix<Rational> inverse(const Matrix<Rational>& A) {
+  fmpq_mat_t M, I;
+  fmpq_mat_init(M, A.rows(), A.cols());
+  fmpq_mat_init(I, A.rows(), A.cols());
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    for (Eigen::Index j = 0; j < A.cols(); ++j) fmpq_set_mpq(fmpq_mat_entry(M, i, j), A(i, j).backend().data());
+  if (!fmpq_mat_inv(I, M)) throw std::logic_error("prove: inverse of a singular matrix");
+  Matrix<Rational> out(A.rows(), A.cols());
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    for (Eigen::Index j = 0; j < A.cols(); ++j) fmpq_get_mpq(out(i, j).backend().data(), fmpq_mat_entry(I, i, j));
+  fmpq_mat_clear(M);
+  fmpq_mat_clear(I);
+  return out;
+}
+
 std::string decimal(const Rational& q, int digits, bool up) {
   mpfr_t f;
   mpfr_init2(f, static_cast<mpfr_prec_t>(digits * 4 + 64));

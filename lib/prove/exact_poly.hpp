@@ -68,6 +68,8 @@ Supremum sup_abs(const Poly& p, const Rational& U, int bits = 64);
 
 /// det A, exactly (FLINT's fmpq_mat_det).
 Rational determinant(const Matrix<Rational>& A);
+/// A⁻¹ of a regular A, exactly (FLINT's fmpq_mat_inv).
+Matrix<Rational> inverse(const Matrix<Rational>& A);
 
 /// q as a decimal string with `digits` significant digits, rounded down
 /// (`up` false) or up: the printed ends of an enclosure still enclose.

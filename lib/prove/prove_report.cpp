@@ -43,6 +43,8 @@ void print_table(std::ostream& out, const SceneProof& proof, int digits, bool ti
     if (c.status == "refuted") {
       what = (c.counterexample ? "x = " + located_text(*c.counterexample, digits) + ": " : std::string()) +
              c.counterexample_what;
+    } else if (c.enclosure) {
+      what = "C^M in " + sharpness_text(*c.enclosure, digits) + ", >= lo at x = " + located_text(*c.argmax, digits);
     } else if (c.sharpness) {
       what = sharpness_text(*c.sharpness, digits) + " at x = " + located_text(*c.argmax, digits) + " (" +
              c.argmax_where + ")";
@@ -50,8 +52,10 @@ void print_table(std::ostream& out, const SceneProof& proof, int digits, bool ti
     if (!c.note.empty()) what += (what.empty() ? "" : "; ") + c.note;
     out << "  " << std::left << std::setw(15) << c.name << std::setw(10) << c.status << std::setw(16) << seen.str()
         << what << "\n";
-    out << "  " << std::setw(41) << "" << "method: " << c.method << "\n";
   }
+  out << "  methods:\n";
+  for (const auto& c : proof.claims)
+    if (!c.method.empty()) out << "    " << std::left << std::setw(15) << c.name << c.method << "\n";
 }
 
 nlohmann::json to_json(const SceneProof& proof, int digits) {
@@ -63,9 +67,19 @@ nlohmann::json to_json(const SceneProof& proof, int digits) {
       j["sharpness"] = {{"lo", decimal(c.sharpness->first, digits, false)},
                         {"hi", decimal(c.sharpness->second, digits, true)},
                         {"exact", c.sharpness->first == c.sharpness->second}};
+    if (c.sharpness && c.sharpness->first == c.sharpness->second) j["sharpness"]["value"] = rational_string(c.sharpness->first);
+    if (!c.cases.empty()) {
+      nlohmann::json cases = nlohmann::json::array();
+      for (const auto& cs : c.cases)
+        cases.push_back({{"r", cs.r}, {"k", cs.k}, {"lo", decimal(cs.lo, digits, false)}, {"hi", decimal(cs.hi, digits, true)}});
+      j["cases"] = cases;
+    }
+    if (c.enclosure)
+      j["enclosure"] = {{"lo", decimal(c.enclosure->first, digits, false)},
+                        {"hi", decimal(c.enclosure->second, digits, true)}};
     if (c.argmax) {
       j["argmax"] = located(*c.argmax, digits);
-      j["argmax_case"] = c.argmax_where;
+      if (!c.argmax_where.empty()) j["argmax_case"] = c.argmax_where;
     }
     if (c.status == "refuted") {
       j["counterexample"] = {{"what", c.counterexample_what}};

@@ -3,6 +3,7 @@
 #include "enrichment.hpp"
 #include "lemmas.hpp"
 #include "prove/exact_poly.hpp"
+#include "prove/inverse_norm.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -17,7 +18,7 @@ namespace enrich::prove {
 const std::vector<std::string>& known_claims() {
   static const std::vector<std::string> names{"regularity",   "consistency",  "hierarchy",   "identity-3.4",
                                               "bound-3.5",    "identity-3.9", "identity-3.14", "bound-3.15",
-                                              "bound-3.19"};
+                                              "bound-3.19",   "C_M"};
   return names;
 }
 
@@ -83,10 +84,17 @@ struct Claim {
     out.counterexample_what = what;
   }
 
-  /// sup |q| over the piece of chart c against `bound`; `where` names the case.
-  void bound(const Poly& q, const Chart& c, const Rational& bound, const std::string& where) {
+  /// sup |q| over the piece of chart c against `bound`; `where` names the case (r, k).
+  void bound(const Poly& q, const Chart& c, const Rational& bound, const std::string& where, int r, int k) {
     const Supremum s = sup_abs(q, c.U);
     const Rational lo = s.lo / bound, hi = s.hi / bound;
+    auto it = std::find_if(out.cases.begin(), out.cases.end(), [&](const auto& cs) { return cs.r == r && cs.k == k; });
+    if (it == out.cases.end()) {
+      out.cases.push_back({r, k, lo, hi});
+    } else {
+      it->lo = std::max(it->lo, lo);
+      it->hi = std::max(it->hi, hi);
+    }
     if (!out.sharpness || lo > out.sharpness->first) {
       out.argmax = c.x(s.argmax);
       out.argmax_where = where;
@@ -175,14 +183,14 @@ void fe_claims(const SceneSpec& scene, const Problem<Rational>& pb, std::map<std
         const Poly s = Poly::interpolate(S[r][k]), t = Poly::interpolate(T[r][k]);
         if (s.degree() > r + p - k || t.degree() > r + p - k)
           throw std::logic_error("prove: S_{r,k} or t_r^(k) exceeds its degree r + p - k");
-        claims["bound-3.5"].bound(s, c, opt.bound_factor * Rational(mu(p, r, k)) * power(h, r - k), at + rk(r, k));
+        claims["bound-3.5"].bound(s, c, opt.bound_factor * Rational(mu(p, r, k)) * power(h, r - k), at + rk(r, k), r, k);
         claims["bound-3.15"].bound(t, c, opt.bound_factor * Rational(lambda(p, k, r)) * power(h, r - k) / power(rho, r),
-                                   at + rk(r, k));
+                                   at + rk(r, k), r, k);
         if (q_holds && r <= m)
           claims["bound-3.19"].bound(t, c,
                                      opt.bound_factor * Rational(lambda(p, k, p + 1)) * power(h, p + 1 - k) /
                                          power(rho, p + 1),
-                                     at + rk(r, k));
+                                     at + rk(r, k), r, k);
       }
     }
     ++claims["bound-3.5"].out.examined;
@@ -201,6 +209,7 @@ struct PieceOutcome {
   std::string singular_what;
   std::optional<Rational> inconsistent;                   ///< where (2.6) fails
   std::string inconsistent_what;
+  std::optional<InversePiece> inverse;                    ///< adj M and det M (C_M), when regular
 };
 
 /// `regularity` and `consistency` on the piece [lo, hi]: the exact engine at
@@ -213,10 +222,12 @@ struct PieceOutcome {
 /// interpolated from the same values (degree ≤ D_M checked on the n > D_M + 1
 /// values), has no root on the closed piece when the Sturm count says so,
 /// and then (2.6) extends to the ends by continuity.
-PieceOutcome prove_piece(const Problem<Rational>& pb, const Chart& c, int n, int DM, const ProveOptions& opt) {
-  const int m = pb.m;
+PieceOutcome prove_piece(const Problem<Rational>& pb, const Chart& c, int n, int DM, const ProveOptions& opt,
+                         bool inverse) {
+  const int m = pb.m, m1 = m + 1;
   PieceOutcome out;
   std::vector<Rational> dets;
+  std::vector<std::vector<Rational>> adj(inverse ? static_cast<std::size_t>(m1 * m1) : 0);
   for (int i = 0; i < n; ++i) {
     const Rational x = c.x(Rational(i + 1));
     PointEvaluation<Rational> ev;
@@ -229,6 +240,11 @@ PieceOutcome prove_piece(const Problem<Rational>& pb, const Chart& c, int n, int
       return out;
     }
     dets.push_back(determinant(ev.gram[0]));
+    if (inverse) {  // adj M = det M · M⁻¹, entries of degree ≤ D_M
+      const Matrix<Rational> inv = enrich::prove::inverse(ev.gram[0]);
+      for (int a = 0; a < m1; ++a)
+        for (int b = 0; b < m1; ++b) adj[static_cast<std::size_t>(a * m1 + b)].push_back(dets.back() * inv(a, b));
+    }
     if (out.inconsistent) continue;
     std::vector<Rational> sums(static_cast<std::size_t>(m + 1), Rational(0));
     sums[0] = -1 - opt.identity_offset;
@@ -254,6 +270,13 @@ PieceOutcome prove_piece(const Problem<Rational>& pb, const Chart& c, int n, int
   if (const auto root = root_in(det, c.U)) {
     out.singular = c.x(*root);
     out.singular_what = root->exact() ? "det M(x) = 0" : "det M has a root in this enclosure";
+  } else if (inverse) {
+    InversePiece piece{c.lo, c.w, c.U, {}, det};
+    for (const auto& values : adj) {
+      piece.adj.push_back(Poly::interpolate(values));
+      if (piece.adj.back().degree() > DM) throw std::logic_error("prove: adj M exceeds its degree bound D_M");
+    }
+    out.inverse = std::move(piece);
   }
   return out;
 }
@@ -261,7 +284,7 @@ PieceOutcome prove_piece(const Problem<Rational>& pb, const Chart& c, int n, int
 /// The particle claims on every piece, the pieces shared out over `threads`
 /// threads and merged in order (the report does not depend on the count).
 void particle_claims(const SceneSpec& scene, const Problem<Rational>& pb, const std::vector<Rational>& cuts,
-                     std::map<std::string, Claim>& claims, const ProveOptions& opt) {
+                     std::map<std::string, Claim>& claims, const ProveOptions& opt, bool inverse) {
   const int m = pb.m, DM = (m + 1) * (window_degree(scene.window) + m), n = DM + m + 1;
   Claim& reg = claims["regularity"];
   Claim& con = claims["consistency"];
@@ -277,7 +300,7 @@ void particle_claims(const SceneSpec& scene, const Problem<Rational>& pb, const 
   auto work = [&](std::size_t t) {
     try {
       for (std::size_t i = next++; i < pieces; i = next++)
-        outcomes[i] = prove_piece(pb, Chart(cuts[i], cuts[i + 1], n), n, DM, opt);
+        outcomes[i] = prove_piece(pb, Chart(cuts[i], cuts[i + 1], n), n, DM, opt, inverse);
     } catch (...) {
       failures[t] = std::current_exception();
     }
@@ -296,6 +319,32 @@ void particle_claims(const SceneSpec& scene, const Problem<Rational>& pb, const 
   }
   if (con.out.skipped > 0 && !con.refuted)
     con.out.note = std::to_string(con.out.skipped) + " interval(s) where M(x) is singular: not examined";
+  if (!inverse) return;
+  Claim& cm = claims["C_M"];
+  cm.out.unit = "intervals";
+  if (reg.refuted) {
+    cm.out.note = "M(x) is singular somewhere (see regularity): C^M is infinite";
+    return;
+  }
+  std::vector<InversePiece> pieces_inv;
+  for (auto& o : outcomes) pieces_inv.push_back(std::move(*o.inverse));
+  const InverseNormSup s = sup_inverse_norm(pieces_inv, m + 1);
+  // The lower end exactly: ‖M⁻¹‖∞ at the point that gave it, in rationals.
+  const Matrix<Rational> inv = enrich::prove::inverse(evaluate(pb, s.argmax, 0, rational_string(s.argmax)).gram[0]);
+  Rational at_argmax(0);
+  for (Eigen::Index a = 0; a < inv.rows(); ++a) {
+    Rational row(0);
+    for (Eigen::Index b = 0; b < inv.cols(); ++b) row += abs(inv(a, b));
+    at_argmax = std::max(at_argmax, row);
+  }
+  cm.out.examined = static_cast<long>(pieces);
+  cm.out.enclosure = std::pair{std::max(s.lo, at_argmax), std::max(s.hi, at_argmax)};
+  cm.out.argmax = std::pair{s.argmax, s.argmax};
+  cm.out.method = "branch and bound on adj M / det M (Arb mean-value forms), " + std::to_string(s.boxes) + " boxes";
+  if (!s.converged) {
+    ++cm.out.skipped;
+    cm.out.note = "the enclosure did not reach relative width 1e-6 within the box budget";
+  }
 }
 
 /// Remark 2.4: N_j^ρ(x_k) = 0 at every FE node, exactly.
@@ -348,10 +397,11 @@ SceneProof prove_scene(const SceneSpec& scene, const ProveOptions& options) {
     fe_claims(scene, pb, claims, options);
   if (want("identity-3.9")) identity39_claim(scene, claims["identity-3.9"]);
   if (scene.window.is_rational()) {
-    if (want("regularity") || want("consistency")) particle_claims(scene, pb, cuts, claims, options);
+    if (want("regularity") || want("consistency") || want("C_M"))
+      particle_claims(scene, pb, cuts, claims, options, want("C_M"));
     if (want("hierarchy")) hierarchy_claim(pb, claims["hierarchy"]);
   } else {
-    for (const char* n : {"regularity", "consistency", "hierarchy"})
+    for (const char* n : {"regularity", "consistency", "hierarchy", "C_M"})
       claims[n].out.note = "the " + scene.window.name() + " window is not piecewise polynomial: no degree bound";
   }
   for (const auto& n : known_claims())

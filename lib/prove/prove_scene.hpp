@@ -41,6 +41,15 @@ struct ClaimProof {
   std::optional<std::pair<Rational, Rational>> sharpness;
   std::optional<std::pair<Rational, Rational>> argmax;
   std::string argmax_where;
+  /// Bounds: the same per (r, k), over every element.
+  struct Case {
+    int r, k;
+    Rational lo, hi;
+  };
+  std::vector<Case> cases;
+  /// C_M: lo ≤ sup_x ‖M⁻¹(x)‖∞ ≤ hi; `argmax` then holds an exact point
+  /// where ‖M⁻¹‖∞ ≥ lo.
+  std::optional<std::pair<Rational, Rational>> enclosure;
   /// A refuted claim: an exact point where it fails (or an enclosure of a
   /// root of det M), and what fails there.
   std::optional<std::pair<Rational, Rational>> counterexample;
