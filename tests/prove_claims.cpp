@@ -61,6 +61,13 @@ TEST_CASE("shipped scenes: every claim proved, with the pieces counted") {
   CHECK(p.at("regularity").examined == 34);
   CHECK(p.at("hierarchy").examined == 9);
   CHECK(p.at("identity-3.9").examined == 860);  // 0 ≤ k ≤ r ≤ 40, r ≥ 1
+  // D_M = (m + 1)(d_φ + m) = 15 for m = 2 and the cubic spline: 18 nodes per piece > degree 17.
+  CHECK(p.at("consistency").method == "(2.6) exact at 18 points per piece > degree 17; Lemma 3.1 (k <= 1) by differentiation");
+  CHECK(p.at("regularity").method == "exact Sturm count of det M on each closed piece (degree <= 15)");
+  // p1_m3: h/ρ = 5/9 > Q_k on every element, so Lemma 3.5 claims nothing there.
+  const auto q = by_name(prove::prove_scene(enrich::read_scene("data/scenes/p1_m3_cubic_uniform.toml"), {{"bound-3.19"}}));
+  CHECK(q.at("bound-3.19").status == "n/a");
+  CHECK(q.at("bound-3.19").note == "h > Q_k rho on every element: the hypothesis of Lemma 3.5 is never met");
 }
 
 TEST_CASE("the bounds' suprema are exact where they are attained: sharpness 1/2 at an element end") {
