@@ -215,3 +215,15 @@ TEST_CASE("solve --levels beyond the size limits is refused before level 0 is co
   CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
   CHECK(o.err.find("--levels = 20: level 19 would have 4194304 elements") != std::string::npos);
 }
+
+TEST_CASE("written files honour the umask: 0644 under 022, 0600 under 077") {
+  const enrich::test::Scratch s("umask");
+  for (const auto& [mask, expected] : {std::pair{"022", fs::perms(0644)}, std::pair{"077", fs::perms(0600)}}) {
+    INFO("umask " << mask);
+    const fs::path report = s.dir / (std::string("report-") + mask + ".json");
+    const std::string cmd = std::string("umask ") + mask + " && '" + enrich::test::enrich_bin() +
+                            "' run data/scenes/p1_m2_cubic_uniform.toml --report '" + report.string() + "' > /dev/null";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    CHECK((fs::status(report).permissions() & fs::perms::all) == expected);
+  }
+}
