@@ -227,3 +227,23 @@ TEST_CASE("written files honour the umask: 0644 under 022, 0600 under 077") {
     CHECK((fs::status(report).permissions() & fs::perms::all) == expected);
   }
 }
+
+TEST_CASE("converge-engines and converge-cost write their tables as JSON with --report") {
+  const enrich::test::Scratch s("cost-json");
+  auto o = run("converge-engines data/scenes/p1_m2_cubic_uniform.toml --points 2 --repeats 1 --quiet --report '" +
+                   (s.dir / "e.json").string() + "'",
+               s.dir);
+  REQUIRE(o.code == 0);
+  auto doc = nlohmann::json::parse(slurp(s.dir / "e.json"));
+  REQUIRE(doc["rows"].size() == 7);  // double, long double, MPFR 64/128/256/512, exact
+  CHECK(doc["rows"][0]["engine"] == "double");
+  CHECK(doc["rows"][6]["N_forward_error"] == 0);  // the exact engine is the reference
+  o = run("converge-cost data/scenes/converge/both.toml --levels 2 --repeats 1 --quiet --report '" +
+              (s.dir / "c.json").string() + "'",
+          s.dir);
+  REQUIRE(o.code == 0);
+  doc = nlohmann::json::parse(slurp(s.dir / "c.json"));
+  REQUIRE(doc["rows"].size() == 12);  // 3 methods × 2 targets (sin, atan50) × 2 levels
+  CHECK(doc["rows"][0]["method"] == "fe-p");
+  CHECK(doc["rows"][0]["error"].size() == 2);  // k = 0, 1
+}

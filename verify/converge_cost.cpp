@@ -1,5 +1,5 @@
 // `enrich converge-cost SCENE [--levels L] [--per-element N] [--repeats R]
-//  [--csv FILE] [--plot DIR]`: interpolation error against DOFs and wall time
+//  [--csv FILE] [--report FILE] [--plot DIR]`: interpolation error against DOFs and wall time
 // for FE of order p, FE of order m and FE p + particles to order m, for a
 // smooth (sin) and a steep (atan50) target (lib/converge/discretisation_cost.hpp).
 #include "commands.hpp"
@@ -14,7 +14,7 @@ namespace enrich::cli {
 
 Action add_converge_cost(CLI::App& app) {
   struct Options {
-    std::string scene, csv, plot;
+    std::string scene, csv, plot, report;
     int levels = 7, per_element = 16, repeats = 5;
     bool quiet = false;
   };
@@ -26,6 +26,7 @@ Action add_converge_cost(CLI::App& app) {
   sub->add_option("--per-element", opt->per_element, "sample points per element (default 16)");
   sub->add_option("--repeats", opt->repeats, "timed repeats, the median is reported (default 5)");
   sub->add_option("--csv", opt->csv, "write the table as CSV to FILE");
+  sub->add_option("--report", opt->report, "write the table as JSON to FILE (atomically)");
   sub->add_option("--plot", opt->plot, "write DIR/dofs-*.png and DIR/time-*.png (gnuplot)");
   sub->add_flag("--quiet", opt->quiet, "no progress lines on stderr");
   return [opt] {
@@ -37,6 +38,7 @@ Action add_converge_cost(CLI::App& app) {
     const auto rows = converge::discretisation_costs(scene, opt->levels, opt->per_element, opt->repeats,
                                                      opt->quiet ? nullptr : &std::cerr);
     if (!opt->csv.empty()) write_file_atomically(opt->csv, converge::discretisation_costs_csv(rows));
+    if (!opt->report.empty()) write_file_atomically(opt->report, converge::discretisation_costs_json(rows).dump(2) + "\n");
     if (!opt->plot.empty()) converge::plot_discretisation_costs(rows, scene.order, scene.m, opt->plot);
     converge::print_discretisation_costs(std::cout, rows, opt->per_element, opt->repeats);
     return exit_ok;

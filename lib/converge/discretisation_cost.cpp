@@ -156,6 +156,14 @@ std::string discretisation_costs_csv(const std::vector<DiscretisationCost>& rows
   return os.str();
 }
 
+nlohmann::json discretisation_costs_json(const std::vector<DiscretisationCost>& rows) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& r : rows)
+    out.push_back({{"scene", r.scene}, {"method", r.method}, {"target", r.target}, {"level", r.level},
+                   {"dofs", r.dofs},   {"h", r.h},           {"error", r.error},   {"seconds", r.seconds}});
+  return {{"rows", out}};
+}
+
 void plot_discretisation_costs(const std::vector<DiscretisationCost>& rows, int p, int m, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

@@ -12,6 +12,8 @@
 
 #include "scene.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <ostream>
 #include <string>
 #include <vector>
@@ -33,6 +35,8 @@ std::vector<DiscretisationCost> discretisation_costs(const SceneSpec& scene, int
 void print_discretisation_costs(std::ostream& os, const std::vector<DiscretisationCost>& rows, int per_element,
                                 int repeats);
 std::string discretisation_costs_csv(const std::vector<DiscretisationCost>& rows);
+/// The same rows as JSON: {"rows": [{"scene", "method", "target", "level", "dofs", "h", "error", "seconds"}]}.
+nlohmann::json discretisation_costs_json(const std::vector<DiscretisationCost>& rows);
 /// DIR/dofs-<target>.png (error against DOFs, slopes −(p+1) and −(m+1)) and
 /// DIR/time-<target>.png (error against wall time), k = 0.
 void plot_discretisation_costs(const std::vector<DiscretisationCost>& rows, int p, int m, const std::string& dir);

@@ -174,6 +174,19 @@ std::string engine_costs_csv(const std::vector<EngineCost>& rows) {
   return os.str();
 }
 
+nlohmann::json engine_costs_json(const std::vector<EngineCost>& rows) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& r : rows)
+    out.push_back({{"scene", r.scene},
+                   {"engine", r.engine},
+                   {"condition_M", r.condition},
+                   {"alpha_forward_error", r.alpha_error},
+                   {"N_forward_error", r.N_error},
+                   {"seconds_per_point", r.seconds_per_point},
+                   {"ratio_to_double", r.ratio_to_double}});
+  return {{"rows", out}};
+}
+
 void plot_engine_costs(const std::vector<EngineCost>& rows, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

@@ -7,6 +7,8 @@
 #include "engine_spec.hpp"
 #include "scene.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <ostream>
 #include <string>
 #include <vector>
@@ -31,6 +33,8 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
 
 void print_engine_costs(std::ostream& os, const std::vector<EngineCost>& rows, int points, int repeats);
 std::string engine_costs_csv(const std::vector<EngineCost>& rows);
+/// The same rows as JSON: {"rows": [{"scene", "engine", "condition_M", ...}]}.
+nlohmann::json engine_costs_json(const std::vector<EngineCost>& rows);
 /// DIR/engines-error-vs-time.png: forward error of N_j^ρ against time per point.
 void plot_engine_costs(const std::vector<EngineCost>& rows, const std::string& dir);
 
