@@ -4,6 +4,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include "audit/audit_report.hpp"
 #include "audit/refinement.hpp"
 #include "audit/scene_audit.hpp"
 #include "enrichment.hpp"
@@ -101,4 +102,19 @@ TEST_CASE("T in product form in every basis: plain LU on p3_m4_cubic_shifted_dom
   CHECK(*global.err_plain_max <= 1e11);
   CHECK(*legendre.err_plain_max <= 0.2 * to_double(*legendre.kappa_max));
   CHECK(*global.err_plain_max <= 0.01 * to_double(*global.kappa_max));
+}
+
+TEST_CASE("the audit on two threads gives the same report, refinement levels and the MPFR reference included") {
+  for (const char* name : {"/data/scenes/p1_m3_cubic_uniform.toml", "/data/scenes/p2_m3_gaussian.toml"}) {
+    INFO(name);
+    const SceneSpec s = read_scene(std::string(ENRICH_SOURCE_DIR) + name, SceneOptions{.gram_everywhere = false});
+    audit::AuditOptions opt;
+    opt.samples = 2;
+    opt.refine = {1, 2};
+    const auto one = audit::to_json(audit::audit_scene(s, opt));
+    opt.threads = 2;
+    const auto two = audit::audit_scene(s, opt);
+    CHECK(two.points.size() > 10);
+    CHECK(audit::to_json(two) == one);
+  }
 }

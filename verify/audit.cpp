@@ -19,7 +19,7 @@ namespace enrich::cli {
 Action add_audit(CLI::App& app) {
   struct Options {
     std::vector<std::string> scenes;
-    int samples = 4;
+    int samples = 4, threads = 1;
     std::vector<int> refine{1};
     std::string basis = "scaled", report, plot;
     bool table = false, quiet = false;
@@ -32,6 +32,7 @@ Action add_audit(CLI::App& app) {
   sub->add_option("--basis", opt->basis, "scaled (default), global or legendre");
   sub->add_option("--report", opt->report, "write a JSON report to FILE (atomically)");
   sub->add_option("--plot", opt->plot, "write PNG plots (gnuplot) into DIR");
+  sub->add_option("--threads", opt->threads, "threads for the points (default 1; the figures do not depend on it)");
   sub->add_flag("--table", opt->table, "end with a markdown table of kappa against the double errors");
   sub->add_flag("--quiet", opt->quiet, "no progress lines on stderr");
   return [opt] {
@@ -39,6 +40,9 @@ Action add_audit(CLI::App& app) {
     if (opt->samples < 1 || opt->samples > SceneLimits{}.max_per_element)
       throw BadInput("--samples", std::to_string(opt->samples), "must be between 1 and " + std::to_string(SceneLimits{}.max_per_element));
     options.samples = opt->samples;
+    if (opt->threads < 1 || opt->threads > 256)
+      throw BadInput("--threads", std::to_string(opt->threads), "must be between 1 and 256");
+    options.threads = opt->threads;
     for (int r : opt->refine)
       if (r < 1 || r > 1024) throw BadInput("--refine", std::to_string(r), "levels must be between 1 and 1024");
     options.refine = opt->refine;

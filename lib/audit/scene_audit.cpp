@@ -4,7 +4,12 @@
 #include "../engine_dispatch.hpp"
 #include "../enrichment.hpp"
 #include "../evaluation_convert.hpp"
+#include "../parallel.hpp"
 #include "refinement.hpp"
+
+#include <map>
+#include <optional>
+#include <vector>
 
 namespace enrich::audit {
 
@@ -61,7 +66,10 @@ void audit_points_in(const SceneSpec& scene, SceneAudit& out) {
   const Problem<double> pd = instantiate<double>(scene);
   const SceneSpec rounded = rounded_scene(scene, pd);
   const Problem<R> exact = instantiate<R>(scene), twin = instantiate<R>(rounded);
-  for (const auto& ap : audit_points(scene, out.options.samples)) {
+  const auto points = audit_points(scene, out.options.samples);
+  std::vector<std::optional<PointAudit>> audited(points.size());
+  parallel_for(points.size(), out.options.threads, [&](std::size_t i) {
+    const AuditPoint& ap = points[i];
     PointAudit pa{ap, {}, {}};
     const double xd = round_to_double(ap.point.x);
     const R x = ScalarTraits<R>::from_rational(ap.point.x);
@@ -89,8 +97,9 @@ void audit_points_in(const SceneSpec& scene, SceneAudit& out) {
     }
     if (is_exact_v<R> && twin_N.size() == all_bases().size())
       pa.N_identical = twin_N[Basis::global] == twin_N[Basis::scaled] && twin_N[Basis::legendre] == twin_N[Basis::scaled];
-    out.points.push_back(std::move(pa));
-  }
+    audited[i] = std::move(pa);
+  });
+  for (auto& pa : audited) out.points.push_back(std::move(*pa));
 }
 
 Rational max_h(const SceneSpec& s) {
@@ -126,13 +135,18 @@ LevelAudit audit_level(const SceneSpec& scene, const SceneAudit& done, int r) {
   level.h_max = max_h(fine);
   level.rho = fine.rho;
   const Problem<R> pb = instantiate<R>(fine);
-  for (const auto& ap : audit_points(fine, done.options.samples)) {
+  const auto points = audit_points(fine, done.options.samples);
+  std::vector<std::map<Basis, GramFigures>> figures(points.size());
+  parallel_for(points.size(), done.options.threads, [&](std::size_t i) {
+    const R x = ScalarTraits<R>::from_rational(points[i].point.x);
+    for (Basis b : all_bases()) figures[i].emplace(b, gram_figures(pb, x, b));
+  });
+  for (std::size_t i = 0; i < points.size(); ++i) {
     ++level.points;
-    const R x = ScalarTraits<R>::from_rational(ap.point.x);
     for (Basis b : all_bases()) {
-      const GramFigures g = gram_figures(pb, x, b);
+      const GramFigures& g = figures[i].at(b);
       if (b == Basis::scaled && !g.regular()) ++level.singular;
-      keep(level, b, g, ap.point.text);
+      keep(level, b, g, points[i].point.text);
     }
   }
   return level;

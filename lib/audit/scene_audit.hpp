@@ -20,6 +20,7 @@ struct AuditOptions {
   int samples = 4;                 ///< points per element besides the breakpoints
   std::vector<int> refine{1};      ///< refinement levels (1 = the scene itself)
   Basis basis = Basis::scaled;     ///< the basis of the headline figures
+  int threads = 1;                 ///< threads for the points (the figures do not depend on it)
 };
 
 /// Why a point has no forward-error figure: each such point is counted and

@@ -2,14 +2,12 @@
 
 #include "enrichment.hpp"
 #include "lemmas.hpp"
+#include "parallel.hpp"
 #include "prove/exact_poly.hpp"
 #include "prove/inverse_norm.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
-#include <thread>
 #include <map>
 #include <stdexcept>
 
@@ -295,22 +293,9 @@ void particle_claims(const SceneSpec& scene, const Problem<Rational>& pb, const 
   reg.out.unit = con.out.unit = "intervals";
   const std::size_t pieces = cuts.size() - 1;
   std::vector<PieceOutcome> outcomes(pieces);
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> failures(static_cast<std::size_t>(std::max(1, opt.threads)));
-  auto work = [&](std::size_t t) {
-    try {
-      for (std::size_t i = next++; i < pieces; i = next++)
-        outcomes[i] = prove_piece(pb, Chart(cuts[i], cuts[i + 1], n), n, DM, opt, inverse);
-    } catch (...) {
-      failures[t] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < failures.size(); ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& th : pool) th.join();
-  for (const auto& f : failures)
-    if (f) std::rethrow_exception(f);
+  parallel_for(pieces, opt.threads, [&](std::size_t i) {
+    outcomes[i] = prove_piece(pb, Chart(cuts[i], cuts[i + 1], n), n, DM, opt, inverse);
+  });
   for (const auto& o : outcomes) {
     if (o.singular) reg.refute(*o.singular, o.singular_what);
     if (o.inconsistent) con.refute(*o.inconsistent, o.inconsistent_what);
