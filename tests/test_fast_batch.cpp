@@ -12,6 +12,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include "engine_dispatch.hpp"
 #include "enrichment.hpp"
 #include "evaluation_convert.hpp"
 #include "fast/batch_evaluator.hpp"
@@ -211,16 +212,50 @@ TEST_CASE("fast batch passes the golden values (data/golden) within the double a
   CHECK(checked > 100);
 }
 
-TEST_CASE("fast batch refuses what it does not cover and reports a singular M") {
+TEST_CASE("fast batch refuses what it does not cover; a singular M(x) is a status of its point alone") {
   SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p1_m3_cubic_uniform.toml");
   const Problem<double> pb = instantiate<double>(scene);
   CHECK_THROWS_AS(fast::BatchEvaluator(pb, 3), BadInput);
-  Problem<double> narrow = pb;
-  narrow.particles = Particles<double>(pb.particles.positions(), 0.05);  // < m + 1 particles with φ > 0
-  const fast::BatchEvaluator fe(narrow, 0);
-  fast::Batch out;
-  const std::vector<double> x{0.5};
-  CHECK_THROWS_AS(fe.evaluate(x, out, 1), SingularGram);
+  // Particles 0, 1/16, …, 1/2, none in (1/2, 1]: with ρ = 0.2 and m = 3 the
+  // points beyond about 0.51 see fewer than 4 positive windows.
+  std::vector<double> xs;
+  for (int j = 0; j <= 8; ++j) xs.push_back(j / 16.0);
+  Problem<double> gap = pb;
+  gap.particles = Particles<double>(xs, 0.2);
+  const std::vector<double> x{0.1, 0.2, 0.3, 0.6, 0.4, 0.9, 0.45};  // two singular among five regular, across lanes
+  // Every scalar's batch (the lanes of hardware floats, the exact path) and every option.
+  auto check = [&](auto tag, bool bound) {
+    using S = typename decltype(tag)::type;
+    Problem<S> p = instantiate<S>(scene);
+    std::vector<S> sx;
+    for (double v : xs) sx.push_back(S(v));
+    p.particles = Particles<S>(sx, S(0.2));
+    std::vector<S> sxq;
+    for (double v : x) sxq.push_back(S(v));
+    const fast::BatchEvaluatorOf<S> fe(p, 1, fast::BatchOptions{true, bound});
+    fast::BatchOf<S> out;
+    fe.evaluate(sxq, out, 1);
+    for (std::size_t q = 0; q < x.size(); ++q) {
+      INFO("x = " << x[q]);
+      const bool singular = x[q] > 0.5;
+      CHECK(bool(out.singular[q]) == singular);
+      if (singular) {
+        CHECK(out.count[q] == 0);
+        CHECK_THROWS_AS(evaluate(p, sxq[q], 1, "x"), SingularGram);
+        continue;
+      }
+      const auto ev = evaluate(p, sxq[q], 1, "x");
+      REQUIRE(out.count[q] == ev.N.rows());
+      for (int j = 0; j < out.count[q]; ++j)
+        for (int k = 0; k <= 1; ++k) {
+          if constexpr (is_exact_v<S>) CHECK(out.shape(q, j, k) == ev.N(j, k));  // equal in rationals
+          else CHECK(abs(out.shape(q, j, k) - ev.N(j, k)) <= S(1e-9) * (1 + abs(ev.N(j, k))));
+        }
+    }
+  };
+  check(ScalarTag<double>{}, false);
+  check(ScalarTag<double>{}, true);
+  check(ScalarTag<Rational>{}, false);
 }
 
 TEST_CASE("the batch's running-error bound η certifies the points it keeps, on data/scenes and data/scenes/stiff") {
@@ -247,11 +282,8 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
     const fast::BatchEvaluator fe(pb, K, fast::BatchOptions{false, true});
     fast::Batch out;
     for (std::size_t i = 0; i < x.size(); ++i) {
-      try {  // one point per call: a singular point (stiff/singular_one_point) is skipped alone
-        fe.evaluate(std::span<const double>(&x[i], 1), out, 1);
-      } catch (const SingularGram&) {
-        continue;
-      }
+      fe.evaluate(std::span<const double>(&x[i], 1), out, 1);
+      if (out.singular[0]) continue;  // stiff/singular_one_point: M(x) singular there
       const std::size_t q = 0;
       REQUIRE(out.eta[q] >= 0);
       if (out.needs_engine[q]) {

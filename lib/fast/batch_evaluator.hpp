@@ -55,7 +55,10 @@ struct BatchOptions {
 };
 
 /// The output of a batch: for point q, N_j^ρ(k) for j = first[q] + i,
-/// i < count[q], at N[(q · stride + i) · (K + 1) + k]; pivoted[q] = 1 where
+/// i < count[q], at N[(q · stride + i) · (K + 1) + k]; singular[q] = 1 where
+/// fewer than m + 1 windows are positive, so M(x) is singular (Remark 2.3):
+/// count[q] = 0 and no values there (the batch's status per point, never an
+/// exception; evaluate() names such a point in its SingularGram); pivoted[q] = 1 where
 /// the unpivoted LDLᵀ met a pivot that was not positive and partial-pivoting
 /// LU solved instead (round-off on a nearly singular M(x); never in rationals).
 /// With BatchOptions::alpha, α^(k)_a at alpha[(q · (K + 1) + k) · (m + 1) + a].
@@ -73,7 +76,7 @@ template <class S>
 struct BatchOf {
   int K = 0, stride = 0, m = 0;
   std::vector<int> first, count;
-  std::vector<unsigned char> pivoted, needs_engine, widened;
+  std::vector<unsigned char> pivoted, needs_engine, widened, singular;
   std::vector<S> N, alpha, eta;
   std::size_t shape_index(std::size_t q, int i, int k) const {
     return (q * static_cast<std::size_t>(stride) + static_cast<std::size_t>(i)) * static_cast<std::size_t>(K + 1) +
@@ -102,7 +105,7 @@ class BatchEvaluatorOf {
   /// `out`, resized only when it is too small. `threads` > 1 splits the batch
   /// into contiguous chunks, one std::thread each (an MPFR batch runs at the
   /// precision of the calling thread's MpfrPrecisionScope in every chunk).
-  /// Throws SingularGram where M(x) is singular.
+  /// A singular M(x) sets out.singular (no exception).
   void evaluate(std::span<const S> x, BatchOf<S>& out, int threads = 1) const;
 
   /// The chunk [begin, end) of `x` into `out` (already sized), on this thread.

@@ -30,7 +30,7 @@
 // points: no heap allocation per point or, for MPFR and GMP, per operation.
 #pragma once
 
-#include "enrichment.hpp"  // SingularGram
+#include "enrichment.hpp"  // extension_threshold
 #include "errors.hpp"
 #include "fast/batch_evaluator.hpp"
 #include "fast/exact_moments.hpp"
@@ -129,7 +129,9 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
         sl.lo = lo;
         sl.n = n;
         const int positive = window_lanes<S, KK>(window, x, &xp[static_cast<std::size_t>(lo)], rho, n, sl.L);
-        if (positive < m + 1) throw SingularGram(ScalarTraits<S>::to_json(x).dump(), n, positive, m + 1);
+        // A singular M(x) is a status, not an exception: the lane is computed
+        // with the others (hardware floats do not trap) and its values dropped.
+        sl.singular = positive < m + 1;
         moments_lanes<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.L, W.nu);
         for (int nn = 0; nn < n_moments; ++nn) sl.nu0[nn] = W.nu[0][nn];
         for (int k = 1; k <= KK; ++k)
@@ -159,6 +161,16 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
           for (int t = 1; t <= KK - s; ++t)
             for (int a = 0; a + t < m1; ++a) W.beta[s][t][a] = falling(a + t, t) * W.alpha[s][a + t];
         out.first[q] = sl.lo;
+        out.singular[q] = sl.singular;
+        if (sl.singular) {
+          out.count[q] = 0;
+          out.pivoted[q] = 0;
+          if (opt.error_bound) {
+            out.eta[q] = 0;
+            out.needs_engine[q] = 0;
+          }
+          continue;
+        }
         out.count[q] = sl.n;
         out.pivoted[q] = pivoted[l];
         S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
@@ -201,7 +213,13 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
         }
       }
     }
-    if (positive < m + 1) throw SingularGram(ScalarTraits<S>::to_json(x).dump(), n, positive, m + 1);
+    out.singular[q] = positive < m + 1;
+    if (out.singular[q]) {  // M(x) singular (Remark 2.3): a status, no values
+      out.first[q] = lo;
+      out.count[q] = 0;
+      out.pivoted[q] = 0;
+      continue;
+    }
 
     // M^(k) as Hankel sequences (Lemma 3.2), then the LDLᵀ of M^(0).
     for (int k = 1; k <= KK; ++k)
@@ -403,6 +421,7 @@ void BatchEvaluatorOf<S>::evaluate(std::span<const S> x, BatchOf<S>& out, int th
   if (out.pivoted.size() < n) out.pivoted.resize(n);
   if (out.needs_engine.size() < n) out.needs_engine.resize(n);
   if (out.widened.size() < n) out.widened.resize(n);
+  if (out.singular.size() < n) out.singular.resize(n);
   std::fill_n(out.widened.begin(), n, 0);
   if (!options_.error_bound) std::fill_n(out.needs_engine.begin(), n, 0);
   if (options_.error_bound && out.eta.size() < n) out.eta.resize(n);

@@ -86,7 +86,7 @@ void sweep_points(const Problem<S>& pb, int K, std::span<const S> x, const std::
       const std::size_t c1 = std::min(end, c0 + sweep_chunk);
       batch->evaluate(x.subspan(c0, c1 - c0), values, 1);
       for (std::size_t q = 0; q < c1 - c0; ++q) {
-        if (values.needs_engine[q]) {
+        if (values.needs_engine[q] || values.singular[q]) {  // evaluate() widens, or names the singular point
           const PointEvaluation<S> ev = evaluate(pb, x[c0 + q], K, text(c0 + q));
           visit(part, c0 + q, PointValues<S>(ev));
         } else {

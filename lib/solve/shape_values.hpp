@@ -10,6 +10,7 @@
 // Lagrange functions from lagrange.hpp.
 #pragma once
 
+#include "enrichment.hpp"  // evaluate(): names a singular point
 #include "fast/batch_evaluator.hpp"
 #include "lagrange.hpp"
 #include "solve/enriched_space.hpp"
@@ -37,8 +38,13 @@ class ShapeEvaluator {
 
   /// N_j^ρ and dN_j^ρ/dx at every point of xs (ascending is fastest: the
   /// neighbour searches are then shared), in one batch call; fill() reads
-  /// them back. Throws SingularGram where M(x) is singular.
-  void evaluate_particles(std::span<const S> xs) { batch_.evaluate(xs, particles_); }
+  /// them back. Throws SingularGram where M(x) is singular (the batch's
+  /// status there, raised through evaluate(), which names the point).
+  void evaluate_particles(std::span<const S> xs) {
+    batch_.evaluate(xs, particles_);
+    for (std::size_t q = 0; q < xs.size(); ++q)
+      if (particles_.singular[q]) (void)evaluate(pb_, xs[q], 1, ScalarTraits<S>::to_json(xs[q]).dump());
+  }
 
   /// Fills `out` at x ∈ element e (x interior to e): the Lagrange functions,
   /// and, when q ≥ 0, the particle functions of point q of the last
