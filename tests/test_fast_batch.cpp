@@ -123,19 +123,6 @@ TEST_CASE("the MPFR fast twin at 256 bits equals evaluate() within twice the rou
   CHECK(checked > 300);
 }
 
-TEST_CASE("m up to the scene limit: m = 16 in the exact and MPFR-256 batches equals evaluate()") {
-  // m + 1 = 17 > the compile-time sizes: the run-time kernel, Hankel moments to z^32.
-  const SceneSpec scene = parse_scene(
-      "[mesh]\ndomain = [0, 1]\nelements = 4\norder = 2\n[particles]\nspacing = \"1/32\"\ndilation = \"0.6\"\n"
-      "window = \"quartic-spline\"\n[enrichment]\nconsistency = 16\n"
-      "[sample]\npoints = [\"0\", \"1/7\", \"1/3\", \"0.5\", \"0.77\", \"1\"]\nderivatives = 2\n",
-      "m16");
-  long checked = check_against_evaluate(instantiate<Rational>(scene), points_of<Rational>(scene), 2);
-  const MpfrPrecisionScope scope(256);
-  checked += check_against_evaluate(instantiate<Mpfr>(scene), points_of<Mpfr>(scene), 2);
-  CHECK(checked > 400);
-}
-
 TEST_CASE("the twins on two threads give the one-thread values") {
   const SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p1_m3_cubic_uniform.toml");
   const MpfrPrecisionScope scope(200);

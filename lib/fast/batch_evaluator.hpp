@@ -44,7 +44,7 @@ template <class S>
 struct WideTwin;  // batch_kernel.hpp
 }  // namespace detail
 
-inline constexpr int max_consistency = 30;  ///< m ≤ 30, SceneLimits::max_consistency (batch_evaluator.cpp checks)
+inline constexpr int max_consistency = 12;  ///< m ≤ 12
 inline constexpr int max_derivative = 2;    ///< K ≤ 2 (the splines are C²)
 inline constexpr int max_fe_order = 12;     ///< p ≤ 12 (SceneLimits::max_order)
 
@@ -93,7 +93,7 @@ struct BatchOf {
 template <class S>
 class BatchEvaluatorOf {
  public:
-  /// Throws BadInput when m is outside 2..30, K > min(2, smoothness of φ) or p > 12.
+  /// Throws BadInput when m is outside 2..12, K > min(2, smoothness of φ) or p > 12.
   BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options = {});
 
   /// The most particles any point can have in I_x^ρ (the batch stride).

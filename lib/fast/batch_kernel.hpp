@@ -351,7 +351,7 @@ BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions 
     : pb_(pb), K_(K), options_(options) {
   if constexpr (!std::is_floating_point_v<S>) options_.error_bound = false;  // no wider engine to hand over to
   if (pb.m < 2 || pb.m > max_consistency)
-    throw BadInput("consistency", std::to_string(pb.m), "the fast batch path takes 2 ≤ m ≤ 30");
+    throw BadInput("consistency", std::to_string(pb.m), "the fast batch path takes 2 ≤ m ≤ 12");
   if (K < 0 || K > std::min(max_derivative, pb.window.smoothness()))
     throw BadInput("derivatives", std::to_string(K), "the fast batch path takes K ≤ min(2, smoothness of the window)");
   if (pb.p() > max_fe_order) throw BadInput("order", std::to_string(pb.p()), "the fast batch path takes p ≤ 12");

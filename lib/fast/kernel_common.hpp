@@ -6,7 +6,7 @@
 
 namespace enrich::fast::detail {
 
-inline constexpr int capacity = max_consistency + 1;  // m + 1 ≤ 31
+inline constexpr int capacity = max_consistency + 1;  // m + 1 ≤ 13
 inline constexpr int moments = 2 * max_consistency + 1;  // z^0 … z^(2m)
 
 /// v ← c·v for a small integer c, skipped when c = 1.
