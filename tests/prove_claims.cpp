@@ -185,11 +185,21 @@ TEST_CASE("enrich prove: exit codes, claim names and the JSON report") {
   o = run("prove data/scenes/p1_m2_cubic_uniform.toml --claims regularty", s.dir);
   CHECK(o.code == 2);
   CHECK(o.err.find("--claims = regularty: unknown claim") != std::string::npos);
-  // The Gaussian is not piecewise polynomial: its particle claims are n/a, and n/a is not "proved".
+  // The Gaussian is not piecewise polynomial: its particle claims are n/a, shown and counted as such.
   o = run("prove data/scenes/p2_m3_gaussian.toml --claims regularity,bound-3.5", s.dir);
-  CHECK(o.code == 1);
+  CHECK(o.code == 0);
   CHECK(o.out.find("regularity     n/a") != std::string::npos);
   CHECK(o.out.find("bound-3.5      proved") != std::string::npos);
+  CHECK(o.out.find("summary: 1 scene(s), 2 claim(s): 1 proved, 0 refuted, 0 unproved, 1 n/a") != std::string::npos);
+  // A refuted claim (ρ = 2 spacings: det M(0) = 0) fails the command.
+  {
+    std::ofstream f(s.dir / "quarter.toml");
+    f << uniform("1/4");
+  }
+  o = run("prove '" + (s.dir / "quarter.toml").string() + "' --claims regularity", s.dir);
+  CHECK(o.code == 1);
+  CHECK(o.out.find("regularity     refuted") != std::string::npos);
+  CHECK(o.out.find("x = 0: det M(x) = 0") != std::string::npos);
 }
 
 TEST_CASE("C_M: the enclosure holds ‖M⁻¹(x)‖∞ at every exact point tried, and is 1e-6 wide") {

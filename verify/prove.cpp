@@ -1,8 +1,8 @@
 // `enrich prove SCENE... [--claims LIST] [--report FILE] [--digits N] [--threads T]
 // [--no-times] [--quiet]`:
 // the paper's identities and bounds proved on the whole domain of each scene
-// (lib/prove/prove_scene.hpp). Exit 0 when every claim is proved, 1 when one
-// is refuted, unproved or not applicable, 2 on bad input.
+// (lib/prove/prove_scene.hpp). Exit 0 when no claim is refuted or unproved
+// (n/a is counted in the summary), 1 otherwise, 2 on bad input.
 #include "commands.hpp"
 #include "errors.hpp"
 #include "prove/prove_report.hpp"
@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -51,18 +52,24 @@ Action add_prove(CLI::App& app) {
     std::vector<SceneSpec> scenes;
     for (const auto& s : opt->scenes) scenes.push_back(read_scene(s, read_options));
     nlohmann::json docs = nlohmann::json::array();
-    bool all_proved = true;
+    std::map<std::string, int> counts;
     for (std::size_t i = 0; i < scenes.size(); ++i) {
       if (!opt->quiet && scenes.size() > 1)
         std::cerr << "prove: scene " << i + 1 << "/" << scenes.size() << " " << scenes[i].path << "\n";
       const prove::SceneProof proof = prove::prove_scene(scenes[i], {opt->claims, Rational(0), Rational(1), opt->threads});
       prove::print_table(std::cout, proof, opt->digits, !opt->no_times);
       docs.push_back(prove::to_json(proof, opt->digits));
-      for (const auto& c : proof.claims) all_proved = all_proved && c.status == "proved";
+      for (const auto& c : proof.claims) ++counts[c.status];
     }
+    int total = 0;
+    for (const auto& [status, n] : counts) total += n;
+    std::cout << "summary: " << scenes.size() << " scene(s), " << total << " claim(s): " << counts["proved"]
+              << " proved, " << counts["refuted"] << " refuted, " << counts["unproved"] << " unproved, "
+              << counts["n/a"] << " n/a\n";
     if (!opt->report.empty())
       write_file_atomically(opt->report, nlohmann::json{{"version", version}, {"scenes", docs}}.dump(2) + "\n");
-    return all_proved ? exit_ok : exit_check_failed;
+    // n/a is not a pass: the table and the summary name it; like `run`, it does not fail the command.
+    return counts["refuted"] + counts["unproved"] == 0 ? exit_ok : exit_check_failed;
   };
 }
 
