@@ -1,5 +1,7 @@
 #include "prove/exact_poly.hpp"
 
+#include "prove/flint_handle.hpp"
+
 #include <acb.h>
 #include <arb.h>
 #include <arb_fmpz_poly.h>
@@ -17,51 +19,6 @@ namespace enrich::prove {
 
 namespace {
 
-// RAII holders for the FLINT/Arb types used below.
-struct Fmpz {
-  fmpz_t v;
-  Fmpz() { fmpz_init(v); }
-  ~Fmpz() { fmpz_clear(v); }
-  Fmpz(const Fmpz&) = delete;
-  Fmpz& operator=(const Fmpz&) = delete;
-};
-struct Fmpq {
-  fmpq_t v;
-  Fmpq() { fmpq_init(v); }
-  explicit Fmpq(const Rational& q) {
-    fmpq_init(v);
-    fmpq_set_mpq(v, q.backend().data());
-  }
-  ~Fmpq() { fmpq_clear(v); }
-  Fmpq(const Fmpq&) = delete;
-  Fmpq& operator=(const Fmpq&) = delete;
-  Rational rational() const {
-    Rational q;
-    fmpq_get_mpq(q.backend().data(), v);
-    return q;
-  }
-};
-struct ZPoly {
-  fmpz_poly_t v;
-  ZPoly() { fmpz_poly_init(v); }
-  ~ZPoly() { fmpz_poly_clear(v); }
-  ZPoly(const ZPoly&) = delete;
-  ZPoly& operator=(const ZPoly&) = delete;
-};
-struct Factors {
-  fmpz_poly_factor_t v;
-  Factors() { fmpz_poly_factor_init(v); }
-  ~Factors() { fmpz_poly_factor_clear(v); }
-  Factors(const Factors&) = delete;
-  Factors& operator=(const Factors&) = delete;
-};
-struct Ball {
-  arb_t v;
-  Ball() { arb_init(v); }
-  ~Ball() { arb_clear(v); }
-  Ball(const Ball&) = delete;
-  Ball& operator=(const Ball&) = delete;
-};
 struct Roots {
   acb_ptr v;
   slong n;
@@ -72,21 +29,17 @@ struct Roots {
 };
 
 Rational lower(const arb_t x, slong prec) {
-  arf_t a;
-  arf_init(a);
-  arb_get_lbound_arf(a, x, prec);
+  Arf a;
+  arb_get_lbound_arf(a.v, x, prec);
   Fmpq q;
-  arf_get_fmpq(q.v, a);
-  arf_clear(a);
+  arf_get_fmpq(q.v, a.v);
   return q.rational();
 }
 Rational upper(const arb_t x, slong prec) {
-  arf_t a;
-  arf_init(a);
-  arb_get_ubound_arf(a, x, prec);
+  Arf a;
+  arb_get_ubound_arf(a.v, x, prec);
   Fmpq q;
-  arf_get_fmpq(q.v, a);
-  arf_clear(a);
+  arf_get_fmpq(q.v, a.v);
   return q.rational();
 }
 

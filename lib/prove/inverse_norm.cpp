@@ -1,5 +1,7 @@
 #include "prove/inverse_norm.hpp"
 
+#include "prove/flint_handle.hpp"
+
 #include <arb.h>
 #include <arb_poly.h>
 #include <flint/fmpq.h>
@@ -17,21 +19,6 @@ namespace {
 
 constexpr slong prec = 256;
 
-struct ArbPoly {
-  arb_poly_t v;
-  ArbPoly() { arb_poly_init(v); }
-  ~ArbPoly() { arb_poly_clear(v); }
-  ArbPoly(const ArbPoly&) = delete;
-  ArbPoly& operator=(const ArbPoly&) = delete;
-};
-struct Arb {
-  arb_t v;
-  Arb() { arb_init(v); }
-  ~Arb() { arb_clear(v); }
-  Arb(const Arb&) = delete;
-  Arb& operator=(const Arb&) = delete;
-};
-
 /// A piece's polynomials in s ∈ [−1, 1] (u = U (s + 1)/2) with their derivatives.
 struct Local {
   Rational lo, half_span;  ///< x = lo + half_span (s + 1)
@@ -41,29 +28,20 @@ struct Local {
 Local localize(const InversePiece& piece) {
   Local out{piece.lo, piece.w * piece.U / 2, {}, {}};
   // u = (U/2) s + U/2.
-  fmpq_poly_t lin;
-  fmpq_poly_init(lin);
-  fmpq_t c;
-  fmpq_init(c);
-  const Rational half = piece.U / 2;
-  fmpq_set_mpq(c, half.backend().data());
-  fmpq_poly_set_coeff_fmpq(lin, 0, c);
-  fmpq_poly_set_coeff_fmpq(lin, 1, c);
+  QPoly lin, s;
+  const Fmpq c(piece.U / 2);
+  fmpq_poly_set_coeff_fmpq(lin.v, 0, c.v);
+  fmpq_poly_set_coeff_fmpq(lin.v, 1, c.v);
   auto add = [&](const Poly& q) {
-    fmpq_poly_t s;
-    fmpq_poly_init(s);
-    fmpq_poly_compose(s, q.get(), lin);
+    fmpq_poly_compose(s.v, q.get(), lin.v);
     auto a = std::make_unique<ArbPoly>(), d = std::make_unique<ArbPoly>();
-    arb_poly_set_fmpq_poly(a->v, s, prec);
+    arb_poly_set_fmpq_poly(a->v, s.v, prec);
     arb_poly_derivative(d->v, a->v, prec);
     out.p.push_back(std::move(a));
     out.dp.push_back(std::move(d));
-    fmpq_poly_clear(s);
   };
   for (const auto& q : piece.adj) add(q);
   add(piece.det);
-  fmpq_clear(c);
-  fmpq_poly_clear(lin);
   return out;
 }
 
@@ -76,7 +54,7 @@ struct Box {
 
 /// ‖M⁻¹‖∞ at s = centre (lower bound, rounded down) and over the box (upper, rounded up).
 std::pair<double, double> bounds(const Local& L, int m1, double centre, double radius) {
-  Arb c, ball, v, d, num, den, best_lo, best_hi, t;
+  Ball c, ball, v, d, num, den, best_lo, best_hi, t, r;
   arb_set_d(c.v, centre);
   arb_set_d(ball.v, centre);
   mag_set_d(arb_radref(ball.v), radius);
@@ -85,15 +63,11 @@ std::pair<double, double> bounds(const Local& L, int m1, double centre, double r
   arb_poly_evaluate(v.v, L.p[det]->v, c.v, prec);
   arb_abs(v.v, v.v);
   arb_poly_evaluate(d.v, L.dp[det]->v, ball.v, prec);
-  arf_t a;
-  arf_init(a);
-  arb_get_abs_ubound_arf(a, d.v, prec);
-  arb_set_arf(t.v, a);
-  arb_mul_2exp_si(t.v, t.v, 0);
-  arb_t r;
-  arb_init(r);
-  arb_set_d(r, radius);
-  arb_mul(t.v, t.v, r, prec);
+  Arf a;
+  arb_get_abs_ubound_arf(a.v, d.v, prec);
+  arb_set_arf(t.v, a.v);
+  arb_set_d(r.v, radius);
+  arb_mul(t.v, t.v, r.v, prec);
   arb_sub(den.v, v.v, t.v, prec);  // lower bound of |det| on the box (may be ≤ 0)
   double lo = 0, hi = 0;
   const bool den_positive = arb_is_positive(den.v);
@@ -106,23 +80,21 @@ std::pair<double, double> bounds(const Local& L, int m1, double centre, double r
       arb_abs(t.v, t.v);
       arb_add(num.v, num.v, t.v, prec);
       arb_poly_evaluate(d.v, L.dp[i]->v, ball.v, prec);
-      arb_get_abs_ubound_arf(a, d.v, prec);
-      arb_set_arf(d.v, a);
-      arb_mul(d.v, d.v, r, prec);
+      arb_get_abs_ubound_arf(a.v, d.v, prec);
+      arb_set_arf(d.v, a.v);
+      arb_mul(d.v, d.v, r.v, prec);
       arb_add(best_hi.v, best_hi.v, d.v, prec);
     }
     arb_div(best_lo.v, num.v, v.v, prec);  // the value at the centre
-    arb_get_lbound_arf(a, best_lo.v, prec);
-    lo = std::max(lo, arf_get_d(a, ARF_RND_DOWN));
+    arb_get_lbound_arf(a.v, best_lo.v, prec);
+    lo = std::max(lo, arf_get_d(a.v, ARF_RND_DOWN));
     if (den_positive) {
       arb_add(best_hi.v, best_hi.v, num.v, prec);
       arb_div(best_hi.v, best_hi.v, den.v, prec);
-      arb_get_ubound_arf(a, best_hi.v, prec);
-      hi = std::max(hi, arf_get_d(a, ARF_RND_UP));
+      arb_get_ubound_arf(a.v, best_hi.v, prec);
+      hi = std::max(hi, arf_get_d(a.v, ARF_RND_UP));
     }
   }
-  arb_clear(r);
-  arf_clear(a);
   if (!den_positive) hi = std::numeric_limits<double>::infinity();
   return {lo, hi};
 }
