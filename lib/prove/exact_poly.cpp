@@ -28,20 +28,16 @@ struct Roots {
   Roots& operator=(const Roots&) = delete;
 };
 
-Rational lower(const arb_t x, slong prec) {
+/// The lower (or upper) end of a ball, exactly.
+Rational end_of(const arb_t x, slong prec, bool up) {
   Arf a;
-  arb_get_lbound_arf(a.v, x, prec);
+  (up ? arb_get_ubound_arf : arb_get_lbound_arf)(a.v, x, prec);
   Fmpq q;
   arf_get_fmpq(q.v, a.v);
   return q.rational();
 }
-Rational upper(const arb_t x, slong prec) {
-  Arf a;
-  arb_get_ubound_arf(a.v, x, prec);
-  Fmpq q;
-  arf_get_fmpq(q.v, a.v);
-  return q.rational();
-}
+Rational lower(const arb_t x, slong prec) { return end_of(x, prec, false); }
+Rational upper(const arb_t x, slong prec) { return end_of(x, prec, true); }
 
 /// The integer polynomial with the roots of p (its numerator).
 void numerator(ZPoly& out, const Poly& p) { fmpq_poly_get_numerator(out.v, p.get()); }
