@@ -18,10 +18,12 @@ namespace enrich {
 
 /// Calls body(i) for every i < n, each once, on `threads` threads (the
 /// calling thread among them; fewer when n is smaller). Every worker runs at
-/// the calling thread's MPFR precision. The first exception a body throws is
-/// rethrown here after every worker has stopped.
+/// the calling thread's MPFR precision, and each thread started here calls
+/// `at_thread_exit` before it ends (a library's per-thread caches: FLINT's
+/// flint_cleanup()). The first exception a body throws is rethrown here
+/// after every worker has stopped.
 template <class Body>
-void parallel_for(std::size_t n, int threads, Body&& body) {
+void parallel_for(std::size_t n, int threads, Body&& body, void (*at_thread_exit)() = nullptr) {
   const std::size_t workers = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), 1, std::max<std::size_t>(n, 1));
   const unsigned bits = mpfr_bits();
   std::atomic<std::size_t> next{0};
@@ -35,6 +37,7 @@ void parallel_for(std::size_t n, int threads, Body&& body) {
       failures[w] = std::current_exception();
       next = n;  // the others stop at their next item
     }
+    if (w > 0 && at_thread_exit) at_thread_exit();
   };
   std::vector<std::thread> pool;
   for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);

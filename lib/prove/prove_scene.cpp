@@ -6,6 +6,8 @@
 #include "prove/exact_poly.hpp"
 #include "prove/inverse_norm.hpp"
 
+#include <flint/flint.h>
+
 #include <algorithm>
 #include <chrono>
 #include <map>
@@ -293,9 +295,11 @@ void particle_claims(const SceneSpec& scene, const Problem<Rational>& pb, const 
   reg.out.unit = con.out.unit = "intervals";
   const std::size_t pieces = cuts.size() - 1;
   std::vector<PieceOutcome> outcomes(pieces);
-  parallel_for(pieces, opt.threads, [&](std::size_t i) {
-    outcomes[i] = prove_piece(pb, Chart(cuts[i], cuts[i + 1], n), n, DM, opt, inverse);
-  });
+  // Each worker frees FLINT's per-thread caches (pooled integers) before it ends.
+  parallel_for(
+      pieces, opt.threads,
+      [&](std::size_t i) { outcomes[i] = prove_piece(pb, Chart(cuts[i], cuts[i + 1], n), n, DM, opt, inverse); },
+      flint_cleanup);
   for (const auto& o : outcomes) {
     if (o.singular) reg.refute(*o.singular, o.singular_what);
     if (o.inconsistent) con.refute(*o.inconsistent, o.inconsistent_what);
