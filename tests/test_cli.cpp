@@ -218,10 +218,12 @@ TEST_CASE("solve --levels beyond the size limits is refused before level 0 is co
 
 TEST_CASE("written files honour the umask: 0644 under 022, 0600 under 077") {
   const enrich::test::Scratch s("umask");
-  for (const auto& [mask, expected] : {std::pair{"022", fs::perms(0644)}, std::pair{"077", fs::perms(0600)}}) {
+  for (const auto& umask_case : {std::pair{"022", fs::perms(0644)}, std::pair{"077", fs::perms(0600)}}) {
+    const std::string mask = umask_case.first;  // not a structured binding: clang 14 cannot capture one in INFO
+    const fs::perms expected = umask_case.second;
     INFO("umask " << mask);
-    const fs::path report = s.dir / (std::string("report-") + mask + ".json");
-    const std::string cmd = std::string("umask ") + mask + " && '" + enrich::test::enrich_bin() +
+    const fs::path report = s.dir / ("report-" + mask + ".json");
+    const std::string cmd = "umask " + mask + " && '" + enrich::test::enrich_bin() +
                             "' run data/scenes/p1_m2_cubic_uniform.toml --report '" + report.string() + "' > /dev/null";
     REQUIRE(std::system(cmd.c_str()) == 0);
     CHECK((fs::status(report).permissions() & fs::perms::all) == expected);
