@@ -3,6 +3,7 @@
 #include "enrichment.hpp"
 #include "lemmas.hpp"
 #include "parallel.hpp"
+#include "piece_degrees.hpp"
 #include "prove/exact_poly.hpp"
 #include "prove/inverse_norm.hpp"
 
@@ -33,9 +34,6 @@ struct Chart {
   Rational x(const Rational& u) const { return lo + w * u; }
   std::pair<Rational, Rational> x(const Located& u) const { return {x(u.lo), x(u.hi)}; }
 };
-
-/// The degree of the window's pieces in z (the Gaussian has none).
-int window_degree(const Window& w) { return w.kind() == WindowKind::cubic_spline ? 3 : 4; }
 
 /// Element ends, x_j, x_j ± ρ and the window's inner knots x_j ± cρ, inside (a, b).
 std::vector<Rational> breakpoints(const SceneSpec& scene) {
@@ -285,7 +283,7 @@ PieceOutcome prove_piece(const Problem<Rational>& pb, const Chart& c, int n, int
 /// threads and merged in order (the report does not depend on the count).
 void particle_claims(const SceneSpec& scene, const Problem<Rational>& pb, const std::vector<Rational>& cuts,
                      std::map<std::string, Claim>& claims, const ProveOptions& opt, bool inverse) {
-  const int m = pb.m, DM = (m + 1) * (window_degree(scene.window) + m), n = DM + m + 1;
+  const int m = pb.m, DM = gram_det_degree(m, scene.window), n = DM + m + 1;
   Claim& reg = claims["regularity"];
   Claim& con = claims["consistency"];
   reg.out.method = "exact Sturm count of det M on each closed piece (degree <= " + std::to_string(DM) + ")";

@@ -1,17 +1,12 @@
 #include "solve/nullity.hpp"
 
 #include "enrichment.hpp"
+#include "piece_degrees.hpp"
 #include "solve/cells.hpp"
 
 #include <optional>
 
 namespace enrich::solve {
-
-int numerator_degree(const SceneSpec& scene) {
-  const int w = scene.window.kind() == WindowKind::quartic_spline ? 4 : 3;
-  const int m = scene.m, p = scene.order;
-  return m * (2 * m + w) + 2 * m + p + w;
-}
 
 namespace {
 
@@ -104,7 +99,7 @@ NullityResult exact_nullity(const SceneSpec& scene, const EnrichedSpace& space) 
     return r;
   }
   // Pass 2: D + 1 points per cell, exact by the degree argument.
-  r = sample_rank(scene, space, pb, numerator_degree(scene) + 1);
+  r = sample_rank(scene, space, pb, particle_numerator_degree(scene.m, scene.order, scene.window) + 1);
   r.certified = true;
   return r;
 }

@@ -55,9 +55,6 @@ struct NullityResult {
   int kernel_residual_nonzero = 0;  ///< sampled Σ_j x_j^r N_j^ρ ≠ 0 (must be 0)
 };
 
-/// Degree bound D of the numerators on one cell.
-int numerator_degree(const SceneSpec& scene);
-
 /// Exact rank of the candidate particle functions of `space`.
 NullityResult exact_nullity(const SceneSpec& scene, const EnrichedSpace& space);
 
