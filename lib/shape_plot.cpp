@@ -1,6 +1,7 @@
 #include "shape_plot.hpp"
 
 #include "enrichment.hpp"
+#include "fast/sweep_points.hpp"
 #include "errors.hpp"
 #include "gnuplot_runner.hpp"
 #include "report.hpp"
@@ -34,24 +35,42 @@ std::vector<std::string> plot_shapes(const SceneSpec& scene, const ShapePlotOpti
     for (double v : values) out << ' ' << g(v);
     out << '\n';
   };
+  // The points, ascending, with their element; N_j^ρ by the commands' sweep
+  // (the batch call, evaluate() where it does not certify a point).
+  std::vector<double> xs;
+  std::vector<std::string> texts;
+  std::vector<int> element;
   for (int e = 0; e < E; ++e) {
     const int n = options.per_element + (e + 1 == E ? 1 : 0);  // b closes the last element
     for (int i = 0; i < n; ++i) {
       const Rational xq = scene.vertices[e] + (scene.vertices[e + 1] - scene.vertices[e]) * Rational(i, options.per_element);
-      const double x = ScalarTraits<double>::from_rational(xq);
-      const auto ev = evaluate(pb, x, K, rational_string(xq));
-      for (int k = 0; k <= K; ++k) {
-        std::vector<double> f(static_cast<std::size_t>(nodes), 0.0), r(static_cast<std::size_t>(particles), 0.0);
-        for (int l = 0; l < ev.fe.d.rows(); ++l) f[static_cast<std::size_t>(ev.fe.first_node + l)] = ev.fe.d(l, k);
-        for (int j = 0; j < ev.N.rows(); ++j) r[static_cast<std::size_t>(ev.first_particle + j)] = ev.N(j, k);
-        row(fe[k], x, f);
-        row(rho[k], x, r);
-      }
+      xs.push_back(ScalarTraits<double>::from_rational(xq));
+      texts.push_back(rational_string(xq));
+      element.push_back(e);
     }
-    for (int k = 1; k <= K; ++k) {
-      fe[k] << '\n';
-      rho[k] << '\n';
-    }
+  }
+  fast::sweep_points<double>(
+      pb, K, xs, [&](std::size_t i) { return texts[i]; },
+      [&](int, std::size_t i, const fast::PointValues<double>& v) {
+        const double x = xs[i];
+        const int e = element[i];
+        if (i > 0 && element[i - 1] != e)
+          for (int k = 1; k <= K; ++k) {
+            fe[k] << '\n';
+            rho[k] << '\n';
+          }
+        const LagrangeValues<double> values = lagrange(pb.mesh, e, x, K);
+        for (int k = 0; k <= K; ++k) {
+          std::vector<double> f(static_cast<std::size_t>(nodes), 0.0), r(static_cast<std::size_t>(particles), 0.0);
+          for (int l = 0; l < values.d.rows(); ++l) f[static_cast<std::size_t>(values.first_node + l)] = values.d(l, k);
+          for (int j = 0; j < v.count(); ++j) r[static_cast<std::size_t>(v.first_particle() + j)] = v.N(j, k);
+          row(fe[k], x, f);
+          row(rho[k], x, r);
+        }
+      });
+  for (int k = 1; k <= K; ++k) {
+    fe[k] << '\n';
+    rho[k] << '\n';
   }
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
