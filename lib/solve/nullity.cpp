@@ -1,6 +1,7 @@
 #include "solve/nullity.hpp"
 
 #include "enrichment.hpp"
+#include "fast/sweep_points.hpp"
 #include "piece_degrees.hpp"
 #include "solve/cells.hpp"
 
@@ -32,37 +33,40 @@ NullityResult sample_rank(const SceneSpec& scene, const EnrichedSpace& space, co
   std::vector<std::optional<Row>> basis(space.candidates());
   CellSplitter<Rational> cells(pb);
   int most_points = 0;
+  std::vector<Rational> xs;  // ascending: every enriched cell's points in turn
   for (int e = 0; e < space.elements; ++e) {
     if (!space.enriched[e]) continue;
     const auto c = cells(space, e);
     const int s = fixed_points > 0 ? fixed_points : space.last[e] - space.first[e] + 1;
     most_points = std::max(most_points, s);
     for (std::size_t k = 0; k + 1 < c.size(); ++k)
-      for (int i = 0; i < s; ++i) {
-        const Rational x = c[k] + (c[k + 1] - c[k]) * Rational(i + 1, s + 1);
-        const auto ev = evaluate(pb, x, 0, rational_string(x));
+      for (int i = 0; i < s; ++i) xs.push_back(c[k] + (c[k + 1] - c[k]) * Rational(i + 1, s + 1));
+  }
+  // N_j^ρ by the commands' sweep (the exact batch call), one row per point.
+  fast::sweep_points<Rational>(
+      pb, 0, xs, [&](std::size_t i) { return rational_string(xs[i]); },
+      [&](int, std::size_t, const fast::PointValues<Rational>& v) {
         Row row;
         row.offset = -1;
-        for (Eigen::Index t = 0; t < ev.N.rows(); ++t) {
-          const int j = ev.first_particle + static_cast<int>(t);
-          const int d = space.dof_of_particle[j];
+        for (int t = 0; t < v.count(); ++t) {
+          const int d = space.dof_of_particle[v.first_particle() + t];
           if (d < 0) continue;
           const int col = d - space.nodes;
           if (row.offset < 0) row.offset = col;
           row.v.resize(static_cast<std::size_t>(col - row.offset + 1));
-          row.v[col - row.offset] = ev.N(t, 0);
+          row.v[col - row.offset] = v.N(t, 0);
         }
         // The kernel identity Σ_j x_j^r N_j^ρ(x) = 0, r ≤ p, exactly.
         for (int r = 0; r <= space.order; ++r) {
           Rational sum = 0;
-          for (Eigen::Index t = 0; t < ev.N.rows(); ++t) {
+          for (int t = 0; t < v.count(); ++t) {
             Rational xr = 1;
-            for (int q = 0; q < r; ++q) xr *= pb.particles.position(ev.first_particle + static_cast<int>(t));
-            sum += xr * ev.N(t, 0);
+            for (int q = 0; q < r; ++q) xr *= pb.particles.position(v.first_particle() + t);
+            sum += xr * v.N(t, 0);
           }
           if (sum != 0) ++out.kernel_residual_nonzero;
         }
-        if (row.offset < 0) continue;
+        if (row.offset < 0) return;
         row.trim();
         while (!row.v.empty()) {
           auto& b = basis[row.offset];
@@ -75,8 +79,7 @@ NullityResult sample_rank(const SceneSpec& scene, const EnrichedSpace& space, co
           for (std::size_t t = 0; t < b->v.size(); ++t) row.v[t] -= f * b->v[t];
           row.trim();
         }
-      }
-  }
+      });
   out.points_per_cell = most_points;
   for (int col = 0; col < space.candidates(); ++col) {
     if (basis[col]) ++out.rank;
