@@ -6,15 +6,14 @@
 
 #include "solve/solve_output.hpp"
 #include "solve/solve_run.hpp"
+#include "solve_scene.hpp"
 
 using namespace enrich;
 using namespace enrich::solve;
 using nlohmann::json;
 
 namespace {
-SolveSpec scene(const std::string& name) {
-  return read_solve_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/solve/" + name);
-}
+SolveSpec scene(const std::string& name) { return test::solve_scene(name); }
 json run(const SolveSpec& s, int levels) { return run_solve(s, SolveRunOptions{levels, EngineSpec{}, false}); }
 }  // namespace
 

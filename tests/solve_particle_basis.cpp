@@ -10,15 +10,14 @@
 
 #include "solve/quadrature_choice.hpp"
 #include "solve/solve_run.hpp"
+#include "solve_scene.hpp"
 
 using namespace enrich;
 using namespace enrich::solve;
 using nlohmann::json;
 
 namespace {
-SolveSpec scene(const std::string& name) {
-  return read_solve_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/solve/" + name);
-}
+SolveSpec scene(const std::string& name) { return test::solve_scene(name); }
 }  // namespace
 
 TEST_CASE("summed basis: the same discrete solution as the N_j, in MPFR-128") {
