@@ -12,7 +12,6 @@
 #include <mpfr.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <stdexcept>
 
 namespace enrich::prove {
@@ -46,7 +45,6 @@ void numerator(ZPoly& out, const Poly& p) { fmpq_poly_get_numerator(out.v, p.get
 /// inside (0, U), as balls that lie inside (0, U), at precision ≥ prec.
 std::vector<Located> irrational_roots(const fmpz_poly_t g, const Rational& U, slong prec) {
   const slong d = fmpz_poly_degree(g);
-  const Fmpq u_end(U);
   for (slong p = prec;; p *= 2) {
     if (p > 1 << 16) throw std::logic_error("prove: a real root could not be separated from the ends of a piece");
     Roots roots(d);
@@ -67,13 +65,17 @@ std::vector<Located> irrational_roots(const fmpz_poly_t g, const Rational& U, sl
   }
 }
 
-/// Every root of p (not the zero polynomial) in the open interval (0, U):
-/// the rational ones exactly (linear factors), the others as balls.
-std::vector<Located> interior_roots(const Poly& p, const Rational& U, slong prec) {
+/// The irreducible factors of p's numerator (p not the zero polynomial).
+void factor(Factors& fac, const Poly& p) {
   ZPoly f;
   numerator(f, p);
-  Factors fac;
   fmpz_poly_factor(fac.v, f.v);
+}
+
+/// Every root in the open interval (0, U) of the polynomial factored as
+/// `fac`: the rational ones exactly (linear factors), the others as balls
+/// at precision ≥ prec.
+std::vector<Located> interior_roots(const Factors& fac, const Rational& U, slong prec) {
   std::vector<Located> out;
   for (slong i = 0; i < fac.v->num; ++i) {
     const fmpz_poly_struct* g = fac.v->p + i;
@@ -185,7 +187,9 @@ std::optional<Located> root_in(const Poly& p, const Rational& U) {
   if (p(Rational(0)) == 0) return Located{Rational(0), Rational(0)};
   if (p(U) == 0) return Located{U, U};
   if (count_interior_roots(p, U) == 0) return std::nullopt;
-  const auto roots = interior_roots(p, U, 128);
+  Factors fac;
+  factor(fac, p);
+  const auto roots = interior_roots(fac, U, 128);
   if (roots.empty()) throw std::logic_error("prove: Sturm counted a root that factoring did not find");
   // An exact root when there is one.
   for (const auto& r : roots)
@@ -203,10 +207,12 @@ Supremum sup_abs(const Poly& p, const Rational& U, int bits) {
   Fmpz den;
   fmpq_poly_get_numerator(num.v, p.get());
   fmpz_set(den.v, fmpq_poly_denref(p.get()));
+  Factors fac;  // of p′: factored once, its irrational roots refined per precision
+  factor(fac, dp);
   for (slong prec = 2 * bits + 32;; prec *= 2) {
     if (prec > 1 << 16) throw std::logic_error("prove: a supremum could not be enclosed to the width asked");
     Supremum s = best;
-    for (const Located& c : interior_roots(dp, U, prec)) {
+    for (const Located& c : interior_roots(fac, U, prec)) {
       if (c.exact()) {
         const Rational v = abs(p(c.lo));
         if (v > s.lo) s.argmax = c;
@@ -238,11 +244,18 @@ Supremum sup_abs(const Poly& p, const Rational& U, int bits) {
   }
 }
 
+namespace {
+/// M ← A (M initialised with A's size).
+void set_matrix(fmpq_mat_t M, const Matrix<Rational>& A) {
+  for (Eigen::Index i = 0; i < A.rows(); ++i)
+    for (Eigen::Index j = 0; j < A.cols(); ++j) fmpq_set_mpq(fmpq_mat_entry(M, i, j), A(i, j).backend().data());
+}
+}  // namespace
+
 Rational determinant(const Matrix<Rational>& A) {
   fmpq_mat_t M;
   fmpq_mat_init(M, A.rows(), A.cols());
-  for (Eigen::Index i = 0; i < A.rows(); ++i)
-    for (Eigen::Index j = 0; j < A.cols(); ++j) fmpq_set_mpq(fmpq_mat_entry(M, i, j), A(i, j).backend().data());
+  set_matrix(M, A);
   Fmpq det;
   fmpq_mat_det(det.v, M);
   fmpq_mat_clear(M);
@@ -253,8 +266,7 @@ Matrix<Rational> inverse(const Matrix<Rational>& A) {
   fmpq_mat_t M, I;
   fmpq_mat_init(M, A.rows(), A.cols());
   fmpq_mat_init(I, A.rows(), A.cols());
-  for (Eigen::Index i = 0; i < A.rows(); ++i)
-    for (Eigen::Index j = 0; j < A.cols(); ++j) fmpq_set_mpq(fmpq_mat_entry(M, i, j), A(i, j).backend().data());
+  set_matrix(M, A);
   if (!fmpq_mat_inv(I, M)) throw std::logic_error("prove: inverse of a singular matrix");
   Matrix<Rational> out(A.rows(), A.cols());
   for (Eigen::Index i = 0; i < A.rows(); ++i)

@@ -32,9 +32,16 @@ using ArbPoly = Handle<arb_poly_struct, arb_poly_init, arb_poly_clear>;
 using Arf = Handle<arf_struct, arf_init, arf_clear>;
 
 /// A rational number, convertible exactly from and to Rational (GMP's mpq).
-struct Fmpq : Handle<fmpq, fmpq_init, fmpq_clear> {
-  Fmpq() = default;
-  explicit Fmpq(const Rational& q) { fmpq_set_mpq(v, q.backend().data()); }
+/// Written out, not derived from Handle: fmpq_init is a static inline
+/// function, and a named class in a header may not have a base that
+/// depends on one (-Wsubobject-linkage).
+struct Fmpq {
+  fmpq_t v;
+  Fmpq() { fmpq_init(v); }
+  explicit Fmpq(const Rational& q) : Fmpq() { fmpq_set_mpq(v, q.backend().data()); }
+  ~Fmpq() { fmpq_clear(v); }
+  Fmpq(const Fmpq&) = delete;
+  Fmpq& operator=(const Fmpq&) = delete;
   Rational rational() const {
     Rational q;
     fmpq_get_mpq(q.backend().data(), v);

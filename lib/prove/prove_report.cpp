@@ -10,21 +10,21 @@ namespace enrich::prove {
 
 namespace {
 
-/// An exact point as "n/d", an enclosure as [lo, hi] in decimals.
-nlohmann::json located(const std::pair<Rational, Rational>& x, int digits) {
-  if (x.first == x.second) return rational_string(x.first);
-  return {{"lo", decimal(x.first, digits, false)}, {"hi", decimal(x.second, digits, true)}};
+/// {"lo", "hi"} in decimals, rounded outwards.
+nlohmann::json interval(const Rational& lo, const Rational& hi, int digits) {
+  return {{"lo", decimal(lo, digits, false)}, {"hi", decimal(hi, digits, true)}};
 }
 
+/// An exact point (or number) as "n/d", an enclosure as {"lo", "hi"}.
+nlohmann::json located(const std::pair<Rational, Rational>& x, int digits) {
+  if (x.first == x.second) return rational_string(x.first);
+  return interval(x.first, x.second, digits);
+}
+
+/// The same in the table: "n/d" or "[lo, hi]".
 std::string located_text(const std::pair<Rational, Rational>& x, int digits) {
   if (x.first == x.second) return rational_string(x.first);
   return "[" + decimal(x.first, digits, false) + ", " + decimal(x.second, digits, true) + "]";
-}
-
-/// A sharpness enclosure: one number when it is exact.
-std::string sharpness_text(const std::pair<Rational, Rational>& s, int digits) {
-  if (s.first == s.second) return rational_string(s.first);
-  return "[" + decimal(s.first, digits, false) + ", " + decimal(s.second, digits, true) + "]";
 }
 
 }  // namespace
@@ -44,9 +44,9 @@ void print_table(std::ostream& out, const SceneProof& proof, int digits, bool ti
       what = (c.counterexample ? "x = " + located_text(*c.counterexample, digits) + ": " : std::string()) +
              c.counterexample_what;
     } else if (c.enclosure) {
-      what = "C^M in " + sharpness_text(*c.enclosure, digits) + ", >= lo at x = " + located_text(*c.argmax, digits);
+      what = "C^M in " + located_text(*c.enclosure, digits) + ", >= lo at x = " + located_text(*c.argmax, digits);
     } else if (c.sharpness) {
-      what = sharpness_text(*c.sharpness, digits) + " at x = " + located_text(*c.argmax, digits) + " (" +
+      what = located_text(*c.sharpness, digits) + " at x = " + located_text(*c.argmax, digits) + " (" +
              c.argmax_where + ")";
     }
     if (!c.note.empty()) what += (what.empty() ? "" : "; ") + c.note;
@@ -63,20 +63,24 @@ nlohmann::json to_json(const SceneProof& proof, int digits) {
   for (const auto& c : proof.claims) {
     nlohmann::json j{{"name", c.name},     {"status", c.status}, {"intervals", c.examined},
                      {"unit", c.unit},     {"skipped", c.skipped}, {"method", c.method}};
-    if (c.sharpness)
-      j["sharpness"] = {{"lo", decimal(c.sharpness->first, digits, false)},
-                        {"hi", decimal(c.sharpness->second, digits, true)},
-                        {"exact", c.sharpness->first == c.sharpness->second}};
-    if (c.sharpness && c.sharpness->first == c.sharpness->second) j["sharpness"]["value"] = rational_string(c.sharpness->first);
+    if (c.sharpness) {
+      const bool exact = c.sharpness->first == c.sharpness->second;
+      j["sharpness"] = interval(c.sharpness->first, c.sharpness->second, digits);
+      j["sharpness"]["exact"] = exact;
+      if (exact) j["sharpness"]["value"] = rational_string(c.sharpness->first);
+    }
     if (!c.cases.empty()) {
       nlohmann::json cases = nlohmann::json::array();
-      for (const auto& cs : c.cases)
-        cases.push_back({{"r", cs.r}, {"k", cs.k}, {"lo", decimal(cs.lo, digits, false)}, {"hi", decimal(cs.hi, digits, true)}});
+      for (const auto& cs : c.cases) {
+        nlohmann::json one = interval(cs.lo, cs.hi, digits);
+        one["r"] = cs.r;
+        one["k"] = cs.k;
+        cases.push_back(one);
+      }
       j["cases"] = cases;
     }
     if (c.enclosure)
-      j["enclosure"] = {{"lo", decimal(c.enclosure->first, digits, false)},
-                        {"hi", decimal(c.enclosure->second, digits, true)}};
+      j["enclosure"] = interval(c.enclosure->first, c.enclosure->second, digits);
     if (c.argmax) {
       j["argmax"] = located(*c.argmax, digits);
       if (!c.argmax_where.empty()) j["argmax_case"] = c.argmax_where;

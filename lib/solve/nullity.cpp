@@ -25,7 +25,7 @@ struct Row {
 };
 
 // Exact rank of the sampled family with `points(e, cell)` points per cell.
-NullityResult sample_rank(const SceneSpec& scene, const EnrichedSpace& space, const Problem<Rational>& pb,
+NullityResult sample_rank(const EnrichedSpace& space, const Problem<Rational>& pb,
                           int fixed_points) {
   NullityResult out;
   out.candidates = space.candidates();
@@ -96,13 +96,13 @@ NullityResult exact_nullity(const SceneSpec& scene, const EnrichedSpace& space) 
   const Problem<Rational> pb = instantiate<Rational>(scene);
   // Pass 1: a few points per cell give a lower bound on the rank; equal to
   // the upper bound candidates − structural, it is the rank.
-  NullityResult r = sample_rank(scene, space, pb, 0);
+  NullityResult r = sample_rank(space, pb, 0);
   if (r.nullity == r.structural && r.kernel_residual_nonzero == 0) {
     r.certified = true;
     return r;
   }
   // Pass 2: D + 1 points per cell, exact by the degree argument.
-  r = sample_rank(scene, space, pb, particle_numerator_degree(scene.m, scene.order, scene.window) + 1);
+  r = sample_rank(space, pb, particle_numerator_degree(scene.m, scene.order, scene.window) + 1);
   r.certified = true;
   return r;
 }
