@@ -4,10 +4,20 @@
 //   α(x) = M⁻¹ T and its derivatives by the recursion in the proof of Lemma 3.6,
 //   N_j^ρ(x) and its derivatives    (2.4), (3.24),
 // with z = (x − x_j)/ρ exactly as in the paper, so dz/dx = 1/ρ.
+//
+// Two chains compute them. The engine's, AlphaSolve::engine in the scaled
+// basis with K ≤ 2 and m ≤ 12 (every shipped scene but the Gaussian's higher
+// derivatives), is the batch core of fast/batch_kernel.hpp called for one
+// point (evaluate_batch), so `run`, `eval`, `golden`, `prove` and the
+// commands' sweeps share one computation, value for value. evaluate_direct,
+// outer products of the basis vectors and LU, serves what the core does not
+// yet cover: the audit's global and Legendre bases and its plain-LU and
+// weighted-QR solves, and K > 2 or m > 12.
 #pragma once
 
 #include "basis_values.hpp"
 #include "extended_precision.hpp"
+#include "fast/batch_evaluator.hpp"
 #include "lagrange.hpp"
 #include "problem.hpp"
 #include "right_hand_side.hpp"
@@ -220,6 +230,57 @@ PointEvaluation<S> evaluate_direct(const Problem<S>& pb, const S& x, int K, cons
   return ev;
 }
 
+/// The engine's plain evaluation of x in the scaled basis through the batch
+/// core (fast/batch_evaluator.hpp, evaluate_one): every object of Section 2
+/// for one point — M^(k) from the window moments (Hankel, Lemma 3.2), T^(k) in
+/// product form, α^(k) by an LDLᵀ of M (partial-pivoting LU if a pivot is not
+/// positive), N_j^ρ by (3.24) and, when `indicator` is given (double, long
+/// double), the batch's running-error bound η in units of ε. The batch
+/// reports a singular M(x) as a status; here it becomes SingularGram.
+template <class S>
+PointEvaluation<S> evaluate_batch(const Problem<S>& pb, const S& x, int K, const std::string& x_text, S* indicator) {
+  fast::BatchOf<S> out;
+  fast::BatchEvaluatorOf<S>::evaluate_one(pb, K, fast::BatchOptions{true, indicator != nullptr, true}, x, out);
+  const int m1 = pb.m + 1;
+  if (out.singular[0]) {
+    const auto [lo, hi] = pb.particles.neighbours(x);
+    throw SingularGram(x_text, hi - lo, out.positive[0], m1);
+  }
+  PointEvaluation<S> ev{x, K, lagrange(pb.mesh, pb.mesh.element_of(x), x, K), {}, {}, {}, {}, out.first[0],
+                        {}, {}, out.positive[0]};
+  const int n = out.count[0];
+  ev.gram.assign(K + 1, Matrix<S>(m1, m1));
+  ev.T.assign(K + 1, Vector<S>(m1));
+  ev.T_bound.assign(K + 1, Vector<S>(m1));
+  ev.alpha.assign(K + 1, Vector<S>(m1));
+  ev.N.resize(n, K + 1);
+  ev.N_bound.resize(n, K + 1);
+  for (int k = 0; k <= K; ++k) {
+    for (int a = 0; a < m1; ++a) {
+      for (int b = 0; b < m1; ++b) ev.gram[k](a, b) = out.hankel[out.hankel_index(0, k, a + b)];
+      ev.T[k](a) = out.T[out.alpha_index(0, k, a)];
+      ev.T_bound[k](a) = out.T_bound[out.alpha_index(0, k, a)];
+      ev.alpha[k](a) = out.alpha[out.alpha_index(0, k, a)];
+    }
+    for (int j = 0; j < n; ++j) {
+      ev.N(j, k) = out.N[out.shape_index(0, j, k)];
+      ev.N_bound(j, k) = out.N_bound[out.shape_index(0, j, k)];
+    }
+  }
+  if (indicator) *indicator = out.eta[0];
+  return ev;
+}
+
+/// The engine's evaluation in S before any widening: the batch core where it
+/// covers the problem (the scaled basis, K ≤ 2, m ≤ 12), evaluate_direct
+/// otherwise.
+template <class S>
+PointEvaluation<S> evaluate_plain(const Problem<S>& pb, const S& x, int K, const std::string& x_text, Basis basis,
+                                  S* indicator) {
+  if (basis == Basis::scaled && fast::batch_covers(pb, K)) return evaluate_batch(pb, x, K, x_text, indicator);
+  return evaluate_direct(pb, x, K, x_text, basis, false, indicator);
+}
+
 /// The point again in W = Wider<S>: the element of x and the neighbours
 /// I_x^ρ, converted exactly into W, evaluated there and rounded back into S.
 /// Rows keep the numbering of `plain` (a neighbour W finds just outside the
@@ -270,30 +331,35 @@ PointEvaluation<S> evaluate_wider(const Problem<S>& pb, const PointEvaluation<S>
 template <class S>
 PointEvaluation<S> evaluate_engine(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
                                    Basis basis, const S& allowed) {
-  S eta(0);
-  PointEvaluation<S> ev = evaluate_direct(pb, x, K, x_text, basis, false, &eta);
   using W = typename Wider<S>::type;
-  if constexpr (!std::is_void_v<W>) {
+  if constexpr (std::is_void_v<W>) {
+    return evaluate_plain(pb, x, K, x_text, basis, static_cast<S*>(nullptr));  // nothing wider: η unused
+  } else {
+    S eta(0);
+    PointEvaluation<S> ev = evaluate_plain(pb, x, K, x_text, basis, &eta);
     if (!(eta <= allowed)) {
       const W allowed_w = W(allowed) * (W(ScalarTraits<S>::epsilon()) / ScalarTraits<W>::epsilon());
       return evaluate_wider<W>(pb, ev, x_text, basis, allowed_w);
     }
+    return ev;
   }
-  return ev;
 }
 
 /// Evaluates every object of Section 2 at x with the options `opt`
 /// (basis; AlphaSolve::engine by default). In the exact engine every option
-/// gives the exact values; in double and long double the engine keeps the
-/// plain LU result (bit for bit) wherever its error bound η ≤
+/// gives the exact values; in double and long double the engine keeps its
+/// plain result (evaluate_plain, bit for bit) wherever its error bound η ≤
 /// extension_threshold·ε and redoes the point in a wider scalar elsewhere
 /// (evaluate_engine), so N_j^ρ stays within a few hundred ε of the exact
 /// value of the rounded problem up to κ(M) ≈ 1/ε_float128.
 template <class S>
 PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
                             const EvalOptions& opt) {
-  if constexpr (!is_exact_v<S>) {
-    if (opt.solve == AlphaSolve::engine) return evaluate_engine(pb, x, K, x_text, opt.basis, S(extension_threshold));
+  if (opt.solve == AlphaSolve::engine) {
+    if constexpr (is_exact_v<S>)
+      return evaluate_plain(pb, x, K, x_text, opt.basis, static_cast<S*>(nullptr));
+    else
+      return evaluate_engine(pb, x, K, x_text, opt.basis, S(extension_threshold));
   }
   return evaluate_direct(pb, x, K, x_text, opt.basis, opt.solve == AlphaSolve::weighted_qr);
 }

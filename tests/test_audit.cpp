@@ -41,20 +41,24 @@ TEST_CASE("the exact engine gives the same values for every solve option") {
   CHECK(!a.extended);
 }
 
-TEST_CASE("the double engine is the plain LU result bit for bit where it does not widen") {
+TEST_CASE("the double engine is its plain batch-core result bit for bit where it does not widen") {
   const SceneSpec s = read_scene(unit);
   const auto pb = instantiate<double>(s);
   int plain_points = 0, widened = 0;
   for (int i = 0; i <= 40; ++i) {
     const double x = i / 40.0;
     const auto e = evaluate(pb, x, s.K, "x");
-    const auto p = evaluate(pb, x, s.K, "x", EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
+    double eta = 0;
+    const auto p = evaluate_batch(pb, x, s.K, "x", &eta);
+    CHECK(e.N.rows() == p.N.rows());
     if (e.extended) {
       ++widened;
-      CHECK(e.N.rows() == p.N.rows());
+      CHECK(eta > extension_threshold);
     } else {
       ++plain_points;
+      CHECK(eta <= extension_threshold);
       CHECK(e.N == p.N);
+      for (int k = 0; k <= s.K; ++k) CHECK(e.alpha[k] == p.alpha[k]);
     }
   }
   CHECK(plain_points > 0);

@@ -123,6 +123,81 @@ TEST_CASE("the MPFR fast twin at 256 bits equals evaluate() within twice the rou
   CHECK(checked > 300);
 }
 
+TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit for bit, the direct chain's exactly") {
+  long bitwise = 0, widened = 0, exact = 0;
+  for (const auto& path : files("data/scenes", ".toml")) {
+    const SceneSpec scene = read_scene(path);
+    CAPTURE(path);
+    const Problem<double> pd = instantiate<double>(scene);
+    const int K = fast_K(scene);
+    if (!fast::batch_covers(pd, K)) continue;
+    // Double: the sweep with the error bound, as the commands run it; a point
+    // it keeps or widens itself is evaluate()'s value, bit for bit.
+    const std::vector<double> xd = points_of<double>(scene);
+    fast::Batch out;
+    fast::BatchEvaluator(pd, K, fast::BatchOptions{true, true}).evaluate(xd, out, 1);
+    for (std::size_t q = 0; q < xd.size(); ++q) {
+      if (out.singular[q] || out.needs_engine[q]) continue;
+      INFO("x = ", xd[q]);
+      const auto ev = evaluate(pd, xd[q], K, "");
+      CHECK(ev.extended == bool(out.widened[q]));
+      REQUIRE(ev.N.rows() == out.count[q]);
+      for (int j = 0; j < out.count[q]; ++j)
+        for (int k = 0; k <= K; ++k) CHECK(ev.N(j, k) == out.shape(q, j, k));
+      for (int k = 0; k <= K; ++k)
+        for (int a = 0; a <= pd.m; ++a) CHECK(ev.alpha[k](a) == out.alpha_of(q, k, a));
+      ++bitwise;
+      widened += out.widened[q];
+    }
+    // Rationals: every object evaluate() returns equals the direct chain's
+    // (outer products of P(z_j), LU), the bounds T_bound and N_bound included.
+    if (!scene.window.is_rational()) continue;
+    const Problem<Rational> pr = instantiate<Rational>(scene);
+    for (const Rational& x : points_of<Rational>(scene, 7)) {
+      const auto core = evaluate(pr, x, K, "");
+      const auto direct = evaluate_direct(pr, x, K, "", Basis::scaled, false);
+      REQUIRE(core.N.rows() == direct.N.rows());
+      CHECK(core.first_particle == direct.first_particle);
+      CHECK(core.positive_window == direct.positive_window);
+      CHECK(core.N == direct.N);
+      for (int k = 0; k <= K; ++k) {
+        CHECK(core.gram[k] == direct.gram[k]);
+        CHECK(core.T[k] == direct.T[k]);
+        CHECK(core.T_bound[k] == direct.T_bound[k]);
+        CHECK(core.alpha[k] == direct.alpha[k]);
+      }
+      CHECK(core.N_bound == direct.N_bound);
+      ++exact;
+    }
+  }
+  MESSAGE("bit for bit: ", bitwise, " points (", widened, " widened in long double); exact: ", exact);
+  CHECK(bitwise >= 150);
+  CHECK(widened >= 100);
+  CHECK(exact >= 30);
+}
+
+TEST_CASE("the MPFR engine's evaluate() is the MPFR sweep, value for value") {
+  const MpfrPrecisionScope scope(256);
+  long checked = 0;
+  for (const auto& name : {"p1_m3_cubic_uniform", "p1_m5_quartic_nonuniform", "p2_m3_gaussian"}) {
+    const SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/" + name + ".toml");
+    CAPTURE(name);
+    const Problem<Mpfr> pb = instantiate<Mpfr>(scene);
+    const int K = fast_K(scene);
+    const std::vector<Mpfr> x = points_of<Mpfr>(scene, 2);
+    fast::BatchOf<Mpfr> out;
+    fast::BatchEvaluatorOf<Mpfr>(pb, K).evaluate(x, out, 1);
+    for (std::size_t q = 0; q < x.size(); ++q) {
+      const auto ev = evaluate(pb, x[q], K, "");
+      REQUIRE(ev.N.rows() == out.count[q]);
+      for (int j = 0; j < out.count[q]; ++j)
+        for (int k = 0; k <= K; ++k) CHECK(ev.N(j, k) == out.shape(q, j, k));
+      ++checked;
+    }
+  }
+  CHECK(checked > 30);
+}
+
 TEST_CASE("the twins on two threads give the one-thread values") {
   const SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p1_m3_cubic_uniform.toml");
   const MpfrPrecisionScope scope(200);

@@ -11,6 +11,8 @@
 #include "runner.hpp"
 #include "scene.hpp"
 
+#include <limits>
+
 using namespace enrich;
 
 namespace {
@@ -56,8 +58,10 @@ TEST_CASE("singular_in_double: M(x) singular once rounded - the engine widens in
   // was 0 and the NaN was kept: `enrich run` stopped with exit 4).
   const SceneSpec scene = read_scene(stiff("singular_in_double"));
   const Problem<double> pb = instantiate<double>(scene);
-  const auto plain = evaluate_direct(pb, 0.0, 1, "0", Basis::scaled, false);
+  double eta = 0;
+  const auto plain = evaluate_direct(pb, 0.0, 1, "0", Basis::scaled, false, &eta);
   CHECK_FALSE(plain.N.allFinite());
+  CHECK(eta == std::numeric_limits<double>::infinity());  // evaluate_direct's η, which the other bases use
   const auto ev = evaluate(pb, 0.0, 1, "0");
   CHECK(ev.extended);
   CHECK(ev.N.allFinite());

@@ -1,8 +1,11 @@
 // The batch call for the particle shape functions N_j^ρ(x) and their
 // derivatives (3.24) at many points, in every scalar the engine has (double,
-// long double, Mpfr, Rational). `enrich converge` (lib/converge/sweep.cpp)
-// and the Galerkin solve's shape values (lib/solve/shape_values.hpp) run on
-// it; enrich-bench times it beside the baseline. The same
+// long double, Mpfr, Rational, and float128 for the engine's last widening
+// step). The commands' sweeps (fast/sweep_points.hpp: converge, plot, the
+// solve's nullity), the Galerkin solve's shape values
+// (lib/solve/shape_values.hpp) and evaluate() itself (enrichment.hpp,
+// evaluate_batch: one point, with BatchOptions::details) run on it;
+// enrich-bench times it beside the baseline. The same
 // mathematics as evaluate() in enrichment.hpp — M^(k) by Lemma 3.2, T^(k) with
 // T_r = 0 for r ≤ p (Lemma 3.4) and the product form of S_{r,0}
 // (right_hand_side.hpp), α^(k) by the recursion in the proof of Lemma 3.6 —
@@ -23,12 +26,13 @@
 //   * M^(0) is factored by an unpivoted LDLᵀ (it is symmetric positive
 //     definite when regular, Remark 2.3), partial-pivoting LU if a pivot is
 //     not positive.
-// In double and MPFR the results agree with evaluate() within the per-value
-// round-off allowances of lib/golden/allowance.hpp; in rationals they are
-// equal (tests/test_fast_batch.cpp). The other commands evaluate
-// point by point with evaluate(), the reference.
+// In double and MPFR the results agree with evaluate_direct (the outer-
+// product chain, enrichment.hpp) within the per-value round-off allowances of
+// lib/golden/allowance.hpp; in rationals they are equal; and evaluate() gives
+// the sweep's values bit for bit (tests/test_fast_batch.cpp).
 #pragma once
 
+#include "extended_precision.hpp"
 #include "numeric_types.hpp"
 #include "problem.hpp"
 
@@ -52,6 +56,10 @@ inline constexpr int max_fe_order = 12;     ///< p ≤ 12 (SceneLimits::max_orde
 struct BatchOptions {
   bool alpha = false;        ///< α^(k) of every point (BatchOf::alpha)
   bool error_bound = false;  ///< hardware floats: η of every point and needs_engine (BatchOf::eta)
+  /// The other objects of a point that evaluate() returns (enrichment.hpp):
+  /// M^(k) as Hankel sequences, T^(k) with its running-error companion
+  /// T_bound, N_bound and the count of positive windows (BatchOf).
+  bool details = false;
 };
 
 /// The output of a batch: for point q, N_j^ρ(k) for j = first[q] + i,
@@ -72,12 +80,17 @@ struct BatchOptions {
 /// exactly (the engine's first widening step, at the batch's speed); where
 /// that meets the same absolute bound, 128 double ε, its values are rounded
 /// back, widened[q] = 1 and needs_engine[q] = 0.
+/// With BatchOptions::details: M^(k)_ab = hankel[hankel_index(q, k, a + b)]
+/// (Lemma 3.2), T^(k)_a and its Σ|terms| at T[alpha_index(q, k, a)] and
+/// T_bound[…], N_bound (Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |D^(k−s)[Pφ]|, laid out
+/// as N) and positive[q], the particles with φ(z_j) > 0 (set also where
+/// M(x) is singular).
 template <class S>
 struct BatchOf {
   int K = 0, stride = 0, m = 0;
-  std::vector<int> first, count;
+  std::vector<int> first, count, positive;
   std::vector<unsigned char> pivoted, needs_engine, widened, singular;
-  std::vector<S> N, alpha, eta;
+  std::vector<S> N, alpha, eta, hankel, T, T_bound, N_bound;
   std::size_t shape_index(std::size_t q, int i, int k) const {
     return (q * static_cast<std::size_t>(stride) + static_cast<std::size_t>(i)) * static_cast<std::size_t>(K + 1) +
            static_cast<std::size_t>(k);
@@ -85,6 +98,10 @@ struct BatchOf {
   std::size_t alpha_index(std::size_t q, int k, int a) const {
     return (q * static_cast<std::size_t>(K + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(m + 1) +
            static_cast<std::size_t>(a);
+  }
+  std::size_t hankel_index(std::size_t q, int k, int n) const {
+    return (q * static_cast<std::size_t>(K + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(2 * m + 1) +
+           static_cast<std::size_t>(n);
   }
   const S& shape(std::size_t q, int i, int k) const { return N[shape_index(q, i, k)]; }
   const S& alpha_of(std::size_t q, int k, int a) const { return alpha[alpha_index(q, k, a)]; }
@@ -111,6 +128,12 @@ class BatchEvaluatorOf {
   /// The chunk [begin, end) of `x` into `out` (already sized), on this thread.
   void evaluate_range(const S* x, std::size_t begin, std::size_t end, BatchOf<S>& out) const;
 
+  /// The batch for the single point x into `out` (point 0), with the stride
+  /// of x's own neighbours: no set-up that grows with the particles. No
+  /// widening (options.error_bound gives η; evaluate() decides). This is
+  /// evaluate()'s call for every problem batch_covers(pb, K).
+  static void evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x, BatchOf<S>& out);
+
  private:
   /// The points of `x` with needs_engine set, again in long double (double
   /// batches with error_bound; see BatchOf).
@@ -122,9 +145,17 @@ class BatchEvaluatorOf {
   std::shared_ptr<const detail::WideTwin<S>> wide_;
 };
 
-// Instantiated in batch_evaluator.cpp (double, long double) and batch_twins.cpp.
+/// Whether the batch covers derivatives 0..K of this problem.
+template <class S>
+bool batch_covers(const Problem<S>& pb, int K) {
+  return K <= max_derivative && K <= pb.window.smoothness() && pb.m >= 2 && pb.m <= max_consistency &&
+         pb.p() <= max_fe_order;
+}
+
+// Instantiated in batch_evaluator.cpp (double, long double, float128) and batch_twins.cpp.
 extern template class BatchEvaluatorOf<double>;
 extern template class BatchEvaluatorOf<long double>;
+extern template class BatchEvaluatorOf<Quad>;
 extern template class BatchEvaluatorOf<Mpfr>;
 extern template class BatchEvaluatorOf<Rational>;
 

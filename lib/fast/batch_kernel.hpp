@@ -59,6 +59,51 @@ void keep_alpha(BatchOf<S>& out, std::size_t q, int m1, const S (&alpha)[max_der
     for (int a = 0; a < m1; ++a) out.alpha[out.alpha_index(q, k, a)] = alpha[k][a];
 }
 
+/// With BatchOptions::details: M^(k) as Hankel sequences (k = 0 from the
+/// moments ν_0, k ≥ 1 from `hankel`), T^(k) and T_bound of point q into out.
+template <class S, class Hankel0, class HankelK, class TT>
+void keep_details(BatchOf<S>& out, std::size_t q, int m1, const Hankel0& nu0, const HankelK& hankel, const TT& T,
+                  const TT& T_bound) {
+  for (int k = 0; k <= out.K; ++k) {
+    for (int nn = 0; nn < 2 * m1 - 1; ++nn) out.hankel[out.hankel_index(q, k, nn)] = k == 0 ? nu0[nn] : hankel[k][nn];
+    for (int a = 0; a < m1; ++a) {
+      out.T[out.alpha_index(q, k, a)] = T[k][a];
+      out.T_bound[out.alpha_index(q, k, a)] = T_bound[k][a];
+    }
+  }
+}
+
+/// N_bound of point q (BatchOf): Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |G_j^(k−s)|
+/// with G_j^(r) = d^r[P φ]/dz^r (z_j) = Σ_t C(r,t) φ^(r−t)(z_j) P^(t)(z_j)
+/// (Leibniz; P^(t)_a = (a)_t z^(a−t)), as evaluate_direct defines it. Only
+/// evaluate()'s one-point call asks for it: plain arithmetic is enough.
+template <class S, int KK, class Z, class Phi>
+void keep_shape_bounds(BatchOf<S>& out, std::size_t q, int n, int m, const Work<S>& W, Z&& z_of, Phi&& phi_of) {
+  using std::abs;
+  std::vector<S> power(static_cast<std::size_t>(m + 1)), G(static_cast<std::size_t>((KK + 1) * (m + 1)));
+  for (int j = 0; j < n; ++j) {
+    const S& z = z_of(j);
+    power[0] = 1;
+    for (int a = 1; a <= m; ++a) power[static_cast<std::size_t>(a)] = power[static_cast<std::size_t>(a - 1)] * z;
+    for (int r = 0; r <= KK; ++r)
+      for (int a = 0; a <= m; ++a) {
+        S g(0);
+        for (int t = 0; t <= std::min(r, a); ++t)
+          g += S(binom(r, t) * falling(a, t)) * phi_of(j, r - t) * power[static_cast<std::size_t>(a - t)];
+        G[static_cast<std::size_t>(r * (m + 1) + a)] = abs(g);
+      }
+    for (int k = 0; k <= KK; ++k) {
+      S bound(0);
+      for (int s = 0; s <= k; ++s) {
+        S dot(0);
+        for (int a = 0; a <= m; ++a) dot += abs(W.alpha[s][a]) * G[static_cast<std::size_t>((k - s) * (m + 1) + a)];
+        bound += W.coef[k][s] * dot;
+      }
+      out.N_bound[out.shape_index(q, j, k)] = bound;
+    }
+  }
+}
+
 /// The chain for the points [begin, end) of xs into out (already sized).
 template <class S, int M1, int KK>
 void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t begin,
@@ -128,10 +173,10 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
         const auto [n, e] = locate(x);
         sl.lo = lo;
         sl.n = n;
-        const int positive = window_lanes<S, KK>(window, x, &xp[static_cast<std::size_t>(lo)], rho, n, sl.L);
+        sl.positive = window_lanes<S, KK>(window, x, &xp[static_cast<std::size_t>(lo)], rho, n, sl.L);
         // A singular M(x) is a status, not an exception: the lane is computed
         // with the others (hardware floats do not trap) and its values dropped.
-        sl.singular = positive < m + 1;
+        sl.singular = sl.positive < m + 1;
         moments_lanes<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.L, W.nu);
         for (int nn = 0; nn < n_moments; ++nn) sl.nu0[nn] = W.nu[0][nn];
         for (int k = 1; k <= KK; ++k)
@@ -140,7 +185,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
             for (int t = 1; t <= std::min(k, nn); ++t) hk += W.hankel_coef[k][t][nn] * W.nu[k - t][nn - t];
             sl.hankel[k][nn] = hk / W.rho_pow[k];
           }
-        if (opt.error_bound) {
+        if (opt.error_bound || opt.details) {
           remainder_terms<S, KK, true>(pb, x, e, rhs, W);
           for (int k = 0; k <= KK; ++k)
             for (int a = 0; a < m1; ++a) sl.T_bound[k][a] = W.T_bound[k][a];
@@ -162,6 +207,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
             for (int a = 0; a + t < m1; ++a) W.beta[s][t][a] = falling(a + t, t) * W.alpha[s][a + t];
         out.first[q] = sl.lo;
         out.singular[q] = sl.singular;
+        if (opt.details) out.positive[q] = sl.positive;
         if (sl.singular) {
           out.count[q] = 0;
           out.pivoted[q] = 0;
@@ -176,6 +222,12 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
         S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
         shapes_lanes<S, KK, M1>(sl.n, m, W, sl.L, Nq);
         if (opt.alpha) keep_alpha(out, q, m1, W.alpha);
+        if (opt.details) {
+          keep_details(out, q, m1, sl.nu0, sl.hankel, sl.T, sl.T_bound);
+          keep_shape_bounds<S, KK>(
+              out, q, sl.n, m, W, [&](int j) { return sl.L.z[static_cast<std::size_t>(j)]; },
+              [&](int j, int i) { return sl.L.phi[static_cast<std::size_t>(i * sl.L.padded + j)]; });
+        }
         if (opt.error_bound) {
           out.eta[q] = error_bound<S, KK>(sl, W, m, Nq);
           out.needs_engine[q] = !(out.eta[q] <= S(extension_threshold));
@@ -189,7 +241,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
     const S& x = xs[q];
     const auto [n, e] = locate(x);
 
-    // Window moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n.
+    // Window moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n (and z_j, φ^(i)(z_j)).
     int positive = 0;
     if constexpr (is_exact_v<S>) {
       positive = exact_moments(x, &xp[static_cast<std::size_t>(lo)], rho, n, n_moments, W.z.data(), W.phi.data(), W.nu);
@@ -214,6 +266,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
       }
     }
     out.singular[q] = positive < m + 1;
+    if (opt.details) out.positive[q] = positive;
     if (out.singular[q]) {  // M(x) singular (Remark 2.3): a status, no values
       out.first[q] = lo;
       out.count[q] = 0;
@@ -240,7 +293,10 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
     }
 
     // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)].
-    remainder_terms<S, KK>(pb, x, e, rhs, W);
+    if (opt.details)
+      remainder_terms<S, KK, true>(pb, x, e, rhs, W);
+    else
+      remainder_terms<S, KK>(pb, x, e, rhs, W);
     for (int k = 0; k <= KK; ++k) {
       S* rhs = W.alpha[k];
       for (int a = 0; a < m1; ++a) rhs[a] = W.T[k][a];
@@ -271,6 +327,12 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
     out.count[q] = n;
     out.pivoted[q] = !spd;
     if (opt.alpha) keep_alpha(out, q, m1, W.alpha);
+    if (opt.details) {
+      keep_details(out, q, m1, W.nu[0], W.hankel, W.T, W.T_bound);
+      keep_shape_bounds<S, KK>(
+          out, q, n, m, W, [&](int j) { return W.z[static_cast<std::size_t>(j)]; },
+          [&](int j, int i) { return W.phi[static_cast<std::size_t>(j) * (KK + 1) + static_cast<std::size_t>(i)]; });
+    }
     S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
     if constexpr (is_exact_v<S>) {
       exact_moments.shapes([&](int s, int t) { return t == 0 ? W.alpha[s] : W.beta[s][t]; }, m, rho, n, Nq);
@@ -410,25 +472,55 @@ void BatchEvaluatorOf<S>::evaluate_range(const S* x, std::size_t begin, std::siz
   detail::run<S>(K_, pb_, stride_, options_, x, begin, end, out);
 }
 
+namespace detail {
+
+/// Sizes `out` for n points of (K, stride, options), growing only.
+template <class S>
+void prepare(BatchOf<S>& out, std::size_t n, int K, int stride, int m, const BatchOptions& options) {
+  out.K = K;
+  out.stride = stride;
+  out.m = m;
+  auto grow = [](auto& v, std::size_t size) {
+    if (v.size() < size) v.resize(size);
+  };
+  grow(out.first, n);
+  grow(out.count, n);
+  grow(out.pivoted, n);
+  grow(out.needs_engine, n);
+  grow(out.widened, n);
+  grow(out.singular, n);
+  std::fill_n(out.widened.begin(), n, 0);
+  if (!options.error_bound) std::fill_n(out.needs_engine.begin(), n, 0);
+  if (options.error_bound) grow(out.eta, n);
+  const std::size_t values = n * static_cast<std::size_t>(stride) * static_cast<std::size_t>(K + 1);
+  grow(out.N, values);
+  const std::size_t alphas = n * static_cast<std::size_t>(K + 1) * static_cast<std::size_t>(m + 1);
+  if (options.alpha) grow(out.alpha, alphas);
+  if (options.details) {
+    grow(out.positive, n);
+    grow(out.hankel, n * static_cast<std::size_t>(K + 1) * static_cast<std::size_t>(2 * m + 1));
+    grow(out.T, alphas);
+    grow(out.T_bound, alphas);
+    grow(out.N_bound, values);
+  }
+}
+
+}  // namespace detail
+
+template <class S>
+void BatchEvaluatorOf<S>::evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x,
+                                       BatchOf<S>& out) {
+  if constexpr (!std::is_floating_point_v<S>) options.error_bound = false;
+  const auto [lo, hi] = pb.particles.neighbours(x);
+  const int stride = std::max(hi - lo, 1);
+  detail::prepare(out, 1, K, stride, pb.m, options);
+  detail::run<S>(K, pb, stride, options, &x, 0, 1, out);
+}
+
 template <class S>
 void BatchEvaluatorOf<S>::evaluate(std::span<const S> x, BatchOf<S>& out, int threads) const {
   const std::size_t n = x.size();
-  out.K = K_;
-  out.stride = stride_;
-  out.m = pb_.m;
-  if (out.first.size() < n) out.first.resize(n);
-  if (out.count.size() < n) out.count.resize(n);
-  if (out.pivoted.size() < n) out.pivoted.resize(n);
-  if (out.needs_engine.size() < n) out.needs_engine.resize(n);
-  if (out.widened.size() < n) out.widened.resize(n);
-  if (out.singular.size() < n) out.singular.resize(n);
-  std::fill_n(out.widened.begin(), n, 0);
-  if (!options_.error_bound) std::fill_n(out.needs_engine.begin(), n, 0);
-  if (options_.error_bound && out.eta.size() < n) out.eta.resize(n);
-  const std::size_t values = n * static_cast<std::size_t>(stride_) * static_cast<std::size_t>(K_ + 1);
-  if (out.N.size() < values) out.N.resize(values);
-  const std::size_t alphas = n * static_cast<std::size_t>(K_ + 1) * static_cast<std::size_t>(pb_.m + 1);
-  if (options_.alpha && out.alpha.size() < alphas) out.alpha.resize(alphas);
+  detail::prepare(out, n, K_, stride_, pb_.m, options_);
   threads = std::max(1, std::min<int>(threads, static_cast<int>(n / 64) + 1));
   if (threads == 1) {
     evaluate_range(x.data(), 0, n, out);

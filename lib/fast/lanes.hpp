@@ -151,11 +151,11 @@ void shapes_lanes(int n, int m_run, const Work<S>& W, const LaneWork<S, KK>& L, 
 template <class S, int KK>
 struct Slot {
   explicit Slot(int stride) : L(stride) {}
-  int lo = 0, n = 0;
+  int lo = 0, n = 0, positive = 0;  ///< I_x^ρ = [lo, lo + n); windows with φ > 0
   bool singular = false;  ///< fewer than m + 1 windows positive: M(x) singular (Remark 2.3)
   LaneWork<S, KK> L;
   S nu0[moments], hankel[KK + 1][moments], T[KK + 1][capacity], alpha[KK + 1][capacity];
-  S T_bound[KK + 1][capacity];  ///< Σ of |terms| of T^(k) (with BatchOptions::error_bound)
+  S T_bound[KK + 1][capacity];  ///< Σ of |terms| of T^(k) (with BatchOptions::error_bound or details)
   S inverse[capacity][capacity];  ///< M^(0)⁻¹ (with BatchOptions::error_bound)
 };
 

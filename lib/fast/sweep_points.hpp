@@ -47,13 +47,6 @@ class PointValues {
 /// Points per batch call: the batch's set-up is negligible, a chunk's values stay in cache.
 inline constexpr std::size_t sweep_chunk = 4096;
 
-/// Whether the batch covers derivatives 0..K of this problem.
-template <class S>
-bool batch_covers(const Problem<S>& pb, int K) {
-  return K <= max_derivative && K <= pb.window.smoothness() && pb.m >= 2 && pb.m <= max_consistency &&
-         pb.p() <= max_fe_order;
-}
-
 /// How many contiguous parts sweep_points() splits n points into on
 /// `threads` threads (at least sweep_chunk points per part).
 inline int sweep_parts(int threads, std::size_t n) {

@@ -77,6 +77,9 @@ constexpr int window() { return 17; }
 /// G_j^(s) = Σ_t C(s,t) φ^(s−t) P^(t): two products and a sum of K + 1 terms.
 constexpr int leibniz(int m, int K) { return basis(m) + window() + 2 + (K + 1); }
 /// M^(k): two products P^(t) G^(k−t) C(k,t), a sum of n (K + 1) terms, ρ^k and the division.
+/// The engine forms M from window moments (Hankel, fast/batch_kernel.hpp): z^(a+b) with
+/// a + b ≤ 2m costs 6m − 1 ≤ 2·basis(m), φ^(i) window(), and the sums and ρ^(−k) no more
+/// than the terms counted here, so the same count covers it.
 constexpr int gram(int m, int K, int n) { return basis(m) + leibniz(m, K) + 2 + n * (K + 1) + (K + 1); }
 /// T^(k) by the direct sum of (2.7): z_i = (x − x_i)/ρ (2), z^(n−t) (m),
 /// C/ρ^t (t + 1 ≤ K + 1), the product with N_i^(k−t) (1) and a sum of
