@@ -6,13 +6,12 @@
 // with z = (x − x_j)/ρ exactly as in the paper, so dz/dx = 1/ρ.
 //
 // Two chains compute them. The engine's, AlphaSolve::engine in the scaled
-// basis with K ≤ 2 and m ≤ 12 (every shipped scene but the Gaussian's higher
-// derivatives), is the batch core of fast/batch_kernel.hpp called for one
-// point (evaluate_batch), so `run`, `eval`, `golden`, `prove` and the
-// commands' sweeps share one computation, value for value. evaluate_direct,
-// outer products of the basis vectors and LU, serves what the core does not
-// yet cover: the audit's global and Legendre bases and its plain-LU and
-// weighted-QR solves, and K > 2 or m > 12.
+// basis (every scene the reader accepts: K ≤ 2, m ≤ 30), is the batch core of
+// fast/batch_kernel.hpp called for one point (evaluate_batch), so `run`,
+// `eval`, `golden`, `prove` and the commands' sweeps share one computation,
+// value for value. evaluate_direct, outer products of the basis vectors and
+// LU, serves what the core does not yet cover: the audit's global and
+// Legendre bases and its plain-LU and weighted-QR solves.
 #pragma once
 
 #include "basis_values.hpp"
@@ -271,9 +270,9 @@ PointEvaluation<S> evaluate_batch(const Problem<S>& pb, const S& x, int K, const
   return ev;
 }
 
-/// The engine's evaluation in S before any widening: the batch core where it
-/// covers the problem (the scaled basis, K ≤ 2, m ≤ 12), evaluate_direct
-/// otherwise.
+/// The engine's evaluation in S before any widening: the batch core in the
+/// scaled basis (fast::batch_covers holds for every scene the reader
+/// accepts), evaluate_direct in the others.
 template <class S>
 PointEvaluation<S> evaluate_plain(const Problem<S>& pb, const S& x, int K, const std::string& x_text, Basis basis,
                                   S* indicator) {

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <span>
 #include <string>
@@ -174,6 +175,71 @@ TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit fo
   CHECK(bitwise >= 150);
   CHECK(widened >= 100);
   CHECK(exact >= 30);
+}
+
+TEST_CASE("m above 12 runs on the kernel's large work space: the direct chain's values exactly, the sweep's bit for bit") {
+  // p = 2, m = 14: 15 positive windows needed, 18 at the domain ends.
+  const fs::path path = fs::temp_directory_path() / "enrich_test_fast_batch_m14.toml";
+  {
+    std::ofstream f(path);
+    f << "[mesh]\ndomain = [0, 1]\nelements = 4\norder = 2\n"
+         "[particles]\nspacing = \"1/40\"\ndilation = \"0.45\"\nwindow = \"quartic-spline\"\n"
+         "[enrichment]\nconsistency = 14\n[sample]\nper_element = 3\nderivatives = 2\n";
+  }
+  const SceneSpec scene = read_scene(path.string());
+  fs::remove(path);
+  REQUIRE(scene.m > 12);
+  const Problem<Rational> pr = instantiate<Rational>(scene);
+  REQUIRE(fast::batch_covers(pr, 2));
+  long exact = 0, bitwise = 0;
+  for (const Rational& x : points_of<Rational>(scene, 2)) {
+    const auto core = evaluate(pr, x, 2, "");
+    const auto direct = evaluate_direct(pr, x, 2, "", Basis::scaled, false);
+    CHECK(core.N == direct.N);
+    for (int k = 0; k <= 2; ++k) {
+      CHECK(core.gram[k] == direct.gram[k]);
+      CHECK(core.alpha[k] == direct.alpha[k]);
+    }
+    ++exact;
+  }
+  const Problem<double> pd = instantiate<double>(scene);
+  const std::vector<double> xd = points_of<double>(scene);
+  fast::Batch out;
+  fast::BatchEvaluator(pd, 2, fast::BatchOptions{true, true}).evaluate(xd, out, 1);
+  // κ(M) is far beyond 1/ε there: the sweep hands every point over, and
+  // evaluate() widens it to float128 on the large work space; its values are
+  // then within 64 ε of the exact ones of the rounded problem (measured: at
+  // most 8.1 ε, at x = 1, k = 2).
+  const Problem<Rational> rounded = instantiate<Rational>(rounded_scene(scene, pd));
+  long widened = 0;
+  for (std::size_t q = 0; q < xd.size(); ++q) {
+    const auto ev = evaluate(pd, xd[q], 2, "");
+    if (!out.needs_engine[q]) {
+      for (int j = 0; j < out.count[q]; ++j)
+        for (int k = 0; k <= 2; ++k) CHECK(ev.N(j, k) == out.shape(q, j, k));
+      ++bitwise;
+      continue;
+    }
+    CHECK(ev.extended);
+    const auto ref = evaluate(rounded, ScalarTraits<double>::to_rational(xd[q]), 2, "");
+    REQUIRE(ref.N.rows() == ev.N.rows());
+    for (int k = 0; k <= 2; ++k) {
+      Rational scale(0), error(0);
+      for (int j = 0; j < ref.N.rows(); ++j) {
+        scale = std::max(scale, Rational(abs(ref.N(j, k))));
+        error = std::max(error, Rational(abs(Rational(ScalarTraits<double>::to_rational(ev.N(j, k)) - ref.N(j, k)))));
+      }
+      const double ratio = scale > 0 ? to_double(error / scale) / ScalarTraits<double>::epsilon() : 0.0;
+      INFO("x = ", xd[q], ", k = ", k, ", error/(ε scale) = ", ratio);
+      CHECK(error <= Rational(64) * ScalarTraits<double>::to_rational(ScalarTraits<double>::epsilon()) * scale);
+    }
+    ++widened;
+  }
+  MESSAGE("m = 14: ", exact, " points exact; double: ", bitwise, " kept by the sweep (bit for bit), ", widened,
+          " widened by evaluate()");
+  CHECK(exact >= 6);
+  CHECK(bitwise + widened == static_cast<long>(xd.size()));
+  CHECK(widened >= 1);
 }
 
 TEST_CASE("the MPFR engine's evaluate() is the MPFR sweep, value for value") {

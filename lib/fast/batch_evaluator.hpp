@@ -48,7 +48,7 @@ template <class S>
 struct WideTwin;  // batch_kernel.hpp
 }  // namespace detail
 
-inline constexpr int max_consistency = 12;  ///< m ≤ 12
+inline constexpr int max_consistency = 30;  ///< m ≤ 30 (SceneLimits::max_consistency)
 inline constexpr int max_derivative = 2;    ///< K ≤ 2 (the splines are C²)
 inline constexpr int max_fe_order = 12;     ///< p ≤ 12 (SceneLimits::max_order)
 

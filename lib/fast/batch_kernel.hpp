@@ -53,8 +53,8 @@ namespace enrich::fast {
 namespace detail {
 
 /// α^(k), k = 0..K, of point q into out.alpha.
-template <class S>
-void keep_alpha(BatchOf<S>& out, std::size_t q, int m1, const S (&alpha)[max_derivative + 1][capacity]) {
+template <class S, int Cap>
+void keep_alpha(BatchOf<S>& out, std::size_t q, int m1, const S (&alpha)[max_derivative + 1][Cap]) {
   for (int k = 0; k <= out.K; ++k)
     for (int a = 0; a < m1; ++a) out.alpha[out.alpha_index(q, k, a)] = alpha[k][a];
 }
@@ -77,8 +77,8 @@ void keep_details(BatchOf<S>& out, std::size_t q, int m1, const Hankel0& nu0, co
 /// with G_j^(r) = d^r[P φ]/dz^r (z_j) = Σ_t C(r,t) φ^(r−t)(z_j) P^(t)(z_j)
 /// (Leibniz; P^(t)_a = (a)_t z^(a−t)), as evaluate_direct defines it. Only
 /// evaluate()'s one-point call asks for it: plain arithmetic is enough.
-template <class S, int KK, class Z, class Phi>
-void keep_shape_bounds(BatchOf<S>& out, std::size_t q, int n, int m, const Work<S>& W, Z&& z_of, Phi&& phi_of) {
+template <class S, int KK, int Cap, class Z, class Phi>
+void keep_shape_bounds(BatchOf<S>& out, std::size_t q, int n, int m, const Work<S, Cap>& W, Z&& z_of, Phi&& phi_of) {
   using std::abs;
   std::vector<S> power(static_cast<std::size_t>(m + 1)), G(static_cast<std::size_t>((KK + 1) * (m + 1)));
   for (int j = 0; j < n; ++j) {
@@ -104,8 +104,9 @@ void keep_shape_bounds(BatchOf<S>& out, std::size_t q, int n, int m, const Work<
   }
 }
 
-/// The chain for the points [begin, end) of xs into out (already sized).
-template <class S, int M1, int KK>
+/// The chain for the points [begin, end) of xs into out (already sized),
+/// with a work space for m + 1 ≤ Cap.
+template <class S, int M1, int KK, int Cap>
 void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t begin,
             std::size_t end, BatchOf<S>& out) {
   const int m1 = M1 > 0 ? M1 : pb.m + 1, m = m1 - 1, n_moments = 2 * m + 1;
@@ -114,13 +115,13 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
   const std::vector<S>& vertices = pb.mesh.vertices();
   const int np = static_cast<int>(xp.size()), nv = static_cast<int>(vertices.size());
   const WindowTables<S> window(pb.window);
-  Work<S> W(stride, KK);
+  Work<S, Cap> W(stride, KK);
   RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, Basis::scaled);  // T^(k)
   constexpr bool hardware = std::is_floating_point_v<S>;
   struct NoExactMoments {
     NoExactMoments(const Window&, int) {}
   };
-  std::conditional_t<is_exact_v<S>, ExactMoments<KK>, NoExactMoments> exact_moments(pb.window, stride);
+  std::conditional_t<is_exact_v<S>, ExactMoments<KK, Cap>, NoExactMoments> exact_moments(pb.window, stride);
   W.rho_pow[0] = 1;
   for (int k = 1; k <= KK; ++k) InPlace<S>::mul(W.rho_pow[k], W.rho_pow[k - 1], rho);
   for (int k = 0; k <= KK; ++k)
@@ -163,13 +164,13 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
   };
 
   if constexpr (hardware) {
-    std::vector<Slot<S, KK>> slots;
+    std::vector<Slot<S, KK, Cap>> slots;
     for (int l = 0; l < lanes; ++l) slots.emplace_back(stride);
     for (std::size_t qb = begin; qb < end; qb += lanes) {
       const int count = static_cast<int>(std::min<std::size_t>(lanes, end - qb));
       for (int l = 0; l < count; ++l) {
         const S& x = xs[qb + static_cast<std::size_t>(l)];
-        Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
+        Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
         const auto [n, e] = locate(x);
         sl.lo = lo;
         sl.n = n;
@@ -199,7 +200,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
       solve_slots<S, M1, KK>(pivoted, slots, count, m1, W, opt.error_bound);
       for (int l = 0; l < count; ++l) {
         const std::size_t q = qb + static_cast<std::size_t>(l);
-        Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
+        Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
         for (int k = 0; k <= KK; ++k)
           for (int a = 0; a < m1; ++a) W.alpha[k][a] = sl.alpha[k][a];
         for (int s = 0; s <= KK; ++s)
@@ -364,30 +365,32 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
   }
 }
 
-template <class S, int M1>
+template <class S, int M1, int Cap>
 void run_K(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t b,
            std::size_t e, BatchOf<S>& out) {
   switch (K) {
-    case 0: return kernel<S, M1, 0>(pb, stride, opt, xs, b, e, out);
-    case 1: return kernel<S, M1, 1>(pb, stride, opt, xs, b, e, out);
-    default: return kernel<S, M1, 2>(pb, stride, opt, xs, b, e, out);
+    case 0: return kernel<S, M1, 0, Cap>(pb, stride, opt, xs, b, e, out);
+    case 1: return kernel<S, M1, 1, Cap>(pb, stride, opt, xs, b, e, out);
+    default: return kernel<S, M1, 2, Cap>(pb, stride, opt, xs, b, e, out);
   }
 }
 
 /// Compile-time sizes where the compiler can use them (floating hardware
-/// types, m = 2, 3, 4); one run-time-size kernel otherwise.
+/// types, m = 2, 3, 4); one run-time-size kernel otherwise, with the small
+/// work space for m ≤ 12 and the large one above.
 template <class S>
 void run(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t b,
          std::size_t e, BatchOf<S>& out) {
   if constexpr (std::is_floating_point_v<S>) {
     switch (pb.m + 1) {
-      case 3: return run_K<S, 3>(K, pb, stride, opt, xs, b, e, out);
-      case 4: return run_K<S, 4>(K, pb, stride, opt, xs, b, e, out);
-      case 5: return run_K<S, 5>(K, pb, stride, opt, xs, b, e, out);
+      case 3: return run_K<S, 3, capacity>(K, pb, stride, opt, xs, b, e, out);
+      case 4: return run_K<S, 4, capacity>(K, pb, stride, opt, xs, b, e, out);
+      case 5: return run_K<S, 5, capacity>(K, pb, stride, opt, xs, b, e, out);
       default: break;
     }
   }
-  run_K<S, 0>(K, pb, stride, opt, xs, b, e, out);
+  if (pb.m + 1 <= capacity) return run_K<S, 0, capacity>(K, pb, stride, opt, xs, b, e, out);
+  run_K<S, 0, large_capacity>(K, pb, stride, opt, xs, b, e, out);
 }
 
 /// A double problem converted exactly into long double (the element nodes
@@ -413,7 +416,7 @@ BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions 
     : pb_(pb), K_(K), options_(options) {
   if constexpr (!std::is_floating_point_v<S>) options_.error_bound = false;  // no wider engine to hand over to
   if (pb.m < 2 || pb.m > max_consistency)
-    throw BadInput("consistency", std::to_string(pb.m), "the fast batch path takes 2 ≤ m ≤ 12");
+    throw BadInput("consistency", std::to_string(pb.m), "the fast batch path takes 2 ≤ m ≤ 30");
   if (K < 0 || K > std::min(max_derivative, pb.window.smoothness()))
     throw BadInput("derivatives", std::to_string(K), "the fast batch path takes K ≤ min(2, smoothness of the window)");
   if (pb.p() > max_fe_order) throw BadInput("order", std::to_string(pb.p()), "the fast batch path takes p ≤ 12");

@@ -44,7 +44,7 @@ class Mpz {
   mpz_t v_;
 };
 
-template <int KK>
+template <int KK, int Cap>
 class ExactMoments {
  public:
   static constexpr int degree = 4;  // every spline piece is a polynomial of degree ≤ 4 in t
@@ -74,7 +74,7 @@ class ExactMoments {
   /// Fills z[0..n), phi[j·(KK+1) + i] and nu[i][0..nm) for the neighbours
   /// xp[0..n) of x; returns how many have φ > 0.
   int operator()(const Rational& x, const Rational* xp, const Rational& rho, int n, int nm, Rational* z,
-                 Rational* phi, Rational (&nu)[max_derivative + 1][moments]) {
+                 Rational* phi, Rational (&nu)[max_derivative + 1][2 * Cap - 1]) {
     mpz_ptr E = E_.get(), C = C_.get(), t = t_.get(), u = u_.get();
     mpq_srcptr xq = x.backend().data();
     // E = lcm(den x, den x_j); A_j = (x − x_j) E ρ_d; C = E ρ_n.
@@ -247,10 +247,10 @@ class ExactMoments {
   }
 
   std::vector<Mpz> A_, Phi_[KK + 1], Cpow_;
-  Mpz V_[KK + 1][moments];
+  Mpz V_[KK + 1][2 * Cap - 1];
   Mpz c_[3][KK + 1][degree + 1];
   // shapes(): P_(s,t),a, D_(s,t), g_(s,t), G_s, H_k, f_(k,s), ρ_n^(k−s) G_s C^s, den_k, Q_(s,t).
-  Mpz P_[KK + 1][KK + 1][capacity], D_[KK + 1][KK + 1], g_[KK + 1][KK + 1], G_[KK + 1], H_[KK + 1];
+  Mpz P_[KK + 1][KK + 1][Cap], D_[KK + 1][KK + 1], g_[KK + 1][KK + 1], G_[KK + 1], H_[KK + 1];
   Mpz f_[KK + 1][KK + 1], w_[KK + 1][KK + 1], den_[KK + 1], Q_[KK + 1][KK + 1], num_;
   Mpz L_, E_, C_, t_, u_;
   bool in_s_[3] = {};

@@ -87,11 +87,11 @@ int window_lanes(const WindowTables<S>& w, const S& x, const S* xp, const S& rho
 
 /// ν_(i,k) = Σ_j φ^(i)(z_j) z_j^k, lane by lane; NM = 2m + 1 at compile time
 /// when known (0: `nm_run`).
-template <class S, int KK, int NM>
-void moments_lanes(int n, int nm_run, LaneWork<S, KK>& L, S (&nu)[max_derivative + 1][moments]) {
+template <class S, int KK, int NM, int NU>
+void moments_lanes(int n, int nm_run, LaneWork<S, KK>& L, S (&nu)[max_derivative + 1][NU]) {
   const int nm = NM > 0 ? NM : nm_run;
   const int nb = (n + lanes - 1) / lanes * lanes;
-  S acc[KK + 1][NM > 0 ? NM : moments][lanes] = {};
+  S acc[KK + 1][NM > 0 ? NM : NU][lanes] = {};
   for (int jb = 0; jb < nb; jb += lanes) {
     S z[lanes];
     for (int l = 0; l < lanes; ++l) z[l] = L.z[static_cast<std::size_t>(jb + l)];
@@ -110,8 +110,8 @@ void moments_lanes(int n, int nm_run, LaneWork<S, KK>& L, S (&nu)[max_derivative
 }
 
 /// (3.24) for the n neighbours into Nq, lane by lane (see the generic loop).
-template <class S, int KK, int M1>
-void shapes_lanes(int n, int m_run, const Work<S>& W, const LaneWork<S, KK>& L, S* Nq) {
+template <class S, int KK, int M1, int Cap>
+void shapes_lanes(int n, int m_run, const Work<S, Cap>& W, const LaneWork<S, KK>& L, S* Nq) {
   const int m = M1 > 0 ? M1 - 1 : m_run;
   const int nb = (n + lanes - 1) / lanes * lanes;
   for (int jb = 0; jb < nb; jb += lanes) {
@@ -148,21 +148,21 @@ void shapes_lanes(int n, int m_run, const Work<S>& W, const LaneWork<S, KK>& L, 
 // LDLᵀ of a small M^(0) is one long chain of dependent operations (pivot,
 // reciprocal, next pivot), so one point at a time leaves the floating-point
 // units idle; four points side by side share the chain's latency.
-template <class S, int KK>
+template <class S, int KK, int Cap = capacity>
 struct Slot {
   explicit Slot(int stride) : L(stride) {}
   int lo = 0, n = 0, positive = 0;  ///< I_x^ρ = [lo, lo + n); windows with φ > 0
   bool singular = false;  ///< fewer than m + 1 windows positive: M(x) singular (Remark 2.3)
   LaneWork<S, KK> L;
-  S nu0[moments], hankel[KK + 1][moments], T[KK + 1][capacity], alpha[KK + 1][capacity];
-  S T_bound[KK + 1][capacity];  ///< Σ of |terms| of T^(k) (with BatchOptions::error_bound or details)
-  S inverse[capacity][capacity];  ///< M^(0)⁻¹ (with BatchOptions::error_bound)
+  S nu0[2 * Cap - 1], hankel[KK + 1][2 * Cap - 1], T[KK + 1][Cap], alpha[KK + 1][Cap];
+  S T_bound[KK + 1][Cap];  ///< Σ of |terms| of T^(k) (with BatchOptions::error_bound or details)
+  S inverse[Cap][Cap];     ///< M^(0)⁻¹ (with BatchOptions::error_bound)
 };
 
 /// Entry a of the right-hand side T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s) of
 /// the recursion (proof of Lemma 3.6) for one slot.
-template <class S, int KK>
-S recursion_rhs(const Slot<S, KK>& sl, const Work<S>& W, int k, int a, int m1) {
+template <class S, int KK, int Cap>
+S recursion_rhs(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int k, int a, int m1) {
   S v = sl.T[k][a];
   for (int s = 0; s < k; ++s) {
     S mv = 0;
@@ -176,11 +176,11 @@ S recursion_rhs(const Slot<S, KK>& sl, const Work<S>& W, int k, int a, int m1) {
 /// pivoting per lane; a lane with a pivot that is not positive is redone
 /// with Eigen's partial-pivoting LU and flagged in `pivoted`). With
 /// `inverse`, M^(0)⁻¹ as well, column by column from the same factor.
-template <class S, int M1, int KK>
-void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int count, int m1_run, const Work<S>& W,
+template <class S, int M1, int KK, int Cap>
+void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK, Cap>>& slots, int count, int m1_run, const Work<S, Cap>& W,
                  bool inverse) {
   const int m1 = M1 > 0 ? M1 : m1_run;
-  S F[capacity][capacity][lanes], inv_d[capacity][lanes], w[capacity][lanes];
+  S F[Cap][Cap][lanes], inv_d[Cap][lanes], w[Cap][lanes];
   bool spd[lanes];
   for (int l = 0; l < lanes; ++l) {
     spd[l] = l < count;
@@ -208,7 +208,7 @@ void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int co
       }
   }
   // L D Lᵀ y = b in place, every lane.
-  auto solve_in_place = [&](S (&b)[capacity][lanes]) {
+  auto solve_in_place = [&](S (&b)[Cap][lanes]) {
     for (int i = 1; i < m1; ++i)
       for (int c = 0; c < i; ++c)
         for (int l = 0; l < lanes; ++l) b[i][l] -= F[i][c][l] * b[c][l];
@@ -219,7 +219,7 @@ void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int co
         for (int l = 0; l < lanes; ++l) b[i][l] -= F[c][i][l] * b[c][l];
   };
   for (int k = 0; k <= KK; ++k) {
-    S b[capacity][lanes];
+    S b[Cap][lanes];
     for (int a = 0; a < m1; ++a)
       for (int l = 0; l < lanes; ++l)
         b[a][l] = recursion_rhs(slots[static_cast<std::size_t>(l < count ? l : 0)], W, k, a, m1);
@@ -228,7 +228,7 @@ void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int co
       for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].alpha[k][a] = b[a][l];
   }
   for (int c = 0; inverse && c < m1; ++c) {
-    S b[capacity][lanes];
+    S b[Cap][lanes];
     for (int a = 0; a < m1; ++a)
       for (int l = 0; l < lanes; ++l) b[a][l] = S(a == c);
     solve_in_place(b);
@@ -238,7 +238,7 @@ void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int co
   for (int l = 0; l < count; ++l) {
     pivoted[l] = !spd[l];
     if (spd[l]) continue;
-    Slot<S, KK>& sl = slots[static_cast<std::size_t>(l)];
+    Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
     Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> M0(m1, m1);
     for (int a = 0; a < m1; ++a)
       for (int c = 0; c < m1; ++c) M0(a, c) = sl.nu0[a + c];
@@ -265,13 +265,13 @@ void solve_slots(bool (&pivoted)[lanes], std::vector<Slot<S, KK>>& slots, int co
 /// with |G_j^(r)| = |d^r[P φ]/dz^r (z_j)| ≤ Σ_t C(r,t) |φ^(r−t)(z_j)| |P^(t)(z_j)|
 /// termwise, so that (|α| + e)ᵀ|G_j^(r)| is a Horner sum in |z_j| (as in (3.24)).
 /// A non-finite bound is returned as infinity.
-template <class S, int KK>
-S error_bound(const Slot<S, KK>& sl, const Work<S>& W, int m, const S* Nq) {
+template <class S, int KK, int Cap>
+S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
   using std::abs;
   const int m1 = m + 1;
-  S c[KK + 1][capacity];  // |α^(s)| + e^(s)
+  S c[KK + 1][Cap];  // |α^(s)| + e^(s)
   for (int k = 0; k <= KK; ++k) {
-    S v[capacity];
+    S v[Cap];
     for (int a = 0; a < m1; ++a) {
       S t = sl.T_bound[k][a];
       for (int b = 0; b < m1; ++b) t += abs(sl.nu0[a + b]) * abs(sl.alpha[k][b]);

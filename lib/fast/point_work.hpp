@@ -13,23 +13,24 @@
 namespace enrich::fast::detail {
 
 /// One chunk's work space: every S the kernel writes, created once.
-template <class S>
+template <class S, int Cap = capacity>
 struct Work {
   Work(int stride, int K)
       : z(static_cast<std::size_t>(stride)), phi(static_cast<std::size_t>(stride) * (K + 1)) {}
   std::vector<S> z, phi;                            // z_j, φ^(i)(z_j) per neighbour
+  static constexpr int moments = 2 * Cap - 1;
   S power[moments], nu[max_derivative + 1][moments];  // powers (scratch); ν_(i,n)
   S hankel[max_derivative + 1][moments];            // M^(k)_ab = hankel[k][a + b], k ≥ 1
-  S F[capacity][capacity];                          // LDLᵀ of M^(0), lower triangle
-  S ldl_w[capacity], inv_d[capacity];
-  S T[max_derivative + 1][capacity], alpha[max_derivative + 1][capacity];
-  S T_bound[max_derivative + 1][capacity];  // Σ|terms| of T^(k)
+  S F[Cap][Cap];                                    // LDLᵀ of M^(0), lower triangle
+  S ldl_w[Cap], inv_d[Cap];
+  S T[max_derivative + 1][Cap], alpha[max_derivative + 1][Cap];
+  S T_bound[max_derivative + 1][Cap];  // Σ|terms| of T^(k)
   S q[max_derivative + 1][max_derivative + 1];      // q_s^(t)(z_j)
   S rho_pow[max_derivative + 1], coef[max_derivative + 1][max_derivative + 1];
   // Integer factors as scalars, built once: C(k,t) (n)_t of the Hankel
   // sequences, C(k,t), and the derivative coefficients β_(s,t) of q_s^(t).
   S hankel_coef[max_derivative + 1][max_derivative + 1][moments], binomial[max_derivative + 1][max_derivative + 1];
-  S beta[max_derivative + 1][max_derivative + 1][capacity];
+  S beta[max_derivative + 1][max_derivative + 1][Cap];
   S r, t, u, v, w;
   InPlace<S> ops;
 };
@@ -37,8 +38,8 @@ struct Work {
 /// In-place LDLᵀ of F (lower triangle; unit L below the diagonal, D on it),
 /// without pivoting, keeping 1/D in W.inv_d. False on a pivot that is not
 /// positive. Sizes are compile-time for M1 > 0.
-template <class S, int M1>
-[[gnu::always_inline]] inline bool ldlt_in_place(Work<S>& W, int m1_run) {
+template <class S, int M1, int Cap>
+[[gnu::always_inline]] inline bool ldlt_in_place(Work<S, Cap>& W, int m1_run) {
   const int m1 = M1 > 0 ? M1 : m1_run;
   auto& F = W.F;
   for (int j = 0; j < m1; ++j) {
@@ -60,8 +61,8 @@ template <class S, int M1>
 }
 
 /// Solves L D Lᵀ y = b in place for the factor of ldlt_in_place.
-template <class S, int M1>
-[[gnu::always_inline]] inline void ldlt_solve(Work<S>& W, int m1_run, S* b) {
+template <class S, int M1, int Cap>
+[[gnu::always_inline]] inline void ldlt_solve(Work<S, Cap>& W, int m1_run, S* b) {
   const int m1 = M1 > 0 ? M1 : m1_run;
   const auto& F = W.F;
   for (int i = 1; i < m1; ++i)
@@ -74,11 +75,11 @@ template <class S, int M1>
 /// T^(k)(x), k = 0..KK, on element e into W.T (right_hand_side.hpp, the
 /// product form evaluate() uses); with Bound (hardware floats) also W.T_bound,
 /// the running-error companion.
-template <class S, int KK, bool Bound = false>
+template <class S, int KK, bool Bound = false, int Cap>
 [[gnu::always_inline]] inline void remainder_terms(const Problem<S>& pb, const S& x, int e, RightHandSide<S, KK>& rhs,
-                                                   Work<S>& W) {
+                                                   Work<S, Cap>& W) {
   const S* nodes = &pb.mesh.nodes()[static_cast<std::size_t>(pb.mesh.first_node(e))];
-  rhs.template operator()<Bound>(nodes, x, pb.particles.rho(), &W.T[0][0], &W.T_bound[0][0], capacity);
+  rhs.template operator()<Bound>(nodes, x, pb.particles.rho(), &W.T[0][0], &W.T_bound[0][0], Cap);
 }
 
 }  // namespace enrich::fast::detail

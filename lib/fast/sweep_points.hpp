@@ -4,7 +4,7 @@
 // points per call. A point the batch does not certify (needs_engine: in
 // double even after its own widening to long double) is evaluated by
 // evaluate() (enrichment.hpp), which widens it further, so every point meets
-// the engine's accuracy. Beyond the batch's limits (K ≤ 2, m ≤ 12, p ≤ 12)
+// the engine's accuracy. Beyond the batch's limits (K ≤ 2, m ≤ 30, p ≤ 12: the scene limits)
 // every point goes through evaluate().
 #pragma once
 
