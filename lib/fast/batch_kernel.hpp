@@ -1,7 +1,8 @@
 // The batch kernel of batch_evaluator.hpp and the evaluator's members: one
-// template over the scalar S (double, Mpfr, Rational), m + 1 = M1 (a
-// compile-time size, or 0 for "set at run time") and the highest derivative
-// KK ≤ 2.
+// template over the scalar S (double, long double, float128, Mpfr,
+// Rational), m + 1 = M1 (a compile-time size, or 0 for "set at run time"),
+// the highest derivative KK ≤ 2 and the work space's capacity Cap ≥ m + 1
+// (kernel_common.hpp).
 //
 // The mathematics is evaluate()'s (enrichment.hpp); what changes is how much
 // of it is computed. In 1D with the scaled basis P(z) = (1, z, …, z^m),
