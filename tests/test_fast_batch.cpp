@@ -78,6 +78,25 @@ std::vector<S> points_of(const SceneSpec& scene, std::size_t step = 1) {
   return x;
 }
 
+/// In rationals, every object evaluate() returns (the batch kernel for one
+/// point) equals the direct chain's (outer products of P(z_j), LU), the
+/// bounds T_bound and N_bound included.
+void check_core_is_direct(const Problem<Rational>& pr, const Rational& x, int K) {
+  const auto core = evaluate(pr, x, K, "");
+  const auto direct = evaluate_direct(pr, x, K, "", Basis::scaled, false);
+  REQUIRE(core.N.rows() == direct.N.rows());
+  CHECK(core.first_particle == direct.first_particle);
+  CHECK(core.positive_window == direct.positive_window);
+  CHECK(core.N == direct.N);
+  for (int k = 0; k <= K; ++k) {
+    CHECK(core.gram[k] == direct.gram[k]);
+    CHECK(core.T[k] == direct.T[k]);
+    CHECK(core.T_bound[k] == direct.T_bound[k]);
+    CHECK(core.alpha[k] == direct.alpha[k]);
+  }
+  CHECK(core.N_bound == direct.N_bound);
+}
+
 }  // namespace
 
 TEST_CASE("fast batch equals evaluate() within twice the round-off allowance on the default scenes") {
@@ -150,24 +169,11 @@ TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit fo
       ++bitwise;
       widened += out.widened[q];
     }
-    // Rationals: every object evaluate() returns equals the direct chain's
-    // (outer products of P(z_j), LU), the bounds T_bound and N_bound included.
+    // Rationals: check_core_is_direct.
     if (!scene.window.is_rational()) continue;
     const Problem<Rational> pr = instantiate<Rational>(scene);
     for (const Rational& x : points_of<Rational>(scene, 7)) {
-      const auto core = evaluate(pr, x, K, "");
-      const auto direct = evaluate_direct(pr, x, K, "", Basis::scaled, false);
-      REQUIRE(core.N.rows() == direct.N.rows());
-      CHECK(core.first_particle == direct.first_particle);
-      CHECK(core.positive_window == direct.positive_window);
-      CHECK(core.N == direct.N);
-      for (int k = 0; k <= K; ++k) {
-        CHECK(core.gram[k] == direct.gram[k]);
-        CHECK(core.T[k] == direct.T[k]);
-        CHECK(core.T_bound[k] == direct.T_bound[k]);
-        CHECK(core.alpha[k] == direct.alpha[k]);
-      }
-      CHECK(core.N_bound == direct.N_bound);
+      check_core_is_direct(pr, x, K);
       ++exact;
     }
   }
@@ -193,13 +199,7 @@ TEST_CASE("m above 12 runs on the kernel's large work space: the direct chain's 
   REQUIRE(fast::batch_covers(pr, 2));
   long exact = 0, bitwise = 0;
   for (const Rational& x : points_of<Rational>(scene, 2)) {
-    const auto core = evaluate(pr, x, 2, "");
-    const auto direct = evaluate_direct(pr, x, 2, "", Basis::scaled, false);
-    CHECK(core.N == direct.N);
-    for (int k = 0; k <= 2; ++k) {
-      CHECK(core.gram[k] == direct.gram[k]);
-      CHECK(core.alpha[k] == direct.alpha[k]);
-    }
+    check_core_is_direct(pr, x, 2);
     ++exact;
   }
   const Problem<double> pd = instantiate<double>(scene);
