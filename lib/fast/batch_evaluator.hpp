@@ -72,7 +72,7 @@ struct BatchOptions {
 /// With BatchOptions::alpha, α^(k)_a at alpha[(q · (K + 1) + k) · (m + 1) + a].
 /// With BatchOptions::error_bound (double, long double), eta[q] is the
 /// first-order running-error bound η of evaluate_direct (enrichment.hpp), in
-/// units of ε, for the batch's own M, T and α (lanes.hpp, error_bound), and
+/// units of ε, for the batch's own M, T and α (phases.hpp, error_bound), and
 /// needs_engine[q] = 1 where η > extension_threshold: there the batch's
 /// values are not certified to the engine's goal and the point must be
 /// redone with evaluate(), which widens it (evaluate_engine). A double batch

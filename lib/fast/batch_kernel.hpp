@@ -23,21 +23,20 @@
 // Eigen's partial-pivoting LU if a pivot is not positive (round-off only: in
 // exact arithmetic every pivot of a regular M^(0) is positive).
 //
-// Three orders of the same operations: hardware floats in blocks of four
-// neighbours and four points (lanes.hpp, for the vector units); rationals
-// with the neighbour phase on one common denominator (exact_moments.hpp);
-// MPFR (and the rest of the rational chain) point by point with in-place
-// arithmetic (inplace.hpp). Work space lives in one object per chunk of
-// points: no heap allocation per point or, for MPFR and GMP, per operation.
+// Each phase is written once, for every scalar (phases.hpp): hardware floats
+// run it in blocks of four neighbours and four points (for the vector units),
+// MPFR and rationals in one lane with in-place arithmetic (inplace.hpp).
+// Rationals take the window and moments, and (3.24), on one common
+// denominator instead (exact_moments.hpp: the same values, exactly, with one
+// gcd per value). Work space lives in one object per chunk of points: no
+// heap allocation per point or, for MPFR and GMP, per operation.
 #pragma once
 
 #include "enrichment.hpp"  // extension_threshold
 #include "errors.hpp"
 #include "fast/batch_evaluator.hpp"
 #include "fast/exact_moments.hpp"
-#include "fast/lanes.hpp"
-#include "fast/point_work.hpp"
-#include "fast/window_tables.hpp"
+#include "fast/phases.hpp"
 
 #include <Eigen/LU>
 
@@ -60,13 +59,13 @@ void keep_alpha(BatchOf<S>& out, std::size_t q, int m1, const S (&alpha)[max_der
     for (int a = 0; a < m1; ++a) out.alpha[out.alpha_index(q, k, a)] = alpha[k][a];
 }
 
-/// With BatchOptions::details: M^(k) as Hankel sequences (k = 0 from the
-/// moments ν_0, k ≥ 1 from `hankel`), T^(k) and T_bound of point q into out.
-template <class S, class Hankel0, class HankelK, class TT>
-void keep_details(BatchOf<S>& out, std::size_t q, int m1, const Hankel0& nu0, const HankelK& hankel, const TT& T,
-                  const TT& T_bound) {
+/// With BatchOptions::details: M^(k) as Hankel sequences, T^(k) and
+/// T_bound of point q into out.
+template <class S, int Cap>
+void keep_details(BatchOf<S>& out, std::size_t q, int m1, const S (&hankel)[max_derivative + 1][2 * Cap - 1],
+                  const S (&T)[max_derivative + 1][Cap], const S (&T_bound)[max_derivative + 1][Cap]) {
   for (int k = 0; k <= out.K; ++k) {
-    for (int nn = 0; nn < 2 * m1 - 1; ++nn) out.hankel[out.hankel_index(q, k, nn)] = k == 0 ? nu0[nn] : hankel[k][nn];
+    for (int nn = 0; nn < 2 * m1 - 1; ++nn) out.hankel[out.hankel_index(q, k, nn)] = hankel[k][nn];
     for (int a = 0; a < m1; ++a) {
       out.T[out.alpha_index(q, k, a)] = T[k][a];
       out.T_bound[out.alpha_index(q, k, a)] = T_bound[k][a];
@@ -78,26 +77,26 @@ void keep_details(BatchOf<S>& out, std::size_t q, int m1, const Hankel0& nu0, co
 /// with G_j^(r) = d^r[P φ]/dz^r (z_j) = Σ_t C(r,t) φ^(r−t)(z_j) P^(t)(z_j)
 /// (Leibniz; P^(t)_a = (a)_t z^(a−t)), as evaluate_direct defines it. Only
 /// evaluate()'s one-point call asks for it: plain arithmetic is enough.
-template <class S, int KK, int Cap, class Z, class Phi>
-void keep_shape_bounds(BatchOf<S>& out, std::size_t q, int n, int m, const Work<S, Cap>& W, Z&& z_of, Phi&& phi_of) {
+template <class S, int KK, int Cap>
+void keep_shape_bounds(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl, int m, const Work<S, Cap>& W) {
   using std::abs;
   std::vector<S> power(static_cast<std::size_t>(m + 1)), G(static_cast<std::size_t>((KK + 1) * (m + 1)));
-  for (int j = 0; j < n; ++j) {
-    const S& z = z_of(j);
+  for (int j = 0; j < sl.n; ++j) {
+    const S& z = sl.V.z[static_cast<std::size_t>(j)];
     power[0] = 1;
     for (int a = 1; a <= m; ++a) power[static_cast<std::size_t>(a)] = power[static_cast<std::size_t>(a - 1)] * z;
     for (int r = 0; r <= KK; ++r)
       for (int a = 0; a <= m; ++a) {
         S g(0);
         for (int t = 0; t <= std::min(r, a); ++t)
-          g += S(binom(r, t) * falling(a, t)) * phi_of(j, r - t) * power[static_cast<std::size_t>(a - t)];
+          g += S(binom(r, t) * falling(a, t)) * sl.V.phi_at(j, r - t) * power[static_cast<std::size_t>(a - t)];
         G[static_cast<std::size_t>(r * (m + 1) + a)] = abs(g);
       }
     for (int k = 0; k <= KK; ++k) {
       S bound(0);
       for (int s = 0; s <= k; ++s) {
         S dot(0);
-        for (int a = 0; a <= m; ++a) dot += abs(W.alpha[s][a]) * G[static_cast<std::size_t>((k - s) * (m + 1) + a)];
+        for (int a = 0; a <= m; ++a) dot += abs(sl.alpha[s][a]) * G[static_cast<std::size_t>((k - s) * (m + 1) + a)];
         bound += W.coef[k][s] * dot;
       }
       out.N_bound[out.shape_index(q, j, k)] = bound;
@@ -106,19 +105,20 @@ void keep_shape_bounds(BatchOf<S>& out, std::size_t q, int n, int m, const Work<
 }
 
 /// The chain for the points [begin, end) of xs into out (already sized),
-/// with a work space for m + 1 ≤ Cap.
+/// with a work space for m + 1 ≤ Cap: blocks of lanes_of<S> points, each
+/// phase once (phases.hpp).
 template <class S, int M1, int KK, int Cap>
 void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t begin,
             std::size_t end, BatchOf<S>& out) {
+  constexpr int L = lanes_of<S>;
   const int m1 = M1 > 0 ? M1 : pb.m + 1, m = m1 - 1, n_moments = 2 * m + 1;
   const S& rho = pb.particles.rho();
   const std::vector<S>& xp = pb.particles.positions();
   const std::vector<S>& vertices = pb.mesh.vertices();
   const int np = static_cast<int>(xp.size()), nv = static_cast<int>(vertices.size());
   const WindowTables<S> window(pb.window);
-  Work<S, Cap> W(stride, KK);
+  Work<S, Cap> W;
   RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, Basis::scaled);  // T^(k)
-  constexpr bool hardware = std::is_floating_point_v<S>;
   struct NoExactMoments {
     NoExactMoments(const Window&, int) {}
   };
@@ -131,8 +131,6 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
       InPlace<S>::div(W.coef[k][s], W.binomial[k][s], W.rho_pow[k - s]);
       for (int nn = 0; nn < n_moments; ++nn) W.hankel_coef[k][s][nn] = nn < s ? 0 : binom(k, s) * falling(nn, s);
     }
-
-  Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> lu;  // when LDLᵀ fails
 
   int lo = 0, hi = 0, below = 0;  // I_x^ρ = [lo, hi); `below` vertices are ≤ x
   bool ascending_from_previous = false;
@@ -164,204 +162,71 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
     return std::pair<int, int>(n, std::clamp(below - 1, 0, pb.mesh.elements() - 1));
   };
 
-  if constexpr (hardware) {
-    std::vector<Slot<S, KK, Cap>> slots;
-    for (int l = 0; l < lanes; ++l) slots.emplace_back(stride);
-    for (std::size_t qb = begin; qb < end; qb += lanes) {
-      const int count = static_cast<int>(std::min<std::size_t>(lanes, end - qb));
-      for (int l = 0; l < count; ++l) {
-        const S& x = xs[qb + static_cast<std::size_t>(l)];
-        Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
-        const auto [n, e] = locate(x);
-        sl.lo = lo;
-        sl.n = n;
-        sl.positive = window_lanes<S, KK>(window, x, &xp[static_cast<std::size_t>(lo)], rho, n, sl.L);
-        // A singular M(x) is a status, not an exception: the lane is computed
-        // with the others (hardware floats do not trap) and its values dropped.
-        sl.singular = sl.positive < m + 1;
-        moments_lanes<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.L, W.nu);
-        for (int nn = 0; nn < n_moments; ++nn) sl.nu0[nn] = W.nu[0][nn];
-        for (int k = 1; k <= KK; ++k)
-          for (int nn = 0; nn < n_moments; ++nn) {
-            S hk = W.nu[k][nn];
-            for (int t = 1; t <= std::min(k, nn); ++t) hk += W.hankel_coef[k][t][nn] * W.nu[k - t][nn - t];
-            sl.hankel[k][nn] = hk / W.rho_pow[k];
-          }
-        if (opt.error_bound || opt.details) {
-          remainder_terms<S, KK, true>(pb, x, e, rhs, W);
-          for (int k = 0; k <= KK; ++k)
-            for (int a = 0; a < m1; ++a) sl.T_bound[k][a] = W.T_bound[k][a];
-        } else {
-          remainder_terms<S, KK>(pb, x, e, rhs, W);
-        }
-        for (int k = 0; k <= KK; ++k)
-          for (int a = 0; a < m1; ++a) sl.T[k][a] = W.T[k][a];
+  std::vector<Slot<S, KK, Cap>> slots;
+  for (int l = 0; l < L; ++l) slots.emplace_back(stride);
+  for (std::size_t qb = begin; qb < end; qb += L) {
+    const int count = static_cast<int>(std::min<std::size_t>(L, end - qb));
+    for (int l = 0; l < count; ++l) {
+      const S& x = xs[qb + static_cast<std::size_t>(l)];
+      Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
+      const auto [n, e] = locate(x);
+      sl.lo = lo;
+      sl.n = n;
+      // z_j, φ^(i)(z_j) and the window moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n.
+      if constexpr (is_exact_v<S>) {
+        sl.positive = exact_moments(x, &xp[static_cast<std::size_t>(lo)], rho, n, n_moments, sl.V.z.data(),
+                                    sl.V.phi.data(), sl.V.padded, sl.hankel);
+      } else {
+        sl.positive = window_values<S, KK>(window, x, &xp[static_cast<std::size_t>(lo)], rho, n, sl.V, W);
+        moments<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.V, W, sl.hankel);
       }
-      bool pivoted[lanes];
-      solve_slots<S, M1, KK>(pivoted, slots, count, m1, W, opt.error_bound);
-      for (int l = 0; l < count; ++l) {
-        const std::size_t q = qb + static_cast<std::size_t>(l);
-        Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
-        for (int k = 0; k <= KK; ++k)
-          for (int a = 0; a < m1; ++a) W.alpha[k][a] = sl.alpha[k][a];
-        for (int s = 0; s <= KK; ++s)
-          for (int t = 1; t <= KK - s; ++t)
-            for (int a = 0; a + t < m1; ++a) W.beta[s][t][a] = falling(a + t, t) * W.alpha[s][a + t];
-        out.first[q] = sl.lo;
-        out.singular[q] = sl.singular;
-        if (opt.details) out.positive[q] = sl.positive;
-        if (sl.singular) {
-          out.count[q] = 0;
-          out.pivoted[q] = 0;
-          if (opt.error_bound) {
-            out.eta[q] = 0;
-            out.needs_engine[q] = 0;
-          }
-          continue;
+      // A singular M(x) (Remark 2.3) is a status, not an exception: the
+      // slot is not solved and gives no values.
+      sl.singular = sl.positive < m + 1;
+      if (sl.singular) continue;
+      hankel_derivatives<S, KK>(sl.hankel, n_moments, W);  // M^(k), Lemma 3.2
+      if (opt.error_bound || opt.details)
+        remainder_terms<S, KK, true>(pb, x, e, rhs, sl.T, sl.T_bound);
+      else
+        remainder_terms<S, KK>(pb, x, e, rhs, sl.T, sl.T_bound);
+    }
+    // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)], the block's points side by side.
+    bool pivoted[L];
+    solve_slots<S, M1, KK>(pivoted, slots, count, m1, W, opt.error_bound);
+    for (int l = 0; l < count; ++l) {
+      const std::size_t q = qb + static_cast<std::size_t>(l);
+      const Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
+      out.first[q] = sl.lo;
+      out.singular[q] = sl.singular;
+      if (opt.details) out.positive[q] = sl.positive;
+      if (sl.singular) {
+        out.count[q] = 0;
+        out.pivoted[q] = 0;
+        if (opt.error_bound) {
+          out.eta[q] = 0;
+          out.needs_engine[q] = 0;
         }
-        out.count[q] = sl.n;
-        out.pivoted[q] = pivoted[l];
-        S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
-        shapes_lanes<S, KK, M1>(sl.n, m, W, sl.L, Nq);
-        if (opt.alpha) keep_alpha(out, q, m1, W.alpha);
-        if (opt.details) {
-          keep_details(out, q, m1, sl.nu0, sl.hankel, sl.T, sl.T_bound);
-          keep_shape_bounds<S, KK>(
-              out, q, sl.n, m, W, [&](int j) { return sl.L.z[static_cast<std::size_t>(j)]; },
-              [&](int j, int i) { return sl.L.phi[static_cast<std::size_t>(i * sl.L.padded + j)]; });
-        }
+        continue;
+      }
+      out.count[q] = sl.n;
+      out.pivoted[q] = pivoted[l];
+      // (3.24) with q_s^(t)(z_j) by Horner over β_(s,t),a = (a+t)_t α^(s)_(a+t).
+      derivative_coefficients(sl, W, m1);
+      S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
+      if constexpr (is_exact_v<S>)
+        exact_moments.shapes([&](int s, int t) { return t == 0 ? sl.alpha[s] : W.beta[s][t]; }, m, rho, sl.n, Nq);
+      else
+        shapes<S, KK, M1>(sl, m, W, Nq);
+      if (opt.alpha) keep_alpha(out, q, m1, sl.alpha);
+      if (opt.details) {
+        keep_details(out, q, m1, sl.hankel, sl.T, sl.T_bound);
+        keep_shape_bounds<S, KK>(out, q, sl, m, W);
+      }
+      if constexpr (std::is_floating_point_v<S>)
         if (opt.error_bound) {
           out.eta[q] = error_bound<S, KK>(sl, W, m, Nq);
           out.needs_engine[q] = !(out.eta[q] <= S(extension_threshold));
         }
-      }
-    }
-    return;
-  }
-
-  for (std::size_t q = begin; q < end; ++q) {
-    const S& x = xs[q];
-    const auto [n, e] = locate(x);
-
-    // Window moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n (and z_j, φ^(i)(z_j)).
-    int positive = 0;
-    if constexpr (is_exact_v<S>) {
-      positive = exact_moments(x, &xp[static_cast<std::size_t>(lo)], rho, n, n_moments, W.z.data(), W.phi.data(), W.nu);
-    } else {
-      for (int i = 0; i <= KK; ++i)
-        for (int k = 0; k < n_moments; ++k) W.nu[i][k] = 0;
-      for (int j = 0; j < n; ++j) {
-        S& z = W.z[static_cast<std::size_t>(j)];
-        S* phi = &W.phi[static_cast<std::size_t>(j) * (KK + 1)];
-        InPlace<S>::sub(z, x, xp[static_cast<std::size_t>(lo + j)]);
-        InPlace<S>::div(z, z, rho);
-        window.template operator()<KK>(z, phi, W.r, W.t);
-        if (phi[0] > 0) ++positive;
-        for (int i = 0; i <= KK; ++i) {  // φ^(i) z^k by repeated multiplication
-          S& w = W.power[i];
-          w = phi[i];
-          for (int k = 0; k < n_moments; ++k) {
-            W.nu[i][k] += w;
-            if (k + 1 < n_moments) InPlace<S>::mul(w, w, z);
-          }
-        }
-      }
-    }
-    out.singular[q] = positive < m + 1;
-    if (opt.details) out.positive[q] = positive;
-    if (out.singular[q]) {  // M(x) singular (Remark 2.3): a status, no values
-      out.first[q] = lo;
-      out.count[q] = 0;
-      out.pivoted[q] = 0;
-      continue;
-    }
-
-    // M^(k) as Hankel sequences (Lemma 3.2), then the LDLᵀ of M^(0).
-    for (int k = 1; k <= KK; ++k)
-      for (int nn = 0; nn < n_moments; ++nn) {
-        S& hk = W.hankel[k][nn];
-        hk = W.nu[k][nn];  // t = 0: C(k,0) (n)_0 = 1
-        for (int t = 1; t <= std::min(k, nn); ++t) W.ops.mul_add(hk, W.hankel_coef[k][t][nn], W.nu[k - t][nn - t]);
-        InPlace<S>::div(hk, hk, W.rho_pow[k]);
-      }
-    for (int a = 0; a < m1; ++a)
-      for (int b = 0; b <= a; ++b) W.F[a][b] = W.nu[0][a + b];  // M^(0) = ν_0
-    const bool spd = ldlt_in_place<S, M1>(W, m1);
-    if (!spd) {
-      Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> M0(m1, m1);
-      for (int a = 0; a < m1; ++a)
-        for (int b = 0; b < m1; ++b) M0(a, b) = W.nu[0][a + b];
-      lu.compute(M0);
-    }
-
-    // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)].
-    if (opt.details)
-      remainder_terms<S, KK, true>(pb, x, e, rhs, W);
-    else
-      remainder_terms<S, KK>(pb, x, e, rhs, W);
-    for (int k = 0; k <= KK; ++k) {
-      S* rhs = W.alpha[k];
-      for (int a = 0; a < m1; ++a) rhs[a] = W.T[k][a];
-      for (int s = 0; s < k; ++s)
-        for (int a = 0; a < m1; ++a) {
-          W.v = 0;
-          for (int b = 0; b < m1; ++b) W.ops.mul_add(W.v, W.hankel[k - s][a + b], W.alpha[s][b]);  // k − s ≥ 1
-          W.ops.mul_sub(rhs[a], W.binomial[k][s], W.v);
-        }
-      if (spd) {
-        ldlt_solve<S, M1>(W, m1, rhs);
-      } else {
-        Eigen::Matrix<S, Eigen::Dynamic, 1> b(m1);
-        for (int a = 0; a < m1; ++a) b(a) = rhs[a];
-        const Eigen::Matrix<S, Eigen::Dynamic, 1> y = lu.solve(b);
-        for (int a = 0; a < m1; ++a) rhs[a] = y(a);
-      }
-    }
-
-    // (3.24) with q_s^(t)(z_j) by Horner over β_(s,t),a = (a+t)_t α^(s)_(a+t).
-    for (int s = 0; s <= KK; ++s)
-      for (int t = 1; t <= KK - s; ++t)
-        for (int a = 0; a + t < m1; ++a) {
-          W.beta[s][t][a] = falling(a + t, t);
-          InPlace<S>::mul(W.beta[s][t][a], W.beta[s][t][a], W.alpha[s][a + t]);
-        }
-    out.first[q] = lo;
-    out.count[q] = n;
-    out.pivoted[q] = !spd;
-    if (opt.alpha) keep_alpha(out, q, m1, W.alpha);
-    if (opt.details) {
-      keep_details(out, q, m1, W.nu[0], W.hankel, W.T, W.T_bound);
-      keep_shape_bounds<S, KK>(
-          out, q, n, m, W, [&](int j) { return W.z[static_cast<std::size_t>(j)]; },
-          [&](int j, int i) { return W.phi[static_cast<std::size_t>(j) * (KK + 1) + static_cast<std::size_t>(i)]; });
-    }
-    S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
-    if constexpr (is_exact_v<S>) {
-      exact_moments.shapes([&](int s, int t) { return t == 0 ? W.alpha[s] : W.beta[s][t]; }, m, rho, n, Nq);
-      continue;
-    }
-    for (int j = 0; j < n; ++j) {
-      const S& z = W.z[static_cast<std::size_t>(j)];
-      const S* phi = &W.phi[static_cast<std::size_t>(j) * (KK + 1)];
-      for (int s = 0; s <= KK; ++s)
-        for (int t = 0; t <= KK - s; ++t) {
-          S& v = W.q[s][t];
-          const S* c = t == 0 ? W.alpha[s] : W.beta[s][t];
-          v = c[m - t];
-          for (int a = m - t - 1; a >= 0; --a) W.ops.mul_add_to(v, v, z, c[a]);
-        }
-      for (int k = 0; k <= KK; ++k) {
-        S& N = Nq[j * (KK + 1) + k];
-        N = 0;
-        for (int s = 0; s <= k; ++s) {
-          InPlace<S>::mul(W.v, phi[k - s], W.q[s][0]);  // t = 0
-          for (int t = 1; t <= k - s; ++t) {
-            InPlace<S>::mul(W.u, phi[k - s - t], W.q[s][t]);
-            W.ops.mul_add(W.v, W.binomial[k - s][t], W.u);
-          }
-          W.ops.mul_add(N, W.coef[k][s], W.v);
-        }
-      }
     }
   }
 }

@@ -71,10 +71,10 @@ class ExactMoments {
     quartic_ = window.kind() == WindowKind::quartic_spline;
   }
 
-  /// Fills z[0..n), phi[j·(KK+1) + i] and nu[i][0..nm) for the neighbours
+  /// Fills z[0..n), phi[i·padded + j] and nu[i][0..nm) for the neighbours
   /// xp[0..n) of x; returns how many have φ > 0.
   int operator()(const Rational& x, const Rational* xp, const Rational& rho, int n, int nm, Rational* z,
-                 Rational* phi, Rational (&nu)[max_derivative + 1][2 * Cap - 1]) {
+                 Rational* phi, int padded, Rational (&nu)[max_derivative + 1][2 * Cap - 1]) {
     mpz_ptr E = E_.get(), C = C_.get(), t = t_.get(), u = u_.get();
     mpq_srcptr xq = x.backend().data();
     // E = lcm(den x, den x_j); A_j = (x − x_j) E ρ_d; C = E ρ_n.
@@ -140,7 +140,7 @@ class ExactMoments {
     for (int j = 0; j < n; ++j) {
       set_ratio(z[j], A_[static_cast<std::size_t>(j)].get(), C, false);
       for (int i = 0; i <= KK; ++i)
-        set_ratio(phi[j * (KK + 1) + i], Phi_[i][static_cast<std::size_t>(j)].get(),
+        set_ratio(phi[i * padded + j], Phi_[i][static_cast<std::size_t>(j)].get(),
                   Cpow_[static_cast<std::size_t>(degree - i)].get(), true);
     }
     return positive;

@@ -30,17 +30,19 @@ struct WindowTables {
         t.c[k][n] = n < k ? S(0) : S(piece.c[n][0] * falling(n, k)) / S(piece.c[n][1]);
   }
 
-  /// φ^(k)(z) for k ≤ KK into out[0..KK]; `r`, `t` are scratch.
+  /// φ^(k)(z) for k ≤ KK into out[k · step]; `r`, `t` are scratch.
   template <int KK>
-  void operator()(const S& z, S* out, S& r, S& t) const {
+  void operator()(const S& z, S* out, S& r, S& t, int step) const {
     using std::abs;
     r = abs(z);
     if (r > 1) {
-      for (int k = 0; k <= KK; ++k) out[k] = 0;
+      for (int k = 0; k <= KK; ++k) out[k * step] = 0;
       return;
     }
     if (window.kind() == WindowKind::gaussian) {
-      window.derivatives(z, KK, out);
+      S values[KK + 1];
+      window.derivatives(z, KK, values);
+      for (int k = 0; k <= KK; ++k) out[k * step] = values[k];
       return;
     }
     InPlace<S>::add(t, r, r);
@@ -53,7 +55,7 @@ struct WindowTables {
     }
     const bool negative = z < 0;
     for (int k = 0; k <= KK; ++k) {
-      S& v = out[k];
+      S& v = out[k * step];
       if (k > pc.top) {
         v = 0;
         continue;

@@ -1,0 +1,410 @@
+// The batch kernel's phases (batch_kernel.hpp), each written once for every
+// scalar: the window values, the moments ν and the Hankel sequences of
+// M^(k) (Lemma 3.2), the right-hand side of the α^(k) recursion (proof of
+// Lemma 3.6), the LDLᵀ of M^(0) with its partial-pivoting LU fallback, the
+// derivative coefficients β and (3.24), and, for hardware floats, the
+// running-error bound η.
+//
+// Lanes. A hardware float takes the neighbour phases (window, moments,
+// (3.24)) in blocks of lanes_of<S> = 4 neighbours with per-lane accumulators,
+// and solves four points side by side: the LDLᵀ of a small M^(0) is one long
+// chain of dependent operations (pivot, reciprocal, next pivot), so four
+// points share its latency, and the compiler vectorises across lanes. MPFR
+// and rationals take one lane: the same operations in the same order per
+// value, written into a work space created once per chunk (inplace.hpp), so
+// nothing is allocated per point or per operation. Where a phase needs
+// scratch values, a hardware float keeps them in local arrays (what lets the
+// compiler keep them in registers) and the other scalars in the work space;
+// the phase's body is the same lambda over either storage.
+#pragma once
+
+#include "fast/point_work.hpp"
+#include "fast/window_tables.hpp"
+
+#include <Eigen/LU>
+
+#include <cmath>
+#include <limits>
+#include <type_traits>
+#include <vector>
+
+namespace enrich::fast::detail {
+
+/// Lanes of the neighbour blocks and of the points solved side by side.
+template <class S>
+inline constexpr int lanes_of = std::is_floating_point_v<S> ? 4 : 1;
+
+/// z_j and φ^(i)(z_j) of one point's neighbours, φ^(i)(z_j) at
+/// phi[i · padded + j], padded to whole blocks of lanes_of<S> (padding lanes
+/// get z = 2, outside the support, so φ = 0 and they add nothing).
+template <class S, int KK>
+struct NeighbourValues {
+  static constexpr int L = lanes_of<S>;
+  explicit NeighbourValues(int stride)
+      : padded((stride + L - 1) / L * L), z(static_cast<std::size_t>(padded)),
+        phi(static_cast<std::size_t>(padded) * (KK + 1)) {}
+  const S& phi_at(int j, int i) const { return phi[static_cast<std::size_t>(i * padded + j)]; }
+  int padded;
+  std::vector<S> z, phi;
+};
+
+/// One point of a block: its neighbours, the Hankel sequences (ν, then
+/// M^(k)_ab = hankel[k][a + b]), T^(k), α^(k), and for hardware floats
+/// M^(0)⁻¹ for the error bound.
+template <class S, int KK, int Cap>
+struct Slot {
+  explicit Slot(int stride) : V(stride) {}
+  int lo = 0, n = 0, positive = 0;  ///< I_x^ρ = [lo, lo + n); windows with φ > 0
+  bool singular = false;  ///< fewer than m + 1 windows positive: M(x) singular (Remark 2.3)
+  NeighbourValues<S, KK> V;
+  S hankel[max_derivative + 1][2 * Cap - 1];
+  S T[max_derivative + 1][Cap], alpha[max_derivative + 1][Cap];
+  S T_bound[max_derivative + 1][Cap];  ///< Σ of |terms| of T^(k) (with BatchOptions::error_bound or details)
+  struct None {};
+  std::conditional_t<std::is_floating_point_v<S>, S[Cap][Cap], None> inverse;  ///< M^(0)⁻¹ (error_bound)
+};
+
+/// z_j and φ^(i)(z_j) for the n neighbours from `xp`; returns how many have
+/// φ > 0. Hardware floats evaluate both spline pieces and select one,
+/// branch-free, a block of lanes at a time; the Gaussian and the other
+/// scalars go through WindowTables (the same Horner tables).
+template <class S, int KK, int Cap>
+int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rho, int n, NeighbourValues<S, KK>& V,
+                  Work<S, Cap>& W) {
+  using std::abs;
+  constexpr int L = lanes_of<S>;
+  const int nb = (n + L - 1) / L * L;
+  S* z = V.z.data();
+  S* phi = V.phi.data();
+  for (int j = 0; j < n; ++j) {
+    InPlace<S>::sub(z[j], x, xp[j]);
+    InPlace<S>::div(z[j], z[j], rho);
+  }
+  for (int j = n; j < nb; ++j) z[j] = 2;
+  if (!std::is_floating_point_v<S> || w.window.kind() == WindowKind::gaussian) {
+    for (int j = 0; j < nb; ++j) w.template operator()<KK>(z[j], &phi[j], W.r, W.t, V.padded);
+  } else if constexpr (std::is_floating_point_v<S>) {
+    const auto& A = w.window.kind() == WindowKind::quartic_spline ? w.quartic : w.inner;
+    const auto& B = w.window.kind() == WindowKind::quartic_spline ? w.quartic : w.outer;
+    const S sa = A.in_s ? S(-1) : S(1), sb = B.in_s ? S(-1) : S(1);  // t = ±r + (0 or 1)
+    const S oa = A.in_s ? S(1) : S(0), ob = B.in_s ? S(1) : S(0);
+    for (int jb = 0; jb < nb; jb += L) {
+      S r[L], ta[L], tb[L], sign[L];
+      bool first[L], inside[L];
+      for (int l = 0; l < L; ++l) {
+        const S zz = z[jb + l];
+        r[l] = abs(zz);
+        ta[l] = sa * r[l] + oa;
+        tb[l] = sb * r[l] + ob;
+        sign[l] = zz < 0 ? S(-1) : S(1);
+        first[l] = r[l] * 2 <= 1;
+        inside[l] = r[l] <= 1;
+      }
+      for (int k = 0; k <= KK; ++k) {
+        // d^k/dz^k = sign(z)^k d^k/dr^k, and d/dr = −d/ds on a piece in s.
+        const S fa = k % 2 == 1 ? sa : S(1), fb = k % 2 == 1 ? sb : S(1);
+        for (int l = 0; l < L; ++l) {
+          S va = A.c[k][4], vb = B.c[k][4];
+          for (int nn = 3; nn >= k; --nn) {  // Σ_n c_(k,n) t^(n−k)
+            va = va * ta[l] + A.c[k][nn];
+            vb = vb * tb[l] + B.c[k][nn];
+          }
+          const S v = first[l] ? S(fa * va) : S(fb * vb);
+          const S signed_v = k % 2 == 1 ? S(sign[l] * v) : v;
+          phi[k * V.padded + jb + l] = inside[l] ? signed_v : S(0);
+        }
+      }
+    }
+  }
+  int positive = 0;
+  for (int j = 0; j < n; ++j) positive += phi[j] > 0;
+  return positive;
+}
+
+/// The window moments ν_(i,k) = Σ_j φ^(i)(z_j) z_j^k, k < nm = 2m + 1 (NM at
+/// compile time when known, else `nm_run`), into nu[i][k]: lane by lane,
+/// the lanes' sums added pairwise at the end.
+template <class S, int KK, int NM, int Cap>
+void moments(int n, int nm_run, const NeighbourValues<S, KK>& V, Work<S, Cap>& W,
+             S (&nu)[max_derivative + 1][2 * Cap - 1]) {
+  constexpr int L = lanes_of<S>;
+  const int nm = NM > 0 ? NM : nm_run;
+  const int nb = (n + L - 1) / L * L;
+  auto body = [&](auto&& acc, auto&& power) {  // acc(i, k, l): lane l's sum; power(l): φ^(i) z^k
+    for (int i = 0; i <= KK; ++i)
+      for (int k = 0; k < nm; ++k)
+        for (int l = 0; l < L; ++l) acc(i, k, l) = 0;
+    for (int jb = 0; jb < nb; jb += L)
+      for (int i = 0; i <= KK; ++i) {
+        for (int l = 0; l < L; ++l) power(l) = V.phi_at(jb + l, i);
+        for (int k = 0; k < nm; ++k)
+          for (int l = 0; l < L; ++l) {
+            InPlace<S>::add(acc(i, k, l), acc(i, k, l), power(l));
+            if (k + 1 < nm) InPlace<S>::mul(power(l), power(l), V.z[static_cast<std::size_t>(jb + l)]);
+          }
+      }
+  };
+  if constexpr (L == 1) {
+    body([&](int i, int k, int) -> S& { return nu[i][k]; }, [&](int) -> S& { return W.w; });
+  } else {
+    static_assert(L == 4, "pairwise lane sums of four");
+    S acc[KK + 1][NM > 0 ? NM : 2 * Cap - 1][L], power[L];
+    body([&](int i, int k, int l) -> S& { return acc[i][k][l]; }, [&](int l) -> S& { return power[l]; });
+    for (int i = 0; i <= KK; ++i)
+      for (int k = 0; k < nm; ++k) nu[i][k] = (acc[i][k][0] + acc[i][k][1]) + (acc[i][k][2] + acc[i][k][3]);
+  }
+}
+
+/// M^(k), k = 1..KK, as Hankel sequences from the moments, in place (k
+/// descending, so every ν read is still a moment):
+///   M^(k)_n = ρ^(−k) Σ_t C(k,t) (n)_t ν_(k−t, n−t)   (Lemma 3.2, Leibniz).
+template <class S, int KK, int Cap>
+void hankel_derivatives(S (&h)[max_derivative + 1][2 * Cap - 1], int nm, Work<S, Cap>& W) {
+  for (int k = KK; k >= 1; --k)
+    for (int nn = 0; nn < nm; ++nn) {
+      S& hk = h[k][nn];  // t = 0: C(k,0) (n)_0 = 1
+      for (int t = 1; t <= std::min(k, nn); ++t) W.ops.mul_add(hk, W.hankel_coef[k][t][nn], h[k - t][nn - t]);
+      InPlace<S>::div(hk, hk, W.rho_pow[k]);
+    }
+}
+
+/// Entry a of the right-hand side T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s) of
+/// the recursion (proof of Lemma 3.6) into `out`; `mv` is scratch.
+template <class S, int KK, int Cap>
+void recursion_rhs(S& out, S& mv, const Slot<S, KK, Cap>& sl, Work<S, Cap>& W, int k, int a, int m1) {
+  out = sl.T[k][a];
+  for (int s = 0; s < k; ++s) {
+    mv = 0;
+    for (int c = 0; c < m1; ++c) W.ops.mul_add(mv, sl.hankel[k - s][a + c], sl.alpha[s][c]);
+    W.ops.mul_sub(out, W.binomial[k][s], mv);
+  }
+}
+
+/// α^(k) of the recursion for slots[0..count), side by side: an LDLᵀ
+/// without pivoting per lane (M^(0) is symmetric positive definite when
+/// regular, Remark 2.3); a lane whose pivot is not positive is redone with
+/// Eigen's partial-pivoting LU and flagged in `pivoted`. Singular slots are
+/// skipped. With `inverse` (hardware floats), M^(0)⁻¹ as well, column by
+/// column from the same factor.
+template <class S, int M1, int KK, int Cap>
+void solve_slots(bool (&pivoted)[lanes_of<S>], std::vector<Slot<S, KK, Cap>>& slots, int count, int m1_run,
+                 Work<S, Cap>& W, bool inverse) {
+  constexpr int L = lanes_of<S>;
+  const int m1 = M1 > 0 ? M1 : m1_run;
+  bool spd[L];
+  auto body = [&](auto& F, auto& inv_d, auto& w, auto& b, auto& mv) {
+    // F[a][b][l]: the lower triangle, unit L below the diagonal, D on it.
+    for (int l = 0; l < L; ++l) {
+      const bool used = l < count && !slots[static_cast<std::size_t>(l)].singular;
+      spd[l] = used;
+      for (int a = 0; a < m1; ++a)
+        for (int c = 0; c <= a; ++c)
+          if (used)
+            F[a][c][l] = slots[static_cast<std::size_t>(l)].hankel[0][a + c];
+          else
+            F[a][c][l] = a == c ? 1 : 0;
+    }
+    for (int j = 0; j < m1; ++j) {
+      for (int k = 0; k < j; ++k)
+        for (int l = 0; l < L; ++l) {
+          InPlace<S>::mul(w[k][l], F[j][k][l], F[k][k][l]);  // L(j,k) D(k)
+          W.ops.mul_sub(F[j][j][l], F[j][k][l], w[k][l]);
+        }
+      for (int l = 0; l < L; ++l) {
+        const S& d = F[j][j][l];
+        spd[l] = spd[l] && d > 0;
+        InPlace<S>::div(inv_d[j][l], W.one, d > 0 ? d : W.one);
+      }
+      for (int i = j + 1; i < m1; ++i)
+        for (int l = 0; l < L; ++l) {
+          S& v = F[i][j][l];
+          for (int k = 0; k < j; ++k) W.ops.mul_sub(v, F[i][k][l], w[k][l]);
+          InPlace<S>::mul(v, v, inv_d[j][l]);
+        }
+    }
+    // L D Lᵀ y = b in place, every lane.
+    auto solve_in_place = [&] {
+      for (int i = 1; i < m1; ++i)
+        for (int c = 0; c < i; ++c)
+          for (int l = 0; l < L; ++l) W.ops.mul_sub(b[i][l], F[i][c][l], b[c][l]);
+      for (int i = 0; i < m1; ++i)
+        for (int l = 0; l < L; ++l) InPlace<S>::mul(b[i][l], b[i][l], inv_d[i][l]);
+      for (int i = m1 - 2; i >= 0; --i)
+        for (int c = i + 1; c < m1; ++c)
+          for (int l = 0; l < L; ++l) W.ops.mul_sub(b[i][l], F[c][i][l], b[c][l]);
+    };
+    for (int k = 0; k <= KK; ++k) {
+      for (int a = 0; a < m1; ++a)
+        for (int l = 0; l < L; ++l) recursion_rhs(b[a][l], mv, slots[static_cast<std::size_t>(l < count ? l : 0)], W, k, a, m1);
+      solve_in_place();
+      for (int l = 0; l < count; ++l)
+        for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].alpha[k][a] = b[a][l];
+    }
+    if constexpr (std::is_floating_point_v<S>)
+      for (int c = 0; inverse && c < m1; ++c) {
+        for (int a = 0; a < m1; ++a)
+          for (int l = 0; l < L; ++l) b[a][l] = S(a == c);
+        solve_in_place();
+        for (int l = 0; l < count; ++l)
+          for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].inverse[a][c] = b[a][l];
+      }
+  };
+  if constexpr (std::is_floating_point_v<S>) {
+    S F[Cap][Cap][L], inv_d[Cap][L], w[Cap][L], b[Cap][L], mv;
+    body(F, inv_d, w, b, mv);
+  } else {
+    body(W.solve.F, W.solve.inv_d, W.solve.w, W.solve.b, W.v);
+  }
+  for (int l = 0; l < count; ++l) {
+    Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
+    pivoted[l] = !spd[l] && !sl.singular;
+    if (!pivoted[l]) continue;
+    Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> M0(m1, m1);
+    for (int a = 0; a < m1; ++a)
+      for (int c = 0; c < m1; ++c) M0(a, c) = sl.hankel[0][a + c];
+    const Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> lu(M0);
+    Eigen::Matrix<S, Eigen::Dynamic, 1> rhs(m1);
+    for (int k = 0; k <= KK; ++k) {
+      for (int a = 0; a < m1; ++a) recursion_rhs(rhs(a), W.v, sl, W, k, a, m1);
+      const Eigen::Matrix<S, Eigen::Dynamic, 1> y = lu.solve(rhs);
+      for (int a = 0; a < m1; ++a) sl.alpha[k][a] = y(a);
+    }
+    if constexpr (std::is_floating_point_v<S>)
+      if (inverse) {
+        const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> inv = lu.inverse();
+        for (int a = 0; a < m1; ++a)
+          for (int c = 0; c < m1; ++c) sl.inverse[a][c] = inv(a, c);
+      }
+  }
+}
+
+/// β_(s,t),a = (a+t)_t α^(s)_(a+t), the coefficients of q_s^(t) (3.24), into W.beta.
+template <class S, int KK, int Cap>
+void derivative_coefficients(const Slot<S, KK, Cap>& sl, Work<S, Cap>& W, int m1) {
+  for (int s = 0; s <= KK; ++s)
+    for (int t = 1; t <= KK - s; ++t)
+      for (int a = 0; a + t < m1; ++a) {
+        W.beta[s][t][a] = falling(a + t, t);
+        InPlace<S>::mul(W.beta[s][t][a], W.beta[s][t][a], sl.alpha[s][a + t]);
+      }
+}
+
+/// (3.24) for the slot's n neighbours into Nq[j (KK+1) + k], with
+/// q_s^(t)(z_j) by Horner over α^(s) (t = 0) or β_(s,t) (W.beta):
+///   d^k N_j^ρ/dx^k = Σ_s C(k,s) ρ^(s−k) Σ_t C(k−s,t) φ^(k−s−t)(z_j) q_s^(t)(z_j).
+template <class S, int KK, int M1, int Cap>
+void shapes(const Slot<S, KK, Cap>& sl, int m_run, Work<S, Cap>& W, S* Nq) {
+  constexpr int L = lanes_of<S>;
+  const int m = M1 > 0 ? M1 - 1 : m_run;
+  const int n = sl.n, nb = (n + L - 1) / L * L;
+  const NeighbourValues<S, KK>& V = sl.V;
+  // One block of lanes from neighbour jb: q(s, t, l), v(l), u(l) are
+  // scratch, out(l, k) receives lane l's d^k N/dx^k.
+  auto block = [&](int jb, auto&& q, auto&& v, auto&& u, auto&& out) {
+    for (int s = 0; s <= KK; ++s)
+      for (int t = 0; t <= KK - s; ++t) {
+        const S* c = t == 0 ? sl.alpha[s] : W.beta[s][t];
+        for (int l = 0; l < L; ++l) {
+          S& h = q(s, t, l);
+          h = c[m - t];
+          for (int a = m - t - 1; a >= 0; --a) W.ops.mul_add_to(h, h, V.z[static_cast<std::size_t>(jb + l)], c[a]);
+        }
+      }
+    for (int k = 0; k <= KK; ++k)
+      for (int l = 0; l < L; ++l) {
+        S& N = out(l, k);
+        N = 0;
+        for (int s = 0; s <= k; ++s) {
+          InPlace<S>::mul(v(l), V.phi_at(jb + l, k - s), q(s, 0, l));  // t = 0
+          for (int t = 1; t <= k - s; ++t) {
+            InPlace<S>::mul(u(l), V.phi_at(jb + l, k - s - t), q(s, t, l));
+            W.ops.mul_add(v(l), W.binomial[k - s][t], u(l));
+          }
+          W.ops.mul_add(N, W.coef[k][s], v(l));
+        }
+      }
+  };
+  if constexpr (L == 1) {
+    for (int j = 0; j < n; ++j)
+      block(
+          j, [&](int s, int t, int) -> S& { return W.q[s][t]; }, [&](int) -> S& { return W.v; },
+          [&](int) -> S& { return W.u; }, [&](int, int k) -> S& { return Nq[j * (KK + 1) + k]; });
+  } else {
+    for (int jb = 0; jb < nb; jb += L) {
+      S q[KK + 1][KK + 1][L], v[L], u[L], N[KK + 1][L];
+      block(
+          jb, [&](int s, int t, int l) -> S& { return q[s][t][l]; }, [&](int l) -> S& { return v[l]; },
+          [&](int l) -> S& { return u[l]; }, [&](int l, int k) -> S& { return N[k][l]; });
+      for (int l = 0; l < L && jb + l < n; ++l)
+        for (int k = 0; k <= KK; ++k) Nq[(jb + l) * (KK + 1) + k] = N[k][l];
+    }
+  }
+}
+
+/// The running-error bound η of evaluate_direct (enrichment.hpp), in units
+/// of ε, for one solved slot whose N_j^ρ(k) are at Nq:
+///   e^(k) = |M⁻¹| (T_bound^(k) + |M| |α^(k)| + Σ_{s<k} C(k,s) |M^(k−s)| (|α^(s)| + e^(s))),
+///   δN_j^(k) ≤ Σ_s C(k,s) ρ^(s−k) (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|,
+///   η = max_k max_j δN_j^(k) / ‖N^(k)‖∞ (k with N^(k) = 0 skipped: nothing to lose),
+/// with |G_j^(r)| = |d^r[P φ]/dz^r (z_j)| ≤ Σ_t C(r,t) |φ^(r−t)(z_j)| |P^(t)(z_j)|
+/// termwise, so that (|α| + e)ᵀ|G_j^(r)| is a Horner sum in |z_j| (as in (3.24)).
+/// A non-finite bound is returned as infinity.
+template <class S, int KK, int Cap>
+S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
+  using std::abs;
+  const int m1 = m + 1;
+  S c[KK + 1][Cap];  // |α^(s)| + e^(s)
+  for (int k = 0; k <= KK; ++k) {
+    S v[Cap];
+    for (int a = 0; a < m1; ++a) {
+      S t = sl.T_bound[k][a];
+      for (int b = 0; b < m1; ++b) t += abs(sl.hankel[0][a + b]) * abs(sl.alpha[k][b]);
+      for (int s = 0; s < k; ++s) {
+        S u = 0;
+        for (int b = 0; b < m1; ++b) u += abs(sl.hankel[k - s][a + b]) * c[s][b];
+        t += W.binomial[k][s] * u;
+      }
+      v[a] = t;
+    }
+    for (int a = 0; a < m1; ++a) {
+      S t = 0;
+      for (int b = 0; b < m1; ++b) t += abs(sl.inverse[a][b]) * v[b];
+      c[k][a] = abs(sl.alpha[k][a]) + t;  // t = e^(k)_a
+    }
+  }
+  S eta = 0;
+  for (int k = 0; k <= KK; ++k) {
+    // A NaN or ±inf value (M singular in S: a zero pivot) fails `v <= max`
+    // and makes the bound infinite; std::max alone would skip a NaN. No test
+    // reaches this: where evaluate_direct's M rounds to a singular matrix
+    // (stiff/singular_in_double), the batch's Hankel M does not, and its LU
+    // fallback gives finite values with η ≈ 4e32 (test_stiff_catalog).
+    constexpr S huge = std::numeric_limits<S>::max();
+    S scale = 0, worst = 0;
+    for (int j = 0; j < sl.n; ++j) {
+      const S v = abs(Nq[j * (KK + 1) + k]);
+      if (!(v <= huge)) return std::numeric_limits<S>::infinity();
+      scale = std::max(scale, v);
+    }
+    if (!(scale > 0)) continue;
+    for (int j = 0; j < sl.n; ++j) {
+      const S z = abs(sl.V.z[static_cast<std::size_t>(j)]);
+      S d = 0;
+      for (int s = 0; s <= k; ++s) {
+        S g = 0;  // (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|
+        for (int t = 0; t <= k - s; ++t) {
+          S h = 0;  // Σ_a c_a (a)_t |z|^(a−t)
+          for (int a = m; a >= t; --a) h = h * z + falling(a, t) * c[s][a];
+          g += W.binomial[k - s][t] * abs(sl.V.phi_at(j, k - s - t)) * h;
+        }
+        d += W.coef[k][s] * g;
+      }
+      if (!(d <= huge)) return std::numeric_limits<S>::infinity();
+      worst = std::max(worst, d);
+    }
+    eta = std::max(eta, S(worst / scale));
+  }
+  return std::isfinite(eta) ? eta : std::numeric_limits<S>::infinity();
+}
+
+}  // namespace enrich::fast::detail
