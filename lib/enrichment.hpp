@@ -5,28 +5,19 @@
 //   N_j^ρ(x) and its derivatives    (2.4), (3.24),
 // with z = (x − x_j)/ρ exactly as in the paper, so dz/dx = 1/ρ.
 //
-// Two chains compute them. The engine's, AlphaSolve::engine in the scaled
-// basis (every scene the reader accepts: K ≤ 2, m ≤ 30), is the batch core of
-// fast/batch_kernel.hpp called for one point (evaluate_batch), so `run`,
-// `eval`, `golden`, `prove` and the commands' sweeps share one computation,
-// value for value. evaluate_direct, outer products of the basis vectors and
-// LU, serves what the core does not yet cover: the audit's global and
-// Legendre bases and its plain-LU and weighted-QR solves.
+// One chain computes them: the batch core of fast/batch_kernel.hpp called
+// for one point (evaluate_core), so `run`, `eval`, `golden`, `prove`,
+// `audit` and the commands' sweeps share one computation, value for value.
+// Its options (fast::BatchOptions) are the basis and the factorisation; the
+// engine adds the widening of a point whose error bound is too large.
 #pragma once
 
-#include "basis_values.hpp"
+#include "basis_kind.hpp"
 #include "extended_precision.hpp"
 #include "fast/batch_evaluator.hpp"
 #include "lagrange.hpp"
 #include "problem.hpp"
-#include "right_hand_side.hpp"
 
-#include <Eigen/LU>
-#include <Eigen/QR>
-
-#include <functional>
-#include <limits>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -64,14 +55,13 @@ struct PointEvaluation {
 };
 
 /// How α = M⁻¹ T is solved (measured by `enrich audit`, verify/README.md "audit").
-///   engine      — plain_lu, then, where the running-error bound η says the
-///                 result may be off by more than extension_threshold·ε, the
-///                 whole point again in Wider<S> (long double, then float128
-///                 if needed), rounded back;
-///   plain_lu    — LU with partial pivoting of M in S (exact in rationals);
-///   weighted_qr — column-pivoted QR of W = diag(√φ_j) V (rows √φ_j b_jᵀ),
-///                 M = WᵀW never formed, α = Π R⁻¹ R⁻ᵀ Πᵀ T (floating only;
-///                 rationals fall back to plain_lu: no square roots).
+///   engine      — the core's LDLᵀ (fast::Factorisation::ldlt), then, where
+///                 the running-error bound η says the result may be off by
+///                 more than extension_threshold·ε, the whole point again in
+///                 Wider<S> (long double, then float128 if needed), rounded back;
+///   plain_lu    — partial-pivoting LU of M in S (exact in rationals);
+///   weighted_qr — column-pivoted QR of W = diag(√φ_j) V (floating only;
+///                 rationals solve by LU: no square roots).
 enum class AlphaSolve { engine, plain_lu, weighted_qr };
 
 struct EvalOptions {
@@ -80,166 +70,30 @@ struct EvalOptions {
 };
 
 /// The engine redoes a point in Wider<S> when the first-order error bound η
-/// of evaluate_direct (running errors of T, M and αᵀG_j carried through
-/// |M⁻¹|) exceeds this many ε. Measured over data/scenes and
+/// of the core (fast/phases.hpp, error_bound: running errors of T, M and
+/// αᵀG_j carried through |M⁻¹|) exceeds this many ε. Measured over data/scenes and
 /// data/scenes/stiff (`enrich audit`, data/reports/audit/table.txt), the plain
 /// error stayed below 4η; 128 keeps it below the audit's goal of 1e3·ε, and
 /// the benign scenes mostly stay on the plain path.
 inline constexpr int extension_threshold = 128;
 
-/// Evaluates every object of Section 2 at x ∈ [a, b] for derivative orders
-/// 0..K (K ≤ min(p, smoothness of φ), checked by the scene reader) in the
-/// basis `basis`, solving for α with LU (or weighted QR) in S. When
-/// `indicator` is given it receives η/ε of extension_threshold (floating S).
-/// `x_text` names the point in the error raised when M(x) is singular.
+/// Every object of Section 2 at x ∈ [a, b] for derivative orders 0..K
+/// (K ≤ min(2, smoothness of φ), m ≤ 30, p ≤ 12: the scene limits, else
+/// BadInput) through the batch core (fast/batch_evaluator.hpp,
+/// evaluate_one) in the basis and with the factorisation of `options`:
+/// M^(k) (Lemma 3.2: Hankel sequences in the scaled basis, outer products
+/// in the others), T^(k) in product form (right_hand_side.hpp), α^(k) by the
+/// recursion in the proof of Lemma 3.6, N_j^ρ by (3.24) and, when
+/// `indicator` is given (double, long double, float128), the running-error
+/// bound η in units of ε. The core reports a singular M(x) as a status;
+/// here it becomes SingularGram, naming the point by `x_text`.
 template <class S>
-PointEvaluation<S> evaluate_direct(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
-                                   Basis basis, bool weighted_qr, S* indicator = nullptr) {
-  using std::abs;
-  const int m = pb.m;
-  const S& rho = pb.particles.rho();
-  PointEvaluation<S> ev{x, K, lagrange(pb.mesh, pb.mesh.element_of(x), x, K), {}, {}, {}, {}, 0,
-                        {}, {}, 0};
-
-  std::vector<S> rho_pow(K + 1);  // ρ^k
-  rho_pow[0] = S(1);
-  for (int k = 1; k <= K; ++k) rho_pow[k] = rho_pow[k - 1] * rho;
-
-  // Per neighbour j: G_j^(s) = d^s[b_j φ(z_j)]/dz^s (Leibniz), the factor of
-  // (3.24), and the z-unit derivatives of the basis vector b_j (basis_at).
-  const auto [first, last] = pb.particles.neighbours(x);
-  const int n = last - first;
-  ev.first_particle = first;
-  std::vector<Matrix<S>> G(n), P(n);
-  std::vector<S> phi(K + 1), phi0(n);
-  for (int j = 0; j < n; ++j) {
-    const S& xj = pb.particles.position(first + j);
-    const S z = (x - xj) / rho;
-    pb.window.derivatives(z, K, phi.data());
-    phi0[j] = phi[0];
-    if (phi[0] > S(0)) ++ev.positive_window;
-    P[j] = basis_at(basis, xj, x, rho, m, K);
-    G[j] = Matrix<S>::Zero(m + 1, K + 1);
-    for (int s = 0; s <= K; ++s)
-      for (int t = 0; t <= s; ++t) G[j].col(s) += binomial<S>(s, t) * phi[s - t] * P[j].col(t);
-  }
-  if (ev.positive_window < m + 1) throw SingularGram(x_text, n, ev.positive_window, m + 1);
-
-  // M^(k) = ρ^(−k) Σ_j d^k/dz^k [b bᵀ φ] = ρ^(−k) Σ_j Σ_t C(k,t) b^(t) (G^(k−t))ᵀ  (Lemma 3.2).
-  ev.gram.assign(K + 1, Matrix<S>::Zero(m + 1, m + 1));
-  for (int k = 0; k <= K; ++k) {
-    for (int j = 0; j < n; ++j)
-      for (int t = 0; t <= k; ++t)
-        ev.gram[k] += binomial<S>(k, t) * P[j].col(t) * G[j].col(k - t).transpose();
-    ev.gram[k] /= rho_pow[k];
-  }
-
-  // T^(k) of (2.7) in product form, every basis (right_hand_side.hpp):
-  // T_r^(k) = 0 for r ≤ p (Lemma 3.4, (3.14)) and, for r > p, an
-  // interpolation error ω(x)·(divided difference), accurate to a few ε
-  // relative even where x is next to an FE node and the direct sum cancels.
-  {
-    const int m1 = m + 1;
-    std::vector<S> t_values(static_cast<std::size_t>((K + 1) * m1)), t_bounds(t_values.size());
-    RightHandSide<S> rhs(pb.p(), m, K, basis);
-    rhs.template operator()<true>(&pb.mesh.nodes()[static_cast<std::size_t>(ev.fe.first_node)], x, rho,
-                                  t_values.data(), t_bounds.data(), m1);
-    ev.T.assign(K + 1, Vector<S>(m1));
-    ev.T_bound.assign(K + 1, Vector<S>(m1));
-    for (int k = 0; k <= K; ++k)
-      for (int r = 0; r < m1; ++r) {
-        ev.T[k](r) = t_values[static_cast<std::size_t>(k * m1 + r)];
-        ev.T_bound[k](r) = t_bounds[static_cast<std::size_t>(k * m1 + r)];
-      }
-  }
-
-  // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)]  (proof of Lemma 3.6).
-  // One factorisation serves every k; partial pivoting is exact in rationals.
-  const Eigen::PartialPivLU<Matrix<S>> lu(ev.gram[0]);
-  std::function<Vector<S>(const Vector<S>&)> solve = [&](const Vector<S>& r) { return Vector<S>(lu.solve(r)); };
-  std::optional<Eigen::ColPivHouseholderQR<Matrix<S>>> qr;
-  if constexpr (!is_exact_v<S>) {
-    if (weighted_qr) {
-      using std::sqrt;
-      Matrix<S> W(n, m + 1);
-      for (int j = 0; j < n; ++j) W.row(j) = sqrt(phi0[j]) * P[j].col(0).transpose();
-      qr.emplace(W);
-      solve = [&](const Vector<S>& r) {
-        const auto R = qr->matrixR().topLeftCorner(m + 1, m + 1).template triangularView<Eigen::Upper>();
-        Vector<S> y = qr->colsPermutation().transpose() * r;
-        R.transpose().solveInPlace(y);
-        R.solveInPlace(y);
-        return Vector<S>(qr->colsPermutation() * y);
-      };
-    }
-  }
-  ev.alpha.resize(K + 1);
-  for (int k = 0; k <= K; ++k) {
-    Vector<S> rhs = ev.T[k];
-    for (int s = 0; s < k; ++s) rhs -= binomial<S>(k, s) * (ev.gram[k - s] * ev.alpha[s]);
-    ev.alpha[k] = solve(rhs);
-  }
-
-  // d^k N_j^ρ/dx^k = Σ_s C(k,s) ρ^(s−k) α^(s)ᵀ G_j^(k−s)  (3.24).
-  ev.N = Matrix<S>::Zero(n, K + 1);
-  ev.N_bound = Matrix<S>::Zero(n, K + 1);
-  for (int j = 0; j < n; ++j)
-    for (int k = 0; k <= K; ++k)
-      for (int s = 0; s <= k; ++s) {
-        const S c = binomial<S>(k, s) / rho_pow[k - s];
-        ev.N(j, k) += c * ev.alpha[s].dot(G[j].col(k - s));
-        ev.N_bound(j, k) += c * ev.alpha[s].cwiseAbs().dot(G[j].col(k - s).cwiseAbs());
-      }
-
-  if constexpr (!is_exact_v<S>) {
-    if (indicator) {
-      // First-order running-error bound (in units of ε) on the normwise error
-      // of N, propagated through the computed M⁻¹ (Higham §7.2, Skeel):
-      //   e^(k) = |M⁻¹| (T_bound^(k) + |M| |α^(k)| + Σ_{s<k} C(k,s) |M^(k−s)| (|α^(s)| + e^(s))),
-      //   δN_j^(k) ≤ Σ_s C(k,s) ρ^(s−k) e^(s)ᵀ |G_j^(k−s)| + N_bound(j, k),
-      // each term carrying one rounding ε; η = max_k ‖δN^(k)‖∞ / ‖N^(k)‖∞.
-      // A non-finite or zero-norm result counts as infinite.
-      const Matrix<S> inv_abs = lu.inverse().cwiseAbs();
-      std::vector<Vector<S>> e(K + 1);
-      S eta(0);
-      for (int k = 0; k <= K; ++k) {
-        Vector<S> v = ev.T_bound[k] + ev.gram[0].cwiseAbs() * ev.alpha[k].cwiseAbs();
-        for (int s = 0; s < k; ++s)
-          v += binomial<S>(k, s) * (ev.gram[k - s].cwiseAbs() * (ev.alpha[s].cwiseAbs() + e[s]));
-        e[k] = inv_abs * v;
-        S worst(0);
-        for (int j = 0; j < n; ++j) {
-          S d = ev.N_bound(j, k);
-          for (int s = 0; s <= k; ++s) d += binomial<S>(k, s) / rho_pow[k - s] * e[s].dot(G[j].col(k - s).cwiseAbs());
-          worst = std::max(worst, d);
-        }
-        const S scale = ev.N.col(k).template lpNorm<Eigen::Infinity>();
-        // NaN or ±inf (an M(x) singular in S: the LU divides by a zero
-        // pivot) fails `abs(v) <= max`; the point must be redone wider.
-        if (!(abs(scale) <= std::numeric_limits<S>::max()) || !(abs(worst) <= std::numeric_limits<S>::max())) {
-          eta = std::numeric_limits<S>::infinity();
-          break;
-        }
-        // At an FE node N(x_k) = 0 exactly (Remark 2.4): no relative error to lose.
-        if (scale > S(0)) eta = std::max(eta, S(worst / scale));
-      }
-      *indicator = eta;
-    }
-  }
-  return ev;
-}
-
-/// The engine's plain evaluation of x in the scaled basis through the batch
-/// core (fast/batch_evaluator.hpp, evaluate_one): every object of Section 2
-/// for one point — M^(k) from the window moments (Hankel, Lemma 3.2), T^(k) in
-/// product form, α^(k) by an LDLᵀ of M (partial-pivoting LU if a pivot is not
-/// positive), N_j^ρ by (3.24) and, when `indicator` is given (double, long
-/// double), the batch's running-error bound η in units of ε. The batch
-/// reports a singular M(x) as a status; here it becomes SingularGram.
-template <class S>
-PointEvaluation<S> evaluate_batch(const Problem<S>& pb, const S& x, int K, const std::string& x_text, S* indicator) {
+PointEvaluation<S> evaluate_core(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
+                                 fast::BatchOptions options, S* indicator) {
   fast::BatchOf<S> out;
-  fast::BatchEvaluatorOf<S>::evaluate_one(pb, K, fast::BatchOptions{true, indicator != nullptr, true}, x, out);
+  options.alpha = options.details = true;
+  options.error_bound = indicator != nullptr;
+  fast::BatchEvaluatorOf<S>::evaluate_one(pb, K, options, x, out);
   const int m1 = pb.m + 1;
   if (out.singular[0]) {
     const auto [lo, hi] = pb.particles.neighbours(x);
@@ -256,7 +110,7 @@ PointEvaluation<S> evaluate_batch(const Problem<S>& pb, const S& x, int K, const
   ev.N_bound.resize(n, K + 1);
   for (int k = 0; k <= K; ++k) {
     for (int a = 0; a < m1; ++a) {
-      for (int b = 0; b < m1; ++b) ev.gram[k](a, b) = out.hankel[out.hankel_index(0, k, a + b)];
+      for (int b = 0; b < m1; ++b) ev.gram[k](a, b) = out.gram[out.gram_index(0, k, a, b)];
       ev.T[k](a) = out.T[out.alpha_index(0, k, a)];
       ev.T_bound[k](a) = out.T_bound[out.alpha_index(0, k, a)];
       ev.alpha[k](a) = out.alpha[out.alpha_index(0, k, a)];
@@ -270,14 +124,11 @@ PointEvaluation<S> evaluate_batch(const Problem<S>& pb, const S& x, int K, const
   return ev;
 }
 
-/// The engine's evaluation in S before any widening: the batch core in the
-/// scaled basis (fast::batch_covers holds for every scene the reader
-/// accepts), evaluate_direct in the others.
+/// The engine's evaluation in S before any widening: the core's LDLᵀ in `basis`.
 template <class S>
 PointEvaluation<S> evaluate_plain(const Problem<S>& pb, const S& x, int K, const std::string& x_text, Basis basis,
                                   S* indicator) {
-  if (basis == Basis::scaled && fast::batch_covers(pb, K)) return evaluate_batch(pb, x, K, x_text, indicator);
-  return evaluate_direct(pb, x, K, x_text, basis, false, indicator);
+  return evaluate_core(pb, x, K, x_text, fast::BatchOptions{.basis = basis}, indicator);
 }
 
 /// The point again in W = Wider<S>: the element of x and the neighbours
@@ -360,7 +211,9 @@ PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::
     else
       return evaluate_engine(pb, x, K, x_text, opt.basis, S(extension_threshold));
   }
-  return evaluate_direct(pb, x, K, x_text, opt.basis, opt.solve == AlphaSolve::weighted_qr);
+  const auto f = opt.solve == AlphaSolve::plain_lu ? fast::Factorisation::lu : fast::Factorisation::weighted_qr;
+  return evaluate_core(pb, x, K, x_text, fast::BatchOptions{.basis = opt.basis, .factorisation = f},
+                       static_cast<S*>(nullptr));
 }
 
 /// The engine's evaluation in the paper's scaled basis (EvalOptions{}).
@@ -375,8 +228,8 @@ PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::
 // minutes each). ENRICH_EVALUATE_INSTANCES(template, S) is the definition,
 // ENRICH_EVALUATE_INSTANCES(extern template, S) the declaration.
 #define ENRICH_EVALUATE_INSTANCES(KIND, S)                                                             \
-  KIND PointEvaluation<S> evaluate_direct<S>(const Problem<S>&, const S&, int, const std::string&, Basis, \
-                                             bool, S*);                                               \
+  KIND PointEvaluation<S> evaluate_core<S>(const Problem<S>&, const S&, int, const std::string&,        \
+                                           fast::BatchOptions, S*);                                     \
   KIND PointEvaluation<S> evaluate<S>(const Problem<S>&, const S&, int, const std::string&,             \
                                       const EvalOptions&);                                              \
   KIND PointEvaluation<S> evaluate<S>(const Problem<S>&, const S&, int, const std::string&);

@@ -1,4 +1,4 @@
-// The evaluation chain of enrichment.hpp (evaluate, evaluate_direct) for the
+// The evaluation chain of enrichment.hpp (evaluate, evaluate_core) for the
 // long double engine, compiled once for the whole library (see the end of enrichment.hpp).
 #include "enrichment.hpp"
 

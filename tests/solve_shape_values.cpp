@@ -68,7 +68,11 @@ void compare_double(const std::string& scene_file) {
   const SolveSpec spec = read_solve_scene(std::string(ENRICH_SOURCE_DIR) + "/" + scene_file);
   const Problem<double> pb = instantiate<double>(refine(spec.scene, 1));
   const Visited v = visit<double>(scene_file, [&](int e, double x, const ShapeValues<double>& sv, bool enriched) {
-    const auto ev = evaluate_direct(pb, x, 1, "x", Basis::scaled, false);
+    // The core's other form (outer products, dot products, LU): M and (3.24)
+    // computed independently of the Hankel form the solve's values come from.
+    const auto ev = evaluate_core(
+        pb, x, 1, "x", fast::BatchOptions{.factorisation = fast::Factorisation::lu, .outer_products = true},
+        static_cast<double*>(nullptr));
     REQUIRE(sv.first_node == ev.fe.first_node);
     REQUIRE(ev.fe.element == e);
     for (int i = 0; i <= pb.p(); ++i) {  // the same lagrange() call: equal

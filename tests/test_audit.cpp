@@ -49,7 +49,7 @@ TEST_CASE("the double engine is its plain batch-core result bit for bit where it
     const double x = i / 40.0;
     const auto e = evaluate(pb, x, s.K, "x");
     double eta = 0;
-    const auto p = evaluate_batch(pb, x, s.K, "x", &eta);
+    const auto p = evaluate_plain(pb, x, s.K, "x", Basis::scaled, &eta);
     CHECK(e.N.rows() == p.N.rows());
     if (e.extended) {
       ++widened;

@@ -1,14 +1,16 @@
-// The batched double path (lib/fast/) against the scalar engine evaluate()
-// and against the exact golden values.
+// The evaluation core (lib/fast/) in its Hankel form (what every command
+// runs) against its outer-product form (BatchOptions::outer_products: M^(k)
+// by outer products of P(z_j), (3.24) by dot products, LU), against
+// evaluate() and against the exact golden values.
 //
-// Allowance: evaluate() and the batch each compute N_j^ρ(k) within the
-// per-value round-off allowance A of lib/golden/allowance.hpp (built at the
-// point from evaluate()'s values and conditioning); the batch differs only in
-// the order of a few roundings and its solver (unpivoted LDLᵀ of the SPD M, whose backward
-// error is no worse than the GEPP bound A assumes). So
+// Allowance: both forms compute N_j^ρ(k) within the per-value round-off
+// allowance A of lib/golden/allowance.hpp (built at the point from the
+// outer-product form's values and conditioning); they differ in the order
+// of roundings and in the solver (unpivoted LDLᵀ of the SPD M, whose
+// backward error is no worse than the GEPP bound A assumes). So
 //   |batch − exact| ≤ A (+ the exact shift from rounding the inputs), and
-//   |batch − evaluate()| ≤ 2 A,
-// and both are checked value by value.
+//   |batch − outer-product form| ≤ 2 A,
+// and both are checked value by value; in rationals the forms are equal.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
@@ -53,9 +55,11 @@ long check_against_evaluate(const Problem<S>& pb, const std::vector<S>& x, int K
   fe.evaluate(x, out, 1);
   long checked = 0;
   for (std::size_t q = 0; q < x.size(); ++q) {
-    // The batch is the fast form of the plain path (LU solve, no wider
-    // re-evaluation), so that is the path it is compared with.
-    const auto ev = evaluate(pb, x[q], K, "", EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
+    // The core's other form (outer products, dot products, LU; no wider
+    // re-evaluation): M^(k) and (3.24) computed independently of the Hankel form.
+    const auto ev = evaluate_core(
+        pb, x[q], K, "", fast::BatchOptions{.factorisation = fast::Factorisation::lu, .outer_products = true},
+        static_cast<S*>(nullptr));
     const auto al = golden::point_allowances(pb, ev);
     REQUIRE(out.first[q] == ev.first_particle);
     REQUIRE(out.count[q] == ev.N.rows());
@@ -78,12 +82,15 @@ std::vector<S> points_of(const SceneSpec& scene, std::size_t step = 1) {
   return x;
 }
 
-/// In rationals, every object evaluate() returns (the batch kernel for one
-/// point) equals the direct chain's (outer products of P(z_j), LU), the
-/// bounds T_bound and N_bound included.
+/// In rationals, every object evaluate() returns (the core for one point:
+/// Hankel M^(k), exact moments, Horner sums, LDLᵀ) equals the core's other
+/// form (outer products of P(z_j), dot products, LU), the bounds T_bound and
+/// N_bound included.
 void check_core_is_direct(const Problem<Rational>& pr, const Rational& x, int K) {
   const auto core = evaluate(pr, x, K, "");
-  const auto direct = evaluate_direct(pr, x, K, "", Basis::scaled, false);
+  const auto direct = evaluate_core(
+      pr, x, K, "", fast::BatchOptions{.factorisation = fast::Factorisation::lu, .outer_products = true},
+      static_cast<Rational*>(nullptr));
   REQUIRE(core.N.rows() == direct.N.rows());
   CHECK(core.first_particle == direct.first_particle);
   CHECK(core.positive_window == direct.positive_window);
@@ -143,7 +150,7 @@ TEST_CASE("the MPFR fast twin at 256 bits equals evaluate() within twice the rou
   CHECK(checked > 300);
 }
 
-TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit for bit, the direct chain's exactly") {
+TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit for bit, the outer-product form's exactly") {
   long bitwise = 0, widened = 0, exact = 0;
   for (const auto& path : files("data/scenes", ".toml")) {
     const SceneSpec scene = read_scene(path);
@@ -183,7 +190,7 @@ TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit fo
   CHECK(exact >= 30);
 }
 
-TEST_CASE("m above 12 runs on the kernel's large work space: the direct chain's values exactly, the sweep's bit for bit") {
+TEST_CASE("m above 12 runs on the kernel's large work space: the outer-product form's values exactly, the sweep's bit for bit") {
   // p = 2, m = 14: 15 positive windows needed, 18 at the domain ends.
   const fs::path path = fs::temp_directory_path() / "enrich_test_fast_batch_m14.toml";
   {

@@ -59,9 +59,12 @@ TEST_CASE("singular_in_double: M(x) singular once rounded - the engine widens in
   const SceneSpec scene = read_scene(stiff("singular_in_double"));
   const Problem<double> pb = instantiate<double>(scene);
   double eta = 0;
-  const auto plain = evaluate_direct(pb, 0.0, 1, "0", Basis::scaled, false, &eta);
+  // M by outer products (the general bases' form) rounds to a singular
+  // matrix there; the core's η of the NaN result is infinite.
+  const auto plain = evaluate_core(
+      pb, 0.0, 1, "0", fast::BatchOptions{.factorisation = fast::Factorisation::lu, .outer_products = true}, &eta);
   CHECK_FALSE(plain.N.allFinite());
-  CHECK(eta == std::numeric_limits<double>::infinity());  // evaluate_direct's η, which the other bases use
+  CHECK(eta == std::numeric_limits<double>::infinity());
   const auto ev = evaluate(pb, 0.0, 1, "0");
   CHECK(ev.extended);
   CHECK(ev.N.allFinite());

@@ -80,7 +80,7 @@ void audit_points_in(const SceneSpec& scene, SceneAudit& out) {
       ba.gram = gram_figures(exact, x, b);
       std::optional<PointEvaluation<Rational>> ref;
       try {
-        ref = to_rational_evaluation(evaluate_direct(twin, xt, scene.K, ap.point.text, b, false));
+        ref = to_rational_evaluation(evaluate(twin, xt, scene.K, ap.point.text, EvalOptions{b, AlphaSolve::plain_lu}));
         twin_N[b] = ref->N;
       } catch (const SingularGram&) {
       }
@@ -89,7 +89,9 @@ void audit_points_in(const SceneSpec& scene, SceneAudit& out) {
       ba.engine = measure(pd, xd, scene.K, ap.point.text, b, AlphaSolve::engine, ref, &ba.extended);
       try {
         double eta = 0;
-        evaluate_direct(pd, xd, scene.K, ap.point.text, b, false, &eta);
+        // η of the plain LU solve, the figure the engine's threshold is set against.
+        evaluate_core(pd, xd, scene.K, ap.point.text, fast::BatchOptions{.basis = b, .factorisation = fast::Factorisation::lu},
+                      &eta);
         if (std::isfinite(eta)) ba.eta = eta;
       } catch (const SingularGram&) {
       }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "../roundoff.hpp"
+#include "../polynomial_basis.hpp"
 #include "context.hpp"
 
 #include <Eigen/LU>

@@ -4,12 +4,11 @@
 // step). The commands' sweeps (fast/sweep_points.hpp: converge, plot, the
 // solve's nullity), the Galerkin solve's shape values
 // (lib/solve/shape_values.hpp) and evaluate() itself (enrichment.hpp,
-// evaluate_batch: one point, with BatchOptions::details) run on it;
-// enrich-bench times it beside the baseline. The same
-// mathematics as evaluate() in enrichment.hpp — M^(k) by Lemma 3.2, T^(k) with
-// T_r = 0 for r ≤ p (Lemma 3.4) and the product form of S_{r,0}
-// (right_hand_side.hpp), α^(k) by the recursion in the proof of Lemma 3.6 —
-// but
+// evaluate_core: one point, with BatchOptions::details) run on it;
+// enrich-bench times it beside the baseline. The mathematics of Section 2 —
+// M^(k) by Lemma 3.2, T^(k) with T_r = 0 for r ≤ p (Lemma 3.4) and the
+// product form of S_{r,0} (right_hand_side.hpp), α^(k) by the recursion in
+// the proof of Lemma 3.6, N_j^ρ by (3.24) — with, in the scaled basis,
 //   * M^(k) are Hankel matrices in 1D with the scaled basis, so a point
 //     accumulates 2m + 1 window moments per derivative instead of (m+1)²
 //     entries (batch_kernel.hpp gives the formulas);
@@ -26,12 +25,13 @@
 //   * M^(0) is factored by an unpivoted LDLᵀ (it is symmetric positive
 //     definite when regular, Remark 2.3), partial-pivoting LU if a pivot is
 //     not positive.
-// In double and MPFR the results agree with evaluate_direct (the outer-
-// product chain, enrichment.hpp) within the per-value round-off allowances of
+// In double and MPFR the results agree with the outer-product form
+// (BatchOptions::outer_products) within the per-value round-off allowances of
 // lib/golden/allowance.hpp; in rationals they are equal; and evaluate() gives
 // the sweep's values bit for bit (tests/test_fast_batch.cpp).
 #pragma once
 
+#include "basis_kind.hpp"
 #include "extended_precision.hpp"
 #include "numeric_types.hpp"
 #include "problem.hpp"
@@ -52,14 +52,32 @@ inline constexpr int max_consistency = 30;  ///< m ≤ 30 (SceneLimits::max_cons
 inline constexpr int max_derivative = 2;    ///< K ≤ 2 (the splines are C²)
 inline constexpr int max_fe_order = 12;     ///< p ≤ 12 (SceneLimits::max_order)
 
-/// What a batch keeps beside N_j^ρ(k).
+/// How α^(k) is solved from M^(0) (the audit measures all three, verify/README.md "audit"):
+///   ldlt        — unpivoted LDLᵀ (M^(0) is symmetric positive definite when
+///                 regular, Remark 2.3), partial-pivoting LU where a pivot is
+///                 not positive (BatchOf::pivoted); the engine's solve;
+///   lu          — partial-pivoting LU of M^(0) (exact in rationals);
+///   weighted_qr — column-pivoted QR of W = diag(√φ_j) V (rows √φ_j P(z_j)ᵀ),
+///                 M = WᵀW never formed, α = Π R⁻¹ R⁻ᵀ Πᵀ (right-hand side)
+///                 (floating only; rationals solve by LU: no square roots).
+enum class Factorisation { ldlt, lu, weighted_qr };
+
+/// What a batch computes and keeps beside N_j^ρ(k).
 struct BatchOptions {
   bool alpha = false;        ///< α^(k) of every point (BatchOf::alpha)
   bool error_bound = false;  ///< hardware floats: η of every point and needs_engine (BatchOf::eta)
   /// The other objects of a point that evaluate() returns (enrichment.hpp):
-  /// M^(k) as Hankel sequences, T^(k) with its running-error companion
-  /// T_bound, N_bound and the count of positive windows (BatchOf).
+  /// M^(k), T^(k) with its running-error companion T_bound, N_bound and the
+  /// count of positive windows (BatchOf).
   bool details = false;
+  /// The polynomial basis of M, T and α (basis_kind.hpp). The scaled basis
+  /// takes the Hankel form of M^(k) and Horner sums for (3.24); the others
+  /// (global, Legendre: the audit's) outer products of the basis vectors.
+  Basis basis = Basis::scaled;
+  Factorisation factorisation = Factorisation::ldlt;
+  /// M^(k) and (3.24) by outer products and dot products even in the scaled
+  /// basis: the Hankel form's independent check (tests/test_fast_batch.cpp).
+  bool outer_products = false;
 };
 
 /// The output of a batch: for point q, N_j^ρ(k) for j = first[q] + i,
@@ -71,7 +89,7 @@ struct BatchOptions {
 /// LU solved instead (round-off on a nearly singular M(x); never in rationals).
 /// With BatchOptions::alpha, α^(k)_a at alpha[(q · (K + 1) + k) · (m + 1) + a].
 /// With BatchOptions::error_bound (double, long double), eta[q] is the
-/// first-order running-error bound η of evaluate_direct (enrichment.hpp), in
+/// first-order running-error bound η (phases.hpp, error_bound), in
 /// units of ε, for the batch's own M, T and α (phases.hpp, error_bound), and
 /// needs_engine[q] = 1 where η > extension_threshold: there the batch's
 /// values are not certified to the engine's goal and the point must be
@@ -80,7 +98,7 @@ struct BatchOptions {
 /// exactly (the engine's first widening step, at the batch's speed); where
 /// that meets the same absolute bound, 128 double ε, its values are rounded
 /// back, widened[q] = 1 and needs_engine[q] = 0.
-/// With BatchOptions::details: M^(k)_ab = hankel[hankel_index(q, k, a + b)]
+/// With BatchOptions::details: M^(k)_ab = gram[gram_index(q, k, a, b)]
 /// (Lemma 3.2), T^(k)_a and its Σ|terms| at T[alpha_index(q, k, a)] and
 /// T_bound[…], N_bound (Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |D^(k−s)[Pφ]|, laid out
 /// as N) and positive[q], the particles with φ(z_j) > 0 (set also where
@@ -90,7 +108,7 @@ struct BatchOf {
   int K = 0, stride = 0, m = 0;
   std::vector<int> first, count, positive;
   std::vector<unsigned char> pivoted, needs_engine, widened, singular;
-  std::vector<S> N, alpha, eta, hankel, T, T_bound, N_bound;
+  std::vector<S> N, alpha, eta, gram, T, T_bound, N_bound;
   std::size_t shape_index(std::size_t q, int i, int k) const {
     return (q * static_cast<std::size_t>(stride) + static_cast<std::size_t>(i)) * static_cast<std::size_t>(K + 1) +
            static_cast<std::size_t>(k);
@@ -99,9 +117,9 @@ struct BatchOf {
     return (q * static_cast<std::size_t>(K + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(m + 1) +
            static_cast<std::size_t>(a);
   }
-  std::size_t hankel_index(std::size_t q, int k, int n) const {
-    return (q * static_cast<std::size_t>(K + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(2 * m + 1) +
-           static_cast<std::size_t>(n);
+  std::size_t gram_index(std::size_t q, int k, int a, int b) const {
+    return ((q * static_cast<std::size_t>(K + 1) + static_cast<std::size_t>(k)) * static_cast<std::size_t>(m + 1) +
+            static_cast<std::size_t>(a)) * static_cast<std::size_t>(m + 1) + static_cast<std::size_t>(b);
   }
   const S& shape(std::size_t q, int i, int k) const { return N[shape_index(q, i, k)]; }
   const S& alpha_of(std::size_t q, int k, int a) const { return alpha[alpha_index(q, k, a)]; }
@@ -110,7 +128,7 @@ struct BatchOf {
 template <class S>
 class BatchEvaluatorOf {
  public:
-  /// Throws BadInput when m is outside 2..12, K > min(2, smoothness of φ) or p > 12.
+  /// Throws BadInput when m is outside 2..30, K > min(2, smoothness of φ) or p > 12.
   BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options = {});
 
   /// The most particles any point can have in I_x^ρ (the batch stride).
@@ -131,7 +149,7 @@ class BatchEvaluatorOf {
   /// The batch for the single point x into `out` (point 0), with the stride
   /// of x's own neighbours: no set-up that grows with the particles. No
   /// widening (options.error_bound gives η; evaluate() decides). This is
-  /// evaluate()'s call for every problem batch_covers(pb, K).
+  /// evaluate()'s call. Throws BadInput as the constructor does.
   static void evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x, BatchOf<S>& out);
 
  private:

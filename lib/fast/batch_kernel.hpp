@@ -59,25 +59,23 @@ void keep_alpha(BatchOf<S>& out, std::size_t q, int m1, const S (&alpha)[max_der
     for (int a = 0; a < m1; ++a) out.alpha[out.alpha_index(q, k, a)] = alpha[k][a];
 }
 
-/// With BatchOptions::details: M^(k) as Hankel sequences, T^(k) and
-/// T_bound of point q into out.
-template <class S, int Cap>
-void keep_details(BatchOf<S>& out, std::size_t q, int m1, const S (&hankel)[max_derivative + 1][2 * Cap - 1],
-                  const S (&T)[max_derivative + 1][Cap], const S (&T_bound)[max_derivative + 1][Cap]) {
-  for (int k = 0; k <= out.K; ++k) {
-    for (int nn = 0; nn < 2 * m1 - 1; ++nn) out.hankel[out.hankel_index(q, k, nn)] = hankel[k][nn];
-    for (int a = 0; a < m1; ++a) {
-      out.T[out.alpha_index(q, k, a)] = T[k][a];
-      out.T_bound[out.alpha_index(q, k, a)] = T_bound[k][a];
+/// With BatchOptions::details: M^(k), T^(k) and T_bound of point q into out.
+template <bool General, class S, int KK, int Cap>
+void keep_details(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl) {
+  for (int k = 0; k <= out.K; ++k)
+    for (int a = 0; a < sl.m1; ++a) {
+      for (int b = 0; b < sl.m1; ++b) out.gram[out.gram_index(q, k, a, b)] = sl.template M<General>(k, a, b);
+      out.T[out.alpha_index(q, k, a)] = sl.T[k][a];
+      out.T_bound[out.alpha_index(q, k, a)] = sl.T_bound[k][a];
     }
-  }
 }
 
 /// N_bound of point q (BatchOf): Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |G_j^(k−s)|
 /// with G_j^(r) = d^r[P φ]/dz^r (z_j) = Σ_t C(r,t) φ^(r−t)(z_j) P^(t)(z_j)
-/// (Leibniz; P^(t)_a = (a)_t z^(a−t)), as evaluate_direct defines it. Only
-/// evaluate()'s one-point call asks for it: plain arithmetic is enough.
-template <class S, int KK, int Cap>
+/// (Leibniz; P^(t)_a = (a)_t z^(a−t)). Only
+/// evaluate()'s one-point call asks for it: plain arithmetic is enough. In
+/// the general basis G_j is the slot's.
+template <bool General, class S, int KK, int Cap>
 void keep_shape_bounds(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl, int m, const Work<S, Cap>& W) {
   using std::abs;
   std::vector<S> power(static_cast<std::size_t>(m + 1)), G(static_cast<std::size_t>((KK + 1) * (m + 1)));
@@ -88,8 +86,11 @@ void keep_shape_bounds(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& s
     for (int r = 0; r <= KK; ++r)
       for (int a = 0; a <= m; ++a) {
         S g(0);
-        for (int t = 0; t <= std::min(r, a); ++t)
-          g += S(binom(r, t) * falling(a, t)) * sl.V.phi_at(j, r - t) * power[static_cast<std::size_t>(a - t)];
+        if constexpr (General)
+          g = sl.G[sl.at(j, r, a)];
+        else
+          for (int t = 0; t <= std::min(r, a); ++t)
+            g += S(binom(r, t) * falling(a, t)) * sl.V.phi_at(j, r - t) * power[static_cast<std::size_t>(a - t)];
         G[static_cast<std::size_t>(r * (m + 1) + a)] = abs(g);
       }
     for (int k = 0; k <= KK; ++k) {
@@ -106,8 +107,8 @@ void keep_shape_bounds(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& s
 
 /// The chain for the points [begin, end) of xs into out (already sized),
 /// with a work space for m + 1 ≤ Cap: blocks of lanes_of<S> points, each
-/// phase once (phases.hpp).
-template <class S, int M1, int KK, int Cap>
+/// phase once (phases.hpp). General: a basis other than the scaled one.
+template <class S, int M1, int KK, int Cap, bool General>
 void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t begin,
             std::size_t end, BatchOf<S>& out) {
   constexpr int L = lanes_of<S>;
@@ -118,7 +119,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
   const int np = static_cast<int>(xp.size()), nv = static_cast<int>(vertices.size());
   const WindowTables<S> window(pb.window);
   Work<S, Cap> W;
-  RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, Basis::scaled);  // T^(k)
+  RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, opt.basis);  // T^(k)
   struct NoExactMoments {
     NoExactMoments(const Window&, int) {}
   };
@@ -163,7 +164,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
   };
 
   std::vector<Slot<S, KK, Cap>> slots;
-  for (int l = 0; l < L; ++l) slots.emplace_back(stride);
+  for (int l = 0; l < L; ++l) slots.emplace_back(stride, m1, General);
   for (std::size_t qb = begin; qb < end; qb += L) {
     const int count = static_cast<int>(std::min<std::size_t>(L, end - qb));
     for (int l = 0; l < count; ++l) {
@@ -173,18 +174,21 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
       sl.lo = lo;
       sl.n = n;
       // z_j, φ^(i)(z_j) and the window moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n.
-      if constexpr (is_exact_v<S>) {
+      if constexpr (is_exact_v<S> && !General) {
         sl.positive = exact_moments(x, &xp[static_cast<std::size_t>(lo)], rho, n, n_moments, sl.V.z.data(),
                                     sl.V.phi.data(), sl.V.padded, sl.hankel);
       } else {
         sl.positive = window_values<S, KK>(window, x, &xp[static_cast<std::size_t>(lo)], rho, n, sl.V, W);
-        moments<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.V, W, sl.hankel);
+        if constexpr (!General) moments<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.V, W, sl.hankel);
       }
       // A singular M(x) (Remark 2.3) is a status, not an exception: the
       // slot is not solved and gives no values.
       sl.singular = sl.positive < m + 1;
       if (sl.singular) continue;
-      hankel_derivatives<S, KK>(sl.hankel, n_moments, W);  // M^(k), Lemma 3.2
+      if constexpr (General)
+        general_gram(opt.basis, x, &xp[static_cast<std::size_t>(lo)], rho, sl, W);
+      else
+        hankel_derivatives<S, KK>(sl.hankel, n_moments, W);  // M^(k), Lemma 3.2
       if (opt.error_bound || opt.details)
         remainder_terms<S, KK, true>(pb, x, e, rhs, sl.T, sl.T_bound);
       else
@@ -192,7 +196,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
     }
     // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)], the block's points side by side.
     bool pivoted[L];
-    solve_slots<S, M1, KK>(pivoted, slots, count, m1, W, opt.error_bound);
+    solve_slots<S, M1, KK, Cap, General>(pivoted, slots, count, m1, W, opt.error_bound, opt.factorisation);
     for (int l = 0; l < count; ++l) {
       const std::size_t q = qb + static_cast<std::size_t>(l);
       const Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
@@ -211,42 +215,48 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
       out.count[q] = sl.n;
       out.pivoted[q] = pivoted[l];
       // (3.24) with q_s^(t)(z_j) by Horner over β_(s,t),a = (a+t)_t α^(s)_(a+t).
-      derivative_coefficients(sl, W, m1);
       S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
-      if constexpr (is_exact_v<S>)
+      if constexpr (!General) derivative_coefficients(sl, W, m1);
+      if constexpr (General)
+        shapes_general(sl, W, Nq);
+      else if constexpr (is_exact_v<S>)
         exact_moments.shapes([&](int s, int t) { return t == 0 ? sl.alpha[s] : W.beta[s][t]; }, m, rho, sl.n, Nq);
       else
         shapes<S, KK, M1>(sl, m, W, Nq);
       if (opt.alpha) keep_alpha(out, q, m1, sl.alpha);
       if (opt.details) {
-        keep_details(out, q, m1, sl.hankel, sl.T, sl.T_bound);
-        keep_shape_bounds<S, KK>(out, q, sl, m, W);
+        keep_details<General>(out, q, sl);
+        keep_shape_bounds<General>(out, q, sl, m, W);
       }
       if constexpr (std::is_floating_point_v<S>)
         if (opt.error_bound) {
-          out.eta[q] = error_bound<S, KK>(sl, W, m, Nq);
+          out.eta[q] = error_bound<General>(sl, W, m, Nq);
           out.needs_engine[q] = !(out.eta[q] <= S(extension_threshold));
         }
     }
   }
 }
 
-template <class S, int M1, int Cap>
+template <class S, int M1, int Cap, bool General = false>
 void run_K(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t b,
            std::size_t e, BatchOf<S>& out) {
   switch (K) {
-    case 0: return kernel<S, M1, 0, Cap>(pb, stride, opt, xs, b, e, out);
-    case 1: return kernel<S, M1, 1, Cap>(pb, stride, opt, xs, b, e, out);
-    default: return kernel<S, M1, 2, Cap>(pb, stride, opt, xs, b, e, out);
+    case 0: return kernel<S, M1, 0, Cap, General>(pb, stride, opt, xs, b, e, out);
+    case 1: return kernel<S, M1, 1, Cap, General>(pb, stride, opt, xs, b, e, out);
+    default: return kernel<S, M1, 2, Cap, General>(pb, stride, opt, xs, b, e, out);
   }
 }
 
 /// Compile-time sizes where the compiler can use them (floating hardware
-/// types, m = 2, 3, 4); one run-time-size kernel otherwise, with the small
-/// work space for m ≤ 12 and the large one above.
+/// types, m = 2, 3, 4, the scaled basis); one run-time-size kernel
+/// otherwise, with the small work space for m ≤ 12 and the large one above.
 template <class S>
 void run(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t b,
          std::size_t e, BatchOf<S>& out) {
+  if (opt.basis != Basis::scaled || opt.outer_products) {
+    if (pb.m + 1 <= capacity) return run_K<S, 0, capacity, true>(K, pb, stride, opt, xs, b, e, out);
+    return run_K<S, 0, large_capacity, true>(K, pb, stride, opt, xs, b, e, out);
+  }
   if constexpr (std::is_floating_point_v<S>) {
     switch (pb.m + 1) {
       case 3: return run_K<S, 3, capacity>(K, pb, stride, opt, xs, b, e, out);
@@ -270,10 +280,25 @@ struct WideTwin {
     return Problem<W>{FeMesh<W>(wide(pb.mesh.vertices()), pb.p(), wide(pb.mesh.nodes())),
                       Particles<W>(wide(pb.particles.positions()), W(pb.particles.rho())), pb.window, pb.m};
   }
-  WideTwin(const Problem<S>& narrow, int K, bool alpha) : pb(convert(narrow)), batch(pb, K, BatchOptions{alpha, true}) {}
+  WideTwin(const Problem<S>& narrow, int K, const BatchOptions& o)
+      : pb(convert(narrow)), batch(pb, K, BatchOptions{o.alpha, true, false, o.basis, o.factorisation}) {}
   Problem<W> pb;
   BatchEvaluatorOf<W> batch;
 };
+
+}  // namespace detail
+
+namespace detail {
+
+/// The batch's limits (the scene limits), as BadInput.
+template <class S>
+void check_limits(const Problem<S>& pb, int K) {
+  if (pb.m < 2 || pb.m > max_consistency)
+    throw BadInput("consistency", std::to_string(pb.m), "the evaluation core takes 2 ≤ m ≤ 30");
+  if (K < 0 || K > std::min(max_derivative, pb.window.smoothness()))
+    throw BadInput("derivatives", std::to_string(K), "the evaluation core takes K ≤ min(2, smoothness of the window)");
+  if (pb.p() > max_fe_order) throw BadInput("order", std::to_string(pb.p()), "the evaluation core takes p ≤ 12");
+}
 
 }  // namespace detail
 
@@ -281,11 +306,7 @@ template <class S>
 BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options)
     : pb_(pb), K_(K), options_(options) {
   if constexpr (!std::is_floating_point_v<S>) options_.error_bound = false;  // no wider engine to hand over to
-  if (pb.m < 2 || pb.m > max_consistency)
-    throw BadInput("consistency", std::to_string(pb.m), "the fast batch path takes 2 ≤ m ≤ 30");
-  if (K < 0 || K > std::min(max_derivative, pb.window.smoothness()))
-    throw BadInput("derivatives", std::to_string(K), "the fast batch path takes K ≤ min(2, smoothness of the window)");
-  if (pb.p() > max_fe_order) throw BadInput("order", std::to_string(pb.p()), "the fast batch path takes p ≤ 12");
+  detail::check_limits(pb, K);
   // The widest I_x^ρ: particles in a closed interval of length 2ρ, widened by
   // 8ε relative for the rounding of the membership tests (checked per point;
   // exactly 2ρ in rationals).
@@ -299,7 +320,7 @@ BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions 
   }
   stride_ = widest + 1;
   if constexpr (std::is_same_v<S, double>)
-    if (options_.error_bound) wide_ = std::make_shared<const detail::WideTwin<S>>(pb, K, options_.alpha);
+    if (options_.error_bound) wide_ = std::make_shared<const detail::WideTwin<S>>(pb, K, options_);
 }
 
 template <class S>
@@ -367,7 +388,7 @@ void prepare(BatchOf<S>& out, std::size_t n, int K, int stride, int m, const Bat
   if (options.alpha) grow(out.alpha, alphas);
   if (options.details) {
     grow(out.positive, n);
-    grow(out.hankel, n * static_cast<std::size_t>(K + 1) * static_cast<std::size_t>(2 * m + 1));
+    grow(out.gram, n * static_cast<std::size_t>(K + 1) * static_cast<std::size_t>((m + 1) * (m + 1)));
     grow(out.T, alphas);
     grow(out.T_bound, alphas);
     grow(out.N_bound, values);
@@ -380,6 +401,7 @@ template <class S>
 void BatchEvaluatorOf<S>::evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x,
                                        BatchOf<S>& out) {
   if constexpr (!std::is_floating_point_v<S>) options.error_bound = false;
+  detail::check_limits(pb, K);
   const auto [lo, hi] = pb.particles.neighbours(x);
   const int stride = std::max(hi - lo, 1);
   detail::prepare(out, 1, K, stride, pb.m, options);

@@ -18,13 +18,17 @@
 // the phase's body is the same lambda over either storage.
 #pragma once
 
+#include "basis_values.hpp"
 #include "fast/point_work.hpp"
 #include "fast/window_tables.hpp"
 
 #include <Eigen/LU>
+#include <Eigen/QR>
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
@@ -48,15 +52,34 @@ struct NeighbourValues {
   std::vector<S> z, phi;
 };
 
-/// One point of a block: its neighbours, the Hankel sequences (ν, then
-/// M^(k)_ab = hankel[k][a + b]), T^(k), α^(k), and for hardware floats
-/// M^(0)⁻¹ for the error bound.
+/// One point of a block: its neighbours, M^(k), T^(k), α^(k), and for
+/// hardware floats M^(0)⁻¹ for the error bound. In the scaled basis M^(k) is
+/// kept as Hankel sequences (ν, then M^(k)_ab = hankel[k][a + b]); in the
+/// others (`general`) as full matrices, with the neighbours' basis vectors:
+/// P_a^(t)(z_j) (z-unit derivatives, basis_values.hpp) and G_j^(s) =
+/// d^s[P φ]/dz^s (z_j) at P, G[(j (KK+1) + t) (m+1) + a].
 template <class S, int KK, int Cap>
 struct Slot {
-  explicit Slot(int stride) : V(stride) {}
+  Slot(int stride, int m1_, bool general) : V(stride), m1(m1_) {
+    if (!general) return;
+    P.resize(static_cast<std::size_t>(stride * (KK + 1) * m1));
+    G.resize(P.size());
+    gram.resize(static_cast<std::size_t>((KK + 1) * m1 * m1));
+  }
   int lo = 0, n = 0, positive = 0;  ///< I_x^ρ = [lo, lo + n); windows with φ > 0
   bool singular = false;  ///< fewer than m + 1 windows positive: M(x) singular (Remark 2.3)
   NeighbourValues<S, KK> V;
+  int m1;
+  std::vector<S> P, G, gram;  ///< the general basis's vectors and M^(k)_ab at gram[(k (m+1) + a) (m+1) + b]
+  std::size_t at(int j, int t, int a) const { return static_cast<std::size_t>((j * (KK + 1) + t) * m1 + a); }
+  /// M^(k)_ab.
+  template <bool General>
+  const S& M(int k, int a, int b) const {
+    if constexpr (General)
+      return gram[static_cast<std::size_t>((k * m1 + a) * m1 + b)];
+    else
+      return hankel[k][a + b];
+  }
   S hankel[max_derivative + 1][2 * Cap - 1];
   S T[max_derivative + 1][Cap], alpha[max_derivative + 1][Cap];
   S T_bound[max_derivative + 1][Cap];  ///< Σ of |terms| of T^(k) (with BatchOptions::error_bound or details)
@@ -168,39 +191,76 @@ void hankel_derivatives(S (&h)[max_derivative + 1][2 * Cap - 1], int nm, Work<S,
     }
 }
 
+/// The general basis: the neighbours' basis vectors P_j^(t) (basis_at),
+/// G_j^(s) = Σ_t C(s,t) φ^(s−t)(z_j) P_j^(t) (Leibniz), and M^(k) by outer
+/// products,
+///   M^(k) = ρ^(−k) Σ_j Σ_t C(k,t) P_j^(t) (G_j^(k−t))ᵀ   (Lemma 3.2).
+template <class S, int KK, int Cap>
+void general_gram(Basis basis, const S& x, const S* xp, const S& rho, Slot<S, KK, Cap>& sl, Work<S, Cap>& W) {
+  const int m1 = sl.m1;
+  for (int j = 0; j < sl.n; ++j) {
+    const Matrix<S> D = basis_at(basis, xp[j], x, rho, m1 - 1, KK);
+    for (int t = 0; t <= KK; ++t)
+      for (int a = 0; a < m1; ++a) sl.P[sl.at(j, t, a)] = D(a, t);
+    for (int s = 0; s <= KK; ++s)
+      for (int a = 0; a < m1; ++a) {
+        S& g = sl.G[sl.at(j, s, a)];
+        g = 0;
+        for (int t = 0; t <= s; ++t) {
+          InPlace<S>::mul(W.u, W.binomial[s][t], sl.V.phi_at(j, s - t));
+          W.ops.mul_add(g, W.u, sl.P[sl.at(j, t, a)]);
+        }
+      }
+  }
+  for (int k = 0; k <= KK; ++k)
+    for (int a = 0; a < m1; ++a)
+      for (int b = 0; b < m1; ++b) {
+        S& v = sl.gram[static_cast<std::size_t>((k * m1 + a) * m1 + b)];
+        v = 0;
+        for (int j = 0; j < sl.n; ++j)
+          for (int t = 0; t <= k; ++t) {
+            InPlace<S>::mul(W.u, W.binomial[k][t], sl.P[sl.at(j, t, a)]);
+            W.ops.mul_add(v, W.u, sl.G[sl.at(j, k - t, b)]);
+          }
+        InPlace<S>::div(v, v, W.rho_pow[k]);
+      }
+}
+
 /// Entry a of the right-hand side T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s) of
 /// the recursion (proof of Lemma 3.6) into `out`; `mv` is scratch.
-template <class S, int KK, int Cap>
+template <bool General, class S, int KK, int Cap>
 void recursion_rhs(S& out, S& mv, const Slot<S, KK, Cap>& sl, Work<S, Cap>& W, int k, int a, int m1) {
   out = sl.T[k][a];
-  for (int s = 0; s < k; ++s) {
+  for (int s = 0; s < k; ++s) {  // Σ_{s<k}
     mv = 0;
-    for (int c = 0; c < m1; ++c) W.ops.mul_add(mv, sl.hankel[k - s][a + c], sl.alpha[s][c]);
+    for (int c = 0; c < m1; ++c) W.ops.mul_add(mv, sl.template M<General>(k - s, a, c), sl.alpha[s][c]);
     W.ops.mul_sub(out, W.binomial[k][s], mv);
   }
 }
 
-/// α^(k) of the recursion for slots[0..count), side by side: an LDLᵀ
-/// without pivoting per lane (M^(0) is symmetric positive definite when
-/// regular, Remark 2.3); a lane whose pivot is not positive is redone with
-/// Eigen's partial-pivoting LU and flagged in `pivoted`. Singular slots are
-/// skipped. With `inverse` (hardware floats), M^(0)⁻¹ as well, column by
-/// column from the same factor.
-template <class S, int M1, int KK, int Cap>
+/// α^(k) of the recursion for slots[0..count), side by side, by the
+/// factorisation `f`. ldlt: an LDLᵀ without pivoting per lane (M^(0) is
+/// symmetric positive definite when regular, Remark 2.3); a lane whose pivot
+/// is not positive is redone with Eigen's partial-pivoting LU and flagged in
+/// `pivoted`. lu and weighted_qr solve every lane by Eigen's decompositions.
+/// Singular slots are skipped. With `inverse` (hardware floats), M^(0)⁻¹ as
+/// well: from the same LDLᵀ, column by column, or from an LU.
+template <class S, int M1, int KK, int Cap, bool General>
 void solve_slots(bool (&pivoted)[lanes_of<S>], std::vector<Slot<S, KK, Cap>>& slots, int count, int m1_run,
-                 Work<S, Cap>& W, bool inverse) {
+                 Work<S, Cap>& W, bool inverse, Factorisation f) {
+  using std::sqrt;
   constexpr int L = lanes_of<S>;
   const int m1 = M1 > 0 ? M1 : m1_run;
-  bool spd[L];
+  bool solved[L];  // by the LDLᵀ
   auto body = [&](auto& F, auto& inv_d, auto& w, auto& b, auto& mv) {
     // F[a][b][l]: the lower triangle, unit L below the diagonal, D on it.
     for (int l = 0; l < L; ++l) {
       const bool used = l < count && !slots[static_cast<std::size_t>(l)].singular;
-      spd[l] = used;
+      solved[l] = used;
       for (int a = 0; a < m1; ++a)
         for (int c = 0; c <= a; ++c)
           if (used)
-            F[a][c][l] = slots[static_cast<std::size_t>(l)].hankel[0][a + c];
+            F[a][c][l] = slots[static_cast<std::size_t>(l)].template M<General>(0, a, c);
           else
             F[a][c][l] = a == c ? 1 : 0;
     }
@@ -212,7 +272,7 @@ void solve_slots(bool (&pivoted)[lanes_of<S>], std::vector<Slot<S, KK, Cap>>& sl
         }
       for (int l = 0; l < L; ++l) {
         const S& d = F[j][j][l];
-        spd[l] = spd[l] && d > 0;
+        solved[l] = solved[l] && d > 0;
         InPlace<S>::div(inv_d[j][l], W.one, d > 0 ? d : W.one);
       }
       for (int i = j + 1; i < m1; ++i)
@@ -235,7 +295,8 @@ void solve_slots(bool (&pivoted)[lanes_of<S>], std::vector<Slot<S, KK, Cap>>& sl
     };
     for (int k = 0; k <= KK; ++k) {
       for (int a = 0; a < m1; ++a)
-        for (int l = 0; l < L; ++l) recursion_rhs(b[a][l], mv, slots[static_cast<std::size_t>(l < count ? l : 0)], W, k, a, m1);
+        for (int l = 0; l < L; ++l)
+          recursion_rhs<General>(b[a][l], mv, slots[static_cast<std::size_t>(l < count ? l : 0)], W, k, a, m1);
       solve_in_place();
       for (int l = 0; l < count; ++l)
         for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].alpha[k][a] = b[a][l];
@@ -249,29 +310,58 @@ void solve_slots(bool (&pivoted)[lanes_of<S>], std::vector<Slot<S, KK, Cap>>& sl
           for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].inverse[a][c] = b[a][l];
       }
   };
-  if constexpr (std::is_floating_point_v<S>) {
-    S F[Cap][Cap][L], inv_d[Cap][L], w[Cap][L], b[Cap][L], mv;
-    body(F, inv_d, w, b, mv);
+  if (f == Factorisation::ldlt) {
+    if constexpr (std::is_floating_point_v<S>) {
+      S F[Cap][Cap][L], inv_d[Cap][L], w[Cap][L], b[Cap][L], mv;
+      body(F, inv_d, w, b, mv);
+    } else {
+      body(W.solve.F, W.solve.inv_d, W.solve.w, W.solve.b, W.v);
+    }
   } else {
-    body(W.solve.F, W.solve.inv_d, W.solve.w, W.solve.b, W.v);
+    for (int l = 0; l < L; ++l) solved[l] = false;
   }
+  using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
   for (int l = 0; l < count; ++l) {
     Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
-    pivoted[l] = !spd[l] && !sl.singular;
-    if (!pivoted[l]) continue;
-    Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> M0(m1, m1);
+    pivoted[l] = f == Factorisation::ldlt && !solved[l] && !sl.singular;
+    if (solved[l] || sl.singular) continue;
+    Mat M0(m1, m1);
     for (int a = 0; a < m1; ++a)
-      for (int c = 0; c < m1; ++c) M0(a, c) = sl.hankel[0][a + c];
-    const Eigen::PartialPivLU<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>> lu(M0);
-    Eigen::Matrix<S, Eigen::Dynamic, 1> rhs(m1);
+      for (int c = 0; c < m1; ++c) M0(a, c) = sl.template M<General>(0, a, c);
+    const Eigen::PartialPivLU<Mat> lu(M0);
+    std::function<Vec(const Vec&)> solve = [&](const Vec& r) { return Vec(lu.solve(r)); };
+    std::optional<Eigen::ColPivHouseholderQR<Mat>> qr;
+    if constexpr (!is_exact_v<S>) {
+      if (f == Factorisation::weighted_qr) {
+        Mat Wq(sl.n, m1);  // rows √φ_j P(z_j)ᵀ
+        for (int j = 0; j < sl.n; ++j) {
+          const S root = sqrt(sl.V.phi_at(j, 0));
+          S power = 1;
+          for (int a = 0; a < m1; ++a) {
+            Wq(j, a) = root * (General ? sl.P[sl.at(j, 0, a)] : power);
+            power *= sl.V.z[static_cast<std::size_t>(j)];
+          }
+        }
+        qr.emplace(Wq);
+        solve = [&](const Vec& r) {
+          const auto R = qr->matrixR().topLeftCorner(m1, m1).template triangularView<Eigen::Upper>();
+          Vec y = qr->colsPermutation().transpose() * r;
+          R.transpose().solveInPlace(y);
+          R.solveInPlace(y);
+          return Vec(qr->colsPermutation() * y);
+        };
+      }
+    }
+    Vec rhs(m1);
     for (int k = 0; k <= KK; ++k) {
-      for (int a = 0; a < m1; ++a) recursion_rhs(rhs(a), W.v, sl, W, k, a, m1);
-      const Eigen::Matrix<S, Eigen::Dynamic, 1> y = lu.solve(rhs);
+      for (int a = 0; a < m1; ++a) recursion_rhs<General>(rhs(a), W.v, sl, W, k, a, m1);
+      const Vec y = solve(rhs);
       for (int a = 0; a < m1; ++a) sl.alpha[k][a] = y(a);
     }
     if constexpr (std::is_floating_point_v<S>)
       if (inverse) {
-        const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> inv = lu.inverse();
+        const Mat inv = lu.inverse();
         for (int a = 0; a < m1; ++a)
           for (int c = 0; c < m1; ++c) sl.inverse[a][c] = inv(a, c);
       }
@@ -341,15 +431,32 @@ void shapes(const Slot<S, KK, Cap>& sl, int m_run, Work<S, Cap>& W, S* Nq) {
   }
 }
 
-/// The running-error bound η of evaluate_direct (enrichment.hpp), in units
-/// of ε, for one solved slot whose N_j^ρ(k) are at Nq:
+/// (3.24) in the general basis: d^k N_j^ρ/dx^k = Σ_s C(k,s) ρ^(s−k) α^(s)ᵀ G_j^(k−s).
+template <class S, int KK, int Cap>
+void shapes_general(const Slot<S, KK, Cap>& sl, Work<S, Cap>& W, S* Nq) {
+  for (int j = 0; j < sl.n; ++j)
+    for (int k = 0; k <= KK; ++k) {
+      S& N = Nq[j * (KK + 1) + k];
+      N = 0;
+      for (int s = 0; s <= k; ++s) {
+        W.v = 0;
+        for (int a = 0; a < sl.m1; ++a) W.ops.mul_add(W.v, sl.alpha[s][a], sl.G[sl.at(j, k - s, a)]);
+        W.ops.mul_add(N, W.coef[k][s], W.v);
+      }
+    }
+}
+
+/// The first-order running-error bound η (in units of ε) on the normwise
+/// error of N, propagated through the computed M⁻¹ (Higham §7.2, Skeel),
+/// for one solved slot whose N_j^ρ(k) are at Nq:
 ///   e^(k) = |M⁻¹| (T_bound^(k) + |M| |α^(k)| + Σ_{s<k} C(k,s) |M^(k−s)| (|α^(s)| + e^(s))),
 ///   δN_j^(k) ≤ Σ_s C(k,s) ρ^(s−k) (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|,
 ///   η = max_k max_j δN_j^(k) / ‖N^(k)‖∞ (k with N^(k) = 0 skipped: nothing to lose),
 /// with |G_j^(r)| = |d^r[P φ]/dz^r (z_j)| ≤ Σ_t C(r,t) |φ^(r−t)(z_j)| |P^(t)(z_j)|
 /// termwise, so that (|α| + e)ᵀ|G_j^(r)| is a Horner sum in |z_j| (as in (3.24)).
 /// A non-finite bound is returned as infinity.
-template <class S, int KK, int Cap>
+/// In the general basis |G_j^(r)| is the computed vector's.
+template <bool General, class S, int KK, int Cap>
 S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
   using std::abs;
   const int m1 = m + 1;
@@ -358,10 +465,10 @@ S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S*
     S v[Cap];
     for (int a = 0; a < m1; ++a) {
       S t = sl.T_bound[k][a];
-      for (int b = 0; b < m1; ++b) t += abs(sl.hankel[0][a + b]) * abs(sl.alpha[k][b]);
+      for (int b = 0; b < m1; ++b) t += abs(sl.template M<General>(0, a, b)) * abs(sl.alpha[k][b]);
       for (int s = 0; s < k; ++s) {
         S u = 0;
-        for (int b = 0; b < m1; ++b) u += abs(sl.hankel[k - s][a + b]) * c[s][b];
+        for (int b = 0; b < m1; ++b) u += abs(sl.template M<General>(k - s, a, b)) * c[s][b];
         t += W.binomial[k][s] * u;
       }
       v[a] = t;
@@ -375,10 +482,7 @@ S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S*
   S eta = 0;
   for (int k = 0; k <= KK; ++k) {
     // A NaN or ±inf value (M singular in S: a zero pivot) fails `v <= max`
-    // and makes the bound infinite; std::max alone would skip a NaN. No test
-    // reaches this: where evaluate_direct's M rounds to a singular matrix
-    // (stiff/singular_in_double), the batch's Hankel M does not, and its LU
-    // fallback gives finite values with η ≈ 4e32 (test_stiff_catalog).
+    // and makes the bound infinite; std::max alone would skip a NaN.
     constexpr S huge = std::numeric_limits<S>::max();
     S scale = 0, worst = 0;
     for (int j = 0; j < sl.n; ++j) {
@@ -392,11 +496,14 @@ S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S*
       S d = 0;
       for (int s = 0; s <= k; ++s) {
         S g = 0;  // (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|
-        for (int t = 0; t <= k - s; ++t) {
-          S h = 0;  // Σ_a c_a (a)_t |z|^(a−t)
-          for (int a = m; a >= t; --a) h = h * z + falling(a, t) * c[s][a];
-          g += W.binomial[k - s][t] * abs(sl.V.phi_at(j, k - s - t)) * h;
-        }
+        if constexpr (General)
+          for (int a = 0; a <= m; ++a) g += c[s][a] * abs(sl.G[sl.at(j, k - s, a)]);
+        else
+          for (int t = 0; t <= k - s; ++t) {
+            S h = 0;  // Σ_a c_a (a)_t |z|^(a−t)
+            for (int a = m; a >= t; --a) h = h * z + falling(a, t) * c[s][a];
+            g += W.binomial[k - s][t] * abs(sl.V.phi_at(j, k - s - t)) * h;
+          }
         d += W.coef[k][s] * g;
       }
       if (!(d <= huge)) return std::numeric_limits<S>::infinity();

@@ -4,8 +4,8 @@
 // points per call. A point the batch does not certify (needs_engine: in
 // double even after its own widening to long double) is evaluated by
 // evaluate() (enrichment.hpp), which widens it further, so every point meets
-// the engine's accuracy. Beyond the batch's limits (K ≤ 2, m ≤ 30, p ≤ 12: the scene limits)
-// every point goes through evaluate().
+// the engine's accuracy. The batch takes every scene the reader accepts
+// (K ≤ 2, m ≤ 30, p ≤ 12); a problem beyond them is refused with BadInput.
 #pragma once
 
 #include "enrichment.hpp"
@@ -63,21 +63,12 @@ inline int sweep_parts(int threads, std::size_t n) {
 template <class S, class Visit>
 void sweep_points(const Problem<S>& pb, int K, std::span<const S> x, const std::function<std::string(std::size_t)>& text,
                   Visit&& visit, int threads = 1) {
-  const bool batched = batch_covers(pb, K);
-  std::optional<BatchEvaluatorOf<S>> batch;
-  if (batched) batch.emplace(pb, K, BatchOptions{true, true});
+  const BatchEvaluatorOf<S> batch(pb, K, BatchOptions{true, true});
   auto run_part = [&](int part, std::size_t begin, std::size_t end) {
-    if (!batched) {
-      for (std::size_t i = begin; i < end; ++i) {
-        const PointEvaluation<S> ev = evaluate(pb, x[i], K, text(i));
-        visit(part, i, PointValues<S>(ev));
-      }
-      return;
-    }
     BatchOf<S> values;
     for (std::size_t c0 = begin; c0 < end; c0 += sweep_chunk) {
       const std::size_t c1 = std::min(end, c0 + sweep_chunk);
-      batch->evaluate(x.subspan(c0, c1 - c0), values, 1);
+      batch.evaluate(x.subspan(c0, c1 - c0), values, 1);
       for (std::size_t q = 0; q < c1 - c0; ++q) {
         if (values.needs_engine[q] || values.singular[q]) {  // evaluate() widens, or names the singular point
           const PointEvaluation<S> ev = evaluate(pb, x[c0 + q], K, text(c0 + q));

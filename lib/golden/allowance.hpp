@@ -57,6 +57,7 @@
 
 #include "enrichment.hpp"
 #include "lemmas.hpp"
+#include "polynomial_basis.hpp"
 #include "roundoff.hpp"
 #include "window_magnitude.hpp"
 
