@@ -20,6 +20,7 @@
 #include "fast/batch_evaluator.hpp"
 #include "golden/allowance.hpp"
 #include "golden/golden_file.hpp"
+#include "right_hand_side.hpp"
 #include "scene.hpp"
 
 #include <algorithm>
@@ -102,6 +103,18 @@ void check_core_is_direct(const Problem<Rational>& pr, const Rational& x, int K)
     CHECK(core.alpha[k] == direct.alpha[k]);
   }
   CHECK(core.N_bound == direct.N_bound);
+  // T^(k) and T_bound straight from right_hand_side.hpp (both forms above
+  // copy them out of the kernel the same way).
+  const int m1 = pr.m + 1;
+  std::vector<Rational> T(static_cast<std::size_t>((K + 1) * m1)), T_bound(T.size());
+  RightHandSide<Rational> rhs(pr.p(), pr.m, K, Basis::scaled);
+  rhs.operator()<true>(&pr.mesh.nodes()[static_cast<std::size_t>(core.fe.first_node)], x, pr.particles.rho(), T.data(),
+                       T_bound.data(), m1);
+  for (int k = 0; k <= K; ++k)
+    for (int a = 0; a < m1; ++a) {
+      CHECK(core.T[k](a) == T[static_cast<std::size_t>(k * m1 + a)]);
+      CHECK(core.T_bound[k](a) == T_bound[static_cast<std::size_t>(k * m1 + a)]);
+    }
 }
 
 }  // namespace
