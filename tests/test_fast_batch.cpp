@@ -170,7 +170,6 @@ TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit fo
     CAPTURE(path);
     const Problem<double> pd = instantiate<double>(scene);
     const int K = fast_K(scene);
-    if (!fast::batch_covers(pd, K)) continue;
     // Double: the sweep with the error bound, as the commands run it; a point
     // it keeps or widens itself is evaluate()'s value, bit for bit.
     const std::vector<double> xd = points_of<double>(scene);
@@ -216,7 +215,6 @@ TEST_CASE("m above 12 runs on the kernel's large work space: the outer-product f
   fs::remove(path);
   REQUIRE(scene.m > 12);
   const Problem<Rational> pr = instantiate<Rational>(scene);
-  REQUIRE(fast::batch_covers(pr, 2));
   long exact = 0, bitwise = 0;
   for (const Rational& x : points_of<Rational>(scene, 2)) {
     check_core_is_direct(pr, x, 2);

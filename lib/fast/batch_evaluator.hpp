@@ -163,13 +163,6 @@ class BatchEvaluatorOf {
   std::shared_ptr<const detail::WideTwin<S>> wide_;
 };
 
-/// Whether the batch covers derivatives 0..K of this problem.
-template <class S>
-bool batch_covers(const Problem<S>& pb, int K) {
-  return K <= max_derivative && K <= pb.window.smoothness() && pb.m >= 2 && pb.m <= max_consistency &&
-         pb.p() <= max_fe_order;
-}
-
 // Instantiated in batch_evaluator.cpp (double, long double, float128) and batch_twins.cpp.
 extern template class BatchEvaluatorOf<double>;
 extern template class BatchEvaluatorOf<long double>;

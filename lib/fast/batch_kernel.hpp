@@ -82,7 +82,8 @@ void keep_shape_bounds(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& s
   for (int j = 0; j < sl.n; ++j) {
     const S& z = sl.V.z[static_cast<std::size_t>(j)];
     power[0] = 1;
-    for (int a = 1; a <= m; ++a) power[static_cast<std::size_t>(a)] = power[static_cast<std::size_t>(a - 1)] * z;
+    if constexpr (!General)
+      for (int a = 1; a <= m; ++a) power[static_cast<std::size_t>(a)] = power[static_cast<std::size_t>(a - 1)] * z;
     for (int r = 0; r <= KK; ++r)
       for (int a = 0; a <= m; ++a) {
         S g(0);
