@@ -14,7 +14,11 @@ add_library(enrich_lib STATIC
   eval_json.cpp
   shape_plot.cpp
   checks/check_result.cpp)
-target_include_directories(enrich_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Headers include each other from lib/'s root ("fast/phases.hpp"); installed,
+# they sit under include/enrich/, which is on an installed user's path too.
+include(GNUInstallDirs)
+target_include_directories(enrich_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/enrich>)
 target_link_libraries(enrich_lib PUBLIC
   Eigen3::Eigen Boost::headers PkgConfig::MPFR PkgConfig::GMP
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
@@ -47,7 +51,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   list(SORT quadmath_headers COMPARE NATURAL ORDER DESCENDING)
   list(GET quadmath_headers 0 quadmath_header)
   configure_file(${quadmath_header} ${CMAKE_BINARY_DIR}/quadmath-include/quadmath.h COPYONLY)
-  target_include_directories(enrich_lib SYSTEM PUBLIC ${CMAKE_BINARY_DIR}/quadmath-include)
+  target_include_directories(enrich_lib SYSTEM PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/quadmath-include>)
 endif()
 # Conditioning audit of M(x) (`enrich audit`).
 target_sources(enrich_lib PRIVATE audit/audit_points.cpp audit/refinement.cpp audit/gram_figures.cpp
@@ -95,3 +99,27 @@ enrich_require(ENRICH_FLINT_INCLUDE_DIR libflint-dev "FLINT (exact polynomials f
 add_library(enrich_prove STATIC prove/exact_poly.cpp prove/inverse_norm.cpp prove/prove_scene.cpp prove/prove_report.cpp)
 target_include_directories(enrich_prove PUBLIC ${ENRICH_ARB_INCLUDE_DIR} ${ENRICH_FLINT_INCLUDE_DIR})
 target_link_libraries(enrich_prove PUBLIC enrich_lib ${ENRICH_ARB_LIBRARY} ${ENRICH_FLINT_LIBRARY})
+
+# The installed package (issue 15): `cmake --install build --prefix P` puts the
+# headers under P/include/enrich/, the static libraries under P/lib/ and the
+# package config under P/lib/cmake/enrich/, so that another project writes
+# find_package(enrich) and links enrich::enrich (evaluation, checks, golden,
+# converge, audit), enrich::solve (the Galerkin solve) or enrich::prove.
+# The config finds the same Debian packages again (enrichConfig.cmake.in);
+# tests/downstream/ is such a project, built against an installed copy by ctest.
+set_target_properties(enrich_solve PROPERTIES OUTPUT_NAME enrich_solve EXPORT_NAME solve)
+set_target_properties(enrich_prove PROPERTIES OUTPUT_NAME enrich_prove EXPORT_NAME prove)
+set_target_properties(enrich_lib PROPERTIES EXPORT_NAME enrich)
+install(TARGETS enrich_lib enrich_solve enrich_prove EXPORT enrichTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/enrich
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "python" EXCLUDE)
+set(ENRICH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/enrich)
+install(EXPORT enrichTargets NAMESPACE enrich:: DESTINATION ${ENRICH_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(enrichConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/enrichConfig.cmake
+                              INSTALL_DESTINATION ${ENRICH_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/enrichConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/enrichConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/enrichConfigVersion.cmake
+        DESTINATION ${ENRICH_CMAKE_DIR})

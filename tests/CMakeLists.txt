@@ -107,3 +107,10 @@ add_test(NAME mutation_list_applies COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mut
 # `enrich prove` (issue 14): the certified polynomial layer and the claims.
 enrich_test(prove_polynomials enrich_prove)
 enrich_test(prove_claims enrich_prove)
+
+# The installed package (issue 15): `cmake --install` into a fresh prefix, a
+# separate project (tests/downstream/) found through find_package(enrich),
+# one exact evaluation whose partition of unity must be 1 exactly.
+add_test(NAME downstream_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run ${PROJECT_BINARY_DIR}
+                 ${PROJECT_BINARY_DIR}/downstream)

@@ -15,3 +15,6 @@ enrich_require(benchmark_FOUND libbenchmark-dev "Google Benchmark (enrich-bench)
 add_executable(enrich-bench bench/bench_main.cpp)
 target_include_directories(enrich-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(enrich-bench PRIVATE enrich_lib CLI11::CLI11 benchmark::benchmark)
+
+# `cmake --install` puts the command beside the package (lib/CMakeLists.txt).
+install(TARGETS enrich RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
