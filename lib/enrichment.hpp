@@ -150,7 +150,7 @@ PointEvaluation<S> evaluate_wider(const Problem<S>& pb, const PointEvaluation<S>
   std::vector<W> nodes;
   for (int l = 0; l <= pb.p(); ++l) nodes.push_back(W(pb.mesh.node(pb.mesh.first_node(e) + l)));
   const Problem<W> local{FeMesh<W>({W(pb.mesh.vertices()[e]), W(pb.mesh.vertices()[e + 1])}, pb.p(), nodes),
-                         Particles<W>(positions, W(pb.particles.rho())), pb.window, pb.m};
+                         Particles<W>(positions, W(pb.particles.rho())), pb.window, pb.m, pb.mode};
   const PointEvaluation<W> wide = evaluate_engine(local, W(plain.x), plain.K, x_text, basis, allowed);
   // Through long double when W is float128 (Boost converts float128 to the
   // built-in types); at most one extra rounding, below ε of S.

@@ -41,13 +41,16 @@ nlohmann::json point_json(const Problem<S>& pb, const PointEvaluation<S>& ev) {
                          {"x", T::to_json(pb.particles.position(ev.first_particle + j))},
                          {"d", d}});
   }
+  nlohmann::json out = {{"x", T::to_json(ev.x)}, {"element", ev.fe.element}, {"gram", gram},
+                        {"T", vectors(ev.T)},    {"alpha", vectors(ev.alpha)}, {"particles", particles}};
+  if (pb.mls()) return out;  // no FE part: no N_i^h, no Lemma 3.3 sums
   const auto sums = fe_moment_sums(pb.mesh, ev.fe, ev.x, m + 1);
   nlohmann::json lemma33 = nlohmann::json::array();
   for (int r = 0; r <= m + 1; ++r)
     for (int k = 0; k <= K; ++k) lemma33.push_back({{"r", r}, {"k", k}, {"value", T::to_json(sums.value(r, k))}});
-  return {{"x", T::to_json(ev.x)}, {"element", ev.fe.element}, {"fe", fe}, {"gram", gram},
-          {"T", vectors(ev.T)},    {"alpha", vectors(ev.alpha)}, {"particles", particles},
-          {"lemma33", lemma33}};
+  out["fe"] = fe;
+  out["lemma33"] = lemma33;
+  return out;
 }
 
 }  // namespace
@@ -64,6 +67,7 @@ nlohmann::json evaluate_to_json(const SceneSpec& scene, const std::vector<Sample
       pts.push_back(point_json(pb, ev));
     }
     return nlohmann::json{{"engine", ScalarTraits<S>::name()},
+                          {"mode", mode_name(scene.mode)},
                           {"p", scene.order},
                           {"m", scene.m},
                           {"rho", ScalarTraits<S>::to_json(pb.particles.rho())},

@@ -37,6 +37,14 @@
 // Legendre basis, b_i = L((x − x_i)/ρ) = A P((x − x_i)/ρ) with the constant
 // lower-triangular A, A_nr = L_n^(r)(0)/r!: T = A T_scaled, every k.
 //
+// Plain MLS (Mode::mls) has no FE part: T = b(x; x), the basis at the
+// evaluation point itself. Scaled basis: P(0) = e_0, every T^(k), k ≥ 1, is
+// 0. Global basis: P(x), T_n^(k) = (n)_k x^(n−k). Legendre basis: A e_0, the
+// values L_n(0) = (−1)^(n/2) C(n, n/2)/2^n (0 for odd n), constant in x. The
+// scaled and Legendre values are exact in every scalar (dyadic, formed by
+// correctly rounded operations), so their companion is 0; x^(n−k) takes
+// n − k roundings, so the global one is n |T_n^(k)|.
+//
 // Every piece is a sum of products of nonnegative-coefficient recursions, so
 // the running-error companion T_bound (Σ|terms|, roundoff.hpp) is the same
 // recursion on |u_i|, |y_i|, |x_i|, |x| and |A|; it vanishes with ω at a node.
@@ -45,6 +53,7 @@
 #pragma once
 
 #include "basis_kind.hpp"
+#include "problem.hpp"  // Mode
 #include "fast/inplace.hpp"
 #include "integer_factors.hpp"
 #include "legendre_basis.hpp"
@@ -61,8 +70,8 @@ namespace enrich {
 template <class S, int KK = -1>
 class RightHandSide {
  public:
-  RightHandSide(int p, int m, int K, Basis basis)
-      : p_(p), m_(m), K_(K), d_max_(m - p - 1), basis_(basis), omega_(2 * (K + 1)),
+  RightHandSide(int p, int m, int K, Basis basis, Mode mode = Mode::enriched)
+      : p_(p), m_(m), K_(K), d_max_(m - p - 1), basis_(basis), mode_(mode), omega_(2 * (K + 1)),
         h_(static_cast<std::size_t>(2 * (K + 2) * std::max(d_max_ + 1, 1))),
         scaled_(static_cast<std::size_t>(2 * (K + 1) * (m + 1))),
         factor_(static_cast<std::size_t>((K + 1) * (K + 1) * std::max(d_max_ + 1, 1))) {
@@ -96,6 +105,7 @@ class RightHandSide {
         T[k * stride + r] = 0;
         if constexpr (Bound) T_bound[k * stride + r] = 0;
       }
+    if (mode_ == Mode::mls) return point_basis<Bound>(x, T, T_bound, stride);
     if (d_max_ < 0) return;  // m ≤ p: T = 0 (Lemma 3.4)
     omega_derivatives<Bound>(nodes, x);
     switch (basis_) {
@@ -178,6 +188,26 @@ class RightHandSide {
     }
   }
 
+  /// MLS: T = b(x; x) (see the top of the file).
+  template <bool Bound>
+  void point_basis(const S& x, S* T, S* T_bound, int stride) {
+    using std::abs;
+    switch (basis_) {
+      case Basis::scaled: T[0] = 1; return;
+      case Basis::legendre:
+        for (int n = 0; n <= m_; ++n) T[n] = legendre_[static_cast<std::size_t>(n * (m_ + 1))];
+        return;
+      case Basis::global: break;
+    }
+    for (int k = 0; k <= K(); ++k)
+      for (int n = k; n <= m_; ++n) {
+        S& out = T[k * stride + n];
+        out = S(falling(n, k));
+        for (int t = 0; t < n - k; ++t) out *= x;
+        if constexpr (Bound) T_bound[k * stride + n] = S(n - k) * abs(out);
+      }
+  }
+
   template <bool Bound>
   [[gnu::always_inline]] void scaled(const S* nodes, const S& x, const S& rho, S* T, S* T_bound, int stride) {
     using std::abs;
@@ -229,6 +259,7 @@ class RightHandSide {
 
   int p_, m_, K_, d_max_;
   Basis basis_;
+  Mode mode_;
   std::vector<S> omega_, h_, scaled_, factor_, legendre_;
   S u_, ua_, v_, w_, y_, ya_, rho_r_;
   fast::InPlace<S> ops_;

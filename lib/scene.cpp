@@ -148,10 +148,17 @@ void check_derivative_order(const SceneSpec& scene, int K, const std::string& fi
                    "the " + scene.window.name() + " window is only C^" +
                        std::to_string(scene.window.smoothness()) + ", derivatives above order " +
                        std::to_string(scene.window.smoothness()) + " do not exist");
-  if (K > scene.order)
+  if (scene.mode == Mode::enriched && K > scene.order)
     throw BadInput(field, std::to_string(K),
                    "derivatives of order k ≤ p = " + std::to_string(scene.order) +
                        " only (Lemma 3.3 and (3.24) need d^k N_i^h with k ≤ p)");
+}
+
+void require_enriched(const SceneSpec& scene, const std::string& command) {
+  if (scene.mode == Mode::mls)
+    throw BadInput(scene.path + ": enrichment.mode", "\"mls\"",
+                   command + " studies the FE basis enriched by particles (Section 3); "
+                             "an MLS scene runs with run, eval, plot, audit, golden and converge-engines");
 }
 
 SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const std::string& field) {
@@ -177,7 +184,7 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
   in.allow({{"description", {}},
             {"mesh", {"domain", "elements", "nodes", "order"}},
             {"particles", {"spacing", "positions", "dilation", "window"}},
-            {"enrichment", {"consistency"}},
+            {"enrichment", {"consistency", "mode"}},
             {"sample", {"points", "per_element", "derivatives"}},
             {"checks", {"run", "engines", "R"}},
             {"converge", {}}},  // read by converge/settings.cpp, which checks its keys
@@ -185,8 +192,20 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
   SceneSpec s;
   s.path = origin;
 
-  // [mesh]
-  s.order = static_cast<int>(in.integer(in.require("mesh", "order"), "mesh.order", 1, limits.max_order));
+  // [enrichment] mode first: plain MLS needs no FE order.
+  if (in.has("enrichment", "mode")) {
+    const std::string mode = in.string(*in.find("enrichment", "mode"), "enrichment.mode");
+    if (mode == "mls")
+      s.mode = Mode::mls;
+    else if (mode != "enriched")
+      in.fail("enrichment.mode", "\"" + mode + "\"", "unknown mode (enriched or mls)");
+  }
+  const bool mls = s.mode == Mode::mls;
+
+  // [mesh] (in MLS mode only the domain and the sample points' elements;
+  // mesh.order defaults to 1 there)
+  if (!mls || in.has("mesh", "order"))
+    s.order = static_cast<int>(in.integer(in.require("mesh", "order"), "mesh.order", 1, limits.max_order));
   if (in.has("mesh", "nodes") == in.has("mesh", "elements"))
     in.fail("mesh", in.has("mesh", "nodes") ? "(nodes and elements)" : "(neither)",
             "give exactly one of mesh.elements (uniform, with mesh.domain) or mesh.nodes");
@@ -244,8 +263,8 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
 
   // [enrichment]
   const auto& mc = in.require("enrichment", "consistency");
-  s.m = static_cast<int>(in.integer(mc, "enrichment.consistency", 0, limits.max_consistency));
-  if (s.m <= s.order)
+  s.m = static_cast<int>(in.integer(mc, "enrichment.consistency", mls ? 1 : 0, limits.max_consistency));
+  if (!mls && s.m <= s.order)
     in.fail("enrichment.consistency", in.literal(mc),
             "the consistency m must exceed the FE order p = " + std::to_string(s.order) + " (q = m − p > 0, (3.1))");
 
@@ -299,14 +318,20 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
       if (std::find(known_checks().begin(), known_checks().end(), s.checks[i]) == known_checks().end())
         in.fail("checks.run[" + std::to_string(i) + "]", "\"" + s.checks[i] + "\"",
                 "unknown check (consistency, hierarchy, lemma-3.3, identity-3.9, lemma-3.4, lemma-3.5)");
+      else if (mls && s.checks[i] != "consistency")
+        in.fail("checks.run[" + std::to_string(i) + "]", "\"" + s.checks[i] + "\"",
+                "is a statement about the FE part, which enrichment.mode = \"mls\" has not (MLS runs consistency)");
   } else {
     s.checks_by_default = true;
     for (const auto& c : known_checks())
-      if (!s.points.empty() || c == "identity-3.9" || c == "hierarchy") s.checks.push_back(c);
+      if (mls ? c == "consistency" && !s.points.empty() : !s.points.empty() || c == "identity-3.9" || c == "hierarchy")
+        s.checks.push_back(c);
   }
   const bool needs_points = std::any_of(s.checks.begin(), s.checks.end(), [](const auto& c) {
     return c != "identity-3.9" && c != "hierarchy";
   });
+  if (mls && s.checks.empty())
+    in.fail("sample", "(no points)", "an MLS scene's check (consistency) needs sample.points or sample.per_element");
   if (needs_points && s.points.empty())
     in.fail("sample", "(no points)", "the checks need sample.points or sample.per_element");
   if (in.has("checks", "engines")) {

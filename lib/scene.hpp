@@ -4,7 +4,7 @@
 //
 //   [mesh]        domain = [a, b], elements = N | nodes = [x_0, ..., x_N], order = p
 //   [particles]   spacing = d | positions = [...], dilation = ρ, window = "cubic-spline"
-//   [enrichment]  consistency = m
+//   [enrichment]  consistency = m, mode = "enriched" | "mls"
 //   [sample]      points = [...], per_element = n, derivatives = K
 //   [checks]      run = [...], engines = [...], R = 40
 //
@@ -41,6 +41,7 @@ struct SceneSpec {
   Rational rho;
   Window window{WindowKind::cubic_spline};
   int m = 2;
+  Mode mode = Mode::enriched;       ///< [enrichment] mode
   std::vector<SamplePoint> points;  ///< ascending, no repeats
   int K = 0;                        ///< highest derivative order asked for
   std::vector<std::string> checks;
@@ -92,6 +93,9 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin,
 /// The file's text, with the same size limit read_scene applies.
 std::string read_scene_text(const std::string& path);
 
+/// Throws BadInput (field enrichment.mode) when `command` needs the FE part
+/// that an MLS scene has not (convergence studies, the solve, the proofs).
+void require_enriched(const SceneSpec& scene, const std::string& command);
 /// Throws BadInput when the engine cannot run this scene (exact + Gaussian).
 void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine);
 /// Throws BadInput when K exceeds p or the window's smoothness.
@@ -125,7 +129,7 @@ Problem<S> instantiate(const SceneSpec& scene) {
   FeMesh<S> mesh(convert(scene.vertices), scene.order, convert(nodes));
   return Problem<S>{std::move(mesh),
                     Particles<S>(convert(scene.particles), ScalarTraits<S>::from_rational(scene.rho)),
-                    scene.window, scene.m};
+                    scene.window, scene.m, scene.mode};
 }
 
 }  // namespace enrich

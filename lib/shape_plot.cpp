@@ -87,13 +87,15 @@ std::vector<std::string> plot_shapes(const SceneSpec& scene, const ShapePlotOpti
     const std::string png = dir + "/" + stem + "_shapes_k" + std::to_string(k) + ".png";
     const std::string d = k < 3 ? order[k] : "^(" + std::to_string(k) + ")";
     std::ostringstream fig;
-    fig << "set multiplot layout 2,1 title " << gnuplot_quoted(stem + ": p = " + std::to_string(p) + ", m = " +
-                                                                std::to_string(scene.m) + ", ρ = " +
-                                                                rational_string(scene.rho) + ", " + scene.window.name())
-        << " noenhanced\nset grid\nset xlabel 'x'\nunset key\nset offsets 0, 0, graph 0.05, graph 0.05\n"
-        << "set title " << gnuplot_quoted("FE functions N_i^h" + d + " (" + std::to_string(nodes) + ")") << " noenhanced\n"
-        << "plot for [c=2:" << nodes + 1 << "] $fe" << k << " using 1:c with lines lw 1.5\n"
-        << "set title " << gnuplot_quoted("particle functions N_j^ρ" + d + " (" + std::to_string(particles) + ")")
+    const bool mls = scene.mode == Mode::mls;  // no FE part: the particle panel alone
+    fig << "set multiplot layout " << (mls ? "1" : "2") << ",1 title "
+        << gnuplot_quoted(stem + (mls ? ": MLS" : ": p = " + std::to_string(p)) + ", m = " + std::to_string(scene.m) +
+                          ", ρ = " + rational_string(scene.rho) + ", " + scene.window.name())
+        << " noenhanced\nset grid\nset xlabel 'x'\nunset key\nset offsets 0, 0, graph 0.05, graph 0.05\n";
+    if (!mls)
+      fig << "set title " << gnuplot_quoted("FE functions N_i^h" + d + " (" + std::to_string(nodes) + ")") << " noenhanced\n"
+          << "plot for [c=2:" << nodes + 1 << "] $fe" << k << " using 1:c with lines lw 1.5\n";
+    fig << "set title " << gnuplot_quoted("particle functions N_j^ρ" + d + " (" + std::to_string(particles) + ")")
         << " noenhanced\n"
         << "plot for [c=2:" << particles + 1 << "] $rho" << k << " using 1:c with lines lw 1.5\n"
         << "unset multiplot\n";

@@ -114,3 +114,8 @@ enrich_test(prove_claims enrich_prove)
 add_test(NAME downstream_package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run ${PROJECT_BINARY_DIR}
                  ${PROJECT_BINARY_DIR}/downstream)
+
+# Plain MLS scenes (issue 15, [enrichment] mode = "mls"): the consistency
+# check (reproduction of degree ≤ m with its derivatives) in every engine.
+file(GLOB mls_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/scenes/golden/mls_*.toml)
+add_test(NAME mls_scene_suite COMMAND enrich run ${mls_scenes} --engines double,long-double,exact,mpfr:128)

@@ -10,6 +10,9 @@
 // enrich uses: the two routes share nothing but the definitions (2.4)–(2.8).
 //
 //   golden_other_code GOLDEN.json [--perturb] > THEIRS.csv
+// A problem with "mode": "mls" is plain MLS/EFG, the straightforward
+// implementation another MLS code would have: no FE part (no N_h, no S rows),
+// T = P(0) = (1, 0, ..., 0), the same M, α = M⁻¹ T and N_j = P(z_j)ᵀ α φ(z_j).
 // --perturb adds 1e-6 to N_rho of the second particle at the second point:
 // a bug that `golden compare` must name.
 #include <nlohmann/json.hpp>
@@ -154,6 +157,7 @@ int main(int argc, char** argv) {
   const std::string scene = doc["name"];
   const auto& pr = doc["problem"];
   const int p = pr["p"], m = pr["m"], K = pr["derivatives"];
+  const bool mls = pr.value("mode", std::string("enriched")) == "mls";
   const std::string kind = pr["window"];
   const double rho = number(pr["rho"]);
   std::vector<double> vertices, particles;
@@ -177,10 +181,10 @@ int main(int argc, char** argv) {
         if (n != l) w *= xi[l] - xi[n];
       for (int k = 0; k <= K; ++k) {
         N[l][k] = product_derivative(xi, l, x, k) / w;
-        row(scene, xs, "N_h", std::to_string(e * p + l) + ";" + std::to_string(k), N[l][k]);
+        if (!mls) row(scene, xs, "N_h", std::to_string(e * p + l) + ";" + std::to_string(k), N[l][k]);
       }
     }
-    for (int r = 0; r <= m + 1; ++r)
+    for (int r = 0; !mls && r <= m + 1; ++r)
       for (int k = 0; k <= K; ++k) {
         double s = 0;
         for (int l = 0; l <= p; ++l) s += std::pow(x - xi[l], r) * N[l][k];
@@ -212,10 +216,10 @@ int main(int argc, char** argv) {
       for (int b = a; b <= m; ++b)
         for (int k = 0; k <= K; ++k)
           row(scene, xs, "M", std::to_string(a) + ";" + std::to_string(b) + ";" + std::to_string(k), derivative(M[a][b], k));
-    // T = P(0) - sum_i P((x - x_i)/rho) N_i^h  (2.7)
+    // T = P(0) - sum_i P((x - x_i)/rho) N_i^h  (2.7); MLS: T = P(0)
     std::vector<Jet> T(m + 1, constant(K, 0));
     T[0] = constant(K, 1);
-    for (int l = 0; l <= p; ++l) {
+    for (int l = 0; !mls && l <= p; ++l) {
       const Jet z = z_of(xi[l]);
       Jet power = constant(K, 1);
       for (int a = 0; a <= m; ++a, power = power * z) T[a] = T[a] - power * Nh[l];

@@ -157,11 +157,11 @@ Reference reference(const Problem<Rational>& pb, const Rational& x0, int K) {
     for (int a = 0; a <= m; ++a)
       for (int b = 0; b <= m; ++b) Mk(a, b) = derivative(moment[a + b], k, x0);
     ref.M.push_back(Mk);
-    // T_a = δ_a0 − Σ_l ((x − ξ_l)/ρ)^a N_l^h  (2.7)
+    // T_a = δ_a0 − Σ_l ((x − ξ_l)/ρ)^a N_l^h  (2.7); plain MLS: T = P(0) = e_0
     Vector<Rational> Tk(m + 1);
     for (int a = 0; a <= m; ++a) {
       Poly t(Rational(a == 0 ? 1 : 0));
-      for (int l = 0; l <= p; ++l) t = t - power(Poly::line(-ref.nodes[l] / rho, Rational(1) / rho), a) * ref.fe[l];
+      for (int l = 0; !pb.mls() && l <= p; ++l) t = t - power(Poly::line(-ref.nodes[l] / rho, Rational(1) / rho), a) * ref.fe[l];
       Tk(a) = derivative(t, k, x0);
     }
     ref.T.push_back(Tk);
@@ -172,6 +172,7 @@ Reference reference(const Problem<Rational>& pb, const Rational& x0, int K) {
 struct GuardScene {
   int p, m, K;
   WindowKind window;
+  Mode mode = Mode::enriched;
 };
 
 // Non-uniform vertices and particles (jittered by ±1/200 on a 1/12 grid, a few
@@ -181,7 +182,7 @@ Problem<Rational> guard_problem(const GuardScene& g) {
   std::vector<Rational> x;
   for (int j = -4; j <= 16; ++j) x.push_back(Rational(j, 12) + Rational(j % 2 == 0 ? 1 : -1, 200));
   return Problem<Rational>{FeMesh<Rational>(vertices, g.p), Particles<Rational>(x, Rational(g.m + 2, 20)),
-                           Window(g.window), g.m};
+                           Window(g.window), g.m, g.mode};
 }
 
 const std::vector<GuardScene>& guard_scenes() {
@@ -189,7 +190,11 @@ const std::vector<GuardScene>& guard_scenes() {
       {1, 2, 1, WindowKind::cubic_spline},   {1, 4, 1, WindowKind::quartic_spline},
       {2, 3, 2, WindowKind::cubic_spline},   {2, 5, 2, WindowKind::quartic_spline},
       {3, 5, 2, WindowKind::cubic_spline},   {3, 6, 2, WindowKind::quartic_spline},
-      {4, 6, 2, WindowKind::cubic_spline}};
+      {4, 6, 2, WindowKind::cubic_spline},
+      // Plain MLS (issue 15): no FE part, T = P(0); m = 1 < K = 2 reaches the
+      // (3.24) terms q_s^(t) with t > m, which vanish.
+      {1, 1, 2, WindowKind::cubic_spline, Mode::mls}, {1, 2, 2, WindowKind::quartic_spline, Mode::mls},
+      {2, 4, 2, WindowKind::cubic_spline, Mode::mls}};
   return s;
 }
 
@@ -275,7 +280,7 @@ TEST_CASE("core: the shape functions reproduce x^r, r ≤ m, with every derivati
       for (int r = 0; r <= g.m; ++r)
         for (int k = 0; k <= g.K; ++k) {
           Rational sum(0);
-          for (int i = 0; i < ev.fe.d.rows(); ++i) sum += ipow(pb.mesh.node(ev.fe.first_node + i), r) * ev.fe.d(i, k);
+          for (int i = 0; !pb.mls() && i < ev.fe.d.rows(); ++i) sum += ipow(pb.mesh.node(ev.fe.first_node + i), r) * ev.fe.d(i, k);
           for (int j = 0; j < ev.N.rows(); ++j) sum += ipow(pb.particles.position(ev.first_particle + j), r) * ev.N(j, k);
           INFO("r = " << r << ", k = " << k);
           CHECK(sum == (k > r ? Rational(0) : Rational(falling_exact(r, k) * ipow(x0, r - k))));
@@ -297,6 +302,61 @@ TEST_CASE("core: N_j^ρ does not depend on the basis: scaled, Legendre and globa
       }
     }
   }
+}
+
+// Plain MLS in double and long double against the exact values: the
+// engine's normwise error per derivative order, in units of its ε: measured
+// at most 7.8 ε in double on these scenes, asserted ≤ 64 ε (the audit's goal
+// is 1e3 ε). An uninitialised or misplaced term of (3.24) (as t > m once read
+// α^(s) before its start) gives errors of order 1 or more.
+TEST_CASE("core: plain MLS in double and long double agrees with the exact values to the engine's goal") {
+  unsigned seed = 11;
+  long compared = 0;
+  auto check_engine = [&](auto tag, const Problem<Rational>& exact_pb, const GuardScene& g, const Rational& x_exact) {
+    using S = decltype(tag);
+    // The engine's inputs rounded into S, and the exact problem of exactly
+    // those inputs: the difference is the engine's arithmetic alone.
+    auto round = [](const std::vector<Rational>& v) {
+      std::vector<S> out;
+      for (const auto& q : v) out.push_back(ScalarTraits<S>::from_rational(q));
+      return out;
+    };
+    auto back = [](const std::vector<S>& v) {
+      std::vector<Rational> out;
+      for (const auto& q : v) out.push_back(ScalarTraits<S>::to_rational(q));
+      return out;
+    };
+    const std::vector<S> vertices = round(exact_pb.mesh.vertices()), particles = round(exact_pb.particles.positions());
+    const S rho = ScalarTraits<S>::from_rational(exact_pb.particles.rho()), xf = ScalarTraits<S>::from_rational(x_exact);
+    const Problem<S> pf{FeMesh<S>(vertices, g.p), Particles<S>(particles, rho), exact_pb.window, g.m, g.mode};
+    const Problem<Rational> pb{FeMesh<Rational>(back(vertices), g.p),
+                               Particles<Rational>(back(particles), ScalarTraits<S>::to_rational(rho)), exact_pb.window,
+                               g.m, g.mode};
+    const Rational x0 = ScalarTraits<S>::to_rational(xf);
+    const auto exact = evaluate(pb, x0, g.K, text(x0));
+    const auto ev = evaluate(pf, xf, g.K, text(x0));
+    REQUIRE(ev.N.rows() == exact.N.rows());
+    for (int k = 0; k <= g.K; ++k) {
+      Rational scale(0), worst(0);
+      for (int j = 0; j < ev.N.rows(); ++j) {
+        scale = std::max(scale, Rational(abs(exact.N(j, k))));
+        worst = std::max(worst, Rational(abs(ScalarTraits<S>::to_rational(ev.N(j, k)) - exact.N(j, k))));
+      }
+      INFO("k = " << k << ", error " << (worst / scale).template convert_to<double>() << " of max |N|");
+      CHECK(worst <= Rational(64) * ScalarTraits<S>::to_rational(ScalarTraits<S>::epsilon()) * scale);
+      ++compared;
+    }
+  };
+  for (const GuardScene& g : guard_scenes()) {
+    if (g.mode != Mode::mls) continue;
+    const Problem<Rational> pb = guard_problem(g);
+    for (const Rational& x0 : guard_points(pb, seed++)) {
+      INFO("m = " << g.m << ", K = " << g.K << ", x = " << text(x0));
+      check_engine(double{}, pb, g, x0);
+      check_engine((long double){}, pb, g, x0);
+    }
+  }
+  CHECK(compared > 30);
 }
 
 TEST_CASE("core: Gauss–Legendre with n points integrates z^d, d ≤ 2n − 1, to a few ε") {

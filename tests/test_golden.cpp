@@ -60,8 +60,9 @@ std::string write_pair(const std::string& dir, const golden::GoldenFile& g) {
   return golden::json_path((scratch() / dir).string(), g.name);
 }
 
-const char* scenes[] = {"p1_cubic_uniform", "p2_quartic_nonuniform", "p3_cubic_nonuniform_mesh",
-                        "p4_quartic_uniform_mesh"};
+const char* scenes[] = {"p1_cubic_uniform",          "p2_quartic_nonuniform",     "p3_cubic_nonuniform_mesh",
+                        "p4_quartic_uniform_mesh",   "mls_m1_cubic_nonuniform",   "mls_m2_quartic_nonuniform",
+                        "mls_m3_cubic_nonuniform",   "mls_m4_quartic_nonuniform"};
 
 }  // namespace
 
@@ -121,6 +122,60 @@ TEST_CASE("the committed catalogue covers p = 1..4, both polynomial windows and 
   CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline"});
   CHECK(derivatives.count(2) == 1);
   CHECK(values > 2000);
+}
+
+// The MLS files (issue 15): plain MLS shape functions ([enrichment] mode =
+// "mls"), p-independent, m = 1..4, both splines, non-uniform particles, K = 2.
+// Read from the committed files alone, their exact values must reproduce every
+// degree ≤ m with its derivatives, Σ_j N_j^(k)(x) (x_j − x)^r = k! δ_rk, carry
+// T = P(0) (the T entries 1 at r = k = 0, else 0) and no FE part.
+TEST_CASE("the MLS golden files cover m = 1..4 and reproduce degree m exactly") {
+  std::set<int> ms;
+  std::set<std::string> windows;
+  for (const char* name : scenes) {
+    if (std::string(name).rfind("mls_", 0) != 0) continue;
+    CAPTURE(name);
+    const auto g = golden::read_golden("data/golden/" + std::string(name) + ".json");
+    REQUIRE(g.problem["mode"] == "mls");
+    const int m = g.problem["m"].get<int>(), K = g.problem["derivatives"].get<int>();
+    ms.insert(m);
+    windows.insert(g.problem["window"].get<std::string>());
+    CHECK(K == 2);
+    std::vector<Rational> xj;
+    for (const auto& v : g.problem["particles"]) xj.push_back(*parse_rational(v.get<std::string>()));
+    std::set<Rational> gaps;
+    for (std::size_t j = 1; j < xj.size(); ++j) gaps.insert(xj[j] - xj[j - 1]);
+    CHECK(gaps.size() > 1);  // non-uniform particles
+    for (const auto& pt : g.points) {
+      CAPTURE(rational_string(pt.x));
+      // sums[r][k] = Σ_j N_j^(k) (x_j − x)^r
+      std::vector<std::vector<Rational>> sums(static_cast<std::size_t>(m + 1), std::vector<Rational>(K + 1, Rational(0)));
+      int t_entries = 0, n_entries = 0;
+      for (const auto& v : pt.values) {
+        CHECK(v.quantity != "N_h");
+        CHECK(v.quantity != "S");
+        if (v.quantity == "T") {
+          ++t_entries;
+          CHECK(v.exact == Rational(v.indices[0] == 0 && v.indices[1] == 0 ? 1 : 0));
+        }
+        if (v.quantity != "N_rho") continue;
+        ++n_entries;
+        Rational w(1);
+        for (int r = 0; r <= m; ++r, w *= xj[static_cast<std::size_t>(v.indices[0])] - pt.x)
+          sums[static_cast<std::size_t>(r)][static_cast<std::size_t>(v.indices[1])] += w * v.exact;
+      }
+      CHECK(t_entries == (m + 1) * (K + 1));
+      CHECK(n_entries > 0);
+      for (int r = 0; r <= m; ++r)
+        for (int k = 0; k <= K; ++k) {
+          CAPTURE(r);
+          CAPTURE(k);
+          CHECK(sums[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)] == Rational(r == k ? (k == 2 ? 2 : 1) : 0));
+        }
+    }
+  }
+  CHECK(ms == std::set<int>{1, 2, 3, 4});
+  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline"});
 }
 
 TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbed value at its point") {

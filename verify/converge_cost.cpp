@@ -35,6 +35,7 @@ Action add_converge_cost(CLI::App& app) {
       throw BadInput("--per-element", std::to_string(opt->per_element), "must be 1..4096");
     if (opt->repeats < 1 || opt->repeats > 1000) throw BadInput("--repeats", std::to_string(opt->repeats), "must be 1..1000");
     const SceneSpec scene = read_scene(opt->scene);
+    require_enriched(scene, "converge-cost");
     const auto rows = converge::discretisation_costs(scene, opt->levels, opt->per_element, opt->repeats,
                                                      opt->quiet ? nullptr : &std::cerr);
     if (!opt->csv.empty()) write_file_atomically(opt->csv, converge::discretisation_costs_csv(rows));

@@ -50,7 +50,10 @@ Action add_prove(CLI::App& app) {
     SceneOptions read_options;
     read_options.gram_everywhere = false;  // a singular M(x) is what `regularity` refutes
     std::vector<SceneSpec> scenes;
-    for (const auto& s : opt->scenes) scenes.push_back(read_scene(s, read_options));
+    for (const auto& s : opt->scenes) {
+      scenes.push_back(read_scene(s, read_options));
+      require_enriched(scenes.back(), "prove");
+    }
     nlohmann::json docs = nlohmann::json::array();
     std::map<std::string, int> counts;
     for (std::size_t i = 0; i < scenes.size(); ++i) {

@@ -1,6 +1,8 @@
 // Check `consistency`: Lemma 3.1 for the combined basis {N_i^h} ∪ {N_j^ρ},
 //   Σ_{i ∈ I^h ∪ I^ρ} (x_i − x)^r d^kN_i/dx^k (x) = r! δ_rk,  0 ≤ r ≤ m, 0 ≤ k ≤ K;
-// k = 0 is the reproducing condition (2.6) in the shifted form (2.5).
+// k = 0 is the reproducing condition (2.6) in the shifted form (2.5). In MLS
+// mode (Problem::mode) the sum runs over the particles alone: the standard
+// MLS reproduction of degree ≤ m and of its derivatives.
 #pragma once
 
 #include "../roundoff.hpp"
@@ -21,7 +23,7 @@ CheckResult check_consistency(const CheckContext<S>& ctx) {
     for (int k = 0; k <= ev.K; ++k) {
       for (int r = 0; r <= m; ++r) {
         S sum(0), terms(0);
-        for (int i = 0; i < ev.fe.d.rows(); ++i) {
+        for (int i = 0; !pb.mls() && i < ev.fe.d.rows(); ++i) {
           const S d = pb.mesh.node(ev.fe.first_node + i) - ev.x;
           S w(1);
           for (int t = 0; t < r; ++t) w *= d;

@@ -44,6 +44,7 @@ std::vector<std::string> strings(const toml::node& n, const std::string& field) 
 
 ConvergeScene parse_converge_scene(const std::string& text, const std::string& origin) {
   ConvergeScene out{parse_scene(text, origin), {}};
+  require_enriched(out.scene, "converge");
   const toml::table root = toml::parse(text, std::string_view(origin));  // parse_scene accepted it
   const auto* t = root["converge"].as_table();
   if (!t) return out;

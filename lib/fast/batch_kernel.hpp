@@ -120,7 +120,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
   const int np = static_cast<int>(xp.size()), nv = static_cast<int>(vertices.size());
   const WindowTables<S> window(pb.window);
   Work<S, Cap> W;
-  RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, opt.basis);  // T^(k)
+  RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, opt.basis, pb.mode);  // T^(k)
   struct NoExactMoments {
     NoExactMoments(const Window&, int) {}
   };
@@ -279,7 +279,7 @@ struct WideTwin {
   static Problem<W> convert(const Problem<S>& pb) {
     auto wide = [](const std::vector<S>& v) { return std::vector<W>(v.begin(), v.end()); };
     return Problem<W>{FeMesh<W>(wide(pb.mesh.vertices()), pb.p(), wide(pb.mesh.nodes())),
-                      Particles<W>(wide(pb.particles.positions()), W(pb.particles.rho())), pb.window, pb.m};
+                      Particles<W>(wide(pb.particles.positions()), W(pb.particles.rho())), pb.window, pb.m, pb.mode};
   }
   WideTwin(const Problem<S>& narrow, int K, const BatchOptions& o)
       : pb(convert(narrow)), batch(pb, K, BatchOptions{o.alpha, true, false, o.basis, o.factorisation}) {}
@@ -294,8 +294,10 @@ namespace detail {
 /// The batch's limits (the scene limits), as BadInput.
 template <class S>
 void check_limits(const Problem<S>& pb, int K) {
-  if (pb.m < 2 || pb.m > max_consistency)
-    throw BadInput("consistency", std::to_string(pb.m), "the evaluation core takes 2 ≤ m ≤ 30");
+  const int m_min = pb.mls() ? 1 : 2;  // enriched: m > p ≥ 1
+  if (pb.m < m_min || pb.m > max_consistency)
+    throw BadInput("consistency", std::to_string(pb.m),
+                   pb.mls() ? "the evaluation core takes 1 ≤ m ≤ 30 in MLS mode" : "the evaluation core takes 2 ≤ m ≤ 30");
   if (K < 0 || K > std::min(max_derivative, pb.window.smoothness()))
     throw BadInput("derivatives", std::to_string(K), "the evaluation core takes K ≤ min(2, smoothness of the window)");
   if (pb.p() > max_fe_order) throw BadInput("order", std::to_string(pb.p()), "the evaluation core takes p ≤ 12");

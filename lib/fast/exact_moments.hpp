@@ -204,6 +204,10 @@ class ExactMoments {
         for (int tt = 0; tt <= KK - s; ++tt) {  // homogeneous Horner for Q_(s,t,j)
           const int d = m - tt;
           mpz_ptr v = Q_[s][tt].get();
+          if (d < 0) {  // q_s^(t) = 0 for t > m (MLS mode: m < K)
+            mpz_set_ui(v, 0);
+            continue;
+          }
           mpz_set(v, P_[s][tt][d].get());
           for (int i = d - 1; i >= 0; --i) {
             mpz_mul(v, v, a);

@@ -396,6 +396,10 @@ void shapes(const Slot<S, KK, Cap>& sl, int m_run, Work<S, Cap>& W, S* Nq) {
         const S* c = t == 0 ? sl.alpha[s] : W.beta[s][t];
         for (int l = 0; l < L; ++l) {
           S& h = q(s, t, l);
+          if (t > m) {  // the t-th derivative of a degree-m polynomial (m < K in MLS mode)
+            h = 0;  // q_s^(t) = 0
+            continue;
+          }
           h = c[m - t];
           for (int a = m - t - 1; a >= 0; --a) W.ops.mul_add_to(h, h, V.z[static_cast<std::size_t>(jb + l)], c[a]);
         }

@@ -6,10 +6,11 @@
 //   N_h       i;k       d^k N_i^h/dx^k (x), i a global FE node of the element of x   (2.2)
 //   S         r;k       S_{r,k}(x) = Σ_i (x − x_i)^r d^k N_i^h/dx^k, r = 0..m + 1     Lemma 3.3
 //   M         a;b;k     d^k M_ab/dx^k, a ≤ b (M is symmetric), z = (x − x_j)/ρ         (2.8)
-//   T         r;k       d^k T_r/dx^k, the right-hand side of (2.7)
+//   T         r;k       d^k T_r/dx^k, the right-hand side of (2.7) (P(0) in MLS mode)
 //   alpha     r;k       d^k α_r/dx^k, α = M⁻¹ T                                      (2.7)
 //   N_rho     j;k       d^k N_j^ρ/dx^k, j a global particle index in I_x^ρ            (2.4), (3.24)
 //
+// An MLS scene ([enrichment] mode = "mls") has no N_h and no S entries.
 // Indices a, b, r count from 0 (a is the power of z in P(z) = (1, z, ..., z^m)).
 #pragma once
 
@@ -36,11 +37,13 @@ std::vector<Entry<S>> point_entries(const Problem<S>& pb, const PointEvaluation<
   auto add = [&](const char* q, std::vector<int> idx, const S& v, const Bounds<S>* b, int row, int col) {
     out.push_back({q, std::move(idx), v, b ? b->allowance(row, col) : S(0), b ? b->scale(row, col) : S(0)});
   };
-  for (int l = 0; l < ev.fe.d.rows(); ++l)
-    for (int k = 0; k <= K; ++k) add("N_h", {ev.fe.first_node + l, k}, ev.fe.d(l, k), al ? &al->fe : nullptr, l, k);
-  const auto sums = fe_moment_sums(pb.mesh, ev.fe, ev.x, m + 1);
-  for (int r = 0; r <= m + 1; ++r)
-    for (int k = 0; k <= K; ++k) add("S", {r, k}, sums.value(r, k), al ? &al->sums : nullptr, r, k);
+  if (!pb.mls()) {  // an MLS scene has no FE part
+    for (int l = 0; l < ev.fe.d.rows(); ++l)
+      for (int k = 0; k <= K; ++k) add("N_h", {ev.fe.first_node + l, k}, ev.fe.d(l, k), al ? &al->fe : nullptr, l, k);
+    const auto sums = fe_moment_sums(pb.mesh, ev.fe, ev.x, m + 1);
+    for (int r = 0; r <= m + 1; ++r)
+      for (int k = 0; k <= K; ++k) add("S", {r, k}, sums.value(r, k), al ? &al->sums : nullptr, r, k);
+  }
   for (int a = 0; a <= m; ++a)
     for (int b = a; b <= m; ++b)
       for (int k = 0; k <= K; ++k) add("M", {a, b, k}, ev.gram[k](a, b), al ? &al->gram[k] : nullptr, a, b);

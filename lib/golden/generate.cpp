@@ -32,6 +32,7 @@ GoldenFile generate_golden(const std::string& scene_path, const std::string& ver
   g.scene_sha256 = sha256_hex(bytes);
   g.generator = "enrich golden generate " + g.scene;
   g.version = version;
+  if (scene.mode == Mode::mls) g.problem["mode"] = mode_name(scene.mode);  // enriched files keep their bytes
   g.problem["p"] = scene.order;
   g.problem["m"] = scene.m;
   g.problem["window"] = scene.window.name();

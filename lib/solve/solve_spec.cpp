@@ -33,6 +33,7 @@ Boundary boundary(const TomlReader& in, const std::string& key) {
 SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) {
   SolveSpec s;
   s.scene = parse_scene(text, origin, SceneOptions{{"problem", "solve"}, false});
+  require_enriched(s.scene, "solve");
   toml::table root = toml::parse(text, std::string_view(origin));  // parse_scene accepted it
   TomlReader in(root, text, origin);
   in.allow_table("problem", {"kappa", "c", "solution", "coefficients", "wave_number", "rate", "steepness",
