@@ -23,6 +23,13 @@ target_link_libraries(enrich_lib PUBLIC
   Eigen3::Eigen Boost::headers PkgConfig::MPFR PkgConfig::GMP
   tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 set_target_properties(enrich_lib PROPERTIES OUTPUT_NAME enrich)
+# Position-independent, so that the Python module (a shared object) can link
+# the static library; without semantic interposition GCC inlines and
+# optimises the library's own calls as before.
+set_target_properties(enrich_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(enrich_lib PRIVATE -fno-semantic-interposition)
+endif()
 # Golden values (issue 6); golden/sha256.cpp hashes scene bytes through
 # OpenSSL's EVP API (Debian package libssl-dev).
 target_sources(enrich_lib PRIVATE golden/sha256.cpp golden/golden_file.cpp golden/generate.cpp
@@ -99,6 +106,9 @@ enrich_require(ENRICH_FLINT_INCLUDE_DIR libflint-dev "FLINT (exact polynomials f
 add_library(enrich_prove STATIC prove/exact_poly.cpp prove/inverse_norm.cpp prove/prove_scene.cpp prove/prove_report.cpp)
 target_include_directories(enrich_prove PUBLIC ${ENRICH_ARB_INCLUDE_DIR} ${ENRICH_FLINT_INCLUDE_DIR})
 target_link_libraries(enrich_prove PUBLIC enrich_lib ${ENRICH_ARB_LIBRARY} ${ENRICH_FLINT_LIBRARY})
+
+# The Python module (issue 15): lib/python/.
+add_subdirectory(python)
 
 # The installed package (issue 15): `cmake --install build --prefix P` puts the
 # headers under P/include/enrich/, the static libraries under P/lib/ and the

@@ -119,3 +119,21 @@ add_test(NAME downstream_package
 # check (reproduction of degree ≤ m with its derivatives) in every engine.
 file(GLOB mls_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/scenes/golden/mls_*.toml)
 add_test(NAME mls_scene_suite COMMAND enrich run ${mls_scenes} --engines double,long-double,exact,mpfr:128)
+
+# The Python module (issue 15): tests/python/ under pytest, and the two
+# example scripts of lib/python/examples/ run as a user would.
+add_test(NAME python_module
+         COMMAND ${ENRICH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(python_module PROPERTIES ENVIRONMENT
+  "PYTHONPATH=${ENRICH_PYTHON_DIR};ENRICH=$<TARGET_FILE:enrich>;GOLDEN_OTHER_CODE=$<TARGET_FILE:golden_other_code>")
+add_test(NAME python_example_plot_shapes
+         COMMAND ${ENRICH_PYTHON} lib/python/examples/plot_shapes.py data/scenes/golden/mls_m2_quartic_nonuniform.toml
+                 ${PROJECT_BINARY_DIR}/python/mls_m2_shapes.png --points 401
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME python_example_convergence
+         COMMAND ${ENRICH_PYTHON} lib/python/examples/convergence.py data/scenes/converge/both.toml --levels 3
+                 --plot ${PROJECT_BINARY_DIR}/python/both_errors.png
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(python_example_plot_shapes python_example_convergence PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${ENRICH_PYTHON_DIR};MPLCONFIGDIR=${PROJECT_BINARY_DIR}/python/mpl")

@@ -52,36 +52,10 @@ Action add_converge(CLI::App& app) {
   sub->add_flag("--no-times", opt->no_times, "leave the run times out of the table and report (byte-identical reruns)");
   return [opt] {
     converge::ConvergeScene cs = converge::read_converge_scene(opt->scene);
-    auto& s = cs.settings;
-    if (!opt->regime.empty()) {
-      const auto r = converge::parse_regime(opt->regime);
-      if (!r) throw BadInput("--regime", opt->regime, "must be both, h or rho");
-      if (*r != s.regime) s.expected.clear();  // the scene's stated order is for its own regime
-      s.regime = *r;
-    }
-    if (opt->levels) s.levels = opt->levels;
-    if (opt->fit_levels) s.fit_levels = opt->fit_levels;
-    if (opt->threads < 1 || opt->threads > 256)
-      throw BadInput("--threads", std::to_string(opt->threads), "must be between 1 and 256");
-    s.threads = opt->threads;
-    if (opt->per_element) {
-      if (opt->per_element < 1 || opt->per_element > converge::max_per_element)
-        throw BadInput("--per-element", std::to_string(opt->per_element),
-                       "must be between 1 and " + std::to_string(converge::max_per_element));
-      s.per_element = opt->per_element;
-    }
-    if (!opt->engine.empty()) {
-      s.engine = EngineSpec::parse_or_throw("--engine", opt->engine);
-    }
-    if (!opt->targets.empty()) {
-      s.targets = opt->targets;
-      s.expected_targets.erase(std::remove_if(s.expected_targets.begin(), s.expected_targets.end(),
-                                              [&](const std::string& t) {
-                                                return std::find(s.targets.begin(), s.targets.end(), t) ==
-                                                       s.targets.end();
-                                              }),
-                               s.expected_targets.end());
-    }
+    converge::apply_overrides(cs.settings, converge::Overrides{opt->regime, opt->levels, opt->fit_levels,
+                                                               opt->per_element, opt->engine, opt->targets,
+                                                               opt->threads});
+    const auto& s = cs.settings;
     converge::SweepResult r = converge::run_sweep(cs.scene, s, opt->quiet ? nullptr : &std::cerr);
     if (opt->no_times)
       for (auto& l : r.levels) l.seconds = std::numeric_limits<double>::quiet_NaN();

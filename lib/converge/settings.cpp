@@ -5,6 +5,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -92,6 +93,38 @@ ConvergeScene parse_converge_scene(const std::string& text, const std::string& o
       throw BadInput(at + "expected_targets", name, "is not one of converge.targets");
   if (const auto* n = t->get("expected_note")) s.expected_note = string(*n, at + "expected_note");
   return out;
+}
+
+void apply_overrides(Settings& s, const Overrides& o) {
+  if (!o.regime.empty()) {
+    const auto r = parse_regime(o.regime);
+    if (!r) throw BadInput("--regime", o.regime, "must be both, h or rho");
+    if (*r != s.regime) s.expected.clear();  // the scene's stated order is for its own regime
+    s.regime = *r;
+  }
+  if (o.levels) s.levels = o.levels;
+  if (o.fit_levels) s.fit_levels = o.fit_levels;
+  if (o.threads < 1 || o.threads > 256)
+    throw BadInput("--threads", std::to_string(o.threads), "must be between 1 and 256");
+  s.threads = o.threads;
+  if (o.per_element) {
+    if (o.per_element < 1 || o.per_element > max_per_element)
+      throw BadInput("--per-element", std::to_string(o.per_element),
+                     "must be between 1 and " + std::to_string(max_per_element));
+    s.per_element = o.per_element;
+  }
+  if (!o.engine.empty()) {
+    s.engine = EngineSpec::parse_or_throw("--engine", o.engine);
+  }
+  if (!o.targets.empty()) {
+    s.targets = o.targets;
+    s.expected_targets.erase(std::remove_if(s.expected_targets.begin(), s.expected_targets.end(),
+                                            [&](const std::string& t) {
+                                              return std::find(s.targets.begin(), s.targets.end(), t) ==
+                                                     s.targets.end();
+                                            }),
+                             s.expected_targets.end());
+  }
 }
 
 ConvergeScene read_converge_scene(const std::string& path) {

@@ -43,6 +43,22 @@ struct ConvergeScene {
   Settings settings;
 };
 
+/// What a caller (the command line, the Python module) may change of a
+/// scene's [converge] table; 0 and "" keep the scene's value.
+struct Overrides {
+  std::string regime;
+  int levels = 0, fit_levels = 0, per_element = 0;
+  std::string engine;
+  std::vector<std::string> targets;
+  int threads = 1;
+};
+
+/// Applies the overrides, each checked (BadInput naming `--name`, the
+/// command-line option, and the value). A changed regime drops the scene's
+/// stated order (it is for its own regime); chosen targets keep the stated
+/// orders of those targets only.
+void apply_overrides(Settings& s, const Overrides& o);
+
 /// Reads a scene file and its optional [converge] table (BadInput naming the
 /// field on any error; unknown [converge] keys are errors).
 ConvergeScene read_converge_scene(const std::string& path);

@@ -128,7 +128,7 @@ struct BatchOf {
 template <class S>
 class BatchEvaluatorOf {
  public:
-  /// Throws BadInput when m is outside 2..30, K > min(2, smoothness of φ) or p > 12.
+  /// Throws BadInput when m is outside 2..30 (1..30 in MLS mode), K > min(2, smoothness of φ) or p > 12.
   BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options = {});
 
   /// The most particles any point can have in I_x^ρ (the batch stride).

@@ -1,0 +1,121 @@
+"""enrich: finite elements enriched with mesh-less (EFG/MLS) particle shape functions.
+
+The Python face of the C++ library (lib/python/module.cpp): read a scene, evaluate every
+object of Section 2 of Fernandez-Mendez, Diez and Huerta at a point or at many points in
+any engine, and run the checks, the conditioning audit, the convergence study and the
+golden comparisons with their results as Python objects (the content of the commands'
+JSON reports). lib/README.md, "Python", shows a session.
+
+Values keep their engine's type: ``double`` gives numpy float64 arrays, ``long-double``
+numpy longdouble, ``exact`` fractions.Fraction, ``mpfr:BITS`` decimal strings (or
+mpmath.mpf with ``mpmath=True``). Bad input raises ValueError with the text of the
+command's exit-2 line; a non-finite value of a floating engine raises NumericalBreakdown
+(an ArithmeticError).
+"""
+
+import os
+
+import numpy as np
+
+from . import _enrich
+from ._enrich import NumericalBreakdown, Scene, __version__, parse_scene, read_scene, scene_from_dict
+
+__all__ = ["Scene", "NumericalBreakdown", "read_scene", "parse_scene", "scene_from_dict", "scene",
+           "evaluate", "shape_functions", "run", "audit", "converge", "golden_check", "golden_compare",
+           "__version__"]
+
+
+def scene(source):
+    """A Scene from a Scene, a path (str or os.PathLike) or a dict of TOML tables."""
+    if isinstance(source, Scene):
+        return source
+    if isinstance(source, dict):
+        return scene_from_dict(source)
+    if isinstance(source, (str, os.PathLike)):
+        return read_scene(os.fspath(source))
+    raise TypeError(f"scene: expected a Scene, a path or a dict, not {type(source).__name__}")
+
+
+def _is_many(x):
+    return isinstance(x, (list, tuple, np.ndarray)) and np.ndim(x) == 1
+
+
+def _mpf(values, bits):
+    import mpmath
+
+    def convert(v):
+        if isinstance(v, str):
+            return mpmath.mpf(v)
+        if isinstance(v, list):
+            return [convert(e) for e in v]
+        if isinstance(v, dict):
+            return {k: e if k in ("particles", "fe_nodes") else convert(e) for k, e in v.items()}
+        return v
+
+    with mpmath.workprec(bits):  # each value read at the engine's precision
+        return convert(values)
+
+
+def evaluate(source, x, engine="double", derivatives=None, mpmath=False):
+    """Every object of Section 2 at x (float, int, str such as "1/3", or Fraction; a 1-D
+    sequence gives a list, one dict per point), as ``enrich eval`` computes it:
+
+    N_rho (n, K+1): d^k N_j^rho/dx^k for the particles j in ``particles`` (I_x^rho);
+    M (K+1 tables (m+1, m+1)), T and alpha (K+1, m+1): M^(k), T^(k), alpha^(k) (2.7)-(2.8);
+    N_h (p+1, K+1) on the nodes ``fe_nodes`` and S (m+2, K+1) the Lemma 3.3 sums S_{r,k}
+    (enriched scenes only); ``extended``: the engine redid the point in wider precision.
+    Strings and floats are read exactly ("0.1" is 1/10, 0.1 the double nearest to it).
+    """
+    sc = scene(source)
+    K = sc.derivatives if derivatives is None else derivatives
+    if _is_many(x):
+        return [evaluate(sc, xi, engine, K, mpmath) for xi in x]
+    point = _enrich._evaluate_point(sc, x, engine, K)
+    if mpmath and engine.startswith("mpfr:"):
+        point = _mpf(point, int(engine.split(":", 1)[1]))
+    return point
+
+
+def shape_functions(source, x, engine="double", derivatives=None, threads=1):
+    """N_j^rho and its derivatives at many points, as the commands' sweeps compute them.
+
+    Returns a dict of first (n,), count (n,), N (n, stride, K+1) and alpha (n, K+1, m+1):
+    N[q, i, k] = d^k N_(first[q]+i)^rho/dx^k (x[q]) for i < count[q], 0 beyond. In double
+    and long double the arrays are numpy's, from the batch call (fast/sweep_points.hpp);
+    in exact and MPFR engines N and alpha are lists of per-point tables.
+    """
+    sc = scene(source)
+    K = sc.derivatives if derivatives is None else derivatives
+    if engine in ("double", "long-double"):
+        return _enrich._evaluate_many(sc, np.asarray(x, dtype=np.float64), engine, K, threads)
+    points = [_enrich._evaluate_point(sc, xi, engine, K) for xi in x]
+    return {"first": np.array([p["particles"][0] if p["particles"] else 0 for p in points], dtype=np.int32),
+            "count": np.array([len(p["particles"]) for p in points], dtype=np.int32),
+            "N": [p["N_rho"] for p in points], "alpha": [p["alpha"] for p in points]}
+
+
+def run(source, engines=None):
+    """``enrich run``: the scene's checks in its engines (or ``engines``), as the report's scene entry."""
+    return _enrich._run(scene(source), list(engines or []))
+
+
+def audit(source, samples=4, refine=(1,), basis="scaled", threads=1):
+    """``enrich audit``: the conditioning of M(x) and the engines' errors, as its JSON report."""
+    return _enrich._audit(scene(source), samples, list(refine), basis, threads)
+
+
+def converge(source, regime="", levels=0, fit_levels=0, per_element=0, engine="", targets=None, threads=1):
+    """``enrich converge``: the interpolation errors over refinement levels and the fitted
+    orders, as its JSON report (0 or "" keeps the scene's [converge] value)."""
+    return _enrich._converge(scene(source), regime, levels, fit_levels, per_element, engine,
+                             list(targets or []), threads)
+
+
+def golden_check(golden, engine="double"):
+    """``enrich golden check``: every value of a golden file recomputed in ``engine``."""
+    return _enrich._golden_check(os.fspath(golden), engine)
+
+
+def golden_compare(golden, csv):
+    """``enrich golden compare``: another code's CSV (golden layout) against a golden file."""
+    return _enrich._golden_compare(os.fspath(golden), os.fspath(csv))

@@ -1,0 +1,456 @@
+// The Python module `enrich` (issue 15): the library's scene reader, its
+// one-point evaluation (every object of Section 2) and the commands' batch
+// sweep, and the checks, audit, convergence study and golden comparison with
+// their results as Python objects (the content of the commands' JSON reports).
+//
+// Values keep their engine's type: double as numpy float64 arrays, long
+// double as numpy longdouble, exact rationals as fractions.Fraction, MPFR as
+// decimal strings with enough digits to recover the binary value (the
+// Python side, enrich/__init__.py, turns them into mpmath.mpf on request).
+// Bad input raises ValueError with the text of the command's exit-2 line
+// (after "enrich: bad input: "); a non-finite value of a floating engine
+// raises ArithmeticError. Long computations release the GIL.
+#include "audit/audit_report.hpp"
+#include "audit/scene_audit.hpp"
+#include "converge/settings.hpp"
+#include "converge/sweep.hpp"
+#include "converge/sweep_report.hpp"
+#include "engine_dispatch.hpp"
+#include "enrichment.hpp"
+#include "evaluation_convert.hpp"
+#include "fast/sweep_points.hpp"
+#include "golden/check.hpp"
+#include "lemmas.hpp"
+#include "runner.hpp"
+#include "scene.hpp"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <toml++/toml.h>
+
+#include <sstream>
+
+namespace py = pybind11;
+
+namespace enrich::python {
+
+namespace {
+
+/// fractions.Fraction (looked up per call: a static py::object would be
+/// destroyed after the interpreter, without the GIL).
+py::object fraction_type() { return py::module_::import("fractions").attr("Fraction"); }
+
+// ---- scenes ------------------------------------------------------------------
+
+/// A scene as read (SceneSpec) with its TOML text, so that the commands that
+/// read their own tables from it ([converge]) see what the user gave.
+struct Scene {
+  SceneSpec spec;
+  std::string text, origin;
+};
+
+Scene scene_from_text(const std::string& text, const std::string& origin) {
+  return Scene{parse_scene(text, origin), text, origin};
+}
+
+/// A Python value as a TOML node: dict → table, list/tuple → array, bool,
+/// int, float, str (fractions.Fraction → its "n/d" string, which the scene
+/// reader takes exactly). Anything else is bad input naming the key.
+toml::table to_table(const py::dict& d, const std::string& where);
+
+void append(toml::array& out, const py::handle& v, const std::string& where);
+
+template <class Put>
+void put_value(const py::handle& v, const std::string& where, Put&& put) {
+  const py::object fraction = fraction_type();
+  if (py::isinstance<py::bool_>(v)) {
+    put(toml::value<bool>(v.cast<bool>()));
+  } else if (py::isinstance<py::int_>(v)) {
+    put(toml::value<int64_t>(v.cast<int64_t>()));
+  } else if (py::isinstance<py::float_>(v)) {
+    put(toml::value<double>(v.cast<double>()));
+  } else if (py::isinstance<py::str>(v)) {
+    put(toml::value<std::string>(v.cast<std::string>()));
+  } else if (py::isinstance(v, fraction)) {
+    put(toml::value<std::string>(py::str(v).cast<std::string>()));
+  } else if (py::isinstance<py::dict>(v)) {
+    put(to_table(v.cast<py::dict>(), where));
+  } else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+    toml::array a;
+    for (const auto& item : v) append(a, item, where + "[]");
+    put(std::move(a));
+  } else {
+    throw BadInput(where, py::repr(v).cast<std::string>(),
+                   "not a TOML value (dict, list, bool, int, float, str or Fraction)");
+  }
+}
+
+void append(toml::array& out, const py::handle& v, const std::string& where) {
+  put_value(v, where, [&](auto&& node) { out.push_back(std::forward<decltype(node)>(node)); });
+}
+
+toml::table to_table(const py::dict& d, const std::string& where) {
+  toml::table t;
+  for (const auto& [k, v] : d) {
+    const std::string key = py::str(k).cast<std::string>();
+    const std::string name = where.empty() ? key : where + "." + key;
+    put_value(v, name, [&](auto&& node) { t.insert_or_assign(key, std::forward<decltype(node)>(node)); });
+  }
+  return t;
+}
+
+Scene scene_from_dict(const py::dict& d, const std::string& origin) {
+  std::ostringstream text;
+  text << to_table(d, "");
+  return scene_from_text(text.str(), origin);
+}
+
+// ---- values ------------------------------------------------------------------
+
+/// Python values of one scalar: numpy dtypes for hardware floats, Fraction
+/// for rationals, decimal strings for MPFR.
+template <class S>
+struct ToPython {
+  static constexpr bool numeric = std::is_floating_point_v<S>;
+  static py::object scalar(const S& v) {
+    if constexpr (numeric) {
+      return py::array_t<S>(std::vector<py::ssize_t>{}, &v).attr("__getitem__")(py::tuple());  // a numpy scalar
+    } else if constexpr (std::is_same_v<S, Rational>) {
+      return fraction_type()(rational_string(v));
+    } else {
+      return py::str(ScalarTraits<S>::to_json(v).template get<std::string>());
+    }
+  }
+  /// A rows × cols table (cols = 0: a vector of rows entries): a numpy array
+  /// for hardware floats, nested lists otherwise.
+  template <class At>
+  static py::object table(int rows, int cols, At&& at) {
+    if constexpr (numeric) {
+      std::vector<py::ssize_t> shape{rows};
+      if (cols > 0) shape.push_back(cols);
+      py::array_t<S> a(shape);
+      S* out = a.mutable_data();
+      for (int i = 0; i < rows; ++i)
+        for (int j = 0; j < std::max(cols, 1); ++j) *out++ = at(i, j);
+      return std::move(a);
+    } else {
+      py::list outer;
+      for (int i = 0; i < rows; ++i) {
+        if (cols == 0) {
+          outer.append(scalar(at(i, 0)));
+          continue;
+        }
+        py::list row;
+        for (int j = 0; j < cols; ++j) row.append(scalar(at(i, j)));
+        outer.append(row);
+      }
+      return std::move(outer);
+    }
+  }
+};
+
+/// A point given as float, int, str ("n/d", "0.1": exact) or Fraction, as
+/// the exact rational the engines round once.
+SamplePoint point_of(const SceneSpec& scene, const py::handle& x) {
+  std::string text;
+  if (py::isinstance<py::float_>(x)) {
+    text = rational_string(exact_rational(x.cast<double>()));  // the float's exact binary value
+  } else {
+    text = py::str(x).cast<std::string>();
+  }
+  return parse_point(scene, text, "x");
+}
+
+py::list index_range(int first, int n) {
+  py::list out;
+  for (int i = 0; i < n; ++i) out.append(first + i);
+  return out;
+}
+
+/// Every object of Section 2 at x (evaluate(), enrichment.hpp) as a dict.
+template <class S>
+py::dict point_dict(const Problem<S>& pb, const PointEvaluation<S>& ev) {
+  using P = ToPython<S>;
+  const int K = ev.K, m = pb.m, n = static_cast<int>(ev.N.rows());
+  py::dict d;
+  d["x"] = P::scalar(ev.x);
+  d["element"] = ev.fe.element;
+  d["particles"] = index_range(ev.first_particle, n);  // the global indices of I_x^ρ
+  d["N_rho"] = P::table(n, K + 1, [&](int j, int k) { return ev.N(j, k); });
+  d["T"] = P::table(K + 1, m + 1, [&](int k, int a) { return ev.T[static_cast<std::size_t>(k)](a); });
+  d["alpha"] = P::table(K + 1, m + 1, [&](int k, int a) { return ev.alpha[static_cast<std::size_t>(k)](a); });
+  py::list M;
+  for (int k = 0; k <= K; ++k)
+    M.append(P::table(m + 1, m + 1, [&](int a, int b) { return ev.gram[static_cast<std::size_t>(k)](a, b); }));
+  d["M"] = M;
+  d["extended"] = ev.extended;
+  if (pb.mls()) return d;  // no FE part
+  const int nf = static_cast<int>(ev.fe.d.rows());
+  d["fe_nodes"] = index_range(ev.fe.first_node, nf);
+  d["N_h"] = P::table(nf, K + 1, [&](int l, int k) { return ev.fe.d(l, k); });
+  const auto sums = fe_moment_sums(pb.mesh, ev.fe, ev.x, m + 1);  // S_{r,k}, Lemma 3.3
+  d["S"] = P::table(m + 2, K + 1, [&](int r, int k) { return sums.value(r, k); });
+  return d;
+}
+
+py::object evaluate_point(const Scene& scene, const py::handle& x, const std::string& engine_name, int K) {
+  const EngineSpec engine = EngineSpec::parse_or_throw("engine", engine_name);
+  check_engine_allowed(scene.spec, engine);
+  check_derivative_order(scene.spec, K, "derivatives");
+  const SamplePoint pt = point_of(scene.spec, x);
+  return with_engine(engine, [&](auto tag) -> py::object {
+    using S = typename decltype(tag)::type;
+    const Problem<S> pb = instantiate<S>(scene.spec);
+    PointEvaluation<S> ev;
+    {
+      py::gil_scoped_release release;
+      ev = evaluate(pb, ScalarTraits<S>::from_rational(pt.x), K, pt.text);
+      require_finite(ev, ScalarTraits<S>::name(), pt.text);
+    }
+    return point_dict(pb, ev);
+  });
+}
+
+/// N_j^ρ(k) and α^(k) at many points in double or long double: the
+/// commands' sweep (fast/sweep_points.hpp: the batch call, evaluate() where
+/// the batch does not certify a point), into numpy arrays
+///   first (n,), count (n,), N (n, stride, K + 1), alpha (n, K + 1, m + 1),
+/// N[q, i, k] = d^k N_(first[q] + i)^ρ/dx^k for i < count[q], 0 beyond.
+template <class S>
+py::dict sweep_arrays(const Scene& scene, py::array_t<double, py::array::c_style | py::array::forcecast> xs, int K,
+                      int threads) {
+  if (xs.ndim() != 1) throw BadInput("x", "(array of " + std::to_string(xs.ndim()) + " dimensions)", "give a 1-D array");
+  const Problem<S> pb = instantiate<S>(scene.spec);
+  const auto n = static_cast<std::size_t>(xs.shape(0));
+  const double* xd = xs.data();
+  const Rational a = scene.spec.a(), b = scene.spec.b();
+  std::vector<S> x(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(xd[i]) || exact_rational(xd[i]) < a || exact_rational(xd[i]) > b)
+      throw BadInput("x[" + std::to_string(i) + "]", std::isfinite(xd[i]) ? rational_string(exact_rational(xd[i])) : "non-finite",
+                     "outside the domain [" + rational_string(a) + ", " + rational_string(b) + "]");
+    x[i] = static_cast<S>(xd[i]);
+  }
+  const int stride = fast::BatchEvaluatorOf<S>(pb, K).max_neighbours(), m1 = pb.m + 1;
+  py::array_t<int> first(static_cast<py::ssize_t>(n)), count(static_cast<py::ssize_t>(n));
+  py::array_t<S> N({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(stride), static_cast<py::ssize_t>(K + 1)});
+  py::array_t<S> alpha({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(K + 1), static_cast<py::ssize_t>(m1)});
+  int* f = first.mutable_data();
+  int* c = count.mutable_data();
+  S* Nd = N.mutable_data();
+  S* ad = alpha.mutable_data();
+  {
+    py::gil_scoped_release release;
+    std::fill(Nd, Nd + n * static_cast<std::size_t>(stride * (K + 1)), S(0));
+    fast::sweep_points<S>(
+        pb, K, std::span<const S>(x), [&](std::size_t i) { return rational_string(exact_rational(xd[i])); },
+        [&](int, std::size_t i, const fast::PointValues<S>& v) {
+          f[i] = v.first_particle();
+          c[i] = v.count();
+          S* row = Nd + i * static_cast<std::size_t>(stride * (K + 1));
+          for (int j = 0; j < v.count(); ++j)
+            for (int k = 0; k <= K; ++k) row[j * (K + 1) + k] = v.N(j, k);
+          S* al = ad + i * static_cast<std::size_t>((K + 1) * m1);
+          for (int k = 0; k <= K; ++k)
+            for (int r = 0; r < m1; ++r) al[k * m1 + r] = v.alpha(k, r);
+        },
+        threads);
+  }
+  py::dict d;
+  d["first"] = first;
+  d["count"] = count;
+  d["N"] = N;
+  d["alpha"] = alpha;
+  return d;
+}
+
+py::dict evaluate_many(const Scene& scene, py::array_t<double, py::array::c_style | py::array::forcecast> xs,
+                       const std::string& engine_name, int K, int threads) {
+  const EngineSpec engine = EngineSpec::parse_or_throw("engine", engine_name);
+  check_derivative_order(scene.spec, K, "derivatives");
+  if (threads < 1 || threads > 256) throw BadInput("threads", std::to_string(threads), "must be between 1 and 256");
+  if (engine.kind == EngineSpec::Kind::double_)
+    return sweep_arrays<double>(scene, xs, K, threads);
+  if (engine.kind == EngineSpec::Kind::long_double)
+    return sweep_arrays<long double>(scene, xs, K, threads);
+  throw BadInput("engine", engine.name(),
+                 "arrays of points take double or long-double (evaluate one point at a time in exact or MPFR)");
+}
+
+/// The C++ sweep alone on the same points, visiting each point's values
+/// without storing them: the benchmark's reference for the module's
+/// overhead (lib/python/bench_overhead.py). Returns seconds.
+double time_sweep(const Scene& scene, py::array_t<double, py::array::c_style | py::array::forcecast> xs, int K) {
+  const Problem<double> pb = instantiate<double>(scene.spec);
+  const double* xd = xs.data();
+  const std::span<const double> x(xd, static_cast<std::size_t>(xs.shape(0)));
+  py::gil_scoped_release release;
+  double sink = 0;
+  const auto start = std::chrono::steady_clock::now();
+  fast::sweep_points<double>(
+      pb, K, x, [](std::size_t) { return std::string("x"); },
+      [&](int, std::size_t, const fast::PointValues<double>& v) { sink += v.N(0, 0); });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (sink == 0.123456789) py::print("");  // keep the sum alive
+  return seconds;
+}
+
+// ---- the commands' results -----------------------------------------------------
+
+py::object json_to_python(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+py::object run_checks(const Scene& scene, const std::vector<std::string>& engines) {
+  SceneSpec spec = scene.spec;
+  if (!engines.empty()) {
+    spec.engines.clear();
+    for (const auto& name : engines) {
+      const auto e = EngineSpec::parse_or_throw("engines", name);
+      check_engine_allowed(spec, e);
+      spec.engines.push_back(e);
+    }
+  }
+  nlohmann::json doc;
+  {
+    py::gil_scoped_release release;
+    doc = run_scene(spec).to_json(spec);
+  }
+  return json_to_python(doc);
+}
+
+py::object run_audit(const Scene& scene, int samples, const std::vector<int>& refine, const std::string& basis,
+                     int threads) {
+  audit::AuditOptions options;
+  if (samples < 1 || samples > SceneLimits{}.max_per_element)
+    throw BadInput("samples", std::to_string(samples), "must be between 1 and " + std::to_string(SceneLimits{}.max_per_element));
+  options.samples = samples;
+  if (threads < 1 || threads > 256) throw BadInput("threads", std::to_string(threads), "must be between 1 and 256");
+  options.threads = threads;
+  for (int r : refine)
+    if (r < 1 || r > 1024) throw BadInput("refine", std::to_string(r), "levels must be between 1 and 1024");
+  options.refine = refine;
+  const auto b = parse_basis(basis);
+  if (!b) throw BadInput("basis", basis, "unknown basis (scaled, global, legendre)");
+  options.basis = *b;
+  // The audit reads singular scenes too (it names the singular points).
+  const SceneSpec spec = parse_scene(scene.text, scene.origin, SceneOptions{.gram_everywhere = false});
+  nlohmann::json doc;
+  {
+    py::gil_scoped_release release;
+    doc = audit::to_json(audit::audit_scene(spec, options));
+  }
+  return json_to_python(doc);
+}
+
+py::object run_converge(const Scene& scene, const converge::Overrides& overrides) {
+  converge::ConvergeScene cs = converge::parse_converge_scene(scene.text, scene.origin);
+  converge::apply_overrides(cs.settings, overrides);
+  nlohmann::json doc;
+  {
+    py::gil_scoped_release release;
+    doc = converge::sweep_json(converge::run_sweep(cs.scene, cs.settings, nullptr));
+  }
+  return json_to_python(doc);
+}
+
+py::object golden_compare(const std::string& golden, const std::string& csv) {
+  nlohmann::json doc;
+  {
+    py::gil_scoped_release release;
+    doc = golden::outcome_json(golden::compare_golden(golden, csv));
+  }
+  return json_to_python(doc);
+}
+
+py::object golden_check(const std::string& golden, const std::string& engine_name) {
+  const EngineSpec engine = EngineSpec::parse_or_throw("engine", engine_name);
+  nlohmann::json doc;
+  {
+    py::gil_scoped_release release;
+    doc = golden::outcome_json(golden::check_golden(golden, engine));
+  }
+  return json_to_python(doc);
+}
+
+py::list rationals(const std::vector<Rational>& v) {
+  const py::object fraction = fraction_type();
+  py::list out;
+  for (const auto& q : v) out.append(fraction(rational_string(q)));
+  return out;
+}
+
+}  // namespace
+
+}  // namespace enrich::python
+
+PYBIND11_MODULE(_enrich, m) {
+  using namespace enrich;
+  using namespace enrich::python;
+  m.doc() = "enrich: FE enriched with mesh-less particle shape functions (the C++ library's Python module)";
+  m.attr("__version__") = "0.1.0";
+  // Held for the life of the process (never destroyed after the interpreter).
+  static auto* breakdown = new py::exception<NumericalBreakdown>(m, "NumericalBreakdown", PyExc_ArithmeticError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const BadInput& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const NumericalBreakdown& e) {
+      (*breakdown)(e.what());
+    }
+  });
+
+  py::class_<Scene>(m, "Scene", "a scene as the reader validated it (data/README.md lists every field)")
+      .def_property_readonly("path", [](const Scene& s) { return s.spec.path; })
+      .def_property_readonly("text", [](const Scene& s) { return s.text; }, "the TOML text read")
+      .def_property_readonly("mode", [](const Scene& s) { return std::string(mode_name(s.spec.mode)); })
+      .def_property_readonly("p", [](const Scene& s) { return s.spec.order; })
+      .def_property_readonly("m", [](const Scene& s) { return s.spec.m; })
+      .def_property_readonly("derivatives", [](const Scene& s) { return s.spec.K; })
+      .def_property_readonly("window", [](const Scene& s) { return s.spec.window.name(); })
+      .def_property_readonly("rho", [](const Scene& s) { return fraction_type()(rational_string(s.spec.rho)); })
+      .def_property_readonly("domain", [](const Scene& s) { return rationals({s.spec.a(), s.spec.b()}); })
+      .def_property_readonly("vertices", [](const Scene& s) { return rationals(s.spec.vertices); })
+      .def_property_readonly("particles", [](const Scene& s) { return rationals(s.spec.particles); })
+      .def_property_readonly("points", [](const Scene& s) {
+        std::vector<Rational> x;
+        for (const auto& p : s.spec.points) x.push_back(p.x);
+        return rationals(x);
+      })
+      .def_property_readonly("engines", [](const Scene& s) {
+        std::vector<std::string> names;
+        for (const auto& e : s.spec.engines) names.push_back(e.name());
+        return names;
+      })
+      .def("__repr__", [](const Scene& s) {
+        return "<enrich.Scene " + s.spec.path + ": " + mode_name(s.spec.mode) + ", p = " + std::to_string(s.spec.order) +
+               ", m = " + std::to_string(s.spec.m) + ", " + std::to_string(s.spec.particles.size()) + " particles>";
+      });
+
+  m.def("read_scene", [](const std::string& path) { return scene_from_text(read_scene_text(path), path); },
+        py::arg("path"), "read and validate a scene file (TOML)");
+  m.def("parse_scene", &scene_from_text, py::arg("text"), py::arg("origin") = "<text>",
+        "read and validate a scene from TOML text");
+  m.def("scene_from_dict", &scene_from_dict, py::arg("scene"), py::arg("origin") = "<dict>",
+        "read and validate a scene given as a dict of tables ({'mesh': {...}, 'particles': {...}, ...})");
+  m.def("_evaluate_point", &evaluate_point, py::arg("scene"), py::arg("x"), py::arg("engine"), py::arg("derivatives"));
+  m.def("_evaluate_many", &evaluate_many, py::arg("scene"), py::arg("x"), py::arg("engine"), py::arg("derivatives"),
+        py::arg("threads"));
+  m.def("_time_sweep", &time_sweep, py::arg("scene"), py::arg("x"), py::arg("derivatives"));
+  m.def("_run", &run_checks, py::arg("scene"), py::arg("engines"));
+  m.def("_audit", &run_audit, py::arg("scene"), py::arg("samples"), py::arg("refine"), py::arg("basis"),
+        py::arg("threads"));
+  m.def(
+      "_converge",
+      [](const Scene& scene, const std::string& regime, int levels, int fit_levels, int per_element,
+         const std::string& engine, const std::vector<std::string>& targets, int threads) {
+        return run_converge(scene, converge::Overrides{regime, levels, fit_levels, per_element, engine, targets, threads});
+      },
+      py::arg("scene"), py::arg("regime"), py::arg("levels"), py::arg("fit_levels"), py::arg("per_element"),
+      py::arg("engine"), py::arg("targets"), py::arg("threads"));
+  m.def("_golden_compare", &golden_compare, py::arg("golden"), py::arg("csv"));
+  m.def("_golden_check", &golden_check, py::arg("golden"), py::arg("engine"));
+}

@@ -1,0 +1,210 @@
+"""The Python module (issue 15): run by ctest's python_module from the source root, with
+the built package on PYTHONPATH and the command in $ENRICH. Each value the module returns
+is compared with the command's output for the same request, or with an identity that holds
+exactly (partition of unity, reproduction), never only with itself."""
+
+import json
+import os
+import subprocess
+from fractions import Fraction
+
+import numpy as np
+import pytest
+
+import enrich
+
+ENRICH = os.environ.get("ENRICH", "build/bin/enrich")
+FIRST = "data/scenes/p1_m2_cubic_uniform.toml"
+MLS = "data/golden/mls_m2_quartic_nonuniform.json"
+
+
+def command(*args):
+    return subprocess.run([ENRICH, *args], capture_output=True, text=True)
+
+
+def first_as_dict():
+    return {"mesh": {"domain": [0, 1], "elements": 4, "order": 1},
+            "particles": {"spacing": "1/8", "dilation": "3/8", "window": "cubic-spline"},
+            "enrichment": {"consistency": 2},
+            "sample": {"points": ["0", "1/3", "1/2", "1"], "derivatives": 1}}
+
+
+def test_scene_from_file_text_and_dict_read_the_same_problem():
+    from_dict = enrich.scene(first_as_dict())
+    text = "[mesh]\ndomain = [0, 1]\nelements = 4\norder = 1\n[particles]\nspacing = \"1/8\"\n" \
+           "dilation = \"3/8\"\nwindow = \"cubic-spline\"\n[enrichment]\nconsistency = 2\n"
+    from_text = enrich.parse_scene(text)
+    for sc in (from_dict, from_text):
+        assert sc.p == 1 and sc.m == 2 and sc.mode == "enriched"
+        assert sc.rho == Fraction(3, 8)
+        assert sc.particles == [Fraction(j, 8) for j in range(9)]
+    a = enrich.evaluate(from_dict, "1/3", "exact", 1)
+    b = enrich.evaluate(from_text, Fraction(1, 3), "exact", 1)
+    assert a["N_rho"] == b["N_rho"] and a["alpha"] == b["alpha"]
+
+
+def test_exact_values_are_fractions_and_the_enriched_basis_sums_to_one_exactly():
+    point = enrich.evaluate(enrich.scene(first_as_dict()), "1/3", engine="exact", derivatives=1)
+    assert all(isinstance(v, Fraction) for row in point["N_rho"] for v in row)
+    for k, expected in ((0, 1), (1, 0)):  # (2.5) for the constant, and its derivative
+        total = sum(row[k] for row in point["N_h"]) + sum(row[k] for row in point["N_rho"])
+        assert total == expected
+    # T^(k) = 0 for r <= p and the Lemma 3.3 sums S_{0,0} = 1, S_{1,0} = 0 (degree p reproduced)
+    assert point["S"][0][0] == 1 and point["S"][1][0] == 0
+
+
+def test_double_values_equal_the_eval_commands_bit_for_bit():
+    out = command("eval", FIRST, "--x", "1/3", "--x", "0.7", "--engine", "double", "--derivatives", "1")
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout)
+    for cli, x in zip(doc["points"], ["1/3", "0.7"]):
+        point = enrich.evaluate(FIRST, x, "double", 1)
+        assert isinstance(point["N_rho"], np.ndarray) and point["N_rho"].dtype == np.float64
+        assert point["particles"] == [p["index"] for p in cli["particles"]]
+        assert point["N_rho"].tolist() == [p["d"] for p in cli["particles"]]
+        assert point["alpha"].tolist() == cli["alpha"]
+        assert point["N_h"].tolist() == [f["d"] for f in cli["fe"]]
+
+
+def test_the_array_call_is_the_sweep_and_gives_the_one_point_values_bit_for_bit():
+    x = np.linspace(0, 1, 1001)
+    for engine, dtype in (("double", np.float64), ("long-double", np.longdouble)):
+        batch = enrich.shape_functions(FIRST, x, engine, derivatives=1)
+        assert batch["N"].dtype == dtype and batch["N"].shape[0] == x.size and batch["N"].shape[2] == 2
+        for q in (0, 1, 137, 500, 999, 1000):
+            point = enrich.evaluate(FIRST, float(x[q]), engine, 1)
+            assert batch["first"][q] == point["particles"][0]
+            assert batch["count"][q] == len(point["particles"])
+            n = batch["count"][q]
+            assert np.array_equal(batch["N"][q, :n, :], point["N_rho"])
+            assert np.all(batch["N"][q, n:, :] == 0)
+            assert np.array_equal(batch["alpha"][q], point["alpha"])
+    # Two threads: the same values.
+    assert np.array_equal(enrich.shape_functions(FIRST, x, threads=2)["N"], enrich.shape_functions(FIRST, x)["N"])
+
+
+def test_double_within_a_few_eps_of_exact_through_the_array_call():
+    x = [Fraction(i, 64) for i in range(65)]
+    exact = enrich.shape_functions(FIRST, x, "exact", derivatives=1)
+    fast = enrich.shape_functions(FIRST, np.array([float(v) for v in x]), "double", derivatives=1)
+    eps = np.finfo(np.float64).eps
+    rho = float(enrich.read_scene(FIRST).rho)
+    for q in range(len(x)):
+        n = fast["count"][q]
+        ref = np.array([[float(v) for v in row] for row in exact["N"][q]])
+        # Per order k, relative to max_j |N_j^(k)|, or to max_j |N_j| / rho^k where every
+        # N_j^(k) is 0 exactly (the derivatives' natural size; at x = 1/16 N' = 0 exactly
+        # and double gives 2e-33).
+        scale = np.maximum(np.max(np.abs(ref), axis=0), np.max(np.abs(ref[:, 0])) / rho ** np.arange(2))
+        err = np.max(np.abs(fast["N"][q, :n, :] - ref), axis=0)
+        # test_enrichment_properties: double within 10 eps of exact in N_j^rho on the default scenes
+        assert np.all(err <= 10 * eps * scale), (q, err / (eps * scale))
+
+
+def test_mpfr_values_are_decimal_strings_and_mpmath_numbers_on_request():
+    point = enrich.evaluate(FIRST, "1/3", "mpfr:128", 0)
+    exact = enrich.evaluate(FIRST, "1/3", "exact", 0)
+    assert all(isinstance(row[0], str) for row in point["N_rho"])
+    for s, q in zip(point["N_rho"], exact["N_rho"]):
+        assert abs(Fraction(s[0]) - q[0]) <= Fraction(1, 2**120)
+    mpmath = pytest.importorskip("mpmath")
+    as_mpf = enrich.evaluate(FIRST, "1/3", "mpfr:128", 0, mpmath=True)
+    assert isinstance(as_mpf["N_rho"][0][0], mpmath.mpf)
+    with mpmath.workprec(128):
+        assert as_mpf["N_rho"][0][0] == mpmath.mpf(point["N_rho"][0][0])
+
+
+def test_mls_scene_reproduces_degree_m_exactly():
+    sc = enrich.read_scene("data/scenes/golden/mls_m3_cubic_nonuniform.toml")
+    assert sc.mode == "mls"
+    x = Fraction(1, 8)
+    point = enrich.evaluate(sc, x, "exact", 2)
+    assert "N_h" not in point
+    xj = [sc.particles[j] for j in point["particles"]]
+    for r in range(sc.m + 1):
+        for k in range(3):
+            total = sum(row[k] * (x_j - x) ** r for row, x_j in zip(point["N_rho"], xj))
+            assert total == ([1, 1, 2][k] if r == k else 0)
+
+
+def test_run_gives_the_report_of_the_run_command(tmp_path):
+    report = tmp_path / "run.json"
+    out = command("run", FIRST, "--report", str(report))
+    assert out.returncode == 0, out.stderr
+    expected = json.loads(report.read_text())["scenes"][0]
+    assert enrich.run(FIRST) == expected
+    only_double = enrich.run(FIRST, engines=["double"])
+    assert {r["engine"] for r in only_double["results"]} == {"double"}
+    assert all(r["status"] in ("pass", "n/a") for r in only_double["results"])
+
+
+def test_audit_gives_the_report_of_the_audit_command(tmp_path):
+    report = tmp_path / "audit.json"
+    out = command("audit", FIRST, "--report", str(report), "--quiet")
+    assert out.returncode == 0, out.stderr
+    expected = json.loads(report.read_text())
+    got = enrich.audit(FIRST)
+    for key in ("tool", "version"):
+        expected.pop(key)
+    assert got == expected
+
+
+def test_converge_gives_the_report_of_the_converge_command(tmp_path):
+    report = tmp_path / "converge.json"
+    scene = "data/scenes/converge/both.toml"
+    out = command("converge", scene, "--levels", "3", "--no-times", "--quiet", "--report", str(report))
+    assert out.returncode == 0, out.stderr
+    expected = json.loads(report.read_text())
+    got = enrich.converge(scene, levels=3)
+    for doc in (expected, got):
+        for level in doc["levels"]:
+            level.pop("seconds")
+    assert got == expected
+
+
+def test_golden_check_and_compare_judge_like_the_command(tmp_path):
+    assert enrich.golden_check(MLS, "double")["result"] == "pass"
+    csv = tmp_path / "theirs.csv"
+    theirs = subprocess.run([os.environ["GOLDEN_OTHER_CODE"], MLS], capture_output=True, text=True, check=True)
+    csv.write_text(theirs.stdout)
+    assert enrich.golden_compare(MLS, csv)["result"] == "pass"
+    bad = subprocess.run([os.environ["GOLDEN_OTHER_CODE"], MLS, "--perturb"], capture_output=True, text=True, check=True)
+    csv.write_text(bad.stdout)
+    outcome = enrich.golden_compare(MLS, csv)
+    assert outcome["result"] == "fail" and outcome["exceeded"]
+
+
+@pytest.mark.parametrize("name", ["unknown_window", "dilation_zero", "too_few_particles", "mls_mode_unknown",
+                                  "mls_check_hierarchy", "point_outside"])
+def test_bad_scene_raises_value_error_with_the_commands_text(name):
+    path = f"tests/bad_inputs/{name}.toml"
+    out = command("run", path)
+    assert out.returncode == 2
+    line = out.stderr.strip()
+    prefix = "enrich: bad input: "
+    assert line.startswith(prefix)
+    with pytest.raises(ValueError) as caught:
+        enrich.read_scene(path)
+    assert str(caught.value) == line[len(prefix):]
+
+
+def test_bad_calls_raise_value_error_naming_the_field():
+    sc = enrich.read_scene(FIRST)
+    with pytest.raises(ValueError, match=r"^x = 2: outside the domain \[0, 1\]"):
+        enrich.evaluate(sc, 2)
+    with pytest.raises(ValueError, match=r"^engine = quad: unknown engine"):
+        enrich.evaluate(sc, 0.5, engine="quad")
+    with pytest.raises(ValueError, match=r"^x\[1\] = 3/2: outside the domain"):
+        enrich.shape_functions(sc, [0.5, 1.5])
+    with pytest.raises(ValueError, match=r"derivatives = 3"):
+        enrich.evaluate(sc, 0.5, derivatives=3)
+    with pytest.raises(ValueError, match=r"^<dict>: particles\.dilation = 0: the dilation"):
+        d = first_as_dict()
+        d["particles"]["dilation"] = 0
+        enrich.scene(d)
+    with pytest.raises(ValueError, match=r"^mesh\.domain\[\] = None: not a TOML value"):
+        d = first_as_dict()
+        d["mesh"]["domain"] = [0, None]
+        enrich.scene(d)
+    with pytest.raises(ValueError, match=r"mls_m1_cubic_nonuniform.toml: enrichment\.mode = \"mls\": converge studies"):
+        enrich.converge("data/scenes/golden/mls_m1_cubic_nonuniform.toml")
