@@ -137,3 +137,8 @@ add_test(NAME python_example_convergence
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(python_example_plot_shapes python_example_convergence PROPERTIES
   ENVIRONMENT "PYTHONPATH=${ENRICH_PYTHON_DIR};MPLCONFIGDIR=${PROJECT_BINARY_DIR}/python/mpl")
+# The overhead benchmark's start-up (its figures: data/reports/perf/python.md).
+add_test(NAME python_overhead_smoke
+         COMMAND ${ENRICH_PYTHON} verify/bench/python_overhead.py --points 2000 --repeats 1
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(python_overhead_smoke PROPERTIES ENVIRONMENT "PYTHONPATH=${ENRICH_PYTHON_DIR}")

@@ -216,34 +216,39 @@ py::object evaluate_point(const Scene& scene, const py::handle& x, const std::st
 /// N_j^ρ(k) and α^(k) at many points in double or long double: the
 /// commands' sweep (fast/sweep_points.hpp: the batch call, evaluate() where
 /// the batch does not certify a point), into numpy arrays
-///   first (n,), count (n,), N (n, stride, K + 1), alpha (n, K + 1, m + 1),
+///   first (n,), count (n,), N (n, stride, K + 1), alpha (n, K + 1, m + 1) if asked,
 /// N[q, i, k] = d^k N_(first[q] + i)^ρ/dx^k for i < count[q], 0 beyond.
 template <class S>
 py::dict sweep_arrays(const Scene& scene, py::array_t<double, py::array::c_style | py::array::forcecast> xs, int K,
-                      int threads) {
+                      int threads, bool with_alpha) {
   if (xs.ndim() != 1) throw BadInput("x", "(array of " + std::to_string(xs.ndim()) + " dimensions)", "give a 1-D array");
   const Problem<S> pb = instantiate<S>(scene.spec);
   const auto n = static_cast<std::size_t>(xs.shape(0));
   const double* xd = xs.data();
+  // Outside [a, b] is bad input. Compared in double against a and b rounded
+  // (every x is a double): exactly, by rationals, only at those two values.
   const Rational a = scene.spec.a(), b = scene.spec.b();
+  const double da = round_to_double(a), db = round_to_double(b);
   std::vector<S> x(n);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(xd[i]) || exact_rational(xd[i]) < a || exact_rational(xd[i]) > b)
-      throw BadInput("x[" + std::to_string(i) + "]", std::isfinite(xd[i]) ? rational_string(exact_rational(xd[i])) : "non-finite",
+    const double v = xd[i];
+    const bool outside = !(v >= da && v <= db) || (v == da && exact_rational(v) < a) || (v == db && exact_rational(v) > b);
+    if (outside)
+      throw BadInput("x[" + std::to_string(i) + "]", std::isfinite(v) ? rational_string(exact_rational(v)) : "non-finite",
                      "outside the domain [" + rational_string(a) + ", " + rational_string(b) + "]");
-    x[i] = static_cast<S>(xd[i]);
+    x[i] = static_cast<S>(v);
   }
   const int stride = fast::BatchEvaluatorOf<S>(pb, K).max_neighbours(), m1 = pb.m + 1;
   py::array_t<int> first(static_cast<py::ssize_t>(n)), count(static_cast<py::ssize_t>(n));
   py::array_t<S> N({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(stride), static_cast<py::ssize_t>(K + 1)});
-  py::array_t<S> alpha({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(K + 1), static_cast<py::ssize_t>(m1)});
+  py::array_t<S> alpha(with_alpha ? std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), K + 1, m1}
+                                  : std::vector<py::ssize_t>{0, K + 1, m1});
   int* f = first.mutable_data();
   int* c = count.mutable_data();
   S* Nd = N.mutable_data();
   S* ad = alpha.mutable_data();
   {
     py::gil_scoped_release release;
-    std::fill(Nd, Nd + n * static_cast<std::size_t>(stride * (K + 1)), S(0));
     fast::sweep_points<S>(
         pb, K, std::span<const S>(x), [&](std::size_t i) { return rational_string(exact_rational(xd[i])); },
         [&](int, std::size_t i, const fast::PointValues<S>& v) {
@@ -252,6 +257,8 @@ py::dict sweep_arrays(const Scene& scene, py::array_t<double, py::array::c_style
           S* row = Nd + i * static_cast<std::size_t>(stride * (K + 1));
           for (int j = 0; j < v.count(); ++j)
             for (int k = 0; k <= K; ++k) row[j * (K + 1) + k] = v.N(j, k);
+          std::fill(row + v.count() * (K + 1), row + stride * (K + 1), S(0));
+          if (!with_alpha) return;
           S* al = ad + i * static_cast<std::size_t>((K + 1) * m1);
           for (int k = 0; k <= K; ++k)
             for (int r = 0; r < m1; ++r) al[k * m1 + r] = v.alpha(k, r);
@@ -262,19 +269,19 @@ py::dict sweep_arrays(const Scene& scene, py::array_t<double, py::array::c_style
   d["first"] = first;
   d["count"] = count;
   d["N"] = N;
-  d["alpha"] = alpha;
+  if (with_alpha) d["alpha"] = alpha;
   return d;
 }
 
 py::dict evaluate_many(const Scene& scene, py::array_t<double, py::array::c_style | py::array::forcecast> xs,
-                       const std::string& engine_name, int K, int threads) {
+                       const std::string& engine_name, int K, int threads, bool with_alpha) {
   const EngineSpec engine = EngineSpec::parse_or_throw("engine", engine_name);
   check_derivative_order(scene.spec, K, "derivatives");
   if (threads < 1 || threads > 256) throw BadInput("threads", std::to_string(threads), "must be between 1 and 256");
   if (engine.kind == EngineSpec::Kind::double_)
-    return sweep_arrays<double>(scene, xs, K, threads);
+    return sweep_arrays<double>(scene, xs, K, threads, with_alpha);
   if (engine.kind == EngineSpec::Kind::long_double)
-    return sweep_arrays<long double>(scene, xs, K, threads);
+    return sweep_arrays<long double>(scene, xs, K, threads, with_alpha);
   throw BadInput("engine", engine.name(),
                  "arrays of points take double or long-double (evaluate one point at a time in exact or MPFR)");
 }
@@ -438,7 +445,7 @@ PYBIND11_MODULE(_enrich, m) {
         "read and validate a scene given as a dict of tables ({'mesh': {...}, 'particles': {...}, ...})");
   m.def("_evaluate_point", &evaluate_point, py::arg("scene"), py::arg("x"), py::arg("engine"), py::arg("derivatives"));
   m.def("_evaluate_many", &evaluate_many, py::arg("scene"), py::arg("x"), py::arg("engine"), py::arg("derivatives"),
-        py::arg("threads"));
+        py::arg("threads"), py::arg("alpha"));
   m.def("_time_sweep", &time_sweep, py::arg("scene"), py::arg("x"), py::arg("derivatives"));
   m.def("_run", &run_checks, py::arg("scene"), py::arg("engines"));
   m.def("_audit", &run_audit, py::arg("scene"), py::arg("samples"), py::arg("refine"), py::arg("basis"),

@@ -69,7 +69,7 @@ def test_double_values_equal_the_eval_commands_bit_for_bit():
 def test_the_array_call_is_the_sweep_and_gives_the_one_point_values_bit_for_bit():
     x = np.linspace(0, 1, 1001)
     for engine, dtype in (("double", np.float64), ("long-double", np.longdouble)):
-        batch = enrich.shape_functions(FIRST, x, engine, derivatives=1)
+        batch = enrich.shape_functions(FIRST, x, engine, derivatives=1, alpha=True)
         assert batch["N"].dtype == dtype and batch["N"].shape[0] == x.size and batch["N"].shape[2] == 2
         for q in (0, 1, 137, 500, 999, 1000):
             point = enrich.evaluate(FIRST, float(x[q]), engine, 1)
@@ -79,6 +79,7 @@ def test_the_array_call_is_the_sweep_and_gives_the_one_point_values_bit_for_bit(
             assert np.array_equal(batch["N"][q, :n, :], point["N_rho"])
             assert np.all(batch["N"][q, n:, :] == 0)
             assert np.array_equal(batch["alpha"][q], point["alpha"])
+    assert "alpha" not in enrich.shape_functions(FIRST, x)
     # Two threads: the same values.
     assert np.array_equal(enrich.shape_functions(FIRST, x, threads=2)["N"], enrich.shape_functions(FIRST, x)["N"])
 

@@ -76,10 +76,11 @@ def evaluate(source, x, engine="double", derivatives=None, mpmath=False):
     return point
 
 
-def shape_functions(source, x, engine="double", derivatives=None, threads=1):
+def shape_functions(source, x, engine="double", derivatives=None, threads=1, alpha=False):
     """N_j^rho and its derivatives at many points, as the commands' sweeps compute them.
 
-    Returns a dict of first (n,), count (n,), N (n, stride, K+1) and alpha (n, K+1, m+1):
+    Returns a dict of first (n,), count (n,), N (n, stride, K+1) and, with alpha=True,
+    alpha (n, K+1, m+1):
     N[q, i, k] = d^k N_(first[q]+i)^rho/dx^k (x[q]) for i < count[q], 0 beyond. In double
     and long double the arrays are numpy's, from the batch call (fast/sweep_points.hpp);
     in exact and MPFR engines N and alpha are lists of per-point tables.
@@ -87,11 +88,14 @@ def shape_functions(source, x, engine="double", derivatives=None, threads=1):
     sc = scene(source)
     K = sc.derivatives if derivatives is None else derivatives
     if engine in ("double", "long-double"):
-        return _enrich._evaluate_many(sc, np.asarray(x, dtype=np.float64), engine, K, threads)
+        return _enrich._evaluate_many(sc, np.asarray(x, dtype=np.float64), engine, K, threads, alpha)
     points = [_enrich._evaluate_point(sc, xi, engine, K) for xi in x]
-    return {"first": np.array([p["particles"][0] if p["particles"] else 0 for p in points], dtype=np.int32),
-            "count": np.array([len(p["particles"]) for p in points], dtype=np.int32),
-            "N": [p["N_rho"] for p in points], "alpha": [p["alpha"] for p in points]}
+    out = {"first": np.array([p["particles"][0] if p["particles"] else 0 for p in points], dtype=np.int32),
+           "count": np.array([len(p["particles"]) for p in points], dtype=np.int32),
+           "N": [p["N_rho"] for p in points]}
+    if alpha:
+        out["alpha"] = [p["alpha"] for p in points]
+    return out
 
 
 def run(source, engines=None):
