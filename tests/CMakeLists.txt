@@ -48,7 +48,7 @@ add_test(NAME reports_current COMMAND bash ${PROJECT_SOURCE_DIR}/data/reports/re
 set_tests_properties(reports_current PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>")
 
 # The README's tutorial gives the results it shows (python3, jq: .ci/setup).
-add_test(NAME readme_tutorial COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/tutorial/check_readme.py
+add_test(NAME readme_tutorial COMMAND ${ENRICH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/tutorial/check_readme.py
          ${PROJECT_SOURCE_DIR}/README.md WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(readme_tutorial PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>")
 

@@ -6,6 +6,7 @@ first.toml, runs every ```sh command of the tutorial there (build/bin/enrich
 replaced by $ENRICH, /tmp/ by the scratch directory), and checks that every line
 of the output block shown after it appears in what the command prints; lines
 with "…" are elisions and skipped. Exit 1 naming the first line that differs.
+`python3 ` in a command is the interpreter running this check.
 Usage: ENRICH=build/bin/enrich python3 tests/tutorial/check_readme.py README.md
 """
 import os
@@ -37,6 +38,8 @@ def main():
                 continue
             # /tmp/ first: the binary's own path may lie under /tmp (a clone there).
             command = body.strip().replace("/tmp/", scratch + "/").replace("build/bin/enrich", enrich)
+            # The Python this check runs under (ctest gives Debian's, which has numpy).
+            command = command.replace("python3 ", sys.executable + " ")
             run = subprocess.run(command, shell=True, capture_output=True, text=True)
             printed = (run.stdout + run.stderr).replace(scratch + "/", "/tmp/").splitlines()
             if i + 1 >= len(found) or found[i + 1][0] != "":
