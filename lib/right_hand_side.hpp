@@ -43,7 +43,7 @@
 // values L_n(0) = (−1)^(n/2) C(n, n/2)/2^n (0 for odd n), constant in x. The
 // scaled and Legendre values are exact in every scalar (dyadic, formed by
 // correctly rounded operations), so their companion is 0; x^(n−k) takes
-// n − k roundings, so the global one is n |T_n^(k)|.
+// n − k roundings, so the global one is (n − k) |T_n^(k)|.
 //
 // Every piece is a sum of products of nonnegative-coefficient recursions, so
 // the running-error companion T_bound (Σ|terms|, roundoff.hpp) is the same

@@ -300,7 +300,8 @@ double time_sweep(const Scene& scene, py::array_t<double, py::array::c_style | p
       pb, K, x, [](std::size_t) { return std::string("x"); },
       [&](int, std::size_t, const fast::PointValues<double>& v) { sink += v.N(0, 0); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (sink == 0.123456789) py::print("");  // keep the sum alive
+  volatile double keep = sink;  // the visits are not optimised away
+  (void)keep;
   return seconds;
 }
 
