@@ -67,6 +67,19 @@ TEST_CASE("structural nullity = exact rank for two zones sharing s particles") {
   }
 }
 
+// The stop of a solve whose structural nullity SuiteSparseQR refutes (issue
+// 13, item 2): no shipped scene reaches it since build_space counts shared
+// particles exactly, so the decision is checked on its own, at each side of
+// both comparisons.
+TEST_CASE("the structural nullity's verdict from SuiteSparseQR's ranks before and after the drop") {
+  CHECK(judge_structural(3, 3, 0) == StructuralVerdict::verified);
+  CHECK(judge_structural(3, 5, 0) == StructuralVerdict::verified);      // the drop removed all of it
+  CHECK(judge_structural(3, 3, 2) == StructuralVerdict::unverified);    // p = 2, m = 3, level 6
+  CHECK(judge_structural(3, 2, 1) == StructuralVerdict::unverified);
+  CHECK(judge_structural(2, 3, 1) == StructuralVerdict::refuted);       // the 400-element case: 2 structural, 3, 1
+  CHECK(judge_structural(2, 3, 3) == StructuralVerdict::refuted);
+}
+
 TEST_CASE("beyond the exact-rank limit the structural nullity is verified by SuiteSparseQR") {
   SolveSpec spec = parse_solve_scene(two_zones(1, 2, "11/400", "9/20") + "exact_rank_max_particles = 0\n", "test");
   const json r = run_solve(spec, SolveRunOptions{1, EngineSpec{}, false});

@@ -58,4 +58,20 @@ struct NullityResult {
 /// Exact rank of the candidate particle functions of `space`.
 NullityResult exact_nullity(const SceneSpec& scene, const EnrichedSpace& space);
 
+/// What SuiteSparseQR's numerical nullities say of a structural nullity (a
+/// lower bound, used beyond solve.exact_rank_max_particles): `before` of the
+/// whole family, `after` of the family left after the structural drop.
+///   verified    — after = 0: the kept family has full rank;
+///   refuted     — after > 0 and before > structural: dependence the
+///                 structural count missed, the solve must stop;
+///   unverified  — after > 0 but before ≤ structural: at a large condition
+///                 number SPQR's rank can find "dependent" columns in a correct
+///                 drop (p = 2, m = 3, level 6: 2 after the drop, 3 =
+///                 structural before it), so the value stands, unverified.
+enum class StructuralVerdict { verified, unverified, refuted };
+inline StructuralVerdict judge_structural(long structural, long before, long after) {
+  if (after == 0) return StructuralVerdict::verified;
+  return before > structural ? StructuralVerdict::refuted : StructuralVerdict::unverified;
+}
+
 }  // namespace enrich::solve

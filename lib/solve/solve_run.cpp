@@ -205,17 +205,12 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
       L["nullity"]["spqr_double"] = full.A.rows() - rank_full;
       L["nullity"]["spqr_double_after_drop"] = kept.A.rows() - rank_kept;
       L["nullity"]["spqr_tolerance"] = tol;
-      // A structural nullity is a lower bound (nullity.hpp), verified when the
-      // kept family has full rank. SuiteSparseQR's rank is numerical: at a
-      // large condition number it can find "dependent" columns in a correct
-      // drop (p = 2, m = 3, level 6: 2 after the drop, 3 = structural before
-      // it). So the solve stops only when SPQR also finds more dependence
-      // than the structural count before the drop; else the value stays
-      // unverified.
+      // A structural nullity is a lower bound (nullity.hpp, judge_structural).
       if (nullity["method"] == "structural") {
         const long before = full.A.rows() - rank_full, after = kept.A.rows() - rank_kept;
-        L["nullity"]["verified"] = after == 0;
-        if (after > 0 && before > structural)
+        const StructuralVerdict verdict = judge_structural(structural, before, after);
+        L["nullity"]["verified"] = verdict == StructuralVerdict::verified;
+        if (verdict == StructuralVerdict::refuted)
           throw NumericalBreakdown(
               spec.scene.path + " (level " + std::to_string(l) + "): the structural nullity " +
               std::to_string(structural) + " is below SuiteSparseQR's " + std::to_string(before) + ", which finds " +
