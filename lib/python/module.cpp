@@ -156,7 +156,9 @@ struct ToPython {
 SamplePoint point_of(const SceneSpec& scene, const py::handle& x) {
   std::string text;
   if (py::isinstance<py::float_>(x)) {
-    text = rational_string(exact_rational(x.cast<double>()));  // the float's exact binary value
+    const double v = x.cast<double>();
+    if (!std::isfinite(v)) throw BadInput("x", py::repr(x).cast<std::string>(), "not a finite number");
+    text = rational_string(exact_rational(v));  // the float's exact binary value
   } else {
     text = py::str(x).cast<std::string>();
   }

@@ -193,6 +193,10 @@ def test_bad_calls_raise_value_error_naming_the_field():
     sc = enrich.read_scene(FIRST)
     with pytest.raises(ValueError, match=r"^x = 2: outside the domain \[0, 1\]"):
         enrich.evaluate(sc, 2)
+    with pytest.raises(ValueError, match=r"^x = nan: not a finite number"):
+        enrich.evaluate(sc, float("nan"))
+    with pytest.raises(ValueError, match=r"^x\[0\] = non-finite: outside the domain"):
+        enrich.shape_functions(sc, [float("inf")])
     with pytest.raises(ValueError, match=r"^engine = quad: unknown engine"):
         enrich.evaluate(sc, 0.5, engine="quad")
     with pytest.raises(ValueError, match=r"^x\[1\] = 3/2: outside the domain"):
