@@ -51,8 +51,10 @@ struct Scene {
   std::string text, origin;
 };
 
-Scene scene_from_text(const std::string& text, const std::string& origin) {
-  return Scene{parse_scene(text, origin), text, origin};
+/// singular_ok: M(x) may be singular somewhere (Remark 2.3), as `enrich
+/// audit` reads scenes to find and explain the singular points.
+Scene scene_from_text(const std::string& text, const std::string& origin, bool singular_ok) {
+  return Scene{parse_scene(text, origin, SceneOptions{.gram_everywhere = !singular_ok}), text, origin};
 }
 
 /// A Python value as a TOML node: dict → table, list/tuple → array, bool,
@@ -101,10 +103,10 @@ toml::table to_table(const py::dict& d, const std::string& where) {
   return t;
 }
 
-Scene scene_from_dict(const py::dict& d, const std::string& origin) {
+Scene scene_from_dict(const py::dict& d, const std::string& origin, bool singular_ok) {
   std::ostringstream text;
   text << to_table(d, "");
-  return scene_from_text(text.str(), origin);
+  return scene_from_text(text.str(), origin, singular_ok);
 }
 
 // ---- values ------------------------------------------------------------------
@@ -345,12 +347,10 @@ py::object run_audit(const Scene& scene, int samples, const std::vector<int>& re
   const auto b = parse_basis(basis);
   if (!b) throw BadInput("basis", basis, "unknown basis (scaled, global, legendre)");
   options.basis = *b;
-  // The audit reads singular scenes too (it names the singular points).
-  const SceneSpec spec = parse_scene(scene.text, scene.origin, SceneOptions{.gram_everywhere = false});
   nlohmann::json doc;
   {
     py::gil_scoped_release release;
-    doc = audit::to_json(audit::audit_scene(spec, options));
+    doc = audit::to_json(audit::audit_scene(scene.spec, options));
   }
   return json_to_python(doc);
 }
@@ -440,11 +440,15 @@ PYBIND11_MODULE(_enrich, m) {
                ", m = " + std::to_string(s.spec.m) + ", " + std::to_string(s.spec.particles.size()) + " particles>";
       });
 
-  m.def("read_scene", [](const std::string& path) { return scene_from_text(read_scene_text(path), path); },
-        py::arg("path"), "read and validate a scene file (TOML)");
-  m.def("parse_scene", &scene_from_text, py::arg("text"), py::arg("origin") = "<text>",
+  m.def(
+      "read_scene",
+      [](const std::string& path, bool singular_ok) { return scene_from_text(read_scene_text(path), path, singular_ok); },
+      py::arg("path"), py::arg("singular_ok") = false,
+      "read and validate a scene file (TOML); singular_ok: M(x) may be singular somewhere (for audit)");
+  m.def("parse_scene", &scene_from_text, py::arg("text"), py::arg("origin") = "<text>", py::arg("singular_ok") = false,
         "read and validate a scene from TOML text");
   m.def("scene_from_dict", &scene_from_dict, py::arg("scene"), py::arg("origin") = "<dict>",
+        py::arg("singular_ok") = false,
         "read and validate a scene given as a dict of tables ({'mesh': {...}, 'particles': {...}, ...})");
   m.def("_evaluate_point", &evaluate_point, py::arg("scene"), py::arg("x"), py::arg("engine"), py::arg("derivatives"));
   m.def("_evaluate_many", &evaluate_many, py::arg("scene"), py::arg("x"), py::arg("engine"), py::arg("derivatives"),

@@ -150,6 +150,20 @@ def test_audit_gives_the_report_of_the_audit_command(tmp_path):
     assert got == expected
 
 
+def test_audit_reads_a_singular_scene_like_the_command(tmp_path):
+    singular = "data/scenes/stiff/singular_one_point.toml"
+    with pytest.raises(ValueError, match="M\\(x\\) is singular"):
+        enrich.read_scene(singular)
+    report = tmp_path / "audit.json"
+    out = command("audit", singular, "--report", str(report), "--quiet")
+    assert out.returncode in (0, 1), out.stderr
+    expected = json.loads(report.read_text())
+    for key in ("tool", "version"):
+        expected.pop(key)
+    assert enrich.audit(singular) == expected
+    assert enrich.read_scene(singular, singular_ok=True).m == enrich.audit(singular)["m"]
+
+
 def test_converge_gives_the_report_of_the_converge_command(tmp_path):
     report = tmp_path / "converge.json"
     scene = "data/scenes/converge/both.toml"

@@ -25,14 +25,15 @@ __all__ = ["Scene", "NumericalBreakdown", "read_scene", "parse_scene", "scene_fr
            "__version__"]
 
 
-def scene(source):
-    """A Scene from a Scene, a path (str or os.PathLike) or a dict of TOML tables."""
+def scene(source, singular_ok=False):
+    """A Scene from a Scene, a path (str or os.PathLike) or a dict of TOML tables.
+    singular_ok: M(x) may be singular somewhere (Remark 2.3), as the audit reads scenes."""
     if isinstance(source, Scene):
         return source
     if isinstance(source, dict):
-        return scene_from_dict(source)
+        return scene_from_dict(source, singular_ok=singular_ok)
     if isinstance(source, (str, os.PathLike)):
-        return read_scene(os.fspath(source))
+        return read_scene(os.fspath(source), singular_ok=singular_ok)
     raise TypeError(f"scene: expected a Scene, a path or a dict, not {type(source).__name__}")
 
 
@@ -104,8 +105,10 @@ def run(source, engines=None):
 
 
 def audit(source, samples=4, refine=(1,), basis="scaled", threads=1):
-    """``enrich audit``: the conditioning of M(x) and the engines' errors, as its JSON report."""
-    return _enrich._audit(scene(source), samples, list(refine), basis, threads)
+    """``enrich audit``: the conditioning of M(x) and the engines' errors, as its JSON report.
+    A path or dict may describe a scene whose M(x) is singular somewhere: the audit names
+    those points (a Scene must then be read with singular_ok=True)."""
+    return _enrich._audit(scene(source, singular_ok=True), samples, list(refine), basis, threads)
 
 
 def converge(source, regime="", levels=0, fit_levels=0, per_element=0, engine="", targets=None, threads=1):
