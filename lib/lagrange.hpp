@@ -6,6 +6,12 @@
 
 #include <Eigen/Core>
 
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
 namespace enrich {
 
 template <class S>
@@ -16,8 +22,8 @@ using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 /// Derivatives of the p + 1 local shape functions of one element at x.
 template <class S>
 struct LagrangeValues {
-  int element;
-  int first_node;   ///< global index of local node 0
+  int element = 0;
+  int first_node = 0;  ///< global index of local node 0
   Matrix<S> d;      ///< d(l, k) = d^k N_{first+l}^h / dx^k (x)
   Matrix<S> bound;  ///< running-error companion: the same recursion on |·|,
                     ///< so |fl(d) − d| ≤ γ_{2p+1} · bound entrywise
@@ -27,18 +33,27 @@ struct LagrangeValues {
 /// derivatives are built one linear factor at a time with
 /// (f·g)^(k) = f·g^(k) + k·g^(k−1) for f = x − ξ: exact in rationals, and in
 /// floating point each step is a multiply-add on the running derivatives.
+/// lagrange() into `out`, whose matrices are reused when they have the
+/// size already (the commands' sweeps call it at every point).
 template <class S>
-LagrangeValues<S> lagrange(const FeMesh<S>& mesh, int e, const S& x, int K) {
+void lagrange_into(const FeMesh<S>& mesh, int e, const S& x, int K, LagrangeValues<S>& out) {
   using std::abs;
   const int p = mesh.order();
-  LagrangeValues<S> out{e, mesh.first_node(e), Matrix<S>(p + 1, K + 1), Matrix<S>(p + 1, K + 1)};
-  std::vector<S> D(K + 1), B(K + 1);
+  constexpr int max_k = 16;
+  if (K >= max_k) throw std::logic_error("lagrange: derivative order " + std::to_string(K) + " above 15");
+  out.element = e;
+  out.first_node = mesh.first_node(e);
+  out.d.resize(p + 1, K + 1);
+  out.bound.resize(p + 1, K + 1);
+  // Scratch for the running derivatives: on the stack for hardware floats.
+  std::conditional_t<std::is_floating_point_v<S>, std::array<S, max_k>, std::vector<S>> D{}, B{};
+  if constexpr (!std::is_floating_point_v<S>) {
+    D.resize(static_cast<std::size_t>(K + 1));
+    B.resize(static_cast<std::size_t>(K + 1));
+  }
   for (int l = 0; l <= p; ++l) {
     const S& xi_l = mesh.node(out.first_node + l);
-    std::fill(D.begin(), D.end(), S(0));
-    std::fill(B.begin(), B.end(), S(0));
-    D[0] = S(1);
-    B[0] = S(1);
+    for (int k = 0; k <= K; ++k) D[k] = B[k] = S(k == 0 ? 1 : 0);
     S w(1);
     for (int n = 0; n <= p; ++n) {
       if (n == l) continue;
@@ -58,6 +73,12 @@ LagrangeValues<S> lagrange(const FeMesh<S>& mesh, int e, const S& x, int K) {
       out.bound(l, k) = B[k] / wabs;
     }
   }
+}
+
+template <class S>
+LagrangeValues<S> lagrange(const FeMesh<S>& mesh, int e, const S& x, int K) {
+  LagrangeValues<S> out;
+  lagrange_into(mesh, e, x, K, out);
   return out;
 }
 

@@ -14,6 +14,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include "../verify/bench/bench_problem.hpp"
 #include "engine_dispatch.hpp"
 #include "enrichment.hpp"
 #include "evaluation_convert.hpp"
@@ -470,7 +471,52 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
   }
   MESSAGE("kept ", kept, " (", widened, " of them widened to long double), handed over ", handed_over,
           ", largest error/(η + 1) ", worst_ratio);
-  CHECK(kept >= 100);   // measured 148, 104 of them widened
+  CHECK(kept >= 100);   // measured 193, 108 of them widened
   CHECK(widened >= 50);
-  CHECK(worst_ratio <= 1);  // measured 0.42: η bounds the error with room to spare
+  CHECK(worst_ratio <= 1);  // measured 0.41: η bounds the error with room to spare
+}
+
+TEST_CASE("the linear bound certifies most points at k = 2 that the first bound does not, and still bounds their error") {
+  // The benchmark's problem (verify/bench/bench_problem.hpp: p = 1, m = 3, 64
+  // elements, particle spacing 1/128, ρ = 3.5 spacings), K = 2, 4000 points.
+  // error_bound alone exceeds 128 ε at 2872 of them (measured before the
+  // linear bound existed: the batch redid 72 % of the points in long double);
+  // with linear_error_bound the batch redoes 338. On the points it keeps the
+  // error against the exact values of the same rounded problem is at most
+  // 0.54 (η + 1) (normwise per k, as in the test above).
+  const bench::ProblemSpec spec;
+  const Problem<double> pb = bench::make_problem<double>(spec);
+  const Problem<Rational> pe = bench::make_problem<Rational>(spec);
+  const std::vector<double> x = bench::make_points<double>(4000);
+  std::vector<Rational> xe;
+  for (double v : x) xe.push_back(ScalarTraits<double>::to_rational(v));
+  const fast::BatchEvaluator fe(pb, 2, fast::BatchOptions{false, true});
+  const fast::BatchEvaluatorOf<Rational> ee(pe, 2);
+  fast::Batch out;
+  fast::BatchOf<Rational> exact;
+  fe.evaluate(x, out, 1);
+  ee.evaluate(xe, exact, 1);
+  long redone = 0;
+  double worst_ratio = 0;
+  for (std::size_t q = 0; q < x.size(); ++q) {
+    REQUIRE(!out.singular[q]);
+    REQUIRE(out.count[q] == exact.count[q]);
+    if (out.widened[q] || out.needs_engine[q]) {
+      ++redone;
+      continue;
+    }
+    for (int k = 0; k <= 2; ++k) {
+      Rational err(0), scale(0);
+      for (int j = 0; j < out.count[q]; ++j) {
+        err = std::max(err, Rational(abs(Rational(ScalarTraits<double>::to_rational(out.shape(q, j, k)) - exact.shape(q, j, k)))));
+        scale = std::max(scale, Rational(abs(exact.shape(q, j, k))));
+      }
+      if (scale == 0) continue;
+      const double err_eps = to_double(Rational(err / scale)) / std::numeric_limits<double>::epsilon();
+      worst_ratio = std::max(worst_ratio, err_eps / (out.eta[q] + 1));
+    }
+  }
+  MESSAGE("redone ", redone, " of ", x.size(), ", largest error/(η + 1) ", worst_ratio);
+  CHECK(redone <= 400);      // measured 338 (error_bound alone: 2872)
+  CHECK(worst_ratio <= 0.6);  // measured 0.539
 }

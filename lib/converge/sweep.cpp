@@ -37,10 +37,11 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
     std::vector<std::vector<S>> err, mag;
     std::vector<S> alpha_sup, N_sup, exact;
     CombinedValue<S> v;
+    LagrangeValues<S> fe;
   };
   const Maxima zero{std::vector<std::vector<S>>(targets.size(), std::vector<S>(K + 1, S(0))),
                     std::vector<std::vector<S>>(targets.size(), std::vector<S>(K + 1, S(0))),
-                    std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1), {}};
+                    std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1), {}, {}};
   std::vector<Maxima> parts(static_cast<std::size_t>(fast::sweep_parts(threads, xs.size())), zero);
   auto at_point = [&](int part, std::size_t i, const fast::PointValues<S>& pv) {
     Maxima& mx = parts[static_cast<std::size_t>(part)];
@@ -49,9 +50,9 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
       for (int r = 0; r < m1; ++r) mx.alpha_sup[k] = std::max(mx.alpha_sup[k], S(abs(pv.alpha(k, r))));
       for (int j = 0; j < pv.count(); ++j) mx.N_sup[k] = std::max(mx.N_sup[k], S(abs(pv.N(j, k))));
     }
-    const LagrangeValues<S> fe = lagrange(pb.mesh, pb.mesh.element_of(x), x, K);
+    lagrange_into(pb.mesh, pb.mesh.element_of(x), x, K, mx.fe);
     for (std::size_t t = 0; t < targets.size(); ++t) {
-      combine_into(fe, pv.first_particle(), pv.count(), [&](int j, int k) -> const S& { return pv.N(j, k); },
+      combine_into(mx.fe, pv.first_particle(), pv.count(), [&](int j, int k) -> const S& { return pv.N(j, k); },
                    coeffs[t], K, mx.v);
       targets[t].derivatives(x, K, mx.exact.data());
       for (int k = 0; k <= K; ++k) {

@@ -450,29 +450,76 @@ void shapes_general(const Slot<S, KK, Cap>& sl, Work<S, Cap>& W, S* Nq) {
     }
 }
 
-/// The first-order running-error bound η (in units of ε) on the normwise
-/// error of N, propagated through the computed M⁻¹ (Higham §7.2, Skeel),
-/// for one solved slot whose N_j^ρ(k) are at Nq:
-///   e^(k) = |M⁻¹| (T_bound^(k) + |M| |α^(k)| + Σ_{s<k} C(k,s) |M^(k−s)| (|α^(s)| + e^(s))),
-///   δN_j^(k) ≤ Σ_s C(k,s) ρ^(s−k) (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|,
-///   η = max_k max_j δN_j^(k) / ‖N^(k)‖∞ (k with N^(k) = 0 skipped: nothing to lose),
-/// with |G_j^(r)| = |d^r[P φ]/dz^r (z_j)| ≤ Σ_t C(r,t) |φ^(r−t)(z_j)| |P^(t)(z_j)|
-/// termwise, so that (|α| + e)ᵀ|G_j^(r)| is a Horner sum in |z_j| (as in (3.24)).
-/// A non-finite bound is returned as infinity.
-/// In the general basis |G_j^(r)| is the computed vector's.
+/// Bounds (in ε) of the residuals r^(k) of the α^(k) solves, the input and
+/// rounding errors both bounds below carry: those of T^(k) (T_bound), of
+/// M α^(k) (the solve's backward error and M's own) and of the products
+/// M^(k−s) α^(s) of the recursion's right-hand side:
+///   res^(k) = T_bound^(k) + |M| |α^(k)| + Σ_{s<k} C(k,s) |M^(k−s)| |α^(s)|.
 template <bool General, class S, int KK, int Cap>
-S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
+void residual_bounds(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m1, S (&res)[KK + 1][Cap]) {
   using std::abs;
-  const int m1 = m + 1;
-  S c[KK + 1][Cap];  // |α^(s)| + e^(s)
-  for (int k = 0; k <= KK; ++k) {
-    S v[Cap];
+  for (int k = 0; k <= KK; ++k)
     for (int a = 0; a < m1; ++a) {
       S t = sl.T_bound[k][a];
       for (int b = 0; b < m1; ++b) t += abs(sl.template M<General>(0, a, b)) * abs(sl.alpha[k][b]);
       for (int s = 0; s < k; ++s) {
         S u = 0;
-        for (int b = 0; b < m1; ++b) u += abs(sl.template M<General>(k - s, a, b)) * c[s][b];
+        for (int b = 0; b < m1; ++b) u += abs(sl.template M<General>(k - s, a, b)) * abs(sl.alpha[s][b]);
+        t += W.binomial[k][s] * u;
+      }
+      res[k][a] = t;
+    }
+}
+
+/// η = max_k max_j bound(j, k) / ‖N^(k)‖∞ over one slot's n neighbours
+/// (k with N^(k) = 0 skipped: nothing to lose), the normwise measure of both
+/// bounds below; a NaN or ±inf value (M singular in S: a zero pivot) or bound
+/// makes η infinite (`v <= max` fails on NaN, which std::max alone would skip).
+template <class S, int KK, class Bound>
+S normwise_eta(int n, const S* Nq, Bound&& bound) {
+  using std::abs;
+  constexpr S huge = std::numeric_limits<S>::max();
+  S eta = 0;
+  for (int k = 0; k <= KK; ++k) {
+    S scale = 0, worst = 0;
+    for (int j = 0; j < n; ++j) {
+      const S v = abs(Nq[j * (KK + 1) + k]);
+      if (!(v <= huge)) return std::numeric_limits<S>::infinity();
+      scale = std::max(scale, v);
+    }
+    if (!(scale > 0)) continue;
+    for (int j = 0; j < n; ++j) {
+      const S d = bound(j, k);
+      if (!(d <= huge)) return std::numeric_limits<S>::infinity();
+      worst = std::max(worst, d);
+    }
+    eta = std::max(eta, S(worst / scale));
+  }
+  return std::isfinite(eta) ? eta : std::numeric_limits<S>::infinity();
+}
+
+/// The first-order running-error bound η (in units of ε) on the normwise
+/// error of N, propagated through the computed M⁻¹ (Higham §7.2, Skeel),
+/// for one solved slot whose N_j^ρ(k) are at Nq:
+///   e^(k) = |M⁻¹| (res^(k) + Σ_{s<k} C(k,s) |M^(k−s)| e^(s))  (residual_bounds),
+///   δN_j^(k) ≤ Σ_s C(k,s) ρ^(s−k) (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|,
+///   η = max_k max_j δN_j^(k) / ‖N^(k)‖∞ (k with N^(k) = 0 skipped: nothing to lose),
+/// with |G_j^(r)| = |d^r[P φ]/dz^r (z_j)| ≤ Σ_t C(r,t) |φ^(r−t)(z_j)| |P^(t)(z_j)|
+/// termwise, so that (|α| + e)ᵀ|G_j^(r)| is a Horner sum in |z_j| (as in (3.24)).
+/// In the general basis |G_j^(r)| is the computed vector's.
+template <bool General, class S, int KK, int Cap>
+S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
+  using std::abs;
+  const int m1 = m + 1;
+  S res[KK + 1][Cap], e[KK + 1][Cap], c[KK + 1][Cap];  // c = |α^(s)| + e^(s)
+  residual_bounds<General>(sl, W, m1, res);
+  for (int k = 0; k <= KK; ++k) {
+    S v[Cap];
+    for (int a = 0; a < m1; ++a) {
+      S t = res[k][a];
+      for (int s = 0; s < k; ++s) {
+        S u = 0;
+        for (int b = 0; b < m1; ++b) u += abs(sl.template M<General>(k - s, a, b)) * e[s][b];
         t += W.binomial[k][s] * u;
       }
       v[a] = t;
@@ -480,42 +527,105 @@ S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S*
     for (int a = 0; a < m1; ++a) {
       S t = 0;
       for (int b = 0; b < m1; ++b) t += abs(sl.inverse[a][b]) * v[b];
-      c[k][a] = abs(sl.alpha[k][a]) + t;  // t = e^(k)_a
+      e[k][a] = t;
+      c[k][a] = abs(sl.alpha[k][a]) + t;
     }
   }
-  S eta = 0;
-  for (int k = 0; k <= KK; ++k) {
-    // A NaN or ±inf value (M singular in S: a zero pivot) fails `v <= max`
-    // and makes the bound infinite; std::max alone would skip a NaN.
-    constexpr S huge = std::numeric_limits<S>::max();
-    S scale = 0, worst = 0;
-    for (int j = 0; j < sl.n; ++j) {
-      const S v = abs(Nq[j * (KK + 1) + k]);
-      if (!(v <= huge)) return std::numeric_limits<S>::infinity();
-      scale = std::max(scale, v);
+  return normwise_eta<S, KK>(sl.n, Nq, [&](int j, int k) {
+    const S z = abs(sl.V.z[static_cast<std::size_t>(j)]);
+    S d = 0;
+    for (int s = 0; s <= k; ++s) {
+      S g = 0;  // (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|
+      if constexpr (General)
+        for (int a = 0; a <= m; ++a) g += c[s][a] * abs(sl.G[sl.at(j, k - s, a)]);
+      else
+        for (int t = 0; t <= k - s; ++t) {
+          S h = 0;  // Σ_a c_a (a)_t |z|^(a−t)
+          for (int a = m; a >= t; --a) h = h * z + falling(a, t) * c[s][a];
+          g += W.binomial[k - s][t] * abs(sl.V.phi_at(j, k - s - t)) * h;
+        }
+      d += W.coef[k][s] * g;
     }
-    if (!(scale > 0)) continue;
-    for (int j = 0; j < sl.n; ++j) {
-      const S z = abs(sl.V.z[static_cast<std::size_t>(j)]);
-      S d = 0;
-      for (int s = 0; s <= k; ++s) {
-        S g = 0;  // (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|
-        if constexpr (General)
-          for (int a = 0; a <= m; ++a) g += c[s][a] * abs(sl.G[sl.at(j, k - s, a)]);
-        else
-          for (int t = 0; t <= k - s; ++t) {
-            S h = 0;  // Σ_a c_a (a)_t |z|^(a−t)
-            for (int a = m; a >= t; --a) h = h * z + falling(a, t) * c[s][a];
-            g += W.binomial[k - s][t] * abs(sl.V.phi_at(j, k - s - t)) * h;
+    return d;
+  });
+}
+
+
+/// The same first-order bound with the propagation kept linear, for the
+/// points error_bound does not certify. error_bound takes absolute values
+/// at every step of the recursion; but to first order the error of N is a
+/// linear function of the residuals r^(s) of the α^(s) solves, |r^(s)| ≤
+/// res^(s) (residual_bounds):
+///   δα^(s) = M⁻¹ (r^(s) − Σ_{u<s} C(s,u) M^(s−u) δα^(u)),
+/// so with the adjoint vectors (M^(k) symmetric)
+///   λ_k = M⁻¹ g_k,  λ_s = M⁻¹ (g_s − Σ_{s<u≤k} C(u,s) M^(u−s) λ_u),
+///   g_s = C(k,s) ρ^(s−k) G_j^(k−s),
+/// δN_j^(k) = Σ_s λ_sᵀ r^(s) + the rounding of (3.24) itself, and
+///   |δN_j^(k)| ≤ Σ_s |λ_s|ᵀ res^(s) + Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |G_j^(k−s)|
+/// (the last sum termwise, as in error_bound). The triangle inequality is
+/// applied once, at the end, so the cancellation of the chain (errors of α
+/// along M's small eigenvectors, which the particles' P(z_j) hardly see) is
+/// kept: in exact arithmetic never larger than error_bound; on the
+/// benchmark's problem at k = 2 it certifies 91 % of the points that
+/// error_bound does not (tests/test_fast_batch.cpp). λ comes from the
+/// computed M⁻¹ (relative error O(κ ε): second order). It costs about
+/// (K + 1)(K + 2) (m + 1)² per neighbour, which is why it runs only where
+/// error_bound exceeds the threshold.
+template <bool General, class S, int KK, int Cap>
+S linear_error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
+  using std::abs;
+  const int m1 = m + 1;
+  S res[KK + 1][Cap];
+  residual_bounds<General>(sl, W, m1, res);
+  return normwise_eta<S, KK>(sl.n, Nq, [&](int j, int k) {
+    const S z = sl.V.z[static_cast<std::size_t>(j)];
+    S power[Cap];  // z_j^a
+    power[0] = 1;
+    if constexpr (!General)
+      for (int a = 1; a < m1; ++a) power[a] = power[a - 1] * z;
+    S G[KK + 1][Cap], Gabs[KK + 1][Cap];  // G_j^(r) and its termwise |G_j^(r)|
+    for (int r = 0; r <= k; ++r)
+      for (int a = 0; a < m1; ++a) {
+        if constexpr (General) {
+          G[r][a] = sl.G[sl.at(j, r, a)];
+          Gabs[r][a] = abs(G[r][a]);
+        } else {  // Leibniz: Σ_t C(r,t) φ^(r−t)(z_j) (a)_t z_j^(a−t)
+          S g = 0, ga = 0;
+          for (int t = 0; t <= std::min(r, a); ++t) {
+            const S term = W.binomial[r][t] * S(falling(a, t)) * sl.V.phi_at(j, r - t) * power[a - t];
+            g += term;
+            ga += abs(term);
           }
-        d += W.coef[k][s] * g;
+          G[r][a] = g;
+          Gabs[r][a] = ga;
+        }
       }
-      if (!(d <= huge)) return std::numeric_limits<S>::infinity();
-      worst = std::max(worst, d);
+    // The adjoint vectors, from s = k down to 0.
+    S lambda[KK + 1][Cap];
+    S d = 0;
+    for (int s = k; s >= 0; --s) {
+      S rhs[Cap];
+      for (int a = 0; a < m1; ++a) {
+        S v = W.coef[k][s] * G[k - s][a];
+        for (int u = s + 1; u <= k; ++u) {
+          S mv = 0;
+          for (int b = 0; b < m1; ++b) mv += sl.template M<General>(u - s, a, b) * lambda[u][b];
+          v -= W.binomial[u][s] * mv;
+        }
+        rhs[a] = v;
+      }
+      for (int a = 0; a < m1; ++a) {
+        S v = 0;
+        for (int b = 0; b < m1; ++b) v += sl.inverse[a][b] * rhs[b];
+        lambda[s][a] = v;
+        d += abs(v) * res[s][a];
+      }
+      S rounding = 0;
+      for (int a = 0; a < m1; ++a) rounding += abs(sl.alpha[s][a]) * Gabs[k - s][a];
+      d += W.coef[k][s] * rounding;
     }
-    eta = std::max(eta, S(worst / scale));
-  }
-  return std::isfinite(eta) ? eta : std::numeric_limits<S>::infinity();
+    return d;
+  });
 }
 
 }  // namespace enrich::fast::detail

@@ -98,7 +98,7 @@ def test_double_within_a_few_eps_of_exact_through_the_array_call():
         # and double gives 2e-33).
         scale = np.maximum(np.max(np.abs(ref), axis=0), np.max(np.abs(ref[:, 0])) / rho ** np.arange(2))
         err = np.max(np.abs(fast["N"][q, :n, :] - ref), axis=0)
-        # test_enrichment_properties: double within 10 eps of exact in N_j^rho on the default scenes
+        # measured within 10 eps here (test_enrichment_properties: 40 eps on every default scene)
         assert np.all(err <= 10 * eps * scale), (q, err / (eps * scale))
 
 
