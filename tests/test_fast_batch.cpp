@@ -476,54 +476,57 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
   CHECK(worst_ratio <= 1);  // measured 0.41: η bounds the error with room to spare
 }
 
-TEST_CASE("the linear bound certifies most points at k = 2 that the first bound does not, and still bounds their error") {
+TEST_CASE("the running-error bound keeps most points from double, and still bounds their error") {
   // The benchmark's problem (verify/bench/bench_problem.hpp: p = 1, m = 3, 64
-  // elements, particle spacing 1/128, ρ = 3.5 spacings), K = 2, 4000 points.
-  // error_bound alone exceeds 128 ε at 2872 of them (measured before the
-  // linear bound existed: the batch redid 72 % of the points in long double);
-  // with linear_error_bound the batch redoes 338. On the points it keeps the
-  // error against the exact values of the same rounded problem is at most
-  // 0.54 (η + 1) (normwise per k, as in the test above).
+  // elements, particle spacing 1/128, ρ = 3.5 spacings), 4000 points.
+  // K = 2: the batch redoes 338 of them in long double (the bound's earlier
+  // form, with absolute values at every step of the recursion, redid 2872:
+  // 72 %). K = 0, where the kernel tries cheap_error_bound first: 32. On the
+  // points it keeps, the error against the exact values of the same rounded
+  // problem is at most 0.54 (η + 1) at K = 2 and 0.37 (η + 1) at K = 0
+  // (normwise per k, as above).
   const bench::ProblemSpec spec;
   const Problem<double> pb = bench::make_problem<double>(spec);
   const Problem<Rational> pe = bench::make_problem<Rational>(spec);
   const std::vector<double> x = bench::make_points<double>(4000);
   std::vector<Rational> xe;
   for (double v : x) xe.push_back(ScalarTraits<double>::to_rational(v));
-  const fast::BatchEvaluator fe(pb, 2, fast::BatchOptions{false, true});
-  const fast::BatchEvaluatorOf<Rational> ee(pe, 2);
-  fast::Batch out;
-  fast::BatchOf<Rational> exact;
-  fe.evaluate(x, out, 1);
-  ee.evaluate(xe, exact, 1);
-  long redone = 0;
-  double worst_ratio = 0;
-  for (std::size_t q = 0; q < x.size(); ++q) {
-    REQUIRE(!out.singular[q]);
-    REQUIRE(out.count[q] == exact.count[q]);
-    if (out.widened[q] || out.needs_engine[q]) {
-      ++redone;
-      continue;
-    }
-    for (int k = 0; k <= 2; ++k) {
-      Rational err(0), scale(0);
-      for (int j = 0; j < out.count[q]; ++j) {
-        err = std::max(err, Rational(abs(Rational(ScalarTraits<double>::to_rational(out.shape(q, j, k)) - exact.shape(q, j, k)))));
-        scale = std::max(scale, Rational(abs(exact.shape(q, j, k))));
+  for (const int K : {0, 2}) {
+    CAPTURE(K);
+    const fast::BatchEvaluator fe(pb, K, fast::BatchOptions{false, true});
+    const fast::BatchEvaluatorOf<Rational> ee(pe, K);
+    fast::Batch out;
+    fast::BatchOf<Rational> exact;
+    fe.evaluate(x, out, 1);
+    ee.evaluate(xe, exact, 1);
+    long redone = 0;
+    double worst_ratio = 0;
+    for (std::size_t q = 0; q < x.size(); ++q) {
+      REQUIRE(!out.singular[q]);
+      REQUIRE(out.count[q] == exact.count[q]);
+      if (out.widened[q] || out.needs_engine[q]) {
+        ++redone;
+        continue;
       }
-      if (scale == 0) continue;
-      const double err_eps = to_double(Rational(err / scale)) / std::numeric_limits<double>::epsilon();
-      worst_ratio = std::max(worst_ratio, err_eps / (out.eta[q] + 1));
+      for (int k = 0; k <= K; ++k) {
+        Rational err(0), scale(0);
+        for (int j = 0; j < out.count[q]; ++j) {
+          err = std::max(err, Rational(abs(Rational(ScalarTraits<double>::to_rational(out.shape(q, j, k)) - exact.shape(q, j, k)))));
+          scale = std::max(scale, Rational(abs(exact.shape(q, j, k))));
+        }
+        if (scale == 0) continue;
+        const double err_eps = to_double(Rational(err / scale)) / std::numeric_limits<double>::epsilon();
+        worst_ratio = std::max(worst_ratio, err_eps / (out.eta[q] + 1));
+      }
     }
+    MESSAGE("K = ", K, ": redone ", redone, " of ", x.size(), ", largest error/(η + 1) ", worst_ratio);
+    CHECK(redone <= (K == 2 ? 400 : 40));          // measured 338 and 32
+    CHECK(worst_ratio <= (K == 2 ? 0.6 : 0.41));  // measured 0.539 and 0.364
   }
-  MESSAGE("redone ", redone, " of ", x.size(), ", largest error/(η + 1) ", worst_ratio);
-  CHECK(redone <= 400);      // measured 338 (error_bound alone: 2872)
-  CHECK(worst_ratio <= 0.6);  // measured 0.539
 }
 
-TEST_CASE("the linear bound is the first-order quantity it states, recomputed in rationals") {
-  // At the points of the benchmark's problem (K = 2) where the kernel's η
-  // exceeds 128, η is the linear bound by construction. Recomputed here from
+TEST_CASE("the running-error bound is the first-order quantity it states, recomputed in rationals") {
+  // At every fourth point of the benchmark's problem (K = 2), η recomputed from
   // the kernel's own M^(k), T_bound, α^(k) and N (BatchOptions::details,
   // evaluate_range: no widening) in rationals: the residual bounds, the
   // adjoint vectors λ_s with the exact M⁻¹, and G_j^(r) from the window's
@@ -544,7 +547,7 @@ TEST_CASE("the linear bound is the first-order quantity it states, recomputed in
   long compared = 0;
   double worst = 0;
   for (std::size_t q = 0; q < x.size(); ++q) {
-    if (!(out.eta[q] > extension_threshold)) continue;
+    if (q % 4 != 0) continue;
     ++compared;
     std::vector<Matrix<Rational>> M(K + 1, Matrix<Rational>(m1, m1));
     for (int k = 0; k <= K; ++k)
@@ -603,7 +606,7 @@ TEST_CASE("the linear bound is the first-order quantity it states, recomputed in
     }
     worst = std::max(worst, std::abs(out.eta[q] / to_double(eta) - 1));
   }
-  MESSAGE(compared, " points with η > 128; largest relative difference ", worst);
-  CHECK(compared >= 300);  // measured 338
+  MESSAGE(compared, " points; largest relative difference ", worst);
+  CHECK(compared == 1000);
   CHECK(worst <= 1e-9);
 }

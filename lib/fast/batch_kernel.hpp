@@ -231,9 +231,10 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
       }
       if constexpr (std::is_floating_point_v<S>)
         if (opt.error_bound) {
-          out.eta[q] = error_bound<General>(sl, W, m, Nq);
-          if (!(out.eta[q] <= S(extension_threshold)))  // the sharper, costlier bound
-            out.eta[q] = linear_error_bound<General>(sl, W, m, Nq);
+          // At k = 0 the cheaper bound first: it certifies most points there.
+          out.eta[q] = std::numeric_limits<S>::infinity();
+          if constexpr (KK == 0) out.eta[q] = cheap_error_bound<General>(sl, W, m, Nq);
+          if (!(out.eta[q] <= S(extension_threshold))) out.eta[q] = error_bound<General, M1>(sl, W, m, Nq);
           out.needs_engine[q] = !(out.eta[q] <= S(extension_threshold));
         }
     }

@@ -451,7 +451,7 @@ void shapes_general(const Slot<S, KK, Cap>& sl, Work<S, Cap>& W, S* Nq) {
 }
 
 /// Bounds (in ε) of the residuals r^(k) of the α^(k) solves, the input and
-/// rounding errors both bounds below carry: those of T^(k) (T_bound), of
+/// rounding errors error_bound carries: those of T^(k) (T_bound), of
 /// M α^(k) (the solve's backward error and M's own) and of the products
 /// M^(k−s) α^(s) of the recursion's right-hand side:
 ///   res^(k) = T_bound^(k) + |M| |α^(k)| + Σ_{s<k} C(k,s) |M^(k−s)| |α^(s)|.
@@ -472,8 +472,8 @@ void residual_bounds(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m1, 
 }
 
 /// η = max_k max_j bound(j, k) / ‖N^(k)‖∞ over one slot's n neighbours
-/// (k with N^(k) = 0 skipped: nothing to lose), the normwise measure of both
-/// bounds below; a NaN or ±inf value (M singular in S: a zero pivot) or bound
+/// (k with N^(k) = 0 skipped: nothing to lose), error_bound's normwise
+/// measure; a NaN or ±inf value (M singular in S: a zero pivot) or bound
 /// makes η infinite (`v <= max` fails on NaN, which std::max alone would skip).
 template <class S, int KK, class Bound>
 S normwise_eta(int n, const S* Nq, Bound&& bound) {
@@ -499,82 +499,32 @@ S normwise_eta(int n, const S* Nq, Bound&& bound) {
 }
 
 /// The first-order running-error bound η (in units of ε) on the normwise
-/// error of N, propagated through the computed M⁻¹ (Higham §7.2, Skeel),
-/// for one solved slot whose N_j^ρ(k) are at Nq:
-///   e^(k) = |M⁻¹| (res^(k) + Σ_{s<k} C(k,s) |M^(k−s)| e^(s))  (residual_bounds),
-///   δN_j^(k) ≤ Σ_s C(k,s) ρ^(s−k) (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|,
-///   η = max_k max_j δN_j^(k) / ‖N^(k)‖∞ (k with N^(k) = 0 skipped: nothing to lose),
-/// with |G_j^(r)| = |d^r[P φ]/dz^r (z_j)| ≤ Σ_t C(r,t) |φ^(r−t)(z_j)| |P^(t)(z_j)|
-/// termwise, so that (|α| + e)ᵀ|G_j^(r)| is a Horner sum in |z_j| (as in (3.24)).
-/// In the general basis |G_j^(r)| is the computed vector's.
-template <bool General, class S, int KK, int Cap>
-S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
-  using std::abs;
-  const int m1 = m + 1;
-  S res[KK + 1][Cap], e[KK + 1][Cap], c[KK + 1][Cap];  // c = |α^(s)| + e^(s)
-  residual_bounds<General>(sl, W, m1, res);
-  for (int k = 0; k <= KK; ++k) {
-    S v[Cap];
-    for (int a = 0; a < m1; ++a) {
-      S t = res[k][a];
-      for (int s = 0; s < k; ++s) {
-        S u = 0;
-        for (int b = 0; b < m1; ++b) u += abs(sl.template M<General>(k - s, a, b)) * e[s][b];
-        t += W.binomial[k][s] * u;
-      }
-      v[a] = t;
-    }
-    for (int a = 0; a < m1; ++a) {
-      S t = 0;
-      for (int b = 0; b < m1; ++b) t += abs(sl.inverse[a][b]) * v[b];
-      e[k][a] = t;
-      c[k][a] = abs(sl.alpha[k][a]) + t;
-    }
-  }
-  return normwise_eta<S, KK>(sl.n, Nq, [&](int j, int k) {
-    const S z = abs(sl.V.z[static_cast<std::size_t>(j)]);
-    S d = 0;
-    for (int s = 0; s <= k; ++s) {
-      S g = 0;  // (|α^(s)| + e^(s))ᵀ |G_j^(k−s)|
-      if constexpr (General)
-        for (int a = 0; a <= m; ++a) g += c[s][a] * abs(sl.G[sl.at(j, k - s, a)]);
-      else
-        for (int t = 0; t <= k - s; ++t) {
-          S h = 0;  // Σ_a c_a (a)_t |z|^(a−t)
-          for (int a = m; a >= t; --a) h = h * z + falling(a, t) * c[s][a];
-          g += W.binomial[k - s][t] * abs(sl.V.phi_at(j, k - s - t)) * h;
-        }
-      d += W.coef[k][s] * g;
-    }
-    return d;
-  });
-}
-
-
-/// The same first-order bound with the propagation kept linear, for the
-/// points error_bound does not certify. error_bound takes absolute values
-/// at every step of the recursion; but to first order the error of N is a
-/// linear function of the residuals r^(s) of the α^(s) solves, |r^(s)| ≤
-/// res^(s) (residual_bounds):
+/// error of N, for one solved slot whose N_j^ρ(k) are at Nq. To first order
+/// the error of N is a linear function of the residuals r^(s) of the α^(s)
+/// solves, |r^(s)| ≤ res^(s) (residual_bounds), propagated through the
+/// recursion (Higham §7.2, Skeel):
 ///   δα^(s) = M⁻¹ (r^(s) − Σ_{u<s} C(s,u) M^(s−u) δα^(u)),
 /// so with the adjoint vectors (M^(k) symmetric)
 ///   λ_k = M⁻¹ g_k,  λ_s = M⁻¹ (g_s − Σ_{s<u≤k} C(u,s) M^(u−s) λ_u),
 ///   g_s = C(k,s) ρ^(s−k) G_j^(k−s),
 /// δN_j^(k) = Σ_s λ_sᵀ r^(s) + the rounding of (3.24) itself, and
-///   |δN_j^(k)| ≤ Σ_s |λ_s|ᵀ res^(s) + Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |G_j^(k−s)|
-/// (the last sum termwise, as in error_bound). The triangle inequality is
-/// applied once, at the end, so the cancellation of the chain (errors of α
-/// along M's small eigenvectors, which the particles' P(z_j) hardly see) is
-/// kept: in exact arithmetic never larger than error_bound; on the
-/// benchmark's problem at k = 2 it certifies 91 % of the points that
-/// error_bound does not (tests/test_fast_batch.cpp). λ comes from the
-/// computed M⁻¹ (relative error O(κ ε): second order). It costs about
-/// (K + 1)(K + 2) (m + 1)² per neighbour, which is why it runs only where
-/// error_bound exceeds the threshold.
-template <bool General, class S, int KK, int Cap>
-S linear_error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
+///   |δN_j^(k)| ≤ Σ_s |λ_s|ᵀ res^(s) + Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |G_j^(k−s)|,
+///   η = max_k max_j |δN_j^(k)| / ‖N^(k)‖∞ (normwise_eta),
+/// with G_j^(r) = d^r[P φ]/dz^r (z_j) = Σ_t C(r,t) φ^(r−t)(z_j) P^(t)(z_j)
+/// (Leibniz) and |G_j^(r)| termwise in the last sum; in the general basis
+/// G_j is the slot's. The triangle inequality is applied once, at the end:
+/// an earlier form took absolute values at every step of the recursion,
+/// e^(k) = |M⁻¹| (res^(k) + Σ_s C(k,s) |M^(k−s)| e^(s)), which ignores that
+/// errors of α along M's small eigenvectors hardly reach N_j^ρ (the
+/// particles' P(z_j) hardly see them). This one is never larger and was, on
+/// the benchmark's problem at k = 2, small enough to keep 7 times as many
+/// points from double (the batch redoes 338 of 4000 points where the earlier
+/// form redid 2872: tests/test_fast_batch.cpp). λ comes from the computed
+/// M⁻¹ (relative error O(κ ε): second order).
+template <bool General, int M1, class S, int KK, int Cap>
+S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
   using std::abs;
-  const int m1 = m + 1;
+  const int m1 = M1 > 0 ? M1 : m + 1;  // compile-time where the kernel has it: the products unroll
   S res[KK + 1][Cap];
   residual_bounds<General>(sl, W, m1, res);
   return normwise_eta<S, KK>(sl.n, Nq, [&](int j, int k) {
@@ -589,10 +539,10 @@ S linear_error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, c
         if constexpr (General) {
           G[r][a] = sl.G[sl.at(j, r, a)];
           Gabs[r][a] = abs(G[r][a]);
-        } else {  // Leibniz: Σ_t C(r,t) φ^(r−t)(z_j) (a)_t z_j^(a−t)
+        } else {  // Leibniz: Σ_t C(r,t) (a)_t φ^(r−t)(z_j) z_j^(a−t) (hankel_coef = C(r,t) (a)_t)
           S g = 0, ga = 0;
-          for (int t = 0; t <= std::min(r, a); ++t) {
-            const S term = W.binomial[r][t] * S(falling(a, t)) * sl.V.phi_at(j, r - t) * power[a - t];
+          for (int t = 0; t <= r && t <= a; ++t) {
+            const S term = W.hankel_coef[r][t][a] * sl.V.phi_at(j, r - t) * power[a - t];
             g += term;
             ga += abs(term);
           }
@@ -605,24 +555,56 @@ S linear_error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, c
     S d = 0;
     for (int s = k; s >= 0; --s) {
       S rhs[Cap];
-      for (int a = 0; a < m1; ++a) {
-        S v = W.coef[k][s] * G[k - s][a];
-        for (int u = s + 1; u <= k; ++u) {
+      for (int a = 0; a < m1; ++a) rhs[a] = W.coef[k][s] * G[k - s][a];
+      for (int u = s + 1; u <= k; ++u)
+        for (int a = 0; a < m1; ++a) {
           S mv = 0;
           for (int b = 0; b < m1; ++b) mv += sl.template M<General>(u - s, a, b) * lambda[u][b];
-          v -= W.binomial[u][s] * mv;
+          rhs[a] -= W.binomial[u][s] * mv;
         }
-        rhs[a] = v;
-      }
+      S rounding = 0;
       for (int a = 0; a < m1; ++a) {
         S v = 0;
         for (int b = 0; b < m1; ++b) v += sl.inverse[a][b] * rhs[b];
         lambda[s][a] = v;
         d += abs(v) * res[s][a];
+        rounding += abs(sl.alpha[s][a]) * Gabs[k - s][a];
       }
-      S rounding = 0;
-      for (int a = 0; a < m1; ++a) rounding += abs(sl.alpha[s][a]) * Gabs[k - s][a];
       d += W.coef[k][s] * rounding;
+    }
+    return d;
+  });
+}
+
+/// For K = 0, a cheaper upper bound of error_bound's, the kernel's first
+/// filter: with absolute values taken before the sum over the neighbours,
+/// e = |M⁻¹| res^(0) once per point and
+///   |δN_j| ≤ (|α| + e)ᵀ |G_j| = φ(z_j) Σ_a (|α_a| + e_a) |z_j|^a
+/// (|G_j| the computed vector's in the general basis). It is never below
+/// error_bound (Σ_a |λ_a| res_a ≤ |G_j|ᵀ |M⁻¹| res for λ = M⁻¹ G_j, M
+/// symmetric), so where it is within the threshold so is error_bound, which
+/// the kernel computes only where this one is not: at k = 0 that is 1.5 % of
+/// the benchmark's points, and this form costs less than half of error_bound
+/// (one |M⁻¹| product per point instead of one M⁻¹ G_j per neighbour).
+template <bool General, class S, int Cap>
+S cheap_error_bound(const Slot<S, 0, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
+  using std::abs;
+  const int m1 = m + 1;
+  S res[1][Cap], c[Cap];  // c = |α| + |M⁻¹| res
+  residual_bounds<General>(sl, W, m1, res);
+  for (int a = 0; a < m1; ++a) {
+    S t = 0;
+    for (int b = 0; b < m1; ++b) t += abs(sl.inverse[a][b]) * res[0][b];
+    c[a] = abs(sl.alpha[0][a]) + t;
+  }
+  return normwise_eta<S, 0>(sl.n, Nq, [&](int j, int) {
+    S d = 0;
+    if constexpr (General) {
+      for (int a = 0; a < m1; ++a) d += c[a] * abs(sl.G[sl.at(j, 0, a)]);
+    } else {
+      const S z = abs(sl.V.z[static_cast<std::size_t>(j)]);
+      for (int a = m; a >= 0; --a) d = d * z + c[a];  // Horner in |z_j|
+      d *= abs(sl.V.phi_at(j, 0));
     }
     return d;
   });
