@@ -33,8 +33,9 @@ struct LagrangeValues {
 /// derivatives are built one linear factor at a time with
 /// (f·g)^(k) = f·g^(k) + k·g^(k−1) for f = x − ξ: exact in rationals, and in
 /// floating point each step is a multiply-add on the running derivatives.
-/// lagrange() into `out`, whose matrices are reused when they have the
-/// size already (the commands' sweeps call it at every point).
+/// The values go into `out`, whose matrices are reused when they already
+/// have the size (the commands' sweeps call it at every point); lagrange()
+/// below returns new ones.
 template <class S>
 void lagrange_into(const FeMesh<S>& mesh, int e, const S& x, int K, LagrangeValues<S>& out) {
   using std::abs;
