@@ -471,28 +471,40 @@ void residual_bounds(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m1, 
     }
 }
 
+/// The largest bound(j, k) over a slot's neighbours, per k, as a bound
+/// computes them (error_bound, cheap_error_bound); a NaN or ±inf bound (M
+/// singular in S: a zero pivot) is remembered, since std::max would skip it.
+template <class S, int KK>
+struct WorstBound {
+  S value[KK + 1] = {};
+  bool finite = true;
+  void add(int k, const S& d) {
+    if (!(d <= std::numeric_limits<S>::max()))
+      finite = false;
+    else
+      value[k] = std::max(value[k], d);
+  }
+};
+
 /// η = max_k max_j bound(j, k) / ‖N^(k)‖∞ over one slot's n neighbours
-/// (k with N^(k) = 0 skipped: nothing to lose), error_bound's normwise
-/// measure; a NaN or ±inf value (M singular in S: a zero pivot) or bound
-/// makes η infinite (`v <= max` fails on NaN, which std::max alone would skip).
-template <class S, int KK, class Bound>
-S normwise_eta(int n, const S* Nq, Bound&& bound) {
+/// (k with N^(k) = 0 skipped: nothing to lose), the bounds' normwise
+/// measure; a NaN or ±inf value or bound makes η infinite (`v <= max` fails
+/// on NaN, which std::max alone would skip).
+template <class S, int KK>
+S normwise_eta(int n, const S* Nq, const WorstBound<S, KK>& bounds) {
   using std::abs;
   constexpr S huge = std::numeric_limits<S>::max();
+  if (!bounds.finite) return std::numeric_limits<S>::infinity();
   S eta = 0;
   for (int k = 0; k <= KK; ++k) {
-    S scale = 0, worst = 0;
+    S scale = 0;
     for (int j = 0; j < n; ++j) {
       const S v = abs(Nq[j * (KK + 1) + k]);
       if (!(v <= huge)) return std::numeric_limits<S>::infinity();
       scale = std::max(scale, v);
     }
     if (!(scale > 0)) continue;
-    for (int j = 0; j < n; ++j) {
-      const S d = bound(j, k);
-      if (!(d <= huge)) return std::numeric_limits<S>::infinity();
-      worst = std::max(worst, d);
-    }
+    const S worst = bounds.value[k];
     eta = std::max(eta, S(worst / scale));
   }
   return std::isfinite(eta) ? eta : std::numeric_limits<S>::infinity();
@@ -524,56 +536,72 @@ S normwise_eta(int n, const S* Nq, Bound&& bound) {
 template <bool General, int M1, class S, int KK, int Cap>
 S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
   using std::abs;
+  constexpr int L = lanes_of<S>;  // neighbours side by side: they share M⁻¹, M^(k) and res
   const int m1 = M1 > 0 ? M1 : m + 1;  // compile-time where the kernel has it: the products unroll
+  const int n = sl.n, nb = (n + L - 1) / L * L;
   S res[KK + 1][Cap];
   residual_bounds<General>(sl, W, m1, res);
-  return normwise_eta<S, KK>(sl.n, Nq, [&](int j, int k) {
-    const S z = sl.V.z[static_cast<std::size_t>(j)];
-    S power[Cap];  // z_j^a
-    power[0] = 1;
-    if constexpr (!General)
-      for (int a = 1; a < m1; ++a) power[a] = power[a - 1] * z;
-    S G[KK + 1][Cap], Gabs[KK + 1][Cap];  // G_j^(r) and its termwise |G_j^(r)|
-    for (int r = 0; r <= k; ++r)
-      for (int a = 0; a < m1; ++a) {
-        if constexpr (General) {
-          G[r][a] = sl.G[sl.at(j, r, a)];
-          Gabs[r][a] = abs(G[r][a]);
-        } else {  // Leibniz: Σ_t C(r,t) (a)_t φ^(r−t)(z_j) z_j^(a−t) (hankel_coef = C(r,t) (a)_t)
-          S g = 0, ga = 0;
-          for (int t = 0; t <= r && t <= a; ++t) {
-            const S term = W.hankel_coef[r][t][a] * sl.V.phi_at(j, r - t) * power[a - t];
-            g += term;
-            ga += abs(term);
+  WorstBound<S, KK> worst;
+  for (int jb = 0; jb < nb; jb += L) {
+    // G_j^(r) and its termwise |G_j^(r)|, r ≤ KK, once per neighbour (padding
+    // lanes: φ = 0, so G = 0 and their bounds are not kept).
+    S G[KK + 1][Cap][L], Gabs[KK + 1][Cap][L];
+    if constexpr (General) {
+      for (int r = 0; r <= KK; ++r)
+        for (int a = 0; a < m1; ++a)
+          for (int l = 0; l < L; ++l) {
+            G[r][a][l] = jb + l < n ? sl.G[sl.at(jb + l, r, a)] : S(0);
+            Gabs[r][a][l] = abs(G[r][a][l]);
           }
-          G[r][a] = g;
-          Gabs[r][a] = ga;
-        }
-      }
-    // The adjoint vectors, from s = k down to 0.
-    S lambda[KK + 1][Cap];
-    S d = 0;
-    for (int s = k; s >= 0; --s) {
-      S rhs[Cap];
-      for (int a = 0; a < m1; ++a) rhs[a] = W.coef[k][s] * G[k - s][a];
-      for (int u = s + 1; u <= k; ++u)
-        for (int a = 0; a < m1; ++a) {
-          S mv = 0;
-          for (int b = 0; b < m1; ++b) mv += sl.template M<General>(u - s, a, b) * lambda[u][b];
-          rhs[a] -= W.binomial[u][s] * mv;
-        }
-      S rounding = 0;
-      for (int a = 0; a < m1; ++a) {
-        S v = 0;
-        for (int b = 0; b < m1; ++b) v += sl.inverse[a][b] * rhs[b];
-        lambda[s][a] = v;
-        d += abs(v) * res[s][a];
-        rounding += abs(sl.alpha[s][a]) * Gabs[k - s][a];
-      }
-      d += W.coef[k][s] * rounding;
+    } else {  // Leibniz: Σ_t C(r,t) (a)_t φ^(r−t)(z_j) z_j^(a−t) (hankel_coef = C(r,t) (a)_t)
+      S power[Cap][L];  // z_j^a
+      for (int l = 0; l < L; ++l) power[0][l] = 1;
+      for (int a = 1; a < m1; ++a)
+        for (int l = 0; l < L; ++l) power[a][l] = power[a - 1][l] * sl.V.z[static_cast<std::size_t>(jb + l)];
+      for (int r = 0; r <= KK; ++r)
+        for (int a = 0; a < m1; ++a)
+          for (int l = 0; l < L; ++l) {
+            S g = 0, ga = 0;
+            for (int t = 0; t <= r && t <= a; ++t) {
+              const S term = W.hankel_coef[r][t][a] * sl.V.phi_at(jb + l, r - t) * power[a - t][l];
+              g += term;
+              ga += abs(term);
+            }
+            G[r][a][l] = g;
+            Gabs[r][a][l] = ga;
+          }
     }
-    return d;
-  });
+    for (int k = 0; k <= KK; ++k) {
+      // The adjoint vectors, from s = k down to 0.
+      S lambda[KK + 1][Cap][L], d[L] = {};
+      for (int s = k; s >= 0; --s) {
+        S rhs[Cap][L];
+        for (int a = 0; a < m1; ++a)
+          for (int l = 0; l < L; ++l) rhs[a][l] = W.coef[k][s] * G[k - s][a][l];
+        for (int u = s + 1; u <= k; ++u)
+          for (int a = 0; a < m1; ++a) {
+            S mv[L] = {};
+            for (int b = 0; b < m1; ++b)
+              for (int l = 0; l < L; ++l) mv[l] += sl.template M<General>(u - s, a, b) * lambda[u][b][l];
+            for (int l = 0; l < L; ++l) rhs[a][l] -= W.binomial[u][s] * mv[l];
+          }
+        S rounding[L] = {};
+        for (int a = 0; a < m1; ++a) {
+          S v[L] = {};
+          for (int b = 0; b < m1; ++b)
+            for (int l = 0; l < L; ++l) v[l] += sl.inverse[a][b] * rhs[b][l];
+          for (int l = 0; l < L; ++l) {
+            lambda[s][a][l] = v[l];
+            d[l] += abs(v[l]) * res[s][a];
+            rounding[l] += abs(sl.alpha[s][a]) * Gabs[k - s][a][l];
+          }
+        }
+        for (int l = 0; l < L; ++l) d[l] += W.coef[k][s] * rounding[l];
+      }
+      for (int l = 0; l < L && jb + l < n; ++l) worst.add(k, d[l]);
+    }
+  }
+  return normwise_eta<S, KK>(n, Nq, worst);
 }
 
 /// For K = 0, a cheaper upper bound of error_bound's, the kernel's first
@@ -589,7 +617,8 @@ S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S*
 template <bool General, class S, int Cap>
 S cheap_error_bound(const Slot<S, 0, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
   using std::abs;
-  const int m1 = m + 1;
+  constexpr int L = lanes_of<S>;
+  const int m1 = m + 1, n = sl.n, nb = (n + L - 1) / L * L;
   S res[1][Cap], c[Cap];  // c = |α| + |M⁻¹| res
   residual_bounds<General>(sl, W, m1, res);
   for (int a = 0; a < m1; ++a) {
@@ -597,17 +626,22 @@ S cheap_error_bound(const Slot<S, 0, Cap>& sl, const Work<S, Cap>& W, int m, con
     for (int b = 0; b < m1; ++b) t += abs(sl.inverse[a][b]) * res[0][b];
     c[a] = abs(sl.alpha[0][a]) + t;
   }
-  return normwise_eta<S, 0>(sl.n, Nq, [&](int j, int) {
-    S d = 0;
+  WorstBound<S, 0> worst;
+  for (int jb = 0; jb < nb; jb += L) {
+    S d[L] = {};
     if constexpr (General) {
-      for (int a = 0; a < m1; ++a) d += c[a] * abs(sl.G[sl.at(j, 0, a)]);
+      for (int l = 0; l < L && jb + l < n; ++l)
+        for (int a = 0; a < m1; ++a) d[l] += c[a] * abs(sl.G[sl.at(jb + l, 0, a)]);
     } else {
-      const S z = abs(sl.V.z[static_cast<std::size_t>(j)]);
-      for (int a = m; a >= 0; --a) d = d * z + c[a];  // Horner in |z_j|
-      d *= abs(sl.V.phi_at(j, 0));
+      for (int l = 0; l < L; ++l) {
+        const S z = abs(sl.V.z[static_cast<std::size_t>(jb + l)]);
+        for (int a = m; a >= 0; --a) d[l] = d[l] * z + c[a];  // Horner in |z_j|
+        d[l] *= abs(sl.V.phi_at(jb + l, 0));
+      }
     }
-    return d;
-  });
+    for (int l = 0; l < L && jb + l < n; ++l) worst.add(0, d[l]);
+  }
+  return normwise_eta<S, 0>(n, Nq, worst);
 }
 
 }  // namespace enrich::fast::detail
