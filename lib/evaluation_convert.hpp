@@ -51,7 +51,7 @@ PointEvaluation<Rational> to_rational_evaluation(const PointEvaluation<S>& ev) {
   PointEvaluation<Rational> out;
   out.x = ScalarTraits<S>::to_rational(ev.x);
   out.K = ev.K;
-  out.fe = {ev.fe.element, ev.fe.first_node, to_rational_matrix(ev.fe.d), to_rational_matrix(ev.fe.bound)};
+  out.fe = {ev.fe.element, ev.fe.first_node, to_rational_matrix(ev.fe.d), to_rational_matrix(ev.fe.bound), {}};
   for (const auto& g : ev.gram) out.gram.push_back(to_rational_matrix(g));
   for (const auto& t : ev.T) out.T.push_back(to_rational_vector(t));
   for (const auto& t : ev.T_bound) out.T_bound.push_back(to_rational_vector(t));

@@ -2,11 +2,11 @@
 // derivatives d^k N_i^h / dx^k for 0 ≤ k ≤ K ≤ p (one-sided in that element).
 #pragma once
 
+#include "fast/inplace.hpp"
 #include "fe_mesh.hpp"
 
 #include <Eigen/Core>
 
-#include <array>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -27,51 +27,71 @@ struct LagrangeValues {
   Matrix<S> d;      ///< d(l, k) = d^k N_{first+l}^h / dx^k (x)
   Matrix<S> bound;  ///< running-error companion: the same recursion on |·|,
                     ///< so |fl(d) − d| ≤ γ_{2p+1} · bound entrywise
+  /// lagrange_into's scratch (the running derivatives and factors), kept so
+  /// that a sweep allocates nothing per point in MPFR or GMP.
+  std::vector<S> scratch;
 };
 
 /// N_l(x) = Π_{n≠l} (x − ξ_n) / Π_{n≠l} (ξ_l − ξ_n). The numerator's
 /// derivatives are built one linear factor at a time with
 /// (f·g)^(k) = f·g^(k) + k·g^(k−1) for f = x − ξ: exact in rationals, and in
 /// floating point each step is a multiply-add on the running derivatives.
-/// The values go into `out`, whose matrices are reused when they already
-/// have the size (the commands' sweeps call it at every point); lagrange()
-/// below returns new ones.
+/// The values go into `out`, whose matrices and scratch are reused when they
+/// already have the size (the commands' sweeps call it at every point), with
+/// arithmetic in place (fast/inplace.hpp: the same roundings as the
+/// expressions, no temporary per operation); lagrange() below returns new
+/// ones. Without `with_bound`, out.bound is left as it is (the sweeps do not
+/// read it).
 template <class S>
-void lagrange_into(const FeMesh<S>& mesh, int e, const S& x, int K, LagrangeValues<S>& out) {
-  using std::abs;
+void lagrange_into(const FeMesh<S>& mesh, int e, const S& x, int K, LagrangeValues<S>& out, bool with_bound = true) {
+  using Op = fast::InPlace<S>;
   const int p = mesh.order();
-  constexpr int max_k = 16;
-  if (K >= max_k) throw std::logic_error("lagrange: derivative order " + std::to_string(K) + " above 15");
   out.element = e;
   out.first_node = mesh.first_node(e);
   out.d.resize(p + 1, K + 1);
-  out.bound.resize(p + 1, K + 1);
-  // Scratch for the running derivatives: on the stack for hardware floats.
-  std::conditional_t<std::is_floating_point_v<S>, std::array<S, max_k>, std::vector<S>> D{}, B{};
-  if constexpr (!std::is_floating_point_v<S>) {
-    D.resize(static_cast<std::size_t>(K + 1));
-    B.resize(static_cast<std::size_t>(K + 1));
-  }
+  if (with_bound) out.bound.resize(p + 1, K + 1);
+  // D[k], B[k]: the running derivatives and their |·| companions; then the
+  // factor f = x − ξ_n, |f|, the denominator w, |w|, a product, k as S.
+  const std::size_t n1 = static_cast<std::size_t>(K + 1);
+  if (out.scratch.size() != 2 * n1 + 6) out.scratch.assign(2 * n1 + 6, S(0));
+  S* D = out.scratch.data();
+  S* B = D + n1;
+  S& f = B[n1];
+  S& fabs = B[n1 + 1];
+  S& w = B[n1 + 2];
+  S& wabs = B[n1 + 3];
+  S& t = B[n1 + 4];
+  S& kS = B[n1 + 5];
   for (int l = 0; l <= p; ++l) {
     const S& xi_l = mesh.node(out.first_node + l);
-    for (int k = 0; k <= K; ++k) D[k] = B[k] = S(k == 0 ? 1 : 0);
-    S w(1);
+    for (int k = 0; k <= K; ++k) D[k] = B[k] = k == 0 ? 1 : 0;
+    w = 1;
     for (int n = 0; n <= p; ++n) {
       if (n == l) continue;
       const S& xi_n = mesh.node(out.first_node + n);
-      const S f = x - xi_n, fabs = abs(f);
-      for (int k = K; k >= 1; --k) {
-        D[k] = f * D[k] + S(k) * D[k - 1];
-        B[k] = fabs * B[k] + S(k) * B[k - 1];
+      Op::sub(f, x, xi_n);
+      fabs = f;
+      if (fabs < 0) Op::neg(fabs);
+      for (int k = K; k >= 1; --k) {  // D[k] = f·D[k] + k·D[k−1], likewise B with |f|
+        kS = k;
+        Op::mul(D[k], f, D[k]);
+        Op::mul(t, kS, D[k - 1]);
+        Op::add(D[k], D[k], t);
+        if (!with_bound) continue;
+        Op::mul(B[k], fabs, B[k]);
+        Op::mul(t, kS, B[k - 1]);
+        Op::add(B[k], B[k], t);
       }
-      D[0] = f * D[0];
-      B[0] = fabs * B[0];
-      w = w * (xi_l - xi_n);
+      Op::mul(D[0], f, D[0]);
+      if (with_bound) Op::mul(B[0], fabs, B[0]);
+      Op::sub(t, xi_l, xi_n);
+      Op::mul(w, w, t);
     }
-    const S wabs = abs(w);
+    wabs = w;
+    if (wabs < 0) Op::neg(wabs);
     for (int k = 0; k <= K; ++k) {
-      out.d(l, k) = D[k] / w;
-      out.bound(l, k) = B[k] / wabs;
+      Op::div(out.d(l, k), D[k], w);
+      if (with_bound) Op::div(out.bound(l, k), B[k], wabs);
     }
   }
 }

@@ -8,6 +8,7 @@
 
 #include "converge/target.hpp"
 #include "enrichment.hpp"
+#include "fast/inplace.hpp"
 
 #include <vector>
 
@@ -43,33 +44,40 @@ Coefficients<S> nodal_values(const Problem<S>& pb, const Target& u) {
 /// The value and derivatives of Σ c_i N_i^h + Σ c_j N_j^ρ at ev.x, with the
 /// sum of the absolute values of the terms beside each (Σ|c_i||N_i^(k)| +
 /// Σ|c_j||N_j^(k)|): a round-off scale for the value, since cancellation in
-/// the sum can only lose ε times this much.
+/// the sum can only lose ε times this much (0 in rationals, where nothing is
+/// lost and ε = 0).
 template <class S>
 struct CombinedValue {
   std::vector<S> value;      ///< value[k] = d^k/dx^k of the combination
   std::vector<S> magnitude;  ///< Σ of |terms| of value[k]
+  S term;                    ///< combine_into's scratch
 };
 
 /// The combination from the FE values `fe` at x and the particle values
 /// N(j, k) = d^k N_(first_particle + j)^ρ/dx^k, j < n (wherever they were
-/// computed: evaluate() or the batch call), into `out` (sized K + 1).
+/// computed: evaluate() or the batch call), into `out` (sized K + 1), in
+/// place (fast/inplace.hpp: the expressions' roundings, no temporaries).
 template <class S, class ParticleShapes>
 void combine_into(const LagrangeValues<S>& fe, int first_particle, int n, ParticleShapes&& N,
                   const Coefficients<S>& c, int K, CombinedValue<S>& out) {
-  using std::abs;
-  out.value.assign(static_cast<std::size_t>(K + 1), S(0));
-  out.magnitude.assign(static_cast<std::size_t>(K + 1), S(0));
+  using Op = fast::InPlace<S>;
+  out.value.resize(static_cast<std::size_t>(K + 1));
+  out.magnitude.resize(static_cast<std::size_t>(K + 1));
+  auto add = [&](int k, const S& coefficient, const S& shape) {
+    Op::mul(out.term, coefficient, shape);
+    Op::add(out.value[k], out.value[k], out.term);
+    if constexpr (!is_exact_v<S>) {
+      if (out.term < 0)
+        Op::sub(out.magnitude[k], out.magnitude[k], out.term);
+      else
+        Op::add(out.magnitude[k], out.magnitude[k], out.term);
+    }
+  };
   for (int k = 0; k <= K; ++k) {
-    for (int l = 0; l < fe.d.rows(); ++l) {
-      const S term = c.fe[static_cast<std::size_t>(fe.first_node + l)] * fe.d(l, k);
-      out.value[k] += term;
-      out.magnitude[k] += abs(term);
-    }
-    for (int j = 0; j < n; ++j) {
-      const S term = c.particles[static_cast<std::size_t>(first_particle + j)] * N(j, k);
-      out.value[k] += term;
-      out.magnitude[k] += abs(term);
-    }
+    out.value[k] = 0;
+    out.magnitude[k] = 0;
+    for (int l = 0; l < fe.d.rows(); ++l) add(k, c.fe[static_cast<std::size_t>(fe.first_node + l)], fe.d(l, k));
+    for (int j = 0; j < n; ++j) add(k, c.particles[static_cast<std::size_t>(first_particle + j)], N(j, k));
   }
 }
 

@@ -32,32 +32,43 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
     if (u.double_only()) threads = 1;
   const std::vector<S> xs = dense_sample_in<S>(spec.vertices, per_element);
   // Maxima per part of the sweep, joined at the end (max is exact, so the
-  // figures do not depend on the number of threads).
+  // figures do not depend on the number of threads), with each part's
+  // scratch: FE values, the combination, the target's values and |·|.
   struct Maxima {
     std::vector<std::vector<S>> err, mag;
     std::vector<S> alpha_sup, N_sup, exact;
     CombinedValue<S> v;
     LagrangeValues<S> fe;
+    S t;
   };
   const Maxima zero{std::vector<std::vector<S>>(targets.size(), std::vector<S>(K + 1, S(0))),
                     std::vector<std::vector<S>>(targets.size(), std::vector<S>(K + 1, S(0))),
-                    std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1), {}, {}};
+                    std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1), {}, {}, S(0)};
   std::vector<Maxima> parts(static_cast<std::size_t>(fast::sweep_parts(threads, xs.size())), zero);
+  std::vector<TargetAt<S>> exact_values;
+  for (const auto& u : targets) exact_values.emplace_back(u, K);
+  // sup ← max(sup, |v|), with |v| in the part's scratch (no temporaries in MPFR or GMP).
+  auto raise = [](S& sup, S& t, const S& v) {
+    t = v;
+    if (t < 0) fast::InPlace<S>::neg(t);
+    if (sup < t) sup = t;
+  };
   auto at_point = [&](int part, std::size_t i, const fast::PointValues<S>& pv) {
     Maxima& mx = parts[static_cast<std::size_t>(part)];
     const S& x = xs[i];
     for (int k = 0; k <= K; ++k) {
-      for (int r = 0; r < m1; ++r) mx.alpha_sup[k] = std::max(mx.alpha_sup[k], S(abs(pv.alpha(k, r))));
-      for (int j = 0; j < pv.count(); ++j) mx.N_sup[k] = std::max(mx.N_sup[k], S(abs(pv.N(j, k))));
+      for (int r = 0; r < m1; ++r) raise(mx.alpha_sup[k], mx.t, pv.alpha(k, r));
+      for (int j = 0; j < pv.count(); ++j) raise(mx.N_sup[k], mx.t, pv.N(j, k));
     }
-    lagrange_into(pb.mesh, pb.mesh.element_of(x), x, K, mx.fe);
+    lagrange_into(pb.mesh, pb.mesh.element_of(x), x, K, mx.fe, false);
     for (std::size_t t = 0; t < targets.size(); ++t) {
       combine_into(mx.fe, pv.first_particle(), pv.count(), [&](int j, int k) -> const S& { return pv.N(j, k); },
                    coeffs[t], K, mx.v);
-      targets[t].derivatives(x, K, mx.exact.data());
+      exact_values[t](x, mx.exact.data());
       for (int k = 0; k <= K; ++k) {
-        mx.err[t][k] = std::max(mx.err[t][k], S(abs(mx.exact[k] - mx.v.value[k])));
-        mx.mag[t][k] = std::max(mx.mag[t][k], mx.v.magnitude[k]);
+        fast::InPlace<S>::sub(mx.exact[k], mx.exact[k], mx.v.value[k]);
+        raise(mx.err[t][k], mx.t, mx.exact[k]);
+        if (mx.mag[t][k] < mx.v.magnitude[k]) mx.mag[t][k] = mx.v.magnitude[k];
       }
     }
   };

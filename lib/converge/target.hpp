@@ -67,6 +67,48 @@ class Target {
   std::shared_ptr<double> variable_;
 };
 
+/// A target's derivatives at many points in one scalar (the sweeps' call):
+/// a polynomial's coefficients (n)_k/(n+1) are rounded into S once, not at
+/// every point, and its Horner sums run in place (no temporary per
+/// operation in MPFR or GMP), with the roundings of Target::derivatives, so
+/// the values are its values; other targets are Target::derivatives.
+template <class S>
+class TargetAt {
+ public:
+  TargetAt(const Target& u, int K) : u_(&u), K_(K) {
+    if (K > u.max_derivative())
+      throw std::logic_error("target " + u.name() + " has derivatives up to order " +
+                             std::to_string(u.max_derivative()) + " only");
+    if (u.kind() != TargetKind::polynomial) return;
+    for (int k = 0; k <= K; ++k) {
+      coefficients_.emplace_back();
+      for (int n = k; n <= u.degree(); ++n) {
+        long long falling = 1;
+        for (int t = 0; t < k; ++t) falling *= n - t;
+        coefficients_.back().push_back(S(falling) / S(n + 1));
+      }
+    }
+  }
+  /// d^k u/dx^k (x) for k = 0..K into out[0..K].
+  void operator()(const S& x, S* out) const {
+    if (coefficients_.empty()) return u_->derivatives(x, K_, out);
+    for (int k = 0; k <= K_; ++k) {
+      const std::vector<S>& c = coefficients_[static_cast<std::size_t>(k)];
+      S& value = out[k];
+      value = 0;
+      for (std::size_t i = c.size(); i-- > 0;) {  // n = degree … k
+        value *= x;
+        value += c[i];
+      }
+    }
+  }
+
+ private:
+  const Target* u_;
+  int K_;
+  std::vector<std::vector<S>> coefficients_;  ///< coefficients_[k][n − k] = (n)_k/(n+1)
+};
+
 template <class S>
 void Target::derivatives(const S& x, int K, S* out) const {
   using std::atan;
