@@ -473,7 +473,7 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
           ", largest error/(η + 1) ", worst_ratio);
   CHECK(kept >= 100);   // measured 193, 108 of them widened
   CHECK(widened >= 50);
-  CHECK(worst_ratio <= 1);  // measured 0.41: η bounds the error with room to spare
+  CHECK(worst_ratio <= 1);  // measured 0.42: η bounds the error with room to spare
 }
 
 TEST_CASE("the running-error bound keeps most points from double, and still bounds their error") {
@@ -526,87 +526,91 @@ TEST_CASE("the running-error bound keeps most points from double, and still boun
 }
 
 TEST_CASE("the running-error bound is the first-order quantity it states, recomputed in rationals") {
-  // At every fourth point of the benchmark's problem (K = 2), η recomputed from
-  // the kernel's own M^(k), T_bound, α^(k) and N (BatchOptions::details,
-  // evaluate_range: no widening) in rationals: the residual bounds, the
-  // adjoint vectors λ_s with the exact M⁻¹, and G_j^(r) from the window's
-  // exact derivatives at the kernel's z_j = (x − x_j)/ρ. The kernel takes
-  // λ from its computed M⁻¹ (relative error about κ ε): the two agree within
-  // 10⁻⁹ relative (measured 6e-14).
+  // At every fourth point of the benchmark's problem (K = 1 and 2), η
+  // recomputed from the kernel's own M^(k), T_bound, α^(k) and N
+  // (BatchOptions::details, evaluate_range: no widening) in rationals: the
+  // residual bounds, the adjoint vectors λ_s of each k by their own
+  // recursion (the kernel takes them as C(k,s) μ_(k−s)) with the exact M⁻¹,
+  // and G_j^(r) from the window's exact derivatives at the kernel's
+  // z_j = (x − x_j)/ρ. The kernel's μ come from its computed M⁻¹ (relative
+  // error about κ ε): the two agree within 10⁻⁹ relative (measured 6e-14 at
+  // K = 2, 4e-14 at K = 1).
   const bench::ProblemSpec spec;
   const Problem<double> pb = bench::make_problem<double>(spec);
   const std::vector<double> x = bench::make_points<double>(4000);
-  constexpr int K = 2;
-  const fast::BatchEvaluator fe(pb, K, fast::BatchOptions{.alpha = true, .error_bound = true, .details = true});
-  fast::Batch out;
-  fe.evaluate(x, out, 1);                            // sizes `out`
-  fe.evaluate_range(x.data(), 0, x.size(), out);     // the kernel's values, none widened
-  const int m1 = pb.m + 1;
-  auto exact = [](double v) { return ScalarTraits<double>::to_rational(v); };
-  const Rational rho = exact(pb.particles.rho());
-  long compared = 0;
-  double worst = 0;
-  for (std::size_t q = 0; q < x.size(); ++q) {
-    if (q % 4 != 0) continue;
-    ++compared;
-    std::vector<Matrix<Rational>> M(K + 1, Matrix<Rational>(m1, m1));
-    for (int k = 0; k <= K; ++k)
-      for (int a = 0; a < m1; ++a)
-        for (int b = 0; b < m1; ++b) M[k](a, b) = exact(out.gram[out.gram_index(q, k, a, b)]);
-    const Matrix<Rational> inv = Eigen::PartialPivLU<Matrix<Rational>>(M[0]).inverse();
-    auto alpha = [&](int k, int a) { return exact(out.alpha_of(q, k, a)); };
-    // res^(k) = T_bound^(k) + |M| |α^(k)| + Σ_{s<k} C(k,s) |M^(k−s)| |α^(s)|
-    std::vector<std::vector<Rational>> res(K + 1, std::vector<Rational>(m1));
-    for (int k = 0; k <= K; ++k)
-      for (int a = 0; a < m1; ++a) {
-        Rational t = exact(out.T_bound[out.alpha_index(q, k, a)]);
-        for (int s = 0; s <= k; ++s)
-          for (int b = 0; b < m1; ++b)
-            t += Rational(s == k ? 1 : binom(k, s)) * abs(M[k - s](a, b)) * abs(alpha(s, b));
-        res[k][a] = t;
-      }
-    Rational eta(0);
-    for (int k = 0; k <= K; ++k) {
-      Rational scale(0), worst_d(0);
-      for (int j = 0; j < out.count[q]; ++j) scale = std::max(scale, Rational(abs(exact(out.shape(q, j, k)))));
-      if (scale == 0) continue;
-      for (int j = 0; j < out.count[q]; ++j) {
-        const double zd = (x[q] - pb.particles.position(out.first[q] + j)) / pb.particles.rho();
-        const Rational z = exact(zd);
-        std::vector<Rational> phi(K + 1);
-        pb.window.derivatives(z, K, phi.data());
-        // G_j^(r)_a = Σ_t C(r,t) φ^(r−t)(z_j) (a)_t z_j^(a−t), and its termwise |·|
-        std::vector<Vector<Rational>> G(K + 1, Vector<Rational>(m1)), Gabs(K + 1, Vector<Rational>(m1));
-        for (int r = 0; r <= k; ++r)
-          for (int a = 0; a < m1; ++a) {
-            G[r](a) = Gabs[r](a) = 0;
-            for (int t = 0; t <= std::min(r, a); ++t) {
-              Rational term = Rational(binom(r, t) * falling(a, t)) * phi[static_cast<std::size_t>(r - t)];
-              for (int e = 0; e < a - t; ++e) term *= z;
-              G[r](a) += term;
-              Gabs[r](a) += abs(term);
-            }
-          }
-        auto coef = [&](int s) {  // C(k,s) ρ^(s−k)
-          Rational c(binom(k, s));
-          for (int e = s; e < k; ++e) c /= rho;
-          return c;
-        };
-        std::vector<Vector<Rational>> lambda(K + 1);
-        Rational d(0);
-        for (int s = k; s >= 0; --s) {
-          Vector<Rational> rhs = coef(s) * G[k - s];
-          for (int u = s + 1; u <= k; ++u) rhs -= Rational(binom(u, s)) * (M[u - s] * lambda[u]);
-          lambda[s] = inv * rhs;
-          for (int a = 0; a < m1; ++a) d += abs(lambda[s](a)) * res[s][a] + coef(s) * abs(alpha(s, a)) * Gabs[k - s](a);
+  for (const int K : {1, 2}) {
+    CAPTURE(K);
+    const fast::BatchEvaluator fe(pb, K, fast::BatchOptions{.alpha = true, .error_bound = true, .details = true});
+    fast::Batch out;
+    fe.evaluate(x, out, 1);                            // sizes `out`
+    fe.evaluate_range(x.data(), 0, x.size(), out);     // the kernel's values, none widened
+    const int m1 = pb.m + 1;
+    auto exact = [](double v) { return ScalarTraits<double>::to_rational(v); };
+    const Rational rho = exact(pb.particles.rho());
+    long compared = 0;
+    double worst = 0;
+    for (std::size_t q = 0; q < x.size(); ++q) {
+      if (q % 4 != 0) continue;
+      ++compared;
+      std::vector<Matrix<Rational>> M(K + 1, Matrix<Rational>(m1, m1));
+      for (int k = 0; k <= K; ++k)
+        for (int a = 0; a < m1; ++a)
+          for (int b = 0; b < m1; ++b) M[k](a, b) = exact(out.gram[out.gram_index(q, k, a, b)]);
+      const Matrix<Rational> inv = Eigen::PartialPivLU<Matrix<Rational>>(M[0]).inverse();
+      auto alpha = [&](int k, int a) { return exact(out.alpha_of(q, k, a)); };
+      // res^(k) = T_bound^(k) + |M| |α^(k)| + Σ_{s<k} C(k,s) |M^(k−s)| |α^(s)|
+      std::vector<std::vector<Rational>> res(K + 1, std::vector<Rational>(m1));
+      for (int k = 0; k <= K; ++k)
+        for (int a = 0; a < m1; ++a) {
+          Rational t = exact(out.T_bound[out.alpha_index(q, k, a)]);
+          for (int s = 0; s <= k; ++s)
+            for (int b = 0; b < m1; ++b)
+              t += Rational(s == k ? 1 : binom(k, s)) * abs(M[k - s](a, b)) * abs(alpha(s, b));
+          res[k][a] = t;
         }
-        worst_d = std::max(worst_d, d);
+      Rational eta(0);
+      for (int k = 0; k <= K; ++k) {
+        Rational scale(0), worst_d(0);
+        for (int j = 0; j < out.count[q]; ++j) scale = std::max(scale, Rational(abs(exact(out.shape(q, j, k)))));
+        if (scale == 0) continue;
+        for (int j = 0; j < out.count[q]; ++j) {
+          const double zd = (x[q] - pb.particles.position(out.first[q] + j)) / pb.particles.rho();
+          const Rational z = exact(zd);
+          std::vector<Rational> phi(K + 1);
+          pb.window.derivatives(z, K, phi.data());
+          // G_j^(r)_a = Σ_t C(r,t) φ^(r−t)(z_j) (a)_t z_j^(a−t), and its termwise |·|
+          std::vector<Vector<Rational>> G(K + 1, Vector<Rational>(m1)), Gabs(K + 1, Vector<Rational>(m1));
+          for (int r = 0; r <= k; ++r)
+            for (int a = 0; a < m1; ++a) {
+              G[r](a) = Gabs[r](a) = 0;
+              for (int t = 0; t <= std::min(r, a); ++t) {
+                Rational term = Rational(binom(r, t) * falling(a, t)) * phi[static_cast<std::size_t>(r - t)];
+                for (int e = 0; e < a - t; ++e) term *= z;
+                G[r](a) += term;
+                Gabs[r](a) += abs(term);
+              }
+            }
+          auto coef = [&](int s) {  // C(k,s) ρ^(s−k)
+            Rational c(binom(k, s));
+            for (int e = s; e < k; ++e) c /= rho;
+            return c;
+          };
+          std::vector<Vector<Rational>> lambda(K + 1);
+          Rational d(0);
+          for (int s = k; s >= 0; --s) {
+            Vector<Rational> rhs = coef(s) * G[k - s];
+            for (int u = s + 1; u <= k; ++u) rhs -= Rational(binom(u, s)) * (M[u - s] * lambda[u]);
+            lambda[s] = inv * rhs;
+            for (int a = 0; a < m1; ++a) d += abs(lambda[s](a)) * res[s][a] + coef(s) * abs(alpha(s, a)) * Gabs[k - s](a);
+          }
+          worst_d = std::max(worst_d, d);
+        }
+        eta = std::max(eta, Rational(worst_d / scale));
       }
-      eta = std::max(eta, Rational(worst_d / scale));
+      worst = std::max(worst, std::abs(out.eta[q] / to_double(eta) - 1));
     }
-    worst = std::max(worst, std::abs(out.eta[q] / to_double(eta) - 1));
+    MESSAGE("K = ", K, ": ", compared, " points; largest relative difference ", worst);
+    CHECK(compared == 1000);
+    CHECK(worst <= 1e-9);
   }
-  MESSAGE(compared, " points; largest relative difference ", worst);
-  CHECK(compared == 1000);
-  CHECK(worst <= 1e-9);
 }

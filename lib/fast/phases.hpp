@@ -516,22 +516,29 @@ S normwise_eta(int n, const S* Nq, const WorstBound<S, KK>& bounds) {
 /// solves, |r^(s)| ≤ res^(s) (residual_bounds), propagated through the
 /// recursion (Higham §7.2, Skeel):
 ///   δα^(s) = M⁻¹ (r^(s) − Σ_{u<s} C(s,u) M^(s−u) δα^(u)),
-/// so with the adjoint vectors (M^(k) symmetric)
+/// so with the adjoint vectors of d^k N_j^ρ/dx^k (M^(k) symmetric)
 ///   λ_k = M⁻¹ g_k,  λ_s = M⁻¹ (g_s − Σ_{s<u≤k} C(u,s) M^(u−s) λ_u),
 ///   g_s = C(k,s) ρ^(s−k) G_j^(k−s),
-/// δN_j^(k) = Σ_s λ_sᵀ r^(s) + the rounding of (3.24) itself, and
-///   |δN_j^(k)| ≤ Σ_s |λ_s|ᵀ res^(s) + Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |G_j^(k−s)|,
+/// δN_j^(k) = Σ_s λ_sᵀ r^(s) + the rounding of (3.24) itself. The adjoints
+/// of every k are multiples of K + 1 vectors per neighbour, λ_s = C(k,s)
+/// μ_(k−s) with
+///   μ_r = M⁻¹ (ρ^(−r) G_j^(r) − Σ_{1≤v≤r} C(r,v) M^(v) μ_(r−v))
+/// (induction on k − s, with C(u,s) C(k,u) = C(k,s) C(k−s,u−s)): μ_r is
+/// d^r/dx^r of M⁻¹ G_j, as α^(r) is of M⁻¹ T. So
+///   |δN_j^(k)| ≤ Σ_s C(k,s) |μ_(k−s)|ᵀ res^(s) + Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |G_j^(k−s)|,
 ///   η = max_k max_j |δN_j^(k)| / ‖N^(k)‖∞ (normwise_eta),
-/// with G_j^(r) = d^r[P φ]/dz^r (z_j) = Σ_t C(r,t) φ^(r−t)(z_j) P^(t)(z_j)
-/// (Leibniz) and |G_j^(r)| termwise in the last sum; in the general basis
-/// G_j is the slot's. The triangle inequality is applied once, at the end:
-/// an earlier form took absolute values at every step of the recursion,
+/// K + 1 solves and K(K+1)/2 products with M^(v) per neighbour for all k
+/// (at K = 2, 6 products instead of the 10 of λ per k), with G_j^(r) =
+/// d^r[P φ]/dz^r (z_j) = Σ_t C(r,t) φ^(r−t)(z_j) P^(t)(z_j) (Leibniz) and
+/// |G_j^(r)| termwise in the last sum; in the general basis G_j is the
+/// slot's. The triangle inequality is applied once, at the end: an earlier
+/// form took absolute values at every step of the recursion,
 /// e^(k) = |M⁻¹| (res^(k) + Σ_s C(k,s) |M^(k−s)| e^(s)), which ignores that
 /// errors of α along M's small eigenvectors hardly reach N_j^ρ (the
 /// particles' P(z_j) hardly see them). This one is never larger and was, on
 /// the benchmark's problem at k = 2, small enough to keep 7 times as many
 /// points from double (the batch redoes 338 of 4000 points where the earlier
-/// form redid 2872: tests/test_fast_batch.cpp). λ comes from the computed
+/// form redid 2872: tests/test_fast_batch.cpp). μ comes from the computed
 /// M⁻¹ (relative error O(κ ε): second order).
 template <bool General, int M1, class S, int KK, int Cap>
 S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
@@ -571,32 +578,38 @@ S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S*
             Gabs[r][a][l] = ga;
           }
     }
-    for (int k = 0; k <= KK; ++k) {
-      // The adjoint vectors, from s = k down to 0.
-      S lambda[KK + 1][Cap][L], d[L] = {};
-      for (int s = k; s >= 0; --s) {
-        S rhs[Cap][L];
-        for (int a = 0; a < m1; ++a)
-          for (int l = 0; l < L; ++l) rhs[a][l] = W.coef[k][s] * G[k - s][a][l];
-        for (int u = s + 1; u <= k; ++u)
-          for (int a = 0; a < m1; ++a) {
-            S mv[L] = {};
-            for (int b = 0; b < m1; ++b)
-              for (int l = 0; l < L; ++l) mv[l] += sl.template M<General>(u - s, a, b) * lambda[u][b][l];
-            for (int l = 0; l < L; ++l) rhs[a][l] -= W.binomial[u][s] * mv[l];
-          }
-        S rounding[L] = {};
+    // μ_r, r = 0..KK, and the sums |μ_r|ᵀ res^(s) for r + s ≤ KK.
+    S mu[KK + 1][Cap][L], dot[KK + 1][KK + 1][L];
+    for (int r = 0; r <= KK; ++r) {
+      S rhs[Cap][L];
+      for (int a = 0; a < m1; ++a)
+        for (int l = 0; l < L; ++l) rhs[a][l] = W.coef[r][0] * G[r][a][l];  // C(r,0) ρ^(−r) = ρ^(−r)
+      for (int v = 1; v <= r; ++v)
         for (int a = 0; a < m1; ++a) {
-          S v[L] = {};
+          S mv[L] = {};
           for (int b = 0; b < m1; ++b)
-            for (int l = 0; l < L; ++l) v[l] += sl.inverse[a][b] * rhs[b][l];
-          for (int l = 0; l < L; ++l) {
-            lambda[s][a][l] = v[l];
-            d[l] += abs(v[l]) * res[s][a];
-            rounding[l] += abs(sl.alpha[s][a]) * Gabs[k - s][a][l];
-          }
+            for (int l = 0; l < L; ++l) mv[l] += sl.template M<General>(v, a, b) * mu[r - v][b][l];
+          for (int l = 0; l < L; ++l) rhs[a][l] -= W.binomial[r][v] * mv[l];
         }
-        for (int l = 0; l < L; ++l) d[l] += W.coef[k][s] * rounding[l];
+      for (int a = 0; a < m1; ++a) {
+        S x[L] = {};
+        for (int b = 0; b < m1; ++b)
+          for (int l = 0; l < L; ++l) x[l] += sl.inverse[a][b] * rhs[b][l];
+        for (int l = 0; l < L; ++l) mu[r][a][l] = x[l];
+      }
+      for (int s = 0; r + s <= KK; ++s)
+        for (int l = 0; l < L; ++l) {
+          dot[r][s][l] = 0;
+          for (int a = 0; a < m1; ++a) dot[r][s][l] += abs(mu[r][a][l]) * res[s][a];
+        }
+    }
+    for (int k = 0; k <= KK; ++k) {
+      S d[L] = {};
+      for (int s = 0; s <= k; ++s) {
+        S rounding[L] = {};
+        for (int a = 0; a < m1; ++a)
+          for (int l = 0; l < L; ++l) rounding[l] += abs(sl.alpha[s][a]) * Gabs[k - s][a][l];
+        for (int l = 0; l < L; ++l) d[l] += W.binomial[k][s] * dot[k - s][s][l] + W.coef[k][s] * rounding[l];
       }
       for (int l = 0; l < L && jb + l < n; ++l) worst.add(k, d[l]);
     }
