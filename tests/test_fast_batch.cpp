@@ -46,6 +46,22 @@ std::vector<std::string> files(const std::string& dir, const std::string& ext) {
   return out;
 }
 
+/// The normwise error of a double batch's d^k N_j^ρ/dx^k at point q against
+/// the exact values exact(j), j < out.count[q], of the same rounded problem,
+/// in ε: max_j |δN_j^(k)| / max_j |N_j^(k)|; −1 where N^(k) = 0 (nothing to
+/// compare).
+template <class Exact>
+double normwise_error_eps(const fast::Batch& out, std::size_t q, int k, Exact&& exact) {
+  Rational err(0), scale(0);
+  for (int j = 0; j < out.count[q]; ++j) {
+    const Rational& e = exact(j);
+    err = std::max(err, Rational(abs(Rational(ScalarTraits<double>::to_rational(out.shape(q, j, k)) - e))));
+    scale = std::max(scale, Rational(abs(e)));
+  }
+  if (scale == 0) return -1;
+  return to_double(Rational(err / scale)) / std::numeric_limits<double>::epsilon();
+}
+
 int fast_K(const SceneSpec& s) { return std::min({s.K, fast::max_derivative, s.window.smoothness()}); }
 
 /// Batch vs evaluate() at `x` (in the given order), in the scalar S; returns
@@ -455,13 +471,8 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
       const auto ex = evaluate(rounded, ScalarTraits<double>::to_rational(x[i]), K, "");
       if (out.count[q] != ex.N.rows() || out.first[q] != ex.first_particle) continue;  // I_x^ρ moved on rounding
       for (int k = 0; k <= K; ++k) {
-        Rational err(0), scale(0);
-        for (int j = 0; j < ex.N.rows(); ++j) {
-          err = std::max(err, Rational(abs(Rational(ScalarTraits<double>::to_rational(out.shape(q, j, k)) - ex.N(j, k)))));
-          scale = std::max(scale, Rational(abs(ex.N(j, k))));
-        }
-        if (scale == 0) continue;
-        const double err_eps = to_double(Rational(err / scale)) / std::numeric_limits<double>::epsilon();
+        const double err_eps = normwise_error_eps(out, q, k, [&](int j) -> const Rational& { return ex.N(j, k); });
+        if (err_eps < 0) continue;
         INFO("x = ", x[i], ", k = ", k, ", error ", err_eps, " ε, η = ", out.eta[q]);
         CHECK(err_eps <= 4 * out.eta[q] + 1);
         worst_ratio = std::max(worst_ratio, err_eps / (out.eta[q] + 1));
@@ -509,13 +520,9 @@ TEST_CASE("the running-error bound keeps most points from double, and still boun
         continue;
       }
       for (int k = 0; k <= K; ++k) {
-        Rational err(0), scale(0);
-        for (int j = 0; j < out.count[q]; ++j) {
-          err = std::max(err, Rational(abs(Rational(ScalarTraits<double>::to_rational(out.shape(q, j, k)) - exact.shape(q, j, k)))));
-          scale = std::max(scale, Rational(abs(exact.shape(q, j, k))));
-        }
-        if (scale == 0) continue;
-        const double err_eps = to_double(Rational(err / scale)) / std::numeric_limits<double>::epsilon();
+        const double err_eps =
+            normwise_error_eps(out, q, k, [&](int j) -> const Rational& { return exact.shape(q, j, k); });
+        if (err_eps < 0) continue;
         worst_ratio = std::max(worst_ratio, err_eps / (out.eta[q] + 1));
       }
     }

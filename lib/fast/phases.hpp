@@ -489,12 +489,13 @@ struct WorstBound {
 /// η = max_k max_j bound(j, k) / ‖N^(k)‖∞ over one slot's n neighbours
 /// (k with N^(k) = 0 skipped: nothing to lose), the bounds' normwise
 /// measure; a NaN or ±inf value or bound makes η infinite (`v <= max` fails
-/// on NaN, which std::max alone would skip).
+/// on NaN, which std::max alone would skip). The values are checked first:
+/// a NaN N_j^ρ makes its bound NaN too, so this is the guard a test reaches
+/// (tests/mutation, eta-nan).
 template <class S, int KK>
 S normwise_eta(int n, const S* Nq, const WorstBound<S, KK>& bounds) {
   using std::abs;
   constexpr S huge = std::numeric_limits<S>::max();
-  if (!bounds.finite) return std::numeric_limits<S>::infinity();
   S eta = 0;
   for (int k = 0; k <= KK; ++k) {
     S scale = 0;
@@ -507,6 +508,7 @@ S normwise_eta(int n, const S* Nq, const WorstBound<S, KK>& bounds) {
     const S worst = bounds.value[k];
     eta = std::max(eta, S(worst / scale));
   }
+  if (!bounds.finite) return std::numeric_limits<S>::infinity();
   return std::isfinite(eta) ? eta : std::numeric_limits<S>::infinity();
 }
 
