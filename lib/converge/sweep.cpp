@@ -34,7 +34,7 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
   // Maxima per part of the sweep, joined at the end (max is exact, so the
   // figures do not depend on the number of threads), with each part's
   // scratch: FE values, the combination, the target's values and |·|.
-  struct Maxima {
+  struct alignas(64) Maxima {  // a cache line of its own: the parts write their scratch at every point
     std::vector<std::vector<S>> err, mag;
     std::vector<S> alpha_sup, N_sup, exact;
     CombinedValue<S> v;
