@@ -67,11 +67,12 @@ class Target {
   std::shared_ptr<double> variable_;
 };
 
-/// A target's derivatives at many points in one scalar (the sweeps' call):
-/// a polynomial's coefficients (n)_k/(n+1) are rounded into S once, not at
-/// every point, and its Horner sums run in place (no temporary per
-/// operation in MPFR or GMP), with the roundings of Target::derivatives, so
-/// the values are its values; other targets are Target::derivatives.
+/// A target's derivatives at many points in one scalar (the sweeps' call).
+/// A polynomial's derivatives are Horner sums on the coefficients of
+/// d^k x^n/(n+1) = (n)_k x^(n−k)/(n+1), rounded into S once, not at every
+/// point, and summed in place (no temporary per operation in MPFR or GMP);
+/// Target::derivatives computes a polynomial through this class, the other
+/// targets in Target::derivatives itself.
 template <class S>
 class TargetAt {
  public:
@@ -119,20 +120,9 @@ void Target::derivatives(const S& x, int K, S* out) const {
     throw std::logic_error("target " + name_ + " has derivatives up to order " +
                            std::to_string(max_derivative()) + " only");
   switch (kind_) {
-    case TargetKind::polynomial: {
-      // Horner on the coefficients c_n = 1/(n+1) of every derivative:
-      // d^k x^n = n!/(n−k)! x^(n−k).
-      for (int k = 0; k <= K; ++k) {
-        S value(0);
-        for (int n = degree_; n >= k; --n) {
-          long long falling = 1;
-          for (int t = 0; t < k; ++t) falling *= n - t;
-          value = value * x + S(falling) / S(n + 1);
-        }
-        out[k] = value;
-      }
+    case TargetKind::polynomial:  // Horner on (n)_k/(n+1), TargetAt's
+      TargetAt<S>(*this, K)(x, out);
       return;
-    }
     case TargetKind::sine:
       if constexpr (!is_exact_v<S>) {
         // d^k sin(ωx) = ω^k sin(ωx + kπ/2): the cycle sin, cos, −sin, −cos.
