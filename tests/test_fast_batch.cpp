@@ -181,14 +181,26 @@ TEST_CASE("the MPFR fast twin at 256 bits equals evaluate() within twice the rou
 }
 
 TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit for bit, the outer-product form's exactly") {
-  long bitwise = 0, widened = 0, exact = 0;
-  for (const auto& path : files("data/scenes", ".toml")) {
-    const SceneSpec scene = read_scene(path);
+  // data/scenes, data/scenes/stiff and the engine table's stiff scene, where
+  // the batch takes most points through long double to float128.
+  std::vector<std::string> paths = files("data/scenes", ".toml");
+  const std::size_t top = paths.size();  // the rational check runs on these
+  for (const auto& p : files("data/scenes/stiff", ".toml"))
+    if (!p.ends_with("gaussian_derivatives.toml")) paths.push_back(p);  // refused by the reader on purpose
+  paths.push_back(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/converge/engines_stiff.toml");
+  SceneOptions options;
+  options.gram_everywhere = false;
+  long bitwise = 0, widened = 0, in_float128 = 0, exact = 0;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const std::string& path = paths[i];
+    const SceneSpec scene = read_scene(path, options);
+    if (scene.m > fast::max_consistency) continue;
     CAPTURE(path);
     const Problem<double> pd = instantiate<double>(scene);
     const int K = fast_K(scene);
     // Double: the sweep with the error bound, as the commands run it; a point
-    // it keeps or widens itself is evaluate()'s value, bit for bit.
+    // it keeps or widens itself (long double, float128) is evaluate()'s
+    // value, bit for bit.
     const std::vector<double> xd = points_of<double>(scene);
     fast::Batch out;
     fast::BatchEvaluator(pd, K, fast::BatchOptions{true, true}).evaluate(xd, out, 1);
@@ -204,18 +216,22 @@ TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit fo
         for (int a = 0; a <= pd.m; ++a) CHECK(ev.alpha[k](a) == out.alpha_of(q, k, a));
       ++bitwise;
       widened += out.widened[q];
+      in_float128 += std::isnan(out.eta[q]);  // float128, the last resort: no bound
+      if (std::isnan(out.eta[q])) CHECK(out.widened[q]);
     }
     // Rationals: check_core_is_direct.
-    if (!scene.window.is_rational()) continue;
+    if (i >= top || !scene.window.is_rational()) continue;
     const Problem<Rational> pr = instantiate<Rational>(scene);
     for (const Rational& x : points_of<Rational>(scene, 7)) {
       check_core_is_direct(pr, x, K);
       ++exact;
     }
   }
-  MESSAGE("bit for bit: ", bitwise, " points (", widened, " widened in long double); exact: ", exact);
+  MESSAGE("bit for bit: ", bitwise, " points (", widened, " widened, ", in_float128, " of them to float128); exact: ",
+          exact);
   CHECK(bitwise >= 150);
   CHECK(widened >= 100);
+  CHECK(in_float128 >= 20);  // measured 26
   CHECK(exact >= 30);
 }
 
@@ -241,21 +257,21 @@ TEST_CASE("m above 12 runs on the kernel's large work space: the outer-product f
   const std::vector<double> xd = points_of<double>(scene);
   fast::Batch out;
   fast::BatchEvaluator(pd, 2, fast::BatchOptions{true, true}).evaluate(xd, out, 1);
-  // κ(M) is far beyond 1/ε there: the sweep hands every point over, and
-  // evaluate() widens it to float128 on the large work space; its values are
-  // then within 64 ε of the exact ones of the rounded problem (measured: at
-  // most 8.1 ε, at x = 1, k = 2).
+  // κ(M) is far beyond 1/ε there: the batch redoes every point itself, in
+  // float128 on the large work space, as evaluate() does (bit for bit); its
+  // values are then within 64 ε of the exact ones of the rounded problem
+  // (measured: at most 8.1 ε, at x = 1, k = 2).
   const Problem<Rational> rounded = instantiate<Rational>(rounded_scene(scene, pd));
   long widened = 0;
   for (std::size_t q = 0; q < xd.size(); ++q) {
     const auto ev = evaluate(pd, xd[q], 2, "");
-    if (!out.needs_engine[q]) {
-      for (int j = 0; j < out.count[q]; ++j)
-        for (int k = 0; k <= 2; ++k) CHECK(ev.N(j, k) == out.shape(q, j, k));
-      ++bitwise;
-      continue;
-    }
-    CHECK(ev.extended);
+    REQUIRE(!out.needs_engine[q]);
+    CHECK(ev.extended == bool(out.widened[q]));
+    REQUIRE(ev.N.rows() == out.count[q]);
+    for (int j = 0; j < out.count[q]; ++j)
+      for (int k = 0; k <= 2; ++k) CHECK(ev.N(j, k) == out.shape(q, j, k));
+    ++bitwise;
+    if (!out.widened[q]) continue;
     const auto ref = evaluate(rounded, ScalarTraits<double>::to_rational(xd[q]), 2, "");
     REQUIRE(ref.N.rows() == ev.N.rows());
     for (int k = 0; k <= 2; ++k) {
@@ -270,11 +286,11 @@ TEST_CASE("m above 12 runs on the kernel's large work space: the outer-product f
     }
     ++widened;
   }
-  MESSAGE("m = 14: ", exact, " points exact; double: ", bitwise, " kept by the sweep (bit for bit), ", widened,
-          " widened by evaluate()");
+  MESSAGE("m = 14: ", exact, " points exact; double: ", bitwise, " kept by the sweep (bit for bit with evaluate()), ",
+          widened, " of them widened");
   CHECK(exact >= 6);
-  CHECK(bitwise + widened == static_cast<long>(xd.size()));
-  CHECK(widened >= 1);
+  CHECK(bitwise == static_cast<long>(xd.size()));
+  CHECK(widened == bitwise);
 }
 
 TEST_CASE("the MPFR engine's evaluate() is the MPFR sweep, value for value") {
@@ -438,14 +454,15 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
   // Where η ≤ extension_threshold (needs_engine = 0, in double or after the
   // batch's own widening to long double) the batch's N_j^ρ(k) are within a
   // small multiple of η ε of the exact values of the same rounded problem,
-  // normwise per k (‖δN^(k)‖∞ / ‖N^(k)‖∞, the audit's measure); elsewhere the
-  // commands redo the point with evaluate().
+  // normwise per k (‖δN^(k)‖∞ / ‖N^(k)‖∞, the audit's measure); where the
+  // batch kept float128's values (no bound) within ε; elsewhere the commands
+  // redo the point with evaluate().
   SceneOptions options;
   options.gram_everywhere = false;
   std::vector<std::string> paths = files("data/scenes", ".toml");
   for (const auto& p : files("data/scenes/stiff", ".toml")) paths.push_back(p);
-  long kept = 0, widened = 0, handed_over = 0;
-  double worst_ratio = 0;
+  long kept = 0, widened = 0, in_float128 = 0, handed_over = 0;
+  double worst_ratio = 0, worst_quad = 0;
   for (const auto& path : paths) {
     if (path.ends_with("gaussian_derivatives.toml")) continue;  // refused by the reader on purpose
     const SceneSpec scene = read_scene(path, options);
@@ -461,27 +478,39 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
       fe.evaluate(std::span<const double>(&x[i], 1), out, 1);
       if (out.singular[0]) continue;  // stiff/singular_one_point: M(x) singular there
       const std::size_t q = 0;
-      REQUIRE(out.eta[q] >= 0);
       if (out.needs_engine[q]) {
         ++handed_over;
         continue;
       }
-      CHECK(out.eta[q] <= extension_threshold);
+      // Kept from float128, the last resort, without a bound (eta NaN), or with η.
+      const bool quad = std::isnan(out.eta[q]);
+      if (quad) {
+        CHECK(out.widened[q]);
+      } else {
+        REQUIRE(out.eta[q] >= 0);
+        CHECK(out.eta[q] <= extension_threshold);
+      }
       widened += out.widened[q];
+      in_float128 += quad;
       const auto ex = evaluate(rounded, ScalarTraits<double>::to_rational(x[i]), K, "");
       if (out.count[q] != ex.N.rows() || out.first[q] != ex.first_particle) continue;  // I_x^ρ moved on rounding
       for (int k = 0; k <= K; ++k) {
         const double err_eps = normwise_error_eps(out, q, k, [&](int j) -> const Rational& { return ex.N(j, k); });
         if (err_eps < 0) continue;
         INFO("x = ", x[i], ", k = ", k, ", error ", err_eps, " ε, η = ", out.eta[q]);
-        CHECK(err_eps <= 4 * out.eta[q] + 1);
-        worst_ratio = std::max(worst_ratio, err_eps / (out.eta[q] + 1));
+        if (quad) {  // float128's values rounded into double: measured 1.0 ε at most
+          CHECK(err_eps <= 1);
+          worst_quad = std::max(worst_quad, err_eps);
+        } else {
+          CHECK(err_eps <= 4 * out.eta[q] + 1);
+          worst_ratio = std::max(worst_ratio, err_eps / (out.eta[q] + 1));
+        }
       }
       ++kept;
     }
   }
-  MESSAGE("kept ", kept, " (", widened, " of them widened to long double), handed over ", handed_over,
-          ", largest error/(η + 1) ", worst_ratio);
+  MESSAGE("kept ", kept, " (", widened, " of them widened, ", in_float128, " to float128), handed over ", handed_over,
+          ", largest error/(η + 1) ", worst_ratio, ", largest float128 error ", std::to_string(worst_quad), " ε");
   CHECK(kept >= 100);   // measured 193, 108 of them widened
   CHECK(widened >= 50);
   CHECK(worst_ratio <= 1);  // measured 0.42: η bounds the error with room to spare

@@ -69,7 +69,7 @@ TEST_CASE("singular_in_double: M(x) singular once rounded - the engine widens in
   CHECK(ev.extended);
   CHECK(ev.N.allFinite());
   // The batch call the commands sweep with: η of a NaN point is infinite, so
-  // the point is handed on (widened in long double, or to evaluate()), never kept.
+  // the point is handed on (widened in long double or float128, or to evaluate()), never kept.
   const fast::BatchEvaluator batch(pb, 1, fast::BatchOptions{.error_bound = true});
   fast::Batch out;
   const std::vector<double> xs{0.0, 1.0 / 64, 0.5, 1.0};
@@ -77,7 +77,7 @@ TEST_CASE("singular_in_double: M(x) singular once rounded - the engine widens in
   for (std::size_t q = 0; q < xs.size(); ++q) {
     CAPTURE(xs[q]);
     if (out.needs_engine[q]) continue;
-    CHECK(std::isfinite(out.eta[q]));
+    CHECK((std::isfinite(out.eta[q]) || (std::isnan(out.eta[q]) && out.widened[q])));  // NaN: float128's values
     for (int i = 0; i < out.count[q]; ++i)
       for (int k = 0; k <= 1; ++k) CHECK(std::isfinite(out.shape(q, i, k)));
   }

@@ -91,13 +91,16 @@ struct BatchOptions {
 /// With BatchOptions::error_bound (double, long double), eta[q] is the
 /// first-order running-error bound η (phases.hpp, error_bound), in
 /// units of ε, for the batch's own M, T and α (phases.hpp, error_bound), and
-/// needs_engine[q] = 1 where η > extension_threshold: there the batch's
+/// needs_engine[q] = 1 where η > extension_threshold (or the constructor's `allowed`): there the batch's
 /// values are not certified to the engine's goal and the point must be
-/// redone with evaluate(), which widens it (evaluate_engine). A double batch
-/// first redoes such points itself in long double, on the problem converted
-/// exactly (the engine's first widening step, at the batch's speed); where
-/// that meets the same absolute bound, 128 double ε, its values are rounded
-/// back, widened[q] = 1 and needs_engine[q] = 0.
+/// redone with evaluate(), which widens it (evaluate_engine). The batch
+/// first redoes such points itself as evaluate_engine would, at the batch's
+/// speed: in Wider<S> on the problem converted exactly, kept where that
+/// meets the same absolute bound (128 ε of S), else in float128 (from
+/// double: long double first), the last resort, kept without a bound; such
+/// a point's values are rounded back, widened[q] = 1, needs_engine[q] = 0
+/// and eta[q] is the wider bound in S's ε (NaN from float128). A point
+/// whose I_x^ρ differs in the wider scalar keeps needs_engine[q] = 1.
 /// With BatchOptions::details: M^(k)_ab = gram[gram_index(q, k, a, b)]
 /// (Lemma 3.2), T^(k)_a and its Σ|terms| at T[alpha_index(q, k, a)] and
 /// T_bound[…], N_bound (Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |D^(k−s)[Pφ]|, laid out
@@ -130,6 +133,10 @@ class BatchEvaluatorOf {
  public:
   /// Throws BadInput when m is outside 2..30 (1..30 in MLS mode), K > min(2, smoothness of φ) or p > 12.
   BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options = {});
+  /// With error_bound, a point's values are kept where η ≤ `allowed` (in
+  /// units of S's ε; extension_threshold above) and redone in the wider
+  /// scalar elsewhere (BatchOf).
+  BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options, const S& allowed);
 
   /// The most particles any point can have in I_x^ρ (the batch stride).
   int max_neighbours() const { return stride_; }
@@ -153,13 +160,14 @@ class BatchEvaluatorOf {
   static void evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x, BatchOf<S>& out);
 
  private:
-  /// The points of `x` with needs_engine set, again in long double (double
-  /// batches with error_bound; see BatchOf).
+  /// The points of `x` with needs_engine set, again in Wider<S> (hardware
+  /// floats with error_bound; see BatchOf).
   void widen(std::span<const S> x, BatchOf<S>& out) const;
 
   const Problem<S>& pb_;
   int K_, stride_;
   BatchOptions options_;
+  S allowed_;
   std::shared_ptr<const detail::WideTwin<S>> wide_;
 };
 

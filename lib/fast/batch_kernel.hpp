@@ -109,9 +109,10 @@ void keep_shape_bounds(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& s
 /// The chain for the points [begin, end) of xs into out (already sized),
 /// with a work space for m + 1 ≤ Cap: blocks of lanes_of<S> points, each
 /// phase once (phases.hpp). General: a basis other than the scaled one.
+/// With opt.error_bound, needs_engine is set where η > `allowed` (in ε).
 template <class S, int M1, int KK, int Cap, bool General>
-void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t begin,
-            std::size_t end, BatchOf<S>& out) {
+void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& allowed, const S* xs,
+            std::size_t begin, std::size_t end, BatchOf<S>& out) {
   constexpr int L = lanes_of<S>;
   const int m1 = M1 > 0 ? M1 : pb.m + 1, m = m1 - 1, n_moments = 2 * m + 1;
   const S& rho = pb.particles.rho();
@@ -234,20 +235,20 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S* 
           // At k = 0 the cheaper bound first: it certifies most points there.
           out.eta[q] = std::numeric_limits<S>::infinity();
           if constexpr (KK == 0) out.eta[q] = cheap_error_bound<General>(sl, W, m, Nq);
-          if (!(out.eta[q] <= S(extension_threshold))) out.eta[q] = error_bound<General, M1>(sl, W, m, Nq);
-          out.needs_engine[q] = !(out.eta[q] <= S(extension_threshold));
+          if (!(out.eta[q] <= allowed)) out.eta[q] = error_bound<General, M1>(sl, W, m, Nq);
+          out.needs_engine[q] = !(out.eta[q] <= allowed);
         }
     }
   }
 }
 
 template <class S, int M1, int Cap, bool General = false>
-void run_K(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t b,
-           std::size_t e, BatchOf<S>& out) {
+void run_K(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S& allowed, const S* xs,
+           std::size_t b, std::size_t e, BatchOf<S>& out) {
   switch (K) {
-    case 0: return kernel<S, M1, 0, Cap, General>(pb, stride, opt, xs, b, e, out);
-    case 1: return kernel<S, M1, 1, Cap, General>(pb, stride, opt, xs, b, e, out);
-    default: return kernel<S, M1, 2, Cap, General>(pb, stride, opt, xs, b, e, out);
+    case 0: return kernel<S, M1, 0, Cap, General>(pb, stride, opt, allowed, xs, b, e, out);
+    case 1: return kernel<S, M1, 1, Cap, General>(pb, stride, opt, allowed, xs, b, e, out);
+    default: return kernel<S, M1, 2, Cap, General>(pb, stride, opt, allowed, xs, b, e, out);
   }
 }
 
@@ -255,37 +256,53 @@ void run_K(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, con
 /// types, m = 2, 3, 4, the scaled basis); one run-time-size kernel
 /// otherwise, with the small work space for m ≤ 12 and the large one above.
 template <class S>
-void run(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S* xs, std::size_t b,
-         std::size_t e, BatchOf<S>& out) {
+void run(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S& allowed, const S* xs,
+         std::size_t b, std::size_t e, BatchOf<S>& out) {
   if (opt.basis != Basis::scaled || opt.outer_products) {
-    if (pb.m + 1 <= capacity) return run_K<S, 0, capacity, true>(K, pb, stride, opt, xs, b, e, out);
-    return run_K<S, 0, large_capacity, true>(K, pb, stride, opt, xs, b, e, out);
+    if (pb.m + 1 <= capacity) return run_K<S, 0, capacity, true>(K, pb, stride, opt, allowed, xs, b, e, out);
+    return run_K<S, 0, large_capacity, true>(K, pb, stride, opt, allowed, xs, b, e, out);
   }
   if constexpr (std::is_floating_point_v<S>) {
     switch (pb.m + 1) {
-      case 3: return run_K<S, 3, capacity>(K, pb, stride, opt, xs, b, e, out);
-      case 4: return run_K<S, 4, capacity>(K, pb, stride, opt, xs, b, e, out);
-      case 5: return run_K<S, 5, capacity>(K, pb, stride, opt, xs, b, e, out);
+      case 3: return run_K<S, 3, capacity>(K, pb, stride, opt, allowed, xs, b, e, out);
+      case 4: return run_K<S, 4, capacity>(K, pb, stride, opt, allowed, xs, b, e, out);
+      case 5: return run_K<S, 5, capacity>(K, pb, stride, opt, allowed, xs, b, e, out);
       default: break;
     }
   }
-  if (pb.m + 1 <= capacity) return run_K<S, 0, capacity>(K, pb, stride, opt, xs, b, e, out);
-  run_K<S, 0, large_capacity>(K, pb, stride, opt, xs, b, e, out);
+  if (pb.m + 1 <= capacity) return run_K<S, 0, capacity>(K, pb, stride, opt, allowed, xs, b, e, out);
+  run_K<S, 0, large_capacity>(K, pb, stride, opt, allowed, xs, b, e, out);
 }
 
-/// A double problem converted exactly into long double (the element nodes
-/// and particles as the double engine has them, as evaluate_wider does) and
-/// its batch with the error bound on.
+/// Whether a batch in S has a wider batch to redo its uncertified points
+/// in (Wider<S>, extended_precision.hpp: double → long double → float128).
+template <class S>
+inline constexpr bool has_wider = !std::is_void_v<typename Wider<S>::type>;
+
+/// A problem converted exactly into W = Wider<S> (the element nodes and
+/// particles as the S engine has them, as evaluate_wider does) and its batch
+/// with the error bound on, keeping a point within the same absolute
+/// allowance as the S batch: `allowed` S-ε in W's ε. That batch has its own
+/// twin where W has a wider type (long double → float128), which has no
+/// bound: float128 is the last resort, kept as evaluate_engine keeps it.
 template <class S>
 struct WideTwin {
-  using W = long double;
+  using W = typename Wider<S>::type;
   static Problem<W> convert(const Problem<S>& pb) {
-    auto wide = [](const std::vector<S>& v) { return std::vector<W>(v.begin(), v.end()); };
+    auto wide = [](const std::vector<S>& v) {
+      std::vector<W> w;
+      w.reserve(v.size());
+      for (const S& x : v) w.push_back(W(x));
+      return w;
+    };
     return Problem<W>{FeMesh<W>(wide(pb.mesh.vertices()), pb.p(), wide(pb.mesh.nodes())),
                       Particles<W>(wide(pb.particles.positions()), W(pb.particles.rho())), pb.window, pb.m, pb.mode};
   }
-  WideTwin(const Problem<S>& narrow, int K, const BatchOptions& o)
-      : pb(convert(narrow)), batch(pb, K, BatchOptions{o.alpha, true, false, o.basis, o.factorisation}) {}
+  /// S's ε in W's ε (a power of 2: exact).
+  static W ratio() { return W(ScalarTraits<S>::epsilon()) / ScalarTraits<W>::epsilon(); }
+  WideTwin(const Problem<S>& narrow, int K, const BatchOptions& o, const S& allowed)
+      : pb(convert(narrow)),
+        batch(pb, K, BatchOptions{o.alpha, true, false, o.basis, o.factorisation}, W(allowed) * ratio()) {}
   Problem<W> pb;
   BatchEvaluatorOf<W> batch;
 };
@@ -310,7 +327,11 @@ void check_limits(const Problem<S>& pb, int K) {
 
 template <class S>
 BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options)
-    : pb_(pb), K_(K), options_(options) {
+    : BatchEvaluatorOf(pb, K, options, S(extension_threshold)) {}
+
+template <class S>
+BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options, const S& allowed)
+    : pb_(pb), K_(K), options_(options), allowed_(allowed) {
   if constexpr (!std::is_floating_point_v<S>) options_.error_bound = false;  // no wider engine to hand over to
   detail::check_limits(pb, K);
   // The widest I_x^ρ: particles in a closed interval of length 2ρ, widened by
@@ -325,14 +346,14 @@ BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions 
     widest = std::max(widest, static_cast<int>(j - i));
   }
   stride_ = widest + 1;
-  if constexpr (std::is_same_v<S, double>)
-    if (options_.error_bound) wide_ = std::make_shared<const detail::WideTwin<S>>(pb, K, options_);
+  if constexpr (detail::has_wider<S>)
+    if (options_.error_bound) wide_ = std::make_shared<const detail::WideTwin<S>>(pb, K, options_, allowed_);
 }
 
 template <class S>
 void BatchEvaluatorOf<S>::widen(std::span<const S> x, BatchOf<S>& out) const {
-  if constexpr (std::is_same_v<S, double>) {
-    using W = long double;
+  if constexpr (detail::has_wider<S>) {
+    using W = typename Wider<S>::type;
     std::vector<std::size_t> flagged;
     std::vector<W> xw;
     for (std::size_t q = 0; q < x.size(); ++q)
@@ -342,21 +363,26 @@ void BatchEvaluatorOf<S>::widen(std::span<const S> x, BatchOf<S>& out) const {
       }
     if (flagged.empty()) return;
     BatchOf<W> wide;
-    wide_->batch.evaluate(xw, wide, 1);
-    // The engine's allowance kept in absolute terms: 128 double ε in long double ε.
-    const W ratio = W(ScalarTraits<S>::epsilon()) / ScalarTraits<W>::epsilon();
-    const W allowed = W(extension_threshold) * ratio;
+    wide_->batch.evaluate(xw, wide, 1);  // which widens its own uncertified points further
+    // W's values rounded back (float128 through long double, as evaluate_wider rounds them).
+    using Via = std::conditional_t<std::is_same_v<W, Quad>, long double, W>;
+    auto down = [](const W& v) { return static_cast<S>(static_cast<Via>(v)); };
     const int m1 = pb_.m + 1;
     for (std::size_t i = 0; i < flagged.size(); ++i) {
       const std::size_t q = flagged[i];
       // A point whose I_x^ρ moves in the wider arithmetic goes to the engine.
-      if (!(wide.eta[i] <= allowed) || wide.first[i] != out.first[q] || wide.count[i] != out.count[q]) continue;
+      if (wide.needs_engine[i] || wide.singular[i] || wide.first[i] != out.first[q] || wide.count[i] != out.count[q])
+        continue;
       for (int j = 0; j < out.count[q]; ++j)
-        for (int k = 0; k <= K_; ++k) out.N[out.shape_index(q, j, k)] = static_cast<S>(wide.shape(i, j, k));
+        for (int k = 0; k <= K_; ++k) out.N[out.shape_index(q, j, k)] = down(wide.shape(i, j, k));
       if (options_.alpha)
         for (int k = 0; k <= K_; ++k)
-          for (int a = 0; a < m1; ++a) out.alpha[out.alpha_index(q, k, a)] = static_cast<S>(wide.alpha_of(i, k, a));
-      out.eta[q] = static_cast<S>(wide.eta[i] / ratio);
+          for (int a = 0; a < m1; ++a) out.alpha[out.alpha_index(q, k, a)] = down(wide.alpha_of(i, k, a));
+      // η in S's ε; float128 has no bound (NaN), as evaluate() keeps its values without one.
+      if constexpr (std::is_floating_point_v<W>)
+        out.eta[q] = down(wide.eta[i] / detail::WideTwin<S>::ratio());
+      else
+        out.eta[q] = std::numeric_limits<S>::quiet_NaN();
       out.needs_engine[q] = 0;
       out.widened[q] = 1;
     }
@@ -365,7 +391,7 @@ void BatchEvaluatorOf<S>::widen(std::span<const S> x, BatchOf<S>& out) const {
 
 template <class S>
 void BatchEvaluatorOf<S>::evaluate_range(const S* x, std::size_t begin, std::size_t end, BatchOf<S>& out) const {
-  detail::run<S>(K_, pb_, stride_, options_, x, begin, end, out);
+  detail::run<S>(K_, pb_, stride_, options_, allowed_, x, begin, end, out);
 }
 
 namespace detail {
@@ -411,7 +437,7 @@ void BatchEvaluatorOf<S>::evaluate_one(const Problem<S>& pb, int K, BatchOptions
   const auto [lo, hi] = pb.particles.neighbours(x);
   const int stride = std::max(hi - lo, 1);
   detail::prepare(out, 1, K, stride, pb.m, options);
-  detail::run<S>(K, pb, stride, options, &x, 0, 1, out);
+  detail::run<S>(K, pb, stride, options, S(extension_threshold), &x, 0, 1, out);
 }
 
 template <class S>

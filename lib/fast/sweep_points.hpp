@@ -1,10 +1,11 @@
 // The commands' sweep over many points (`enrich converge`, `converge-engines`,
 // `converge-cost`): N_j^ρ(k) and α^(k) at every point, in order, from the
 // batch call (batch_evaluator.hpp) with its running-error bound, a chunk of
-// points per call. A point the batch does not certify (needs_engine: in
-// double even after its own widening to long double) is evaluated by
-// evaluate() (enrichment.hpp), which widens it further, so every point meets
-// the engine's accuracy. The batch takes every scene the reader accepts
+// points per call. The batch redoes a point it does not certify in the
+// wider scalars itself, as evaluate() would (double → long double →
+// float128); a point it still hands over (needs_engine: I_x^ρ moved in the
+// wider scalar) is evaluated by evaluate() (enrichment.hpp), so every point
+// meets the engine's accuracy. The batch takes every scene the reader accepts
 // (K ≤ 2, m ≤ 30, p ≤ 12); a problem beyond them is refused with BadInput.
 #pragma once
 
