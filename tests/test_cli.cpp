@@ -230,6 +230,23 @@ TEST_CASE("written files honour the umask: 0644 under 022, 0600 under 077") {
   }
 }
 
+TEST_CASE("converge-engines on a stiff scene: the double engine certified, double's plain arithmetic not") {
+  // engines_stiff.toml (κ∞(M) ≈ 1e13), 6 points: the double engine widens every
+  // point (long double, float128) and is within 29 ε of the exact engine;
+  // the plain row, the batch without its bound, is off by 3.9e-8 (measured).
+  const enrich::test::Scratch s("cost-stiff");
+  auto o = run("converge-engines data/scenes/converge/engines_stiff.toml --points 6 --repeats 1 --quiet --report '" +
+                   (s.dir / "e.json").string() + "'",
+               s.dir);
+  REQUIRE(o.code == 0);
+  const auto doc = nlohmann::json::parse(slurp(s.dir / "e.json"));
+  REQUIRE(doc["rows"].size() == 8);
+  REQUIRE(doc["rows"][1]["engine"] == "double-plain");
+  const double eps = std::numeric_limits<double>::epsilon();
+  CHECK(doc["rows"][0]["N_forward_error"].get<double>() <= 32 * eps);
+  CHECK(doc["rows"][1]["N_forward_error"].get<double>() >= 1e-8);
+}
+
 TEST_CASE("converge-engines and converge-cost write their tables as JSON with --report") {
   const enrich::test::Scratch s("cost-json");
   auto o = run("converge-engines data/scenes/p1_m2_cubic_uniform.toml --points 2 --repeats 1 --quiet --report '" +
@@ -237,9 +254,14 @@ TEST_CASE("converge-engines and converge-cost write their tables as JSON with --
                s.dir);
   REQUIRE(o.code == 0);
   auto doc = nlohmann::json::parse(slurp(s.dir / "e.json"));
-  REQUIRE(doc["rows"].size() == 7);  // double, long double, MPFR 64/128/256/512, exact
+  REQUIRE(doc["rows"].size() == 8);  // double, double-plain, long double, MPFR 64/128/256/512, exact
   CHECK(doc["rows"][0]["engine"] == "double");
-  CHECK(doc["rows"][6]["N_forward_error"] == 0);  // the exact engine is the reference
+  CHECK(doc["rows"][1]["engine"] == "double-plain");
+  // A benign scene: the double engine keeps double's own values, so the plain row's errors are its errors.
+  CHECK(doc["rows"][1]["N_forward_error"] == doc["rows"][0]["N_forward_error"]);
+  CHECK(doc["rows"][1]["alpha_forward_error"] == doc["rows"][0]["alpha_forward_error"]);
+  CHECK(doc["rows"][7]["engine"] == "exact");
+  CHECK(doc["rows"][7]["N_forward_error"] == 0);  // the exact engine is the reference
   o = run("converge-cost data/scenes/converge/both.toml --levels 2 --repeats 1 --quiet --report '" +
               (s.dir / "c.json").string() + "'",
           s.dir);
