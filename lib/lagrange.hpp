@@ -2,7 +2,7 @@
 // derivatives d^k N_i^h / dx^k for 0 ≤ k ≤ K ≤ p (one-sided in that element).
 #pragma once
 
-#include "fast/inplace.hpp"
+#include "inplace.hpp"
 #include "fe_mesh.hpp"
 
 #include <Eigen/Core>
@@ -38,13 +38,13 @@ struct LagrangeValues {
 /// floating point each step is a multiply-add on the running derivatives.
 /// The values go into `out`, whose matrices and scratch are reused when they
 /// already have the size (the commands' sweeps call it at every point), with
-/// arithmetic in place (fast/inplace.hpp: the same roundings as the
+/// arithmetic in place (inplace.hpp: the same roundings as the
 /// expressions, no temporary per operation); lagrange() below returns new
 /// ones. Without `with_bound`, out.bound is left as it is (the sweeps do not
 /// read it).
 template <class S>
 void lagrange_into(const FeMesh<S>& mesh, int e, const S& x, int K, LagrangeValues<S>& out, bool with_bound = true) {
-  using Op = fast::InPlace<S>;
+  using Op = InPlace<S>;
   const int p = mesh.order();
   out.element = e;
   out.first_node = mesh.first_node(e);
@@ -70,8 +70,7 @@ void lagrange_into(const FeMesh<S>& mesh, int e, const S& x, int K, LagrangeValu
       if (n == l) continue;
       const S& xi_n = mesh.node(out.first_node + n);
       Op::sub(f, x, xi_n);
-      fabs = f;
-      if (fabs < 0) Op::neg(fabs);
+      Op::abs(fabs, f);
       for (int k = K; k >= 1; --k) {  // D[k] = f·D[k] + k·D[k−1], likewise B with |f|
         kS = k;
         Op::mul(D[k], f, D[k]);
@@ -87,8 +86,7 @@ void lagrange_into(const FeMesh<S>& mesh, int e, const S& x, int K, LagrangeValu
       Op::sub(t, xi_l, xi_n);
       Op::mul(w, w, t);
     }
-    wabs = w;
-    if (wabs < 0) Op::neg(wabs);
+    Op::abs(wabs, w);
     for (int k = 0; k <= K; ++k) {
       Op::div(out.d(l, k), D[k], w);
       if (with_bound) Op::div(out.bound(l, k), B[k], wabs);

@@ -54,7 +54,7 @@
 
 #include "basis_kind.hpp"
 #include "problem.hpp"  // Mode
-#include "fast/inplace.hpp"
+#include "inplace.hpp"
 #include "integer_factors.hpp"
 #include "legendre_basis.hpp"
 
@@ -65,7 +65,7 @@ namespace enrich {
 
 /// T^(k) for one (p, m, K, basis), with its scratch made once and reused
 /// across points (no allocation per point, none per operation for MPFR or
-/// GMP; see fast/inplace.hpp). KK ≥ 0 fixes K at compile time (the batch
+/// GMP; see inplace.hpp). KK ≥ 0 fixes K at compile time (the batch
 /// kernel's loops then unroll); KK = −1 takes it at run time.
 template <class S, int KK = -1>
 class RightHandSide {
@@ -145,7 +145,7 @@ class RightHandSide {
       if constexpr (Bound) om_abs(s) = s == 0 ? 1 : 0;
     }
     for (int i = 0; i <= p_; ++i) {
-      fast::InPlace<S>::sub(u_, x, nodes[i]);
+      InPlace<S>::sub(u_, x, nodes[i]);
       if constexpr (Bound) ua_ = abs(u_);
       for (int s = std::min(K(), i + 1); s >= 1; --s) {
         v_ = om(s - 1);
@@ -157,7 +157,7 @@ class RightHandSide {
           om_abs(s) = om_abs(s) * ua_ + v_;
         }
       }
-      fast::InPlace<S>::mul(om(0), om(0), u_);
+      InPlace<S>::mul(om(0), om(0), u_);
       if constexpr (Bound) om_abs(0) *= ua_;
     }
   }
@@ -213,12 +213,12 @@ class RightHandSide {
     using std::abs;
     start_row<Bound>(0);
     for (int i = 0; i <= p_; ++i) {
-      fast::InPlace<S>::sub(y_, nodes[i], x);  // y_i = x_i − x
+      InPlace<S>::sub(y_, nodes[i], x);  // y_i = x_i − x
       absorb<Bound>(0, y_);
     }
     rho_r_ = 1;
     for (int r = 1; r <= m_; ++r) {
-      fast::InPlace<S>::mul(rho_r_, rho_r_, rho);
+      InPlace<S>::mul(rho_r_, rho_r_, rho);
       if (r <= p_) continue;
       const int d = r - p_ - 1;
       for (int k = 0; k <= K(); ++k) {
@@ -226,12 +226,12 @@ class RightHandSide {
         out = 0;
         if constexpr (Bound) T_bound[k * stride + r] = 0;
         for (int t = 0; t <= std::min(k, d); ++t) {
-          fast::InPlace<S>::mul(w_, om(k - t), h(0, d - t));
+          InPlace<S>::mul(w_, om(k - t), h(0, d - t));
           ops_.mul_add(out, factor(k, t, d), w_);
           if constexpr (Bound) T_bound[k * stride + r] += abs(factor(k, t, d)) * om_abs(k - t) * h_abs(0, d - t);
         }
-        fast::InPlace<S>::div(out, out, rho_r_);
-        if (r % 2 == 1) fast::InPlace<S>::neg(out);
+        InPlace<S>::div(out, out, rho_r_);
+        if (r % 2 == 1) InPlace<S>::neg(out);
         if constexpr (Bound) T_bound[k * stride + r] /= rho_r_;
       }
     }
@@ -250,7 +250,7 @@ class RightHandSide {
       const int d = n - p_ - 1;
       for (int k = 0; k <= K(); ++k)
         for (int t = 0; t <= std::min(k, d); ++t) {
-          fast::InPlace<S>::mul(w_, om(k - t), h(t, d - t));
+          InPlace<S>::mul(w_, om(k - t), h(t, d - t));
           ops_.mul_add(T[k * stride + n], factor(k, t, d), w_);
           if constexpr (Bound) T_bound[k * stride + n] += factor(k, t, d) * om_abs(k - t) * h_abs(t, d - t);
         }
@@ -262,7 +262,7 @@ class RightHandSide {
   Mode mode_;
   std::vector<S> omega_, h_, scaled_, factor_, legendre_;
   S u_, ua_, v_, w_, y_, ya_, rho_r_;
-  fast::InPlace<S> ops_;
+  InPlace<S> ops_;
 };
 
 }  // namespace enrich

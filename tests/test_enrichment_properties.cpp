@@ -46,7 +46,7 @@ TEST_CASE_TEMPLATE("Lemma 3.1, Remark 2.4, Lemma 3.3 and Lemma 3.4 hold at rando
     s.points = random_points(s, seed++, 6);
     const Problem<S> pb = instantiate<S>(s);
     const auto evs = evaluate_all(pb, s);
-    const CheckContext<S> ctx{s, pb, evs, ScalarTraits<S>::name()};
+    const CheckContext<S> ctx{s, pb, evs, ScalarTraits<S>::name(), nullptr, nullptr, {}};
     INFO("p = " << params.p << ", m = " << params.m << ", " << params.window << ", K = " << params.K);
     for (const auto& r : {check_consistency(ctx), check_hierarchy(ctx), check_lemma33(ctx), check_lemma34(ctx)}) {
       INFO(r.check << " worst at " << r.worst_x << " " << r.worst_at);
@@ -67,13 +67,13 @@ TEST_CASE_TEMPLATE("the checks are not vacuous: a perturbed N_j^ρ or N_i^h fail
   // any real error, and nonzero in every scalar.
   const S tweak = S(1) + S(1) / S(1LL << 30);
   evs[1].N(2, s.K) *= tweak;
-  const CheckContext<S> ctx{s, pb, evs, ScalarTraits<S>::name()};
+  const CheckContext<S> ctx{s, pb, evs, ScalarTraits<S>::name(), nullptr, nullptr, {}};
   const auto r = check_consistency(ctx);
   CHECK(r.status == CheckStatus::fail);
   CHECK(r.worst_x == "5/9");
   evs = evaluate_all(pb, s);
   evs[0].fe.d(1, 0) *= tweak;
-  const auto r33 = check_lemma33(CheckContext<S>{s, pb, evs, ScalarTraits<S>::name()});
+  const auto r33 = check_lemma33(CheckContext<S>{s, pb, evs, ScalarTraits<S>::name(), nullptr, nullptr, {}});
   CHECK(r33.status == CheckStatus::fail);
   CHECK(r33.worst_x == "3/7");
 }

@@ -8,7 +8,7 @@
 
 #include "converge/target.hpp"
 #include "enrichment.hpp"
-#include "fast/inplace.hpp"
+#include "inplace.hpp"
 
 #include <vector>
 
@@ -56,11 +56,11 @@ struct CombinedValue {
 /// The combination from the FE values `fe` at x and the particle values
 /// N(j, k) = d^k N_(first_particle + j)^ρ/dx^k, j < n (wherever they were
 /// computed: evaluate() or the batch call), into `out` (sized K + 1), in
-/// place (fast/inplace.hpp: the expressions' roundings, no temporaries).
+/// place (inplace.hpp: the expressions' roundings, no temporaries).
 template <class S, class ParticleShapes>
 void combine_into(const LagrangeValues<S>& fe, int first_particle, int n, ParticleShapes&& N,
                   const Coefficients<S>& c, int K, CombinedValue<S>& out) {
-  using Op = fast::InPlace<S>;
+  using Op = InPlace<S>;
   out.value.resize(static_cast<std::size_t>(K + 1));
   out.magnitude.resize(static_cast<std::size_t>(K + 1));
   auto add = [&](int k, const S& coefficient, const S& shape) {

@@ -49,8 +49,7 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
   for (const auto& u : targets) exact_values.emplace_back(u, K);
   // sup ← max(sup, |v|), with |v| in the part's scratch (no temporaries in MPFR or GMP).
   auto raise = [](S& sup, S& t, const S& v) {
-    t = v;
-    if (t < 0) fast::InPlace<S>::neg(t);
+    InPlace<S>::abs(t, v);
     if (sup < t) sup = t;
   };
   auto at_point = [&](int part, std::size_t i, const fast::PointValues<S>& pv) {
@@ -66,7 +65,7 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
                    coeffs[t], K, mx.v);
       exact_values[t](x, mx.exact.data());
       for (int k = 0; k <= K; ++k) {
-        fast::InPlace<S>::sub(mx.exact[k], mx.exact[k], mx.v.value[k]);
+        InPlace<S>::sub(mx.exact[k], mx.exact[k], mx.v.value[k]);
         raise(mx.err[t][k], mx.t, mx.exact[k]);
         if (mx.mag[t][k] < mx.v.magnitude[k]) mx.mag[t][k] = mx.v.magnitude[k];
       }

@@ -2,7 +2,7 @@
 // T^(k) of a point.
 #pragma once
 
-#include "fast/inplace.hpp"
+#include "inplace.hpp"
 #include "fast/kernel_common.hpp"
 #include "problem.hpp"
 #include "right_hand_side.hpp"

@@ -1,7 +1,7 @@
 // The window's piecewise Horner tables in the batch's scalar (batch_kernel.hpp).
 #pragma once
 
-#include "fast/inplace.hpp"
+#include "inplace.hpp"
 #include "fast/kernel_common.hpp"
 #include "window.hpp"
 

@@ -54,7 +54,9 @@ struct Scene {
 /// singular_ok: M(x) may be singular somewhere (Remark 2.3), as `enrich
 /// audit` reads scenes to find and explain the singular points.
 Scene scene_from_text(const std::string& text, const std::string& origin, bool singular_ok) {
-  return Scene{parse_scene(text, origin, SceneOptions{.gram_everywhere = !singular_ok}), text, origin};
+  SceneOptions options;
+  options.gram_everywhere = !singular_ok;
+  return Scene{parse_scene(text, origin, options), text, origin};
 }
 
 /// A Python value as a TOML node: dict → table, list/tuple → array, bool,
@@ -136,7 +138,7 @@ struct ToPython {
       S* out = a.mutable_data();
       for (int i = 0; i < rows; ++i)
         for (int j = 0; j < std::max(cols, 1); ++j) *out++ = at(i, j);
-      return std::move(a);
+      return a;
     } else {
       py::list outer;
       for (int i = 0; i < rows; ++i) {
@@ -148,7 +150,7 @@ struct ToPython {
         for (int j = 0; j < cols; ++j) row.append(scalar(at(i, j)));
         outer.append(row);
       }
-      return std::move(outer);
+      return outer;
     }
   }
 };

@@ -1,8 +1,10 @@
-// In-place arithmetic for the batch kernels (batch_kernel.hpp): r = a·b,
-// acc += a·b, … written into existing values, so a kernel that keeps its work
-// space across points allocates nothing per operation, whatever the scalar.
+// In-place arithmetic: r = a·b, acc += a·b, … written into existing values,
+// so code that keeps its work space across points (the batch kernels of
+// fast/, lagrange_into, right_hand_side.hpp, the converge sweep) allocates
+// nothing per operation, whatever the scalar.
 //
-//   * double, long double: the operators (the compiler sees plain arithmetic);
+//   * double, long double, float128: the operators (the compiler sees plain
+//     arithmetic);
 //   * Mpfr: mpfr_* on the operands' own mpfr_t, rounding to nearest; the
 //     result keeps the precision it was created with (the kernel creates its
 //     work space inside the caller's MpfrPrecisionScope). mul_add is
@@ -20,7 +22,15 @@
 #include <gmp.h>
 #include <mpfr.h>
 
-namespace enrich::fast {
+namespace enrich {
+
+/// r = |a| as a copy and, where a < 0, a negation (exact in every scalar;
+/// a −0 stays −0, as the comparison leaves it).
+template <class Op, class S>
+void assign_abs(S& r, const S& a) {
+  r = a;
+  if (r < 0) Op::neg(r);
+}
 
 template <class S>
 struct InPlace {
@@ -29,6 +39,7 @@ struct InPlace {
   static void sub(S& r, const S& a, const S& b) { r = a - b; }
   static void div(S& r, const S& a, const S& b) { r = a / b; }
   static void neg(S& r) { r = -r; }
+  static void abs(S& r, const S& a) { assign_abs<InPlace>(r, a); }  ///< r = |a|
   void mul_add(S& acc, const S& a, const S& b) { acc += a * b; }  ///< acc + a·b
   void mul_sub(S& acc, const S& a, const S& b) { acc -= a * b; }  ///< acc − a·b
   void mul_add_to(S& r, const S& a, const S& b, const S& c) { r = a * b + c; }  ///< r = a·b + c
@@ -43,6 +54,7 @@ struct InPlace<Mpfr> {
   static void sub(Mpfr& r, const Mpfr& a, const Mpfr& b) { mpfr_sub(p(r), p(a), p(b), MPFR_RNDN); }
   static void div(Mpfr& r, const Mpfr& a, const Mpfr& b) { mpfr_div(p(r), p(a), p(b), MPFR_RNDN); }
   static void neg(Mpfr& r) { mpfr_neg(p(r), p(r), MPFR_RNDN); }
+  static void abs(Mpfr& r, const Mpfr& a) { assign_abs<InPlace>(r, a); }
   void mul_add(Mpfr& acc, const Mpfr& a, const Mpfr& b) { mpfr_fma(p(acc), p(a), p(b), p(acc), MPFR_RNDN); }
   void mul_add_to(Mpfr& r, const Mpfr& a, const Mpfr& b, const Mpfr& c) {
     mpfr_fma(p(r), p(a), p(b), p(c), MPFR_RNDN);
@@ -63,6 +75,7 @@ struct InPlace<Rational> {
   static void sub(Rational& r, const Rational& a, const Rational& b) { mpq_sub(p(r), p(a), p(b)); }
   static void div(Rational& r, const Rational& a, const Rational& b) { mpq_div(p(r), p(a), p(b)); }
   static void neg(Rational& r) { mpq_neg(p(r), p(r)); }
+  static void abs(Rational& r, const Rational& a) { assign_abs<InPlace>(r, a); }
   void mul_add(Rational& acc, const Rational& a, const Rational& b) {
     mpq_mul(p(scratch), p(a), p(b));
     mpq_add(p(acc), p(acc), p(scratch));
@@ -78,4 +91,4 @@ struct InPlace<Rational> {
   Rational scratch;
 };
 
-}  // namespace enrich::fast
+}  // namespace enrich
