@@ -14,8 +14,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
-#include <span>
 #include <sstream>
 
 namespace enrich::converge {
@@ -62,30 +60,6 @@ void forward_errors(const fast::PointValues<S>& pv, int K, const Reference& ref,
   }
 }
 
-// The commands' sweep (sweep_points), or with `plain` the batch call alone
-// without its error bound, so without widening: S's arithmetic as it comes,
-// certified or not (the "double-plain" row). A singular M(x) goes to
-// evaluate() in both, which names the point.
-template <class S, class Visit>
-void sweep(bool plain, const Problem<S>& pb, int K, std::span<const S> x,
-           const std::function<std::string(std::size_t)>& text, Visit&& visit) {
-  if (!plain) return fast::sweep_points<S>(pb, K, x, text, visit);
-  const fast::BatchEvaluatorOf<S> batch(pb, K, fast::BatchOptions{true, false});
-  fast::BatchOf<S> values;
-  for (std::size_t c0 = 0; c0 < x.size(); c0 += fast::sweep_chunk) {
-    const std::size_t c1 = std::min(x.size(), c0 + fast::sweep_chunk);
-    batch.evaluate(x.subspan(c0, c1 - c0), values, 1);
-    for (std::size_t q = 0; q < c1 - c0; ++q) {
-      if (values.singular[q]) {
-        const PointEvaluation<S> ev = evaluate(pb, x[c0 + q], K, text(c0 + q));
-        visit(0, c0 + q, fast::PointValues<S>(ev));
-      } else {
-        visit(0, c0 + q, fast::PointValues<S>(values, q));
-      }
-    }
-  }
-}
-
 }  // namespace
 
 std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int repeats, std::ostream* progress) {
@@ -124,7 +98,8 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
   // once, round robin, so load from other processes on a shared machine
   // falls on all engines alike; each engine's median is taken over its
   // repeats (the exact engine, ~10³× slower, runs in at most 3 of them).
-  // The engines, and after double its plain arithmetic (plain[e]).
+  // The engines, and after double its plain arithmetic (plain[e]: the
+  // sweep without certification, sweep_points' `certify` off).
   std::vector<EngineSpec> engines;
   std::vector<bool> plain;
   for (const auto& engine : cost_engines()) {
@@ -145,13 +120,15 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
       const Problem<S> pb = instantiate<S>(scene);
       std::vector<S> xS;
       for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
-      sweep<S>(plain[e], pb, scene.K, xS, [&](std::size_t i) { return rational_string(xs[i]); },
-               [&](int, std::size_t i, const fast::PointValues<S>& pv) {
-                 if (pv.count() != ref.N[i].rows())
-                   throw NumericalBreakdown("converge-engines: I_x^ρ of " + row.engine +
-                                            " differs from the exact engine's at x = " + rational_string(xs[i]));
-                 forward_errors(pv, scene.K, ref, i, row.alpha_error, row.N_error);
-               });
+      fast::sweep_points<S>(
+          pb, scene.K, xS, [&](std::size_t i) { return rational_string(xs[i]); },
+          [&](int, std::size_t i, const fast::PointValues<S>& pv) {
+            if (pv.count() != ref.N[i].rows())
+              throw NumericalBreakdown("converge-engines: I_x^ρ of " + row.engine +
+                                       " differs from the exact engine's at x = " + rational_string(xs[i]));
+            forward_errors(pv, scene.K, ref, i, row.alpha_error, row.N_error);
+          },
+          1, !plain[e]);
     });
     rows.push_back(row);
   }
@@ -164,10 +141,12 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
         std::vector<S> xS;
         for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
         times[e].push_back(median_seconds(1, [&] {
-          sweep<S>(plain[e], pb, scene.K, xS, [](std::size_t) { return std::string("x"); },
-                   [](int, std::size_t, const fast::PointValues<S>& pv) {
-                     if (pv.count() == 0) throw std::logic_error("no particles");  // keeps the call observable
-                   });
+          fast::sweep_points<S>(
+              pb, scene.K, xS, [](std::size_t) { return std::string("x"); },
+              [](int, std::size_t, const fast::PointValues<S>& pv) {
+                if (pv.count() == 0) throw std::logic_error("no particles");  // keeps the call observable
+              },
+              1, !plain[e]);
         }));
       });
     }

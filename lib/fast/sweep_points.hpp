@@ -60,11 +60,14 @@ inline int sweep_parts(int threads, std::size_t n) {
 /// what belongs to its part. The values do not depend on the split. An MPFR
 /// sweep runs at the calling thread's precision in every part. `text(i)`
 /// names point i in the error raised where M(x) is singular; the first
-/// part's error (in part order) is rethrown.
+/// part's error (in part order) is rethrown. Without `certify`, the batch
+/// runs without its error bound, so nothing is widened: S's arithmetic as it
+/// comes (converge-engines' plain row); a singular point still goes to
+/// evaluate(), which names it.
 template <class S, class Visit>
 void sweep_points(const Problem<S>& pb, int K, std::span<const S> x, const std::function<std::string(std::size_t)>& text,
-                  Visit&& visit, int threads = 1) {
-  const BatchEvaluatorOf<S> batch(pb, K, BatchOptions{true, true});
+                  Visit&& visit, int threads = 1, bool certify = true) {
+  const BatchEvaluatorOf<S> batch(pb, K, BatchOptions{true, certify});
   auto run_part = [&](int part, std::size_t begin, std::size_t end) {
     BatchOf<S> values;
     for (std::size_t c0 = begin; c0 < end; c0 += sweep_chunk) {
