@@ -511,8 +511,10 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
   }
   MESSAGE("kept ", kept, " (", widened, " of them widened, ", in_float128, " to float128), handed over ", handed_over,
           ", largest error/(η + 1) ", worst_ratio, ", largest float128 error ", std::to_string(worst_quad), " ε");
-  CHECK(kept >= 100);   // measured 193, 108 of them widened
+  CHECK(kept >= 100);   // measured 219, 134 of them widened, 26 of those to float128
   CHECK(widened >= 50);
+  CHECK(in_float128 >= 20);
+  CHECK(handed_over == 0);  // the batch takes every point of these scenes itself
   CHECK(worst_ratio <= 1);  // measured 0.42: η bounds the error with room to spare
 }
 
