@@ -570,9 +570,15 @@ TEST_CASE("the running-error bound is the first-order quantity it states, recomp
   // residual bounds, the adjoint vectors λ_s of each k by their own
   // recursion (the kernel takes them as C(k,s) μ_(k−s)) with the exact M⁻¹,
   // and G_j^(r) from the window's exact derivatives at the kernel's
-  // z_j = (x − x_j)/ρ. The kernel's μ come from its computed M⁻¹ (relative
-  // error about κ ε): the two agree within 10⁻⁹ relative (measured 6e-14 at
-  // K = 2, 4e-14 at K = 1).
+  // z_j = (x − x_j)/ρ. The kernel tries the cheaper bound first (μ_r
+  // through the matrices B_(r,v), absolute values before the sum over the
+  // neighbours), recomputed here from its definition, and keeps it where it
+  // is within extension_threshold: η is that bound there and error_bound's
+  // elsewhere, and the cheaper one is never below error_bound's. The
+  // kernel's μ and B come from its computed M⁻¹ (relative error about κ ε):
+  // the two agree within 10⁻⁹ relative (measured 6e-14 at K = 2, 4e-14 at
+  // K = 1, for either bound; of the 1 000 points compared, the cheaper bound
+  // is kept at 708 at K = 2 and 728 at K = 1, error_bound's at the others).
   const bench::ProblemSpec spec;
   const Problem<double> pb = bench::make_problem<double>(spec);
   const std::vector<double> x = bench::make_points<double>(4000);
@@ -585,7 +591,7 @@ TEST_CASE("the running-error bound is the first-order quantity it states, recomp
     const int m1 = pb.m + 1;
     auto exact = [](double v) { return ScalarTraits<double>::to_rational(v); };
     const Rational rho = exact(pb.particles.rho());
-    long compared = 0;
+    long compared = 0, by_cheap = 0, by_full = 0;
     double worst = 0;
     for (std::size_t q = 0; q < x.size(); ++q) {
       if (q % 4 != 0) continue;
@@ -606,9 +612,20 @@ TEST_CASE("the running-error bound is the first-order quantity it states, recomp
               t += Rational(s == k ? 1 : binom(k, s)) * abs(M[k - s](a, b)) * abs(alpha(s, b));
           res[k][a] = t;
         }
-      Rational eta(0);
+      // μ_r = Σ_{v≤r} B_(r,v) G^(v): B_(r,r) = ρ^(−r) M⁻¹, B_(r,v) = −Σ_w C(r,w) M⁻¹ M^(w) B_(r−w,v)
+      std::vector<std::vector<Matrix<Rational>>> B(K + 1, std::vector<Matrix<Rational>>(K + 1));
+      for (int r = 0; r <= K; ++r) {
+        Rational scale_r(1);
+        for (int e = 0; e < r; ++e) scale_r /= rho;
+        B[r][r] = scale_r * inv;
+        for (int v = r - 1; v >= 0; --v) {
+          B[r][v] = Matrix<Rational>::Zero(m1, m1);
+          for (int w = 1; w <= r - v; ++w) B[r][v] -= Rational(binom(r, w)) * (inv * (M[w] * B[r - w][v]));
+        }
+      }
+      Rational eta(0), eta_cheap(0);
       for (int k = 0; k <= K; ++k) {
-        Rational scale(0), worst_d(0);
+        Rational scale(0), worst_d(0), worst_cheap(0);
         for (int j = 0; j < out.count[q]; ++j) scale = std::max(scale, Rational(abs(exact(out.shape(q, j, k)))));
         if (scale == 0) continue;
         for (int j = 0; j < out.count[q]; ++j) {
@@ -642,13 +659,32 @@ TEST_CASE("the running-error bound is the first-order quantity it states, recomp
             for (int a = 0; a < m1; ++a) d += abs(lambda[s](a)) * res[s][a] + coef(s) * abs(alpha(s, a)) * Gabs[k - s](a);
           }
           worst_d = std::max(worst_d, d);
+          // Σ_{v≤k} Gabs^(v)ᵀ e_(k,v), e_(k,v) = Σ_{s≤k−v} C(k,s) |B_(k−s,v)|ᵀ res^(s) + C(k,k−v) ρ^(−v) |α^(k−v)|
+          Rational dc(0);
+          for (int v = 0; v <= k; ++v)
+            for (int b = 0; b < m1; ++b) {
+              Rational e_b = coef(k - v) * abs(alpha(k - v, b));
+              for (int s = 0; s <= k - v; ++s)
+                for (int a = 0; a < m1; ++a) e_b += Rational(binom(k, s)) * abs(B[k - s][v](a, b)) * res[s][a];
+              dc += Gabs[v](b) * e_b;
+            }
+          worst_cheap = std::max(worst_cheap, dc);
         }
         eta = std::max(eta, Rational(worst_d / scale));
+        eta_cheap = std::max(eta_cheap, Rational(worst_cheap / scale));
       }
-      worst = std::max(worst, std::abs(out.eta[q] / to_double(eta) - 1));
+      CHECK(eta_cheap >= eta);
+      const double cheap = to_double(eta_cheap), threshold = extension_threshold;
+      if (std::abs(cheap / threshold - 1) < 1e-6) continue;  // either bound may be the kernel's
+      const bool kept_cheap = cheap < threshold;
+      (kept_cheap ? by_cheap : by_full) += 1;
+      worst = std::max(worst, std::abs(out.eta[q] / to_double(kept_cheap ? eta_cheap : eta) - 1));
     }
-    MESSAGE("K = ", K, ": ", compared, " points; largest relative difference ", worst);
+    MESSAGE("K = ", K, ": ", compared, " points, ", by_cheap, " certified by the cheaper bound, ", by_full,
+            " by error_bound's; largest relative difference ", worst);
     CHECK(compared == 1000);
+    CHECK(by_cheap >= 690);  // measured 708 (K = 2) and 728 (K = 1)
+    CHECK(by_full >= 250);   // measured 292 and 272
     CHECK(worst <= 1e-9);
   }
 }

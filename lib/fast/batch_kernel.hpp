@@ -232,10 +232,11 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& 
       }
       if constexpr (std::is_floating_point_v<S>)
         if (opt.error_bound) {
-          // At k = 0 the cheaper bound first: it certifies most points there.
-          out.eta[q] = std::numeric_limits<S>::infinity();
-          if constexpr (KK == 0) out.eta[q] = cheap_error_bound<General>(sl, W, m, Nq);
-          if (!(out.eta[q] <= allowed)) out.eta[q] = error_bound<General, M1>(sl, W, m, Nq);
+          // The cheaper bound first: it certifies most points.
+          S res[KK + 1][Cap];
+          residual_bounds<General>(sl, W, m1, res);
+          out.eta[q] = cheap_error_bound<General, M1>(sl, W, m, Nq, res);
+          if (!(out.eta[q] <= allowed)) out.eta[q] = error_bound<General, M1>(sl, W, m, Nq, res);
           out.needs_engine[q] = !(out.eta[q] <= allowed);
         }
     }

@@ -543,13 +543,11 @@ S normwise_eta(int n, const S* Nq, const WorstBound<S, KK>& bounds) {
 /// form redid 2872: tests/test_fast_batch.cpp). μ comes from the computed
 /// M⁻¹ (relative error O(κ ε): second order).
 template <bool General, int M1, class S, int KK, int Cap>
-S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
+S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq, const S (&res)[KK + 1][Cap]) {
   using std::abs;
   constexpr int L = lanes_of<S>;  // neighbours side by side: they share M⁻¹, M^(k) and res
   const int m1 = M1 > 0 ? M1 : m + 1;  // compile-time where the kernel has it: the products unroll
   const int n = sl.n, nb = (n + L - 1) / L * L;
-  S res[KK + 1][Cap];
-  residual_bounds<General>(sl, W, m1, res);
   WorstBound<S, KK> worst;
   for (int jb = 0; jb < nb; jb += L) {
     // G_j^(r) and its termwise |G_j^(r)|, r ≤ KK, once per neighbour (padding
@@ -619,44 +617,104 @@ S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S*
   return normwise_eta<S, KK>(n, Nq, worst);
 }
 
-/// For K = 0, a cheaper upper bound of error_bound's, the kernel's first
-/// filter: with absolute values taken before the sum over the neighbours,
-/// e = |M⁻¹| res^(0) once per point and
-///   |δN_j| ≤ (|α| + e)ᵀ |G_j| = φ(z_j) Σ_a (|α_a| + e_a) |z_j|^a
-/// (|G_j| the computed vector's in the general basis). It is never below
-/// error_bound (Σ_a |λ_a| res_a ≤ |G_j|ᵀ |M⁻¹| res for λ = M⁻¹ G_j, M
-/// symmetric), so where it is within the threshold so is error_bound, which
-/// the kernel computes only where this one is not: at k = 0 that is 1.5 % of
-/// the benchmark's points, and this form costs less than half of error_bound
-/// (one |M⁻¹| product per point instead of one M⁻¹ G_j per neighbour).
-template <bool General, class S, int Cap>
-S cheap_error_bound(const Slot<S, 0, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq) {
+/// A cheaper upper bound of error_bound's, the kernel's first filter: the
+/// adjoints μ_r are linear in the neighbour's G_j^(v),
+///   μ_r = Σ_{v≤r} B_(r,v) G_j^(v),  B_(r,r) = ρ^(−r) M⁻¹,
+///   B_(r,v) = −Σ_{1≤w≤r−v} C(r,w) M⁻¹ M^(w) B_(r−w,v)  (v < r),
+/// (error_bound's recursion for μ, read off per G_j^(v)), so with absolute
+/// values taken before the sum over the neighbours,
+///   |δN_j^(k)| ≤ Σ_{v≤k} |G_j^(v)|ᵀ e_(k,v),
+///   e_(k,v) = Σ_{s≤k−v} C(k,s) |B_(k−s,v)|ᵀ res^(s) + C(k,k−v) ρ^(−v) |α^(k−v)|,
+/// once per point (K + 1 matrix products with M⁻¹ per B_(r,v), v < r,
+/// instead of K + 1 solves with M⁻¹ per neighbour), and per neighbour, in the
+/// scaled basis, |G_j^(v)|_a ≤ Σ_t C(v,t) (a)_t |φ^(v−t)(z_j)| |z_j|^(a−t)
+/// (error_bound's termwise |G|): K + 1 choose 2 polynomials in |z_j| with
+/// the point's coefficients. It is never below error_bound (Σ_a |(B g)_a|
+/// r_a ≤ Σ_b |g_b| (|B|ᵀ r)_b), so where it is within the threshold so is
+/// error_bound, which the kernel computes only where this one is not. At
+/// K = 0, e = |α| + |M⁻¹| res (M⁻¹ symmetric: its rows for its columns, as
+/// in every B_(r,r)). On the benchmark's problem it leaves 1.5 % of the
+/// points to error_bound at K = 0 (tests/test_fast_batch.cpp).
+template <bool General, int M1, class S, int KK, int Cap>
+S cheap_error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq,
+                    const S (&res)[KK + 1][Cap]) {
   using std::abs;
   constexpr int L = lanes_of<S>;
-  const int m1 = m + 1, n = sl.n, nb = (n + L - 1) / L * L;
-  S res[1][Cap], c[Cap];  // c = |α| + |M⁻¹| res
-  residual_bounds<General>(sl, W, m1, res);
-  for (int a = 0; a < m1; ++a) {
-    S t = 0;
-    for (int b = 0; b < m1; ++b) t += abs(sl.inverse[a][b]) * res[0][b];
-    c[a] = abs(sl.alpha[0][a]) + t;
-  }
-  WorstBound<S, 0> worst;
+  const int m1 = M1 > 0 ? M1 : m + 1;  // compile-time where the kernel has it, as in error_bound
+  const int n = sl.n, nb = (n + L - 1) / L * L;
+  // e[k][v][b]; for v < r, B[r][v] and X[w] = M⁻¹ M^(w).
+  S e[KK + 1][KK + 1][Cap], X[KK + 1][Cap][Cap], B[KK + 1][KK + 1][Cap][Cap];
+  for (int w = 1; w <= KK; ++w)
+    for (int a = 0; a < m1; ++a) {
+      for (int b = 0; b < m1; ++b) X[w][a][b] = 0;
+      for (int c = 0; c < m1; ++c)
+        for (int b = 0; b < m1; ++b) X[w][a][b] += sl.inverse[a][c] * sl.template M<General>(w, c, b);
+    }
+  for (int r = 0; r <= KK; ++r)
+    for (int a = 0; a < m1; ++a)
+      for (int b = 0; b < m1; ++b) B[r][r][a][b] = W.coef[r][0] * sl.inverse[a][b];
+  for (int r = 1; r <= KK; ++r)
+    for (int v = r - 1; v >= 0; --v)
+      for (int a = 0; a < m1; ++a) {
+        S t[Cap] = {};  // row a of −B[r][v], a row of B[r − w][v] at a time
+        for (int w = 1; w <= r - v; ++w)
+          for (int c = 0; c < m1; ++c) {
+            const S f = W.binomial[r][w] * X[w][a][c];
+            for (int b = 0; b < m1; ++b) t[b] += f * B[r - w][v][c][b];
+          }
+        for (int b = 0; b < m1; ++b) B[r][v][a][b] = -t[b];
+      }
+  for (int k = 0; k <= KK; ++k)
+    for (int v = 0; v <= k; ++v)
+      for (int b = 0; b < m1; ++b) {
+        S t = W.coef[k][k - v] * abs(sl.alpha[k - v][b]);
+        for (int s = 0; s <= k - v; ++s) {
+          const int r = k - s;
+          S u = 0;
+          if (r == v) {
+            for (int a = 0; a < m1; ++a) u += abs(sl.inverse[b][a]) * res[s][a];
+            u *= W.coef[r][0];
+          } else {
+            for (int a = 0; a < m1; ++a) u += abs(B[r][v][a][b]) * res[s][a];
+          }
+          t += W.binomial[k][s] * u;
+        }
+        e[k][v][b] = t;
+      }
+  // Scaled basis: d_k(z_j) = Σ_i |φ^(i)(z_j)| F_(k,i)(|z_j|), with
+  // F_(k,i)[a] = Σ_t C(i+t,t) (a+t)_t e_(k,i+t)[a+t].
+  S F[KK + 1][KK + 1][Cap];
+  if constexpr (!General)
+    for (int k = 0; k <= KK; ++k)
+      for (int i = 0; i <= k; ++i)
+        for (int a = 0; a < m1; ++a) {
+          S t = 0;
+          for (int tt = 0; i + tt <= k && a + tt < m1; ++tt) t += W.hankel_coef[i + tt][tt][a + tt] * e[k][i + tt][a + tt];
+          F[k][i][a] = t;
+        }
+  WorstBound<S, KK> worst;
   for (int jb = 0; jb < nb; jb += L) {
-    S d[L] = {};
+    S d[KK + 1][L] = {};
     if constexpr (General) {
       for (int l = 0; l < L && jb + l < n; ++l)
-        for (int a = 0; a < m1; ++a) d[l] += c[a] * abs(sl.G[sl.at(jb + l, 0, a)]);
+        for (int k = 0; k <= KK; ++k)
+          for (int v = 0; v <= k; ++v)
+            for (int a = 0; a < m1; ++a) d[k][l] += e[k][v][a] * abs(sl.G[sl.at(jb + l, v, a)]);
     } else {
-      for (int l = 0; l < L; ++l) {
-        const S z = abs(sl.V.z[static_cast<std::size_t>(jb + l)]);
-        for (int a = m; a >= 0; --a) d[l] = d[l] * z + c[a];  // Horner in |z_j|
-        d[l] *= abs(sl.V.phi_at(jb + l, 0));
-      }
+      S z[L];
+      for (int l = 0; l < L; ++l) z[l] = abs(sl.V.z[static_cast<std::size_t>(jb + l)]);
+      for (int k = 0; k <= KK; ++k)
+        for (int i = 0; i <= k; ++i) {
+          S h[L] = {};
+          for (int a = m1 - 1; a >= 0; --a)
+            for (int l = 0; l < L; ++l) h[l] = h[l] * z[l] + F[k][i][a];  // Horner in |z_j|, the lanes side by side
+          for (int l = 0; l < L; ++l) d[k][l] += h[l] * abs(sl.V.phi_at(jb + l, i));
+        }
     }
-    for (int l = 0; l < L && jb + l < n; ++l) worst.add(0, d[l]);
+    for (int k = 0; k <= KK; ++k)
+      for (int l = 0; l < L && jb + l < n; ++l) worst.add(k, d[k][l]);
   }
-  return normwise_eta<S, 0>(n, Nq, worst);
+  return normwise_eta<S, KK>(n, Nq, worst);
 }
 
 }  // namespace enrich::fast::detail
