@@ -232,10 +232,18 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& 
       }
       if constexpr (std::is_floating_point_v<S>)
         if (opt.error_bound) {
-          // The cheaper bound first: it certifies most points.
+          // The cheaper bound first where it pays: at K = 0, and at K ≥ 1
+          // where m + 1 is a compile-time size, whose matrix products with
+          // M⁻¹ unroll (benchmark's problem, K = 2: 3 650 instructions
+          // per point against error_bound's 8 670, kept at 72 % of the points).
+          // At run-time sizes it cost 85 % of error_bound on
+          // engines_stiff.toml (m = 8, K = 2, where double certifies no
+          // point), so there error_bound alone. The decisions are the same
+          // either way.
           S res[KK + 1][Cap];
           residual_bounds<General>(sl, W, m1, res);
-          out.eta[q] = cheap_error_bound<General, M1>(sl, W, m, Nq, res);
+          out.eta[q] = std::numeric_limits<S>::infinity();
+          if constexpr (KK == 0 || M1 > 0) out.eta[q] = cheap_error_bound<General, M1>(sl, W, m, Nq, res);
           if (!(out.eta[q] <= allowed)) out.eta[q] = error_bound<General, M1>(sl, W, m, Nq, res);
           out.needs_engine[q] = !(out.eta[q] <= allowed);
         }

@@ -625,16 +625,19 @@ S error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S*
 /// values taken before the sum over the neighbours,
 ///   |δN_j^(k)| ≤ Σ_{v≤k} |G_j^(v)|ᵀ e_(k,v),
 ///   e_(k,v) = Σ_{s≤k−v} C(k,s) |B_(k−s,v)|ᵀ res^(s) + C(k,k−v) ρ^(−v) |α^(k−v)|,
-/// once per point (K + 1 matrix products with M⁻¹ per B_(r,v), v < r,
-/// instead of K + 1 solves with M⁻¹ per neighbour), and per neighbour, in the
-/// scaled basis, |G_j^(v)|_a ≤ Σ_t C(v,t) (a)_t |φ^(v−t)(z_j)| |z_j|^(a−t)
-/// (error_bound's termwise |G|): K + 1 choose 2 polynomials in |z_j| with
-/// the point's coefficients. It is never below error_bound (Σ_a |(B g)_a|
+/// once per point (the K products M⁻¹ M^(w) and r − v more for each
+/// B_(r,v): six matrix products at K = 2, instead of K + 1 solves with M⁻¹
+/// per neighbour), and per neighbour, in the scaled basis,
+/// |G_j^(v)|_a ≤ Σ_t C(v,t) (a)_t |φ^(v−t)(z_j)| |z_j|^(a−t) (error_bound's
+/// termwise |G|): (K + 1)(K + 2)/2 polynomials in |z_j| with the point's
+/// coefficients. It is never below error_bound (Σ_a |(B g)_a|
 /// r_a ≤ Σ_b |g_b| (|B|ᵀ r)_b), so where it is within the threshold so is
-/// error_bound, which the kernel computes only where this one is not. At
+/// error_bound, which the kernel computes only where this one is not (the
+/// kernel tries this one first at K = 0 and at compile-time sizes of m). At
 /// K = 0, e = |α| + |M⁻¹| res (M⁻¹ symmetric: its rows for its columns, as
 /// in every B_(r,r)). On the benchmark's problem it leaves 1.5 % of the
-/// points to error_bound at K = 0 (tests/test_fast_batch.cpp).
+/// points to error_bound at K = 0, 27 % at K = 1 and 29 % at K = 2
+/// (tests/test_fast_batch.cpp).
 template <bool General, int M1, class S, int KK, int Cap>
 S cheap_error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, const S* Nq,
                     const S (&res)[KK + 1][Cap]) {
