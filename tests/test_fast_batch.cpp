@@ -680,8 +680,8 @@ TEST_CASE("the running-error bound is the first-order quantity it states, recomp
       (kept_cheap ? by_cheap : by_full) += 1;
       worst = std::max(worst, std::abs(out.eta[q] / to_double(kept_cheap ? eta_cheap : eta) - 1));
     }
-    MESSAGE("K = ", K, ": ", compared, " points, ", by_cheap, " certified by the cheaper bound, ", by_full,
-            " by error_bound's; largest relative difference ", worst);
+    MESSAGE("K = ", K, ": ", compared, " points, η from the cheaper bound at ", by_cheap, ", from error_bound at ",
+            by_full, "; largest relative difference ", worst);
     CHECK(compared == 1000);
     CHECK(by_cheap >= 690);  // measured 708 (K = 2) and 728 (K = 1)
     CHECK(by_full >= 250);   // measured 292 and 272
