@@ -13,6 +13,8 @@
 using namespace enrich;
 
 namespace {
+/// Audits read scenes whose M(x) may be singular somewhere (Remark 2.3).
+const SceneOptions singular_allowed{.foreign_tables = {}, .gram_everywhere = false, .limits = {}};
 const std::string unit = std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p1_m3_cubic_uniform.toml";
 }
 
@@ -97,7 +99,7 @@ TEST_CASE("T in product form in every basis: plain LU on p3_m4_cubic_shifted_dom
   // κ∞ = 2.9e6 and 3.6e12. With the product form of right_hand_side.hpp the
   // measured errors are 2.5e5 ε and 4.1e9 ε (data/reports/audit/table.txt).
   const SceneSpec s = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p3_m4_cubic_shifted_domain.toml",
-                                 SceneOptions{.gram_everywhere = false});
+                                 singular_allowed);
   const auto a = audit::audit_scene(s, audit::AuditOptions{});
   const auto legendre = audit::summarize(a, Basis::legendre), global = audit::summarize(a, Basis::global);
   REQUIRE(legendre.err_plain_max);
@@ -111,7 +113,7 @@ TEST_CASE("T in product form in every basis: plain LU on p3_m4_cubic_shifted_dom
 TEST_CASE("the audit on two threads gives the same report, refinement levels and the MPFR reference included") {
   for (const char* name : {"/data/scenes/p1_m3_cubic_uniform.toml", "/data/scenes/p2_m3_gaussian.toml"}) {
     INFO(name);
-    const SceneSpec s = read_scene(std::string(ENRICH_SOURCE_DIR) + name, SceneOptions{.gram_everywhere = false});
+    const SceneSpec s = read_scene(std::string(ENRICH_SOURCE_DIR) + name, singular_allowed);
     audit::AuditOptions opt;
     opt.samples = 2;
     opt.refine = {1, 2};

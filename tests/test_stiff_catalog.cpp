@@ -16,13 +16,15 @@
 using namespace enrich;
 
 namespace {
+/// Audits read scenes whose M(x) may be singular somewhere (Remark 2.3).
+const SceneOptions singular_allowed{.foreign_tables = {}, .gram_everywhere = false, .limits = {}};
 
 std::string stiff(const std::string& name) { return std::string(ENRICH_SOURCE_DIR) + "/data/scenes/stiff/" + name + ".toml"; }
 
 audit::SceneAudit run_audit(const std::string& name, int samples = 4) {
   audit::AuditOptions opt;
   opt.samples = samples;
-  return audit::audit_scene(read_scene(stiff(name), SceneOptions{.gram_everywhere = false}), opt);
+  return audit::audit_scene(read_scene(stiff(name), singular_allowed), opt);
 }
 
 double kappa(const audit::AuditSummary& s) { return to_double(*s.kappa_max); }
@@ -194,7 +196,7 @@ TEST_CASE("on_breakpoints: phi = 0 at x_j plus-minus rho - finite everywhere - h
 
 TEST_CASE("gaussian_derivatives: refused with one clear line") {
   try {
-    read_scene(stiff("gaussian_derivatives"), SceneOptions{.gram_everywhere = false});
+    read_scene(stiff("gaussian_derivatives"), singular_allowed);
     FAIL("accepted");
   } catch (const BadInput& e) {
     CHECK(std::string(e.what()).find("sample.derivatives") != std::string::npos);

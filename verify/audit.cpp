@@ -50,7 +50,8 @@ Action add_audit(CLI::App& app) {
     if (!basis) throw BadInput("--basis", opt->basis, "unknown basis (scaled, global, legendre)");
     options.basis = *basis;
     std::vector<SceneSpec> scenes;
-    for (const auto& path : opt->scenes) scenes.push_back(read_scene(path, SceneOptions{.gram_everywhere = false}));
+    const SceneOptions singular_allowed{.foreign_tables = {}, .gram_everywhere = false, .limits = {}};
+    for (const auto& path : opt->scenes) scenes.push_back(read_scene(path, singular_allowed));
     std::vector<audit::SceneAudit> audits;
     bool goal = true;
     for (const auto& scene : scenes) {

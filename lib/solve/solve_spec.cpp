@@ -32,7 +32,8 @@ Boundary boundary(const TomlReader& in, const std::string& key) {
 
 SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) {
   SolveSpec s;
-  s.scene = parse_scene(text, origin, SceneOptions{{"problem", "solve"}, false});
+  s.scene = parse_scene(text, origin,
+                        SceneOptions{.foreign_tables = {"problem", "solve"}, .gram_everywhere = false, .limits = {}});
   require_enriched(s.scene, "solve");
   toml::table root = toml::parse(text, std::string_view(origin));  // parse_scene accepted it
   TomlReader in(root, text, origin);
