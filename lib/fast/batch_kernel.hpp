@@ -235,7 +235,8 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& 
           // The cheaper bound first where it pays: at K = 0, and at K ≥ 1
           // where m + 1 is a compile-time size, whose matrix products with
           // M⁻¹ unroll (benchmark's problem, K = 2: 3 650 instructions
-          // per point against error_bound's 8 670, kept at 72 % of the points).
+          // per point against error_bound's 8 670; kept at 71 % of the points,
+          // tests/test_fast_batch.cpp).
           // At run-time sizes it cost 85 % of error_bound on
           // engines_stiff.toml (m = 8, K = 2, where double certifies no
           // point), so there error_bound alone. The decisions are the same
