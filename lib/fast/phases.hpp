@@ -653,7 +653,8 @@ S cheap_error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, co
       for (int c = 0; c < m1; ++c)
         for (int b = 0; b < m1; ++b) X[w][a][b] += sl.inverse[a][c] * sl.template M<General>(w, c, b);
     }
-  for (int r = 0; r <= KK; ++r)
+  // B_(r,r) as the recursion reads it (r < K; e below takes ρ^(−r) |M⁻¹| itself).
+  for (int r = 0; r < KK; ++r)
     for (int a = 0; a < m1; ++a)
       for (int b = 0; b < m1; ++b) B[r][r][a][b] = W.coef[r][0] * sl.inverse[a][b];
   for (int r = 1; r <= KK; ++r)
