@@ -50,7 +50,13 @@ set_tests_properties(reports_current PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FIL
 # The README's tutorial gives the results it shows (python3, jq: .ci/setup).
 add_test(NAME readme_tutorial COMMAND ${ENRICH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/tutorial/check_readme.py
          ${PROJECT_SOURCE_DIR}/README.md WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(readme_tutorial PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>")
+# A python3 without numpy comes first on PATH, as on many users' machines: the
+# README's Python commands must work as written (build/bin/enrich-python).
+set_tests_properties(readme_tutorial PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>"
+  ENVIRONMENT_MODIFICATION "PATH=path_list_prepend:${CMAKE_CURRENT_SOURCE_DIR}/tutorial/python_without_numpy")
+# ... and that interpreter, importing the module, is told which one it is for.
+add_test(NAME python_import_elsewhere COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/python/import_elsewhere.sh
+         ${CMAKE_CURRENT_SOURCE_DIR}/tutorial/python_without_numpy/python3 ${ENRICH_PYTHON_DIR} ${ENRICH_PYTHON})
 
 # Convergence studies (issue 4).
 enrich_test(test_converge)
@@ -85,6 +91,7 @@ add_test(NAME bench_smoke COMMAND enrich-bench --smoke)
 
 # CI stops at the first failing stage (issue 11): .ci/run against stand-ins.
 add_test(NAME ci_run_stops_on_failure COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci/run_stops_on_failure.sh)
+add_test(NAME ci_regenerate_fails_on_failed_check COMMAND bash ${PROJECT_SOURCE_DIR}/tests/ci/regenerate_fails_on_failed_check.sh)
 
 # Guards of the numeric core for the mutation harness (issue 11, tests/mutation/):
 # doctest's main in its own object, the solve's guard in its own executable,

@@ -8,6 +8,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <vector>
 
 namespace fs = std::filesystem;
 using enrich::test::Outcome;
@@ -27,16 +29,31 @@ std::string header(const fs::path& file, const std::string& key) {
 }  // namespace
 
 TEST_CASE("every bad input exits 2 with one line naming field and value, and writes nothing") {
-  int cases = 0;
+  // Each case asks for every file its command can write (run and prove:
+  // --report; solve: --report, --csv and --plot into an empty directory; eval
+  // writes only stdout), so "writes nothing" is asserted of real requests.
+  const std::map<std::string, std::string> outputs{
+      {"run", " --report {r}"}, {"prove", " --report {r}"}, {"solve", " --report {r} --csv {c} --plot {p}"}, {"eval", ""}};
+  int cases = 0, asked = 0;
   for (const auto& entry : fs::directory_iterator("tests/bad_inputs")) {
     if (entry.path().extension() != ".toml") continue;
     ++cases;
     const std::string file = entry.path().string();
     const std::string expect = header(entry.path(), "expect");
     std::string args = header(entry.path(), "args");
-    const fs::path report = fs::temp_directory_path() / ("enrich-bad-" + std::to_string(::getpid()) + ".json");
-    if (args.empty()) args = "run {} --report '" + report.string() + "'";
+    if (args.empty()) args = "run {}";
+    const std::string command = args.substr(0, args.find(' '));
+    REQUIRE_MESSAGE(outputs.count(command), file << ": no outputs known for command '" << command << "'");
+    const enrich::test::Scratch s("bad-input");
+    const fs::path plot = s.dir / "plot";
+    fs::create_directory(plot);
+    std::string extra = outputs.at(command);
+    const std::pair<std::string, fs::path> files[] = {{"{r}", s.dir / "report.json"}, {"{c}", s.dir / "levels.csv"}, {"{p}", plot}};
+    for (const auto& [key, path] : files)
+      if (const auto at = extra.find(key); at != std::string::npos) extra.replace(at, 3, "'" + path.string() + "'");
+    asked += !extra.empty();
     args.replace(args.find("{}"), 2, "'" + file + "'");
+    args += extra;
     INFO(file << ": enrich " << args);
     const Outcome o = run(args);
     CHECK(o.code == 2);
@@ -44,9 +61,13 @@ TEST_CASE("every bad input exits 2 with one line naming field and value, and wri
     CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
     CHECK_MESSAGE(o.err.find(expect) != std::string::npos, "stderr: " << o.err << "expected: " << expect);
     if (expect.find("nan") == std::string::npos) CHECK(o.err.find("nan") == std::string::npos);  // unless the bad value is NaN itself
-    CHECK_FALSE(fs::exists(report));
+    std::vector<std::string> written;
+    for (const auto& f : fs::recursive_directory_iterator(s.dir))
+      if (f.path() != plot) written.push_back(f.path().filename().string());
+    CHECK_MESSAGE(written.empty(), "wrote " << written.size() << " file(s), the first " << (written.empty() ? "" : written[0]));
   }
   CHECK(cases >= 20);
+  CHECK(asked >= cases - 15);  // every case but eval's (13 of them) asks for a file
 }
 
 TEST_CASE("a missing scene file and an unknown option are bad input too") {
@@ -76,6 +97,16 @@ TEST_CASE("command-line habits: --version, usage on a bare call, the nearest nam
         std::string::npos);
   // Nothing near: the unknown word is named without a guess.
   CHECK(run("frobnicate").err == "enrich: unknown command 'frobnicate' (enrich --help lists the commands)\n");
+  // --help beside an unknown command is refused too, not answered with the top-level help.
+  const Outcome help = run("frobnicate --help");
+  CHECK(help.code == 2);
+  CHECK(help.out.empty());
+  CHECK(help.err == "enrich: unknown command 'frobnicate' (enrich --help lists the commands)\n");
+  CHECK(run("golden chek --help").err.find("unknown command 'chek'; did you mean 'check'?") != std::string::npos);
+  const Outcome known = run("golden check --help");
+  CHECK(known.code == 0);
+  CHECK(known.out.find("--engine") != std::string::npos);
+  CHECK(run("--help").code == 0);
   // A parse error that is not a typo keeps CLI11's text.
   CHECK(run("eval data/scenes/p1_m2_cubic_uniform.toml --x").err.find("--x") != std::string::npos);
 }

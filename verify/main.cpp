@@ -9,6 +9,21 @@
 #include <iostream>
 #include <map>
 
+namespace {
+
+// `--help` stops CLI11's parse before it reads the rest of argv, so an unknown
+// command beside it (`enrich frob --help`) would print the top-level help and
+// exit 0; it is refused as any other bad command line.
+int help_or_refuse(CLI::App& app, int argc, char** argv, const CLI::ParseError& e) {
+  if (const std::string typo = enrich::cli::diagnose(app, argc, argv); !typo.empty()) {
+    std::cerr << "enrich: " << typo << "\n";
+    return enrich::exit_bad_input;
+  }
+  return app.exit(e);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace enrich;
   CLI::App app{"enrich: finite elements enriched with mesh-less (EFG/MLS) particle shape functions "
@@ -40,9 +55,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return help_or_refuse(app, argc, argv, e);
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return help_or_refuse(app, argc, argv, e);
   } catch (const CLI::ParseError& e) {
     // A mistyped command or option is named with the nearest known one;
     // other parse errors (a missing value, a bad number) keep CLI11's text.

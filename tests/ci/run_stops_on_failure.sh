@@ -9,7 +9,10 @@ trap 'rm -rf "$scratch"' EXIT
 mkdir -p "$scratch/.ci" "$scratch/bin"
 cp "$source_root/.ci/run" "$scratch/.ci/run"
 for stage in setup reports sanitize fuzz; do
-  printf '#!/usr/bin/env bash\ntouch "%s/ran_%s"\nexit "${FAIL_%s:-0}"\n' "$scratch" "$stage" "$stage" > "$scratch/.ci/$stage"
+  # HANG_<stage>: the stage ignores TERM and hangs (exec: the process timeout
+  # signals is the one that ignores it).
+  printf '#!/usr/bin/env bash\ntouch "%s/ran_%s"\n[ -n "${HANG_%s:-}" ] && { trap "" TERM; exec sleep 600; }\nexit "${FAIL_%s:-0}"\n' \
+    "$scratch" "$stage" "$stage" "$stage" > "$scratch/.ci/$stage"
 done
 printf '#!/usr/bin/env bash\ntouch "%s/ran_tests"\nexit "${FAIL_tests:-0}"\n' "$scratch" > "$scratch/bin/ctest"
 chmod +x "$scratch/bin/ctest"
@@ -38,4 +41,16 @@ expect reports setup tests reports
 expect sanitize setup tests reports sanitize
 expect fuzz setup tests reports sanitize fuzz
 expect none setup tests reports sanitize fuzz
-echo ".ci/run stops at the first failing stage"
+
+# A stage that ignores TERM is killed after its limit plus the grace time, and
+# the run fails there: limits read in seconds (reports: 6 s), KILL 1 s later.
+start=$SECONDS
+rm -f "$scratch"/ran_*
+code=0
+HANG_reports=1 ENRICH_CI_LIMIT_UNIT=s ENRICH_CI_KILL_AFTER=1 PATH="$scratch/bin:$PATH" \
+  bash "$scratch/.ci/run" > /dev/null 2>&1 || code=$?
+elapsed=$((SECONDS - start))
+[ "$code" -ne 0 ] || { echo "a hung stage did not fail .ci/run" >&2; exit 1; }
+[ "$elapsed" -lt 60 ] || { echo "a stage ignoring TERM ran ${elapsed} s past its 6 s limit" >&2; exit 1; }
+[ ! -e "$scratch/ran_sanitize" ] || { echo "the stages after a hung one ran" >&2; exit 1; }
+echo ".ci/run stops at the first failing stage, and kills a stage that ignores TERM (${elapsed} s)"

@@ -6,7 +6,7 @@ first.toml, runs every ```sh command of the tutorial there (build/bin/enrich
 replaced by $ENRICH, /tmp/ by the scratch directory), and checks that every line
 of the output block shown after it appears in what the command prints; lines
 with "…" are elisions and skipped. Exit 1 naming the first line that differs.
-`python3 ` in a command is the interpreter running this check.
+build/bin/enrich-python is taken from $ENRICH's directory.
 Usage: ENRICH=build/bin/enrich python3 tests/tutorial/check_readme.py README.md
 """
 import os
@@ -37,9 +37,11 @@ def main():
             if lang != "sh":
                 continue
             # /tmp/ first: the binary's own path may lie under /tmp (a clone there).
-            command = body.strip().replace("/tmp/", scratch + "/").replace("build/bin/enrich", enrich)
-            # The Python this check runs under (ctest gives Debian's, which has numpy).
-            command = command.replace("python3 ", sys.executable + " ")
+            command = body.strip().replace("/tmp/", scratch + "/")
+            # The Python wrapper lies beside the tool (build/bin/enrich-python): as written, whatever
+            # python3 comes first on PATH (ctest puts one without numpy there).
+            command = command.replace("build/bin/enrich-python", os.path.join(os.path.dirname(enrich), "enrich-python"))
+            command = re.sub(r"build/bin/enrich(?![-\w])", enrich, command)
             run = subprocess.run(command, shell=True, capture_output=True, text=True)
             printed = (run.stdout + run.stderr).replace(scratch + "/", "/tmp/").splitlines()
             if i + 1 >= len(found) or found[i + 1][0] != "":

@@ -14,10 +14,20 @@ command's exit-2 line; a non-finite value of a floating engine raises NumericalB
 """
 
 import os
+import sys
 
-import numpy as np
+_BUILT_FOR = "@Python3_EXECUTABLE@"  # the interpreter the compiled module is for (lib/python/CMakeLists.txt)
+_BUILT_VERSION = "@ENRICH_PYTHON_VERSION@"
 
-from . import _enrich
+try:
+    import numpy as np
+
+    from . import _enrich
+except ImportError as e:  # another interpreter: say which one the module is for
+    raise ImportError(
+        f"enrich is built for {_BUILT_FOR} (Python {_BUILT_VERSION}, with numpy); this is {sys.executable} "
+        f"(Python {sys.version_info[0]}.{sys.version_info[1]}): {e}. Run it through build/bin/enrich-python "
+        f"(which sets PYTHONPATH and runs {_BUILT_FOR}), or configure enrich with -DPython3_EXECUTABLE=...") from e
 from ._enrich import NumericalBreakdown, Scene, __version__, parse_scene, read_scene, scene_from_dict
 
 __all__ = ["Scene", "NumericalBreakdown", "read_scene", "parse_scene", "scene_from_dict", "scene",

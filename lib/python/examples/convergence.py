@@ -1,7 +1,7 @@
 """A convergence study from Python: the interpolation error of u^h + u^rho over refinement
 levels and the fitted orders against Remark 3.3 (the content of `enrich converge --report`).
 
-    python3 lib/python/examples/convergence.py [SCENE.toml] [--levels 4] [--plot OUT.png]
+    build/bin/enrich-python lib/python/examples/convergence.py [SCENE.toml] [--levels 4] [--plot OUT.png]
 """
 import argparse
 

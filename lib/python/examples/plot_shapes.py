@@ -1,6 +1,6 @@
 """Plot the particle shape functions N_j^rho of a scene and their derivatives.
 
-    python3 lib/python/examples/plot_shapes.py SCENE.toml OUT.png [--engine double] [--points 2001]
+    build/bin/enrich-python lib/python/examples/plot_shapes.py SCENE.toml OUT.png [--engine double] [--points 2001]
 
 Evaluates N_j^rho(x) and its derivatives up to the scene's sample.derivatives on a fine grid
 with the batch call (enrich.shape_functions), one panel per derivative order, and, for an
