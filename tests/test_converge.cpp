@@ -279,12 +279,11 @@ TEST_CASE("a converge level on the batch call gives the engine's figures: equal 
     REQUIRE(batch.points == static_cast<long>(dense_sample(spec.vertices, per_element).size()));
     for (int k = 0; k <= spec.K; ++k) {
       CAPTURE(k);
-      // Round-off of a few hundred ε of the values' scale apart (the engine's
-      // goal is 1e3 ε; both paths meet it).
-      CHECK(std::abs(batch.N_sup[k] - engine.N_sup[k]) <= 1e3 * 2.2e-16 * engine.N_sup[k]);
-      CHECK(std::abs(batch.alpha_sup[k] - engine.alpha_sup[k]) <= 1e-6 * engine.alpha_sup[k]);
-      // The degree-(m+1) target's error is far above round-off: the same.
-      CHECK(std::abs(batch.targets[0].error[k] - engine.targets[0].error[k]) <= 1e-6 * engine.targets[0].error[k]);
+      // evaluate() is the sweep's kernel for one point, bit for bit
+      // (test_fast_batch): the same N_j^ρ and α, so the same maxima.
+      CHECK(batch.N_sup[k] == engine.N_sup[k]);
+      CHECK(batch.alpha_sup[k] == engine.alpha_sup[k]);
+      CHECK(batch.targets[0].error[k] == engine.targets[0].error[k]);
     }
   }
   const ConvergeScene cs = read_converge_scene(dir + "both.toml");

@@ -415,6 +415,7 @@ TEST_CASE("fast batch refuses what it does not cover; a singular M(x) is a statu
   Problem<double> gap = pb;
   gap.particles = Particles<double>(xs, 0.2);
   const std::vector<double> x{0.1, 0.2, 0.3, 0.6, 0.4, 0.9, 0.45};  // two singular among five regular, across lanes
+  int widened_apart = 0;
   // Every scalar's batch (the lanes of hardware floats, the exact path) and every option.
   auto check = [&](auto tag, bool bound) {
     using S = typename decltype(tag)::type;
@@ -438,16 +439,22 @@ TEST_CASE("fast batch refuses what it does not cover; a singular M(x) is a statu
       }
       const auto ev = evaluate(p, sxq[q], 1, "x");
       REQUIRE(out.count[q] == ev.N.rows());
+      // evaluate() is the batch's kernel for one point: the same values bit for
+      // bit (equal in rationals) wherever both take the point from the same
+      // arithmetic, that is unless evaluate() widened a point that the batch
+      // without its bound keeps in double (none here: counted below).
+      if (!bound && ev.extended) {
+        ++widened_apart;
+        continue;
+      }
       for (int j = 0; j < out.count[q]; ++j)
-        for (int k = 0; k <= 1; ++k) {
-          if constexpr (is_exact_v<S>) CHECK(out.shape(q, j, k) == ev.N(j, k));  // equal in rationals
-          else CHECK(abs(out.shape(q, j, k) - ev.N(j, k)) <= S(1e-9) * (1 + abs(ev.N(j, k))));
-        }
+        for (int k = 0; k <= 1; ++k) CHECK(out.shape(q, j, k) == ev.N(j, k));
     }
   };
   check(ScalarTag<double>{}, false);
   check(ScalarTag<double>{}, true);
   check(ScalarTag<Rational>{}, false);
+  CHECK(widened_apart == 0);
 }
 
 TEST_CASE("the batch's running-error bound η certifies the points it keeps, on data/scenes and data/scenes/stiff") {
