@@ -1,9 +1,16 @@
 include(doctest)
 
+# enrich_tests builds every doctest executable (.ci/sanitize runs them all);
+# tests/doctest_executables.txt lists their names, one a line.
+add_custom_target(enrich_tests)
+file(WRITE ${PROJECT_BINARY_DIR}/tests/doctest_executables.txt "")
+
 # enrich_test(name [libs...]): tests/name.cpp as one doctest executable,
 # linked with enrich_lib and the extra libraries; every TEST_CASE becomes a ctest test.
 function(enrich_test name)
   add_executable(${name} ${name}.cpp)
+  add_dependencies(enrich_tests ${name})
+  file(APPEND ${PROJECT_BINARY_DIR}/tests/doctest_executables.txt "${name}\n")
   target_link_libraries(${name} PRIVATE enrich_lib doctest::doctest ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ENRICH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -58,6 +65,14 @@ set_tests_properties(readme_tutorial PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FIL
 add_test(NAME python_import_elsewhere COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/python/import_elsewhere.sh
          ${CMAKE_CURRENT_SOURCE_DIR}/tutorial/python_without_numpy/python3 ${ENRICH_PYTHON_DIR} ${ENRICH_PYTHON})
 
+# A second implementation that shares no code with lib/ (tests/reference/shapes.py,
+# rationals and Taylor jets in plain Python): eval in the exact engine equal to it
+# string for string, double within a first-order bound, the audit's figures to one
+# ulp, on every shipped scene the tool reads (tests/README.md, "Reference data").
+add_test(NAME reference_shapes COMMAND ${ENRICH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/reference/check_shapes.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reference_shapes PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>" TIMEOUT 300)
+
 # Convergence studies (issue 4).
 enrich_test(test_converge)
 target_compile_definitions(test_converge PRIVATE DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN)
@@ -108,8 +123,11 @@ target_sources(test_allowance_guards PRIVATE guards_main.cpp)
 
 # The mutation list still applies to the sources (each original text found
 # exactly once): a refactor that rots it fails here, not silently in a
-# later harness run. The harness itself (tests/mutation/run) is run by hand.
+# later harness run. CI runs a subset of the mutants (.ci/run, stage mutation);
+# the full list is run by hand (tests/mutation/RESULTS.md).
 add_test(NAME mutation_list_applies COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mutation/run --list)
+# ... and CI's subset (tests/mutation/ci.txt) still names a mutant in every folder of lib/.
+add_test(NAME mutation_ci_subset_covers_lib COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mutation/run --ci --list)
 
 # `enrich prove` (issue 14): the certified polynomial layer and the claims.
 enrich_test(prove_polynomials enrich_prove)
