@@ -80,6 +80,9 @@ TEST_CASE("ulps are counted at the correctly rounded value's exponent") {
   CHECK(golden::error_ulps(Rational(1, Integer(1) << 53), Rational(1), Rational(0), 53) == 0.5);
 }
 
+// Byte reproducibility is the property under test here (other codes check
+// against these files, so they must not drift); the values themselves are
+// judged by golden_other_code, a separate program, and by reference_shapes.
 TEST_CASE("regenerating the catalogue reproduces the committed files byte for byte") {
   for (const char* name : scenes) {
     CAPTURE(name);

@@ -351,6 +351,7 @@ TEST_CASE("solve --plot and audit --plot leave their PNGs and no temporary or lo
         std::string::npos);
 }
 
+// Determinism is the property under test: the run is compared with itself.
 TEST_CASE("the same scenes give the same report bytes on every run") {
   Scratch s("det");
   const std::string scenes = "data/scenes/p1_m2_cubic_uniform.toml data/scenes/p2_m3_gaussian.toml "

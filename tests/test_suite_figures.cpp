@@ -10,6 +10,12 @@
 //     long double, both on p2_m4_quartic_graded_mesh; the engines certify
 //     128 ε), so a larger error fails;
 //   - the sampled sharpness of the Lemma 3.3 bound (3.5) on each scene.
+// These are the code's own measurements, held on purpose: the test guards the
+// figures the manuals state and the tightness of the allowances (a looser
+// allowance passes every identity, so only a recorded share catches it). The
+// values themselves are judged independently elsewhere: the exact twin against
+// tests/reference/shapes.py (reference_shapes), the sharpness against Lemma 3.3's
+// bound, which `enrich prove` shows attained within the same factor.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 

@@ -8,11 +8,20 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 mkdir -p "$scratch/.ci" "$scratch/bin"
 cp "$source_root/.ci/run" "$scratch/.ci/run"
-for stage in setup reports sanitize fuzz; do
-  # HANG_<stage>: the stage ignores TERM and hangs (exec: the process timeout
-  # signals is the one that ignores it).
-  printf '#!/usr/bin/env bash\ntouch "%s/ran_%s"\n[ -n "${HANG_%s:-}" ] && { trap "" TERM; exec sleep 600; }\nexit "${FAIL_%s:-0}"\n' \
-    "$scratch" "$stage" "$stage" "$stage" > "$scratch/.ci/$stage"
+# A stand-in stage records that it ran (ran_NAME, NAME = the script and its
+# argument: sanitize-build) and exits with $FAIL_NAME (- written _); with
+# $HANG_NAME it ignores TERM and hangs (exec: the process timeout signals is
+# the one that ignores it).
+for stage in setup reports mutation sanitize fuzz; do
+  cat > "$scratch/.ci/$stage" <<STAGE
+#!/usr/bin/env bash
+name=$stage\${1:+-\$1}
+var=\${name//-/_}
+touch "$scratch/ran_\$name"
+fail=FAIL_\$var hang=HANG_\$var
+[ -n "\${!hang:-}" ] && { trap "" TERM; exec sleep 600; }
+exit "\${!fail:-0}"
+STAGE
 done
 printf '#!/usr/bin/env bash\ntouch "%s/ran_tests"\nexit "${FAIL_tests:-0}"\n' "$scratch" > "$scratch/bin/ctest"
 chmod +x "$scratch/bin/ctest"
@@ -38,9 +47,11 @@ expect() {
 expect setup setup
 expect tests setup tests
 expect reports setup tests reports
-expect sanitize setup tests reports sanitize
-expect fuzz setup tests reports sanitize fuzz
-expect none setup tests reports sanitize fuzz
+expect mutation setup tests reports mutation
+expect sanitize_build setup tests reports mutation sanitize-build
+expect sanitize_test setup tests reports mutation sanitize-build sanitize-test
+expect fuzz setup tests reports mutation sanitize-build sanitize-test fuzz
+expect none setup tests reports mutation sanitize-build sanitize-test fuzz
 
 # A stage that ignores TERM is killed after its limit plus the grace time, and
 # the run fails there: limits read in seconds (reports: 6 s), KILL 1 s later.
@@ -52,5 +63,5 @@ HANG_reports=1 ENRICH_CI_LIMIT_UNIT=s ENRICH_CI_KILL_AFTER=1 PATH="$scratch/bin:
 elapsed=$((SECONDS - start))
 [ "$code" -ne 0 ] || { echo "a hung stage did not fail .ci/run" >&2; exit 1; }
 [ "$elapsed" -lt 60 ] || { echo "a stage ignoring TERM ran ${elapsed} s past its 6 s limit" >&2; exit 1; }
-[ ! -e "$scratch/ran_sanitize" ] || { echo "the stages after a hung one ran" >&2; exit 1; }
+[ ! -e "$scratch/ran_mutation" ] || { echo "the stages after a hung one ran" >&2; exit 1; }
 echo ".ci/run stops at the first failing stage, and kills a stage that ignores TERM (${elapsed} s)"

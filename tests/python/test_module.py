@@ -1,7 +1,10 @@
 """The Python module (issue 15): run by ctest's python_module from the source root, with
 the built package on PYTHONPATH and the command in $ENRICH. Each value the module returns
 is compared with the command's output for the same request, or with an identity that holds
-exactly (partition of unity, reproduction), never only with itself."""
+exactly (partition of unity, reproduction), never only with itself. The comparison with the
+command is the point here, not an independent check of the values: the module and the command
+share the library, and what is under test is the binding (types, conversions, errors, the GIL).
+The values are judged independently by reference_shapes and golden_other_code."""
 
 import json
 import os
