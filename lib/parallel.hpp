@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstddef>
 #include <exception>
+#include <mpfr.h>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -20,7 +21,7 @@ namespace enrich {
 /// calling thread among them; fewer when n is smaller). Every worker runs at
 /// the calling thread's MPFR precision, and each thread started here calls
 /// `at_thread_exit` before it ends (a library's per-thread caches: FLINT's
-/// flint_cleanup()). The first exception a body throws is rethrown here
+/// flint_cleanup()) and frees MPFR's. The first exception a body throws is rethrown here
 /// after every worker has stopped.
 template <class Body>
 void parallel_for(std::size_t n, int threads, Body&& body, void (*at_thread_exit)() = nullptr) {
@@ -37,7 +38,10 @@ void parallel_for(std::size_t n, int threads, Body&& body, void (*at_thread_exit
       failures[w] = std::current_exception();
       next = n;  // the others stop at their next item
     }
-    if (w > 0 && at_thread_exit) at_thread_exit();
+    if (w > 0) {
+      if (at_thread_exit) at_thread_exit();
+      mpfr_free_cache();  // MPFR's per-thread constants (log 2, π, …), else leaked at thread exit
+    }
   };
   std::vector<std::thread> pool;
   for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);

@@ -71,7 +71,10 @@ DenseSystem dense_assembly(const Problem<double>& pb, const solve::EnrichedSpace
 }  // namespace
 
 TEST_CASE("core: the Galerkin assembly equals a dense assembly written out directly, to a few ε per term") {
-  for (const auto& [p, m, window] : {std::tuple{1, 2, "cubic-spline"}, std::tuple{2, 3, "quartic-spline"}}) {
+  for (const auto& case_ : {std::tuple{1, 2, "cubic-spline"}, std::tuple{2, 3, "quartic-spline"}}) {
+    // Not a structured binding: INFO's lambda cannot capture one in clang 14 (the sanitizer build).
+    const int p = std::get<0>(case_), m = std::get<1>(case_);
+    const char* const window = std::get<2>(case_);
     test::SceneParams params;
     params.p = p;
     params.m = m;

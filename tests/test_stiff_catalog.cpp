@@ -134,7 +134,10 @@ TEST_CASE("tiny_rho - unit_scale - huge_rho: same C^M - N_j^rho exactly equal in
   const auto u = instantiate<Rational>(unit_s);
   const auto ud = instantiate<double>(unit_s);
   const Rational C = *audit::summarize(run_audit("unit_scale", 2), Basis::scaled).C_M;
-  for (const auto& [name, factor] : {std::pair{"tiny_rho", Rational(1, 1000000000)}, std::pair{"huge_rho", Rational(1000000000)}}) {
+  for (const auto& scaled : {std::pair{"tiny_rho", Rational(1, 1000000000)}, std::pair{"huge_rho", Rational(1000000000)}}) {
+    // Not a structured binding: CAPTURE's lambda cannot capture one in clang 14 (the sanitizer build).
+    const char* const name = scaled.first;
+    const Rational& factor = scaled.second;
     CAPTURE(name);
     const auto sc = read_scene(stiff(name));
     CHECK(*audit::summarize(run_audit(name, 2), Basis::scaled).C_M == C);

@@ -94,7 +94,10 @@ TEST_CASE("the default suite meets the figures its documentation states") {
   CHECK(zero_reference_results > 0);
   CHECK(partial == 2);  // the summary line the docs show: 113 pass, 0 fail, 11 n/a, 2 partial
   CHECK(floating_results > 0);
-  for (const auto& [check, ratio] : largest_ratio) {
+  for (const auto& entry : largest_ratio) {
+    // Not a structured binding: INFO's lambda cannot capture one in clang 14 (the sanitizer build).
+    const std::string& check = entry.first;
+    const double ratio = entry.second;
     INFO(check << ": largest residual / allowance " << ratio);
     if (check == "hierarchy") {
       CHECK(ratio == 0);  // N_j^ρ(x_k) = 0 exactly: T(x_k) is formed in product form
