@@ -124,3 +124,31 @@ TEST_CASE("the audit on two threads gives the same report, refinement levels and
     CHECK(audit::to_json(two) == one);
   }
 }
+
+TEST_CASE("kappa_1 equals kappa_inf exactly and kappa_2 lies within the norm equivalence, at every audit point") {
+  // M(x) and M⁻¹(x) are symmetric, so their 1- and ∞-norms are equal and
+  // κ₁ = κ∞ exactly; for an n×n matrix κ∞/n ≤ κ₂ ≤ n κ∞ (‖A‖₂ ≤ √n ‖A‖∞ and
+  // ‖A‖∞ ≤ √n ‖A‖₂, for A and A⁻¹). Properties of the mathematics, not of
+  // the code: the audit's κ₁ and κ₂ have no other check. κ₂ is a double from
+  // MPFR singular values: the bounds get a margin of 1e-12 relative.
+  long points = 0;
+  for (const char* name : {"p1_m3_cubic_uniform", "p3_m4_cubic_shifted_domain", "p2_m4_quartic_graded_mesh"}) {
+    CAPTURE(name);
+    const SceneSpec s = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/" + name + ".toml", singular_allowed);
+    const auto a = audit::audit_scene(s, audit::AuditOptions{});
+    for (const auto& p : a.points)
+      for (const auto& [basis, b] : p.bases) {
+        if (!b.gram.regular()) continue;
+        REQUIRE(b.gram.kappa_1);
+        REQUIRE(b.gram.kappa_inf);
+        REQUIRE(b.gram.kappa_2);
+        CHECK(*b.gram.kappa_1 == *b.gram.kappa_inf);
+        const double n = b.gram.size, k_inf = to_double(*b.gram.kappa_inf), k2 = *b.gram.kappa_2;
+        CHECK(k2 >= k_inf / n * (1 - 1e-12));
+        CHECK(k2 <= k_inf * n * (1 + 1e-12));
+        CHECK(k2 >= 1);
+        ++points;
+      }
+  }
+  CHECK(points >= 100);
+}
