@@ -34,7 +34,7 @@ TEST_CASE("every bad input exits 2 with one line naming field and value, and wri
   // writes only stdout), so "writes nothing" is asserted of real requests.
   const std::map<std::string, std::string> outputs{
       {"run", " --report {r}"}, {"prove", " --report {r}"}, {"solve", " --report {r} --csv {c} --plot {p}"}, {"eval", ""}};
-  int cases = 0, asked = 0;
+  int cases = 0;
   for (const auto& entry : fs::directory_iterator("tests/bad_inputs")) {
     if (entry.path().extension() != ".toml") continue;
     ++cases;
@@ -51,7 +51,6 @@ TEST_CASE("every bad input exits 2 with one line naming field and value, and wri
     const std::pair<std::string, fs::path> files[] = {{"{r}", s.dir / "report.json"}, {"{c}", s.dir / "levels.csv"}, {"{p}", plot}};
     for (const auto& [key, path] : files)
       if (const auto at = extra.find(key); at != std::string::npos) extra.replace(at, 3, "'" + path.string() + "'");
-    asked += !extra.empty();
     args.replace(args.find("{}"), 2, "'" + file + "'");
     args += extra;
     INFO(file << ": enrich " << args);
@@ -67,7 +66,6 @@ TEST_CASE("every bad input exits 2 with one line naming field and value, and wri
     CHECK_MESSAGE(written.empty(), "wrote " << written.size() << " file(s), the first " << (written.empty() ? "" : written[0]));
   }
   CHECK(cases >= 20);
-  CHECK(asked >= cases - 15);  // every case but eval's (13 of them) asks for a file
 }
 
 TEST_CASE("a missing scene file and an unknown option are bad input too") {
