@@ -1,20 +1,21 @@
 add_library(enrich_lib STATIC
-  enrichment_double.cpp
-  enrichment_long_double.cpp
-  enrichment_mpfr.cpp
-  enrichment_rational.cpp
-  scalar.cpp
-  engine_spec.cpp
-  scene.cpp
-  toml_reader.cpp
-  lemmas.cpp
-  runner.cpp
-  report.cpp
-  gnuplot_runner.cpp
-  eval_json.cpp
-  shape_plot.cpp
+  core/enrichment_double.cpp
+  core/enrichment_long_double.cpp
+  core/enrichment_mpfr.cpp
+  core/enrichment_rational.cpp
+  arith/scalar.cpp
+  arith/engine_spec.cpp
+  scene/scene.cpp
+  scene/toml_reader.cpp
+  core/lemmas.cpp
+  checks/runner.cpp
+  output/atomic_write.cpp
+  checks/run_table.cpp
+  output/gnuplot_runner.cpp
+  eval/eval_json.cpp
+  eval/shape_plot.cpp
   checks/check_result.cpp)
-# Headers include each other from lib/'s root ("fast/phases.hpp"); installed,
+# Headers include each other from lib/'s root ("core/phases.hpp"); installed,
 # they sit under include/enrich/, which is on an installed user's path too.
 include(GNUInstallDirs)
 target_include_directories(enrich_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
@@ -47,7 +48,7 @@ target_sources(enrich_lib PRIVATE
   converge/engine_cost.cpp converge/discretisation_cost.cpp)
 target_link_libraries(enrich_lib PUBLIC ${ENRICH_MUPARSER})
 
-# Conditioning audit (issue 3): lib/audit/; float128 (extended_precision.hpp)
+# Conditioning audit (issue 3): lib/audit/; float128 (arith/extended_precision.hpp)
 # is the double engine's fallback on stiff points, through GCC's libquadmath.
 target_link_libraries(enrich_lib PUBLIC quadmath)
 # Clang (the sanitizer and fuzz builds) links libquadmath but does not see
@@ -88,8 +89,8 @@ target_link_libraries(enrich_solve PUBLIC enrich_lib
   ${SUITESPARSE_spqr_LIBRARY} ${SUITESPARSE_umfpack_LIBRARY} ${SUITESPARSE_cholmod_LIBRARY}
   ${SUITESPARSE_amd_LIBRARY} ${SUITESPARSE_colamd_LIBRARY} ${SUITESPARSE_suitesparseconfig_LIBRARY})
 
-# Batched path and fast twins (issue 7): lib/fast/.
-target_sources(enrich_lib PRIVATE fast/batch_evaluator.cpp fast/batch_twins.cpp)
+# Batched path and fast twins (issue 7): lib/core/.
+target_sources(enrich_lib PRIVATE core/batch_evaluator.cpp core/batch_twins.cpp)
 
 # Proofs on the whole domain (`enrich prove`): lib/prove/. FLINT 2.9 and Arb
 # 2.23 (Debian libflint-dev, libflint-arb-dev) ship no CMake or pkg-config
@@ -115,7 +116,7 @@ add_subdirectory(python)
 # package config under P/lib/cmake/enrich/, so that another project writes
 # find_package(enrich) and links enrich::enrich (evaluation, checks, golden,
 # converge, audit), enrich::solve (the Galerkin solve) or enrich::prove.
-# The config finds the same Debian packages again (enrichConfig.cmake.in);
+# The config finds the same Debian packages again (cmake/enrichConfig.cmake.in);
 # tests/downstream/ is such a project, built against an installed copy by ctest.
 set_target_properties(enrich_solve PROPERTIES OUTPUT_NAME enrich_solve EXPORT_NAME solve)
 set_target_properties(enrich_prove PROPERTIES OUTPUT_NAME enrich_prove EXPORT_NAME prove)
@@ -127,7 +128,7 @@ install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLU
 set(ENRICH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/enrich)
 install(EXPORT enrichTargets NAMESPACE enrich:: DESTINATION ${ENRICH_CMAKE_DIR})
 include(CMakePackageConfigHelpers)
-configure_package_config_file(enrichConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/enrichConfig.cmake
+configure_package_config_file(cmake/enrichConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/enrichConfig.cmake
                               INSTALL_DESTINATION ${ENRICH_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/enrichConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)

@@ -113,7 +113,7 @@ add_test(NAME ci_regenerate_fails_on_failed_check COMMAND bash ${PROJECT_SOURCE_
 # so that a mutation recompiles only the file that instantiates it.
 enrich_test(test_core_guards)
 target_sources(test_core_guards PRIVATE guards_main.cpp)
-# Its own copy of the evaluation chain (no extern templates, enrichment.hpp):
+# Its own copy of the evaluation chain (no extern templates, core/enrichment.hpp):
 # a mutation of a header of the chain then reaches it by recompiling this file.
 target_compile_definitions(test_core_guards PRIVATE ENRICH_EVALUATE_EVERYWHERE)
 enrich_test(test_solve_guards enrich_solve)
@@ -127,6 +127,9 @@ target_sources(test_allowance_guards PRIVATE guards_main.cpp)
 # the full list is run by hand (tests/mutation/RESULTS.md).
 add_test(NAME mutation_list_applies COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mutation/run --list)
 # ... and CI's subset (tests/mutation/ci.txt) still names a mutant in every folder of lib/.
+# The layers of lib/ (lib/README.md): no include runs up a layer or between studies.
+add_test(NAME layout_layers COMMAND ${ENRICH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/layout/layers.py)
+add_test(NAME layout_layers_refuse COMMAND bash ${PROJECT_SOURCE_DIR}/tests/layout/layers_refuse.sh ${ENRICH_PYTHON})
 add_test(NAME mutation_ci_subset_covers_lib COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mutation/run --ci --list)
 
 # `enrich prove` (issue 14): the certified polynomial layer and the claims.

@@ -6,11 +6,11 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
+#include "checks/runner.hpp"
 #include "prove/exact_poly.hpp"
 #include "prove/prove_report.hpp"
 #include "prove/prove_scene.hpp"
 #include "run_enrich.hpp"
-#include "runner.hpp"
 
 #include <map>
 

@@ -3,7 +3,7 @@
 // per line, fields separated by spaces, '#' lines are provenance comments.
 #pragma once
 
-#include "scalar.hpp"
+#include "arith/scalar.hpp"
 
 #include <doctest/doctest.h>
 

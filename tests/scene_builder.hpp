@@ -2,7 +2,7 @@
 // same reader users go through.
 #pragma once
 
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 #include <sstream>
 #include <string>

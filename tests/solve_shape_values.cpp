@@ -1,5 +1,5 @@
 // The Galerkin solve's shape values (lib/solve/shape_values.hpp, the batch
-// call of lib/fast/ over runs of quadrature points) against the foundation's
+// call of lib/core/ over runs of quadrature points) against the foundation's
 // evaluate(): the same N_i^h, N_j^ρ and first derivatives at every quadrature
 // point the assembly visits.
 //
@@ -14,7 +14,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
-#include "enrichment.hpp"
+#include "core/enrichment.hpp"
 #include "solve/assembly.hpp"
 #include "solve/enriched_space.hpp"
 #include "solve/solve_spec.hpp"

@@ -16,7 +16,7 @@
 #include <doctest/doctest.h>
 
 #include "golden/allowance.hpp"
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 #include <Eigen/LU>
 

@@ -7,8 +7,8 @@
 #include "audit/audit_report.hpp"
 #include "audit/refinement.hpp"
 #include "audit/scene_audit.hpp"
-#include "enrichment.hpp"
-#include "scene.hpp"
+#include "core/enrichment.hpp"
+#include "scene/scene.hpp"
 
 using namespace enrich;
 

@@ -2,6 +2,7 @@
 // data/scenes/converge/ reproduce their stated orders (Remark 3.3,
 // Corollary 3.3) within ±0.2; the degree-m polynomial is reproduced exactly
 // in rationals at every level; refinement, fits, targets and bad input.
+#include "arith/errors.hpp"
 #include "converge/fit.hpp"
 #include "converge/interpolant.hpp"
 #include "converge/refine.hpp"
@@ -10,10 +11,9 @@
 #include "converge/sweep.hpp"
 #include "converge/sweep_report.hpp"
 #include "converge/target.hpp"
-#include "enrichment.hpp"
-#include "errors.hpp"
-#include "fast/sweep_points.hpp"
-#include "scene.hpp"
+#include "core/enrichment.hpp"
+#include "core/sweep_points.hpp"
+#include "scene/scene.hpp"
 
 #include <doctest/doctest.h>
 

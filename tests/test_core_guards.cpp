@@ -18,8 +18,8 @@
 // this file.
 #include "test_main.hpp"
 
-#include "legendre_basis.hpp"
-#include "polynomial_basis.hpp"
+#include "model/legendre_basis.hpp"
+#include "model/polynomial_basis.hpp"
 #include "solve/gauss_legendre.hpp"
 
 #include <cmath>

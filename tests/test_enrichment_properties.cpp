@@ -9,7 +9,8 @@
 #include "checks/hierarchy.hpp"
 #include "checks/lemma33.hpp"
 #include "checks/lemma34.hpp"
-#include "evaluation_convert.hpp"
+#include "core/evaluation_convert.hpp"
+#include "scene/rounded_scene.hpp"
 #include "scene_builder.hpp"
 
 #include <filesystem>
@@ -80,7 +81,7 @@ TEST_CASE_TEMPLATE("the checks are not vacuous: a perturbed N_j^ρ or N_i^h fail
 
 // The double engine against its exact twin on the same rounded inputs, at
 // every point of every default scene with a rational window. The engine
-// certifies 128 ε (its running-error bound η, lib/fast/phases.hpp); the
+// certifies 128 ε (its running-error bound η, lib/core/phases.hpp); the
 // documented figure (the consistency check's forward error, `enrich run`) is
 // at most 40 ε in N_j^ρ, measured max 39.2 ε (p2_m4_quartic_graded_mesh, a
 // point that the linear bound certifies), so a larger error

@@ -1,4 +1,4 @@
-// The evaluation core (lib/fast/) in its Hankel form (what every command
+// The evaluation core (lib/core/) in its Hankel form (what every command
 // runs) against its outer-product form (BatchOptions::outer_products: M^(k)
 // by outer products of P(z_j), (3.24) by dot products, LU), against
 // evaluate() and against the exact golden values.
@@ -15,14 +15,15 @@
 #include <doctest/doctest.h>
 
 #include "../verify/bench/bench_problem.hpp"
-#include "engine_dispatch.hpp"
-#include "enrichment.hpp"
-#include "evaluation_convert.hpp"
-#include "fast/batch_evaluator.hpp"
+#include "arith/engine_dispatch.hpp"
+#include "core/batch_evaluator.hpp"
+#include "core/enrichment.hpp"
+#include "core/evaluation_convert.hpp"
+#include "core/right_hand_side.hpp"
 #include "golden/allowance.hpp"
 #include "golden/golden_file.hpp"
-#include "right_hand_side.hpp"
-#include "scene.hpp"
+#include "scene/rounded_scene.hpp"
+#include "scene/scene.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -9,7 +9,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
-#include "eval_json.hpp"
+#include "eval/eval_json.hpp"
 #include "scene_builder.hpp"
 
 using namespace enrich;

@@ -3,7 +3,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
-#include "lagrange.hpp"
+#include "model/lagrange.hpp"
 
 using namespace enrich;
 using enrich::test::close;

@@ -2,7 +2,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
-#include "lemmas.hpp"
+#include "core/lemmas.hpp"
 #include "reference_data.hpp"
 
 using namespace enrich;

@@ -2,8 +2,8 @@
 // DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN before including doctest itself.
 #pragma once
 
-#include "enrichment.hpp"
-#include "scalar.hpp"
+#include "arith/scalar.hpp"
+#include "core/enrichment.hpp"
 
 #include <doctest/doctest.h>
 

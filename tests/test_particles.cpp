@@ -2,7 +2,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
-#include "particles.hpp"
+#include "model/particles.hpp"
 
 using namespace enrich;
 

@@ -10,7 +10,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
-#include "errors.hpp"
+#include "arith/errors.hpp"
 #include "golden/golden_file.hpp"
 #include "run_enrich.hpp"
 

@@ -1,4 +1,4 @@
-// T^(k) of (2.7) in product form (lib/right_hand_side.hpp) against the
+// T^(k) of (2.7) in product form (lib/core/right_hand_side.hpp) against the
 // direct sum T^(k) = d^k b(x; x)/dx^k − Σ_i Σ_t C(k,t) ρ^(−t) b_i^(t) d^(k−t)N_i^h/dx^(k−t),
 // which shares only lagrange() and the basis vectors with it:
 //   * in rationals the two are equal, every basis, every k ≤ 3, p = 1..4,
@@ -10,10 +10,10 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
-#include "basis_values.hpp"
-#include "fe_mesh.hpp"
-#include "right_hand_side.hpp"
-#include "roundoff.hpp"
+#include "core/right_hand_side.hpp"
+#include "core/roundoff.hpp"
+#include "model/basis_values.hpp"
+#include "model/fe_mesh.hpp"
 
 #include <random>
 

@@ -5,11 +5,11 @@
 #include "audit/audit_report.hpp"
 #include "audit/scene_audit.hpp"
 #include "checks/check_result.hpp"
-#include "enrichment.hpp"
-#include "evaluation_convert.hpp"
-#include "fast/batch_evaluator.hpp"
-#include "runner.hpp"
-#include "scene.hpp"
+#include "checks/runner.hpp"
+#include "core/batch_evaluator.hpp"
+#include "core/enrichment.hpp"
+#include "core/evaluation_convert.hpp"
+#include "scene/scene.hpp"
 
 #include <limits>
 

@@ -19,7 +19,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
-#include "runner.hpp"
+#include "checks/runner.hpp"
 
 #include <algorithm>
 #include <filesystem>

@@ -2,8 +2,8 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
+#include "model/window.hpp"
 #include "reference_data.hpp"
-#include "window.hpp"
 
 #include <algorithm>
 

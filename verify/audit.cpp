@@ -3,11 +3,11 @@
 // M(x) is singular somewhere are read too: the audit finds and explains
 // those points (Remark 2.3). Exit 0 when every scene meets the engine's
 // accuracy goal, 1 otherwise, 2 on bad input.
+#include "arith/errors.hpp"
 #include "audit/audit_plots.hpp"
 #include "audit/audit_report.hpp"
 #include "commands.hpp"
-#include "errors.hpp"
-#include "report.hpp"
+#include "output/atomic_write.hpp"
 #include "version.hpp"
 
 #include <chrono>

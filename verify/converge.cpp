@@ -2,14 +2,14 @@
 //  [--plot DIR] [--csv FILE]`: the interpolation error of u^h + u^ρ over
 // refinement levels built from SCENE, fitted orders against Remark 3.3, and
 // the Lemma 3.6 / Theorem 3.1 constants (lib/converge/).
+#include "arith/errors.hpp"
 #include "commands.hpp"
 #include "converge/plot.hpp"
 #include "converge/settings.hpp"
 #include "converge/sweep.hpp"
 #include "converge/sweep_report.hpp"
 #include "converge/target.hpp"
-#include "errors.hpp"
-#include "report.hpp"
+#include "output/atomic_write.hpp"
 
 #include <iostream>
 #include <limits>

@@ -2,10 +2,10 @@
 //  [--csv FILE] [--report FILE] [--plot DIR]`: interpolation error against DOFs and wall time
 // for FE of order p, FE of order m and FE p + particles to order m, for a
 // smooth (sin) and a steep (atan50) target (lib/converge/discretisation_cost.hpp).
+#include "arith/errors.hpp"
 #include "commands.hpp"
 #include "converge/discretisation_cost.hpp"
-#include "errors.hpp"
-#include "report.hpp"
+#include "output/atomic_write.hpp"
 
 #include <iostream>
 #include <memory>

@@ -2,10 +2,10 @@
 //  [--plot DIR]`: forward error of α and N_j^ρ against the exact engine and
 // time per point, for double, long double, MPFR 64/128/256/512 and exact,
 // all timed in the same run (lib/converge/engine_cost.hpp).
+#include "arith/errors.hpp"
 #include "commands.hpp"
 #include "converge/engine_cost.hpp"
-#include "errors.hpp"
-#include "report.hpp"
+#include "output/atomic_write.hpp"
 
 #include <iostream>
 #include <memory>

@@ -1,8 +1,8 @@
 // `enrich eval SCENE (--x X... | --grid A:B:N) [--engine E] [--derivatives K]`:
 // the engine's objects at the given points as JSON on stdout.
+#include "arith/errors.hpp"
 #include "commands.hpp"
-#include "errors.hpp"
-#include "eval_json.hpp"
+#include "eval/eval_json.hpp"
 
 #include <charconv>
 #include <iostream>

@@ -1,11 +1,11 @@
 // `enrich golden generate SCENE... [--out DIR]`: exact golden values (JSON + CSV).
 // `enrich golden check [GOLDEN...] [--engine E]`: recompute and compare (exit 1 over an allowance).
 // `enrich golden compare GOLDEN THEIRS.csv`: another code's values against the golden ones.
+#include "arith/errors.hpp"
 #include "commands.hpp"
-#include "errors.hpp"
 #include "golden/check.hpp"
 #include "golden/generate.hpp"
-#include "report.hpp"
+#include "output/atomic_write.hpp"
 #include "version.hpp"
 
 #include <algorithm>

@@ -1,8 +1,8 @@
 // enrich: finite elements enriched with mesh-less particle shape functions.
 // Every failure maps to one exit code and one line on stderr (errors.hpp).
+#include "arith/errors.hpp"
 #include "commands.hpp"
-#include "errors.hpp"
-#include "report.hpp"
+#include "output/atomic_write.hpp"
 #include "suggest.hpp"
 #include "version.hpp"
 

@@ -1,8 +1,8 @@
 // `enrich plot SCENE --out DIR [--per-element N] [--derivatives K]`: the FE
 // and particle basis functions of a scene and their derivatives, as PNGs.
+#include "arith/errors.hpp"
 #include "commands.hpp"
-#include "errors.hpp"
-#include "shape_plot.hpp"
+#include "eval/shape_plot.hpp"
 
 #include <iostream>
 #include <memory>

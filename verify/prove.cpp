@@ -3,11 +3,11 @@
 // the paper's identities and bounds proved on the whole domain of each scene
 // (lib/prove/prove_scene.hpp). Exit 0 when no claim is refuted or unproved
 // (n/a is counted in the summary), 1 otherwise, 2 on bad input.
+#include "arith/errors.hpp"
 #include "commands.hpp"
-#include "errors.hpp"
+#include "output/atomic_write.hpp"
 #include "prove/prove_report.hpp"
 #include "prove/prove_scene.hpp"
-#include "report.hpp"
 #include "version.hpp"
 
 #include <algorithm>

@@ -1,9 +1,10 @@
 // `enrich run SCENE... [--report FILE] [--engines E,...] [--quiet]`: the checks
 // of each scene, a table on stdout, JSON with --report (written atomically);
 // with more than one scene a progress line per scene on stderr.
+#include "arith/errors.hpp"
+#include "checks/run_table.hpp"
 #include "commands.hpp"
-#include "errors.hpp"
-#include "report.hpp"
+#include "output/atomic_write.hpp"
 #include "version.hpp"
 
 #include <chrono>

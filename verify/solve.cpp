@@ -3,9 +3,9 @@
 // a table on stdout, JSON / CSV / plot on request (written atomically).
 // Exit 0, or 1 when an expected order of the scene is not reached; 3 when a
 // file cannot be written, the plot included (gnuplot missing or failing).
+#include "arith/errors.hpp"
 #include "commands.hpp"
-#include "errors.hpp"
-#include "report.hpp"
+#include "output/atomic_write.hpp"
 #include "solve/solve_output.hpp"
 #include "solve/solve_run.hpp"
 

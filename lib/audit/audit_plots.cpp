@@ -1,7 +1,7 @@
-#include "audit_plots.hpp"
+#include "audit/audit_plots.hpp"
 
-#include "../gnuplot_runner.hpp"
-#include "../report.hpp"
+#include "output/atomic_write.hpp"
+#include "output/gnuplot_runner.hpp"
 
 #include <cmath>
 #include <filesystem>

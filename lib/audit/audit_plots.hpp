@@ -6,7 +6,7 @@
 //                    plain LU and the engine, with the line κ·ε.
 #pragma once
 
-#include "scene_audit.hpp"
+#include "audit/scene_audit.hpp"
 
 #include <string>
 

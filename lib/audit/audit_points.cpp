@@ -1,4 +1,4 @@
-#include "audit_points.hpp"
+#include "audit/audit_points.hpp"
 
 #include <algorithm>
 #include <map>

@@ -5,7 +5,7 @@
 // own sample points. Each point says what it is.
 #pragma once
 
-#include "../scene.hpp"
+#include "scene/scene.hpp"
 
 #include <string>
 #include <vector>

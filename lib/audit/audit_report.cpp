@@ -1,4 +1,4 @@
-#include "audit_report.hpp"
+#include "audit/audit_report.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -2,7 +2,7 @@
 // singular_points, levels, double_error_eps_max, ...) and the text tables.
 #pragma once
 
-#include "scene_audit.hpp"
+#include "audit/scene_audit.hpp"
 
 #include <nlohmann/json.hpp>
 

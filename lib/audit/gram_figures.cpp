@@ -1,6 +1,6 @@
-#include "gram_figures.hpp"
+#include "audit/gram_figures.hpp"
 
-#include "../engine_spec.hpp"
+#include "arith/engine_spec.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>

@@ -5,9 +5,9 @@
 // and κ₂ from singular values in MPFR.
 #pragma once
 
-#include "../basis_values.hpp"
-#include "../problem.hpp"
-#include "../scalar.hpp"
+#include "arith/scalar.hpp"
+#include "model/basis_values.hpp"
+#include "model/problem.hpp"
 
 #include <optional>
 #include <string>

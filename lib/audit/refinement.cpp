@@ -1,4 +1,4 @@
-#include "refinement.hpp"
+#include "audit/refinement.hpp"
 
 #include <algorithm>
 

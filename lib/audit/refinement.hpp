@@ -2,7 +2,7 @@
 // spacing and ρ divided together by the level r, on the same domain.
 #pragma once
 
-#include "../scene.hpp"
+#include "scene/scene.hpp"
 
 namespace enrich::audit {
 

@@ -1,11 +1,12 @@
-#include "scene_audit.hpp"
+#include "audit/scene_audit.hpp"
 
-#include "../checks/context.hpp"
-#include "../engine_dispatch.hpp"
-#include "../enrichment.hpp"
-#include "../evaluation_convert.hpp"
-#include "../parallel.hpp"
-#include "refinement.hpp"
+#include "arith/engine_dispatch.hpp"
+#include "arith/parallel.hpp"
+#include "audit/refinement.hpp"
+#include "core/enrichment.hpp"
+#include "core/evaluation_convert.hpp"
+#include "core/forward_error.hpp"
+#include "scene/rounded_scene.hpp"
 
 #include <map>
 #include <optional>
@@ -104,12 +105,6 @@ void audit_points_in(const SceneSpec& scene, SceneAudit& out) {
   for (auto& pa : audited) out.points.push_back(std::move(*pa));
 }
 
-Rational max_h(const SceneSpec& s) {
-  Rational h(0);
-  for (std::size_t e = 0; e + 1 < s.vertices.size(); ++e) h = std::max(h, Rational(s.vertices[e + 1] - s.vertices[e]));
-  return h;
-}
-
 void keep(LevelAudit& level, Basis b, const GramFigures& g, const std::string& x) {
   if (!g.regular()) return;
   auto& c = level.C_M[b];
@@ -124,7 +119,7 @@ LevelAudit audit_level(const SceneSpec& scene, const SceneAudit& done, int r) {
   LevelAudit level;
   level.level = r;
   if (r == 1) {
-    level.h_max = max_h(scene);
+    level.h_max = largest_gap(scene.vertices);
     level.rho = scene.rho;
     for (const auto& p : done.points) {
       ++level.points;
@@ -134,7 +129,7 @@ LevelAudit audit_level(const SceneSpec& scene, const SceneAudit& done, int r) {
     return level;
   }
   const SceneSpec fine = refine(scene, r);
-  level.h_max = max_h(fine);
+  level.h_max = largest_gap(fine.vertices);
   level.rho = fine.rho;
   const Problem<R> pb = instantiate<R>(fine);
   const auto points = audit_points(fine, done.options.samples);

@@ -4,10 +4,10 @@
 // (Hypothesis 2.1, Lemma 3.2, Corollary 3.1).
 #pragma once
 
-#include "../basis_kind.hpp"
-#include "../scene.hpp"
-#include "audit_points.hpp"
-#include "gram_figures.hpp"
+#include "audit/audit_points.hpp"
+#include "audit/gram_figures.hpp"
+#include "model/basis_kind.hpp"
+#include "scene/scene.hpp"
 
 #include <map>
 #include <optional>

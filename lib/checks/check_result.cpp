@@ -1,4 +1,4 @@
-#include "check_result.hpp"
+#include "checks/check_result.hpp"
 
 namespace enrich {
 

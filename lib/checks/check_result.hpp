@@ -1,7 +1,8 @@
 // The result of one check in one engine, and the tallies the checks share.
 #pragma once
 
-#include "../scalar.hpp"
+#include "arith/scalar.hpp"
+#include "core/forward_error.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -120,36 +121,6 @@ class BoundTally {
   double sharpness_ = 0;
   std::string at_, worst_x_;
 };
-
-/// Normwise forward error of a computed vector against the reference, in
-/// units of ε: max_i |v̂_i − v_i| / (ε max_i |v_i|). Differences are taken
-/// exactly, in rationals. Skips an all-zero reference (returns nullopt).
-/// With `floor`, relative to the larger of max_i |v_i| and max_i floor_i, where
-/// floor is the magnitude of the terms v̂ was summed from (Σ|terms|): a value
-/// that cancels to almost 0 (d^k t_r next to an FE node) is measured against
-/// what it cancelled from, not against its own tiny size, which would report
-/// the conditioning of the cancellation (10¹⁵⁵ ε in MPFR-512) as an error.
-template <class S, class VecS, class VecR, class VecF>
-std::optional<double> normwise_error_eps(const VecS& computed, const VecR& reference, const VecF& floor) {
-  Rational diff(0), scale(0);
-  for (Eigen::Index i = 0; i < reference.size(); ++i) {
-    const Rational r = reference(i);
-    diff = std::max(diff, Rational(abs(Rational(ScalarTraits<S>::to_rational(computed(i)) - r))));
-    scale = std::max({scale, Rational(abs(r)), Rational(abs(ScalarTraits<S>::to_rational(floor(i))))});
-  }
-  if (scale == 0) return std::nullopt;
-  return to_double(Rational(diff / (scale * ScalarTraits<S>::to_rational(ScalarTraits<S>::epsilon()))));
-}
-
-template <class S, class VecS, class VecR>
-std::optional<double> normwise_error_eps(const VecS& computed, const VecR& reference) {
-  return normwise_error_eps<S>(computed, reference, Eigen::Matrix<S, Eigen::Dynamic, 1>::Zero(reference.size()));
-}
-
-/// Keeps the largest of several optional figures.
-inline void keep_max(std::optional<double>& into, std::optional<double> v) {
-  if (v && (!into || *v > *into)) into = v;
-}
 
 /// Keeps the largest forward error of a check; a (point, k) pair whose
 /// reference is exactly zero has no relative figure and is counted and

@@ -5,8 +5,8 @@
 // MLS reproduction of degree ≤ m and of its derivatives.
 #pragma once
 
-#include "../roundoff.hpp"
-#include "context.hpp"
+#include "checks/context.hpp"
+#include "core/roundoff.hpp"
 
 namespace enrich {
 

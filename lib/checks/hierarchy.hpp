@@ -2,9 +2,9 @@
 // N_j^ρ(x_k) = 0 for all j and every global node x_k (Remark 2.4).
 #pragma once
 
-#include "../roundoff.hpp"
-#include "../polynomial_basis.hpp"
-#include "context.hpp"
+#include "checks/context.hpp"
+#include "core/roundoff.hpp"
+#include "model/polynomial_basis.hpp"
 
 #include <Eigen/LU>
 

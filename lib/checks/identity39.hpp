@@ -5,9 +5,9 @@
 // range are skipped and counted).
 #pragma once
 
-#include "../lemmas.hpp"
-#include "../roundoff.hpp"
-#include "context.hpp"
+#include "checks/context.hpp"
+#include "core/lemmas.hpp"
+#include "core/roundoff.hpp"
 
 namespace enrich {
 

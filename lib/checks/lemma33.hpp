@@ -7,9 +7,9 @@
 // h is the size of the element that holds x.
 #pragma once
 
-#include "../lemmas.hpp"
-#include "../roundoff.hpp"
-#include "context.hpp"
+#include "checks/context.hpp"
+#include "core/lemmas.hpp"
+#include "core/roundoff.hpp"
 
 namespace enrich {
 

@@ -6,9 +6,9 @@
 // (built from P^(t)(z_i)) equals d^k t_r computed from the sums S_{r,k}.
 #pragma once
 
-#include "../lemmas.hpp"
-#include "../roundoff.hpp"
-#include "context.hpp"
+#include "checks/context.hpp"
+#include "core/lemmas.hpp"
+#include "core/roundoff.hpp"
 
 namespace enrich {
 

@@ -6,9 +6,9 @@
 // Corollary 3.2.
 #pragma once
 
-#include "../lemmas.hpp"
-#include "../roundoff.hpp"
-#include "context.hpp"
+#include "checks/context.hpp"
+#include "core/lemmas.hpp"
+#include "core/roundoff.hpp"
 
 namespace enrich {
 

@@ -7,8 +7,8 @@
 #include "converge/sample.hpp"
 #include "converge/target.hpp"
 #include "converge/timing.hpp"
-#include "fast/sweep_points.hpp"
-#include "report.hpp"
+#include "core/sweep_points.hpp"
+#include "output/atomic_write.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -10,7 +10,7 @@
 // its derivatives at every sample point, median of repeats.
 #pragma once
 
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 #include <nlohmann/json.hpp>
 

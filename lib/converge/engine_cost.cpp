@@ -1,13 +1,13 @@
 #include "converge/engine_cost.hpp"
 
+#include "arith/engine_dispatch.hpp"
+#include "arith/errors.hpp"
 #include "converge/gnuplot.hpp"
 #include "converge/sample.hpp"
 #include "converge/timing.hpp"
-#include "engine_dispatch.hpp"
-#include "enrichment.hpp"
-#include "errors.hpp"
-#include "fast/sweep_points.hpp"
-#include "report.hpp"
+#include "core/enrichment.hpp"
+#include "core/sweep_points.hpp"
+#include "output/atomic_write.hpp"
 
 #include <Eigen/LU>
 

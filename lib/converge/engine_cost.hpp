@@ -4,8 +4,8 @@
 // same run on the same points, the median of repeats.
 #pragma once
 
-#include "engine_spec.hpp"
-#include "scene.hpp"
+#include "arith/engine_spec.hpp"
+#include "scene/scene.hpp"
 
 #include <nlohmann/json.hpp>
 

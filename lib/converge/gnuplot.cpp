@@ -1,6 +1,6 @@
 #include "converge/gnuplot.hpp"
 
-#include "gnuplot_runner.hpp"
+#include "output/gnuplot_runner.hpp"
 
 #include <cmath>
 #include <cstdio>

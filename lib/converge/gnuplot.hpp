@@ -1,5 +1,5 @@
 // Log–log PNG plots of the convergence studies through the gnuplot runner
-// (lib/gnuplot_runner.hpp: a temporary renamed into place, never a half-drawn plot):
+// (lib/output/gnuplot_runner.hpp: a temporary renamed into place, never a half-drawn plot):
 // the data are written inline into the script (gnuplot 5 datablocks).
 // Reference slopes are dashed lines y = y0 (x/x0)^order.
 #pragma once

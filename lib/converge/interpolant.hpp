@@ -6,9 +6,9 @@
 // (3.27); a Galerkin solution passes its computed coefficients instead.
 #pragma once
 
+#include "arith/inplace.hpp"
 #include "converge/target.hpp"
-#include "enrichment.hpp"
-#include "inplace.hpp"
+#include "core/enrichment.hpp"
 
 #include <vector>
 

@@ -1,7 +1,7 @@
 #include "converge/plot.hpp"
 
 #include "converge/gnuplot.hpp"
-#include "report.hpp"
+#include "output/atomic_write.hpp"
 
 #include <filesystem>
 

@@ -13,12 +13,6 @@ std::vector<Rational> subdivide(const std::vector<Rational>& v, long n) {
   return out;
 }
 
-Rational largest_gap(const std::vector<Rational>& v) {
-  Rational g(0);
-  for (std::size_t i = 0; i + 1 < v.size(); ++i) g = std::max(g, Rational(v[i + 1] - v[i]));
-  return g;
-}
-
 namespace {
 void write_array(std::ostream& os, const std::string& key, const std::vector<Rational>& v) {
   os << key << " = [";

@@ -10,7 +10,7 @@
 #pragma once
 
 #include "converge/regime.hpp"
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 namespace enrich::converge {
 
@@ -18,8 +18,5 @@ SceneSpec refine(const SceneSpec& base, Regime regime, int level);
 
 /// Each gap of an ascending sequence split into n equal gaps.
 std::vector<Rational> subdivide(const std::vector<Rational>& v, long n);
-
-/// Largest element size h and largest particle gap.
-Rational largest_gap(const std::vector<Rational>& v);
 
 }  // namespace enrich::converge

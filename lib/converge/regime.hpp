@@ -1,7 +1,7 @@
 // The refinement regimes of Remark 3.3 and the orders it predicts.
 #pragma once
 
-#include "scalar.hpp"
+#include "arith/scalar.hpp"
 
 #include <optional>
 #include <string>

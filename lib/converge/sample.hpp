@@ -7,7 +7,7 @@
 // rounds them without forming every rational where it can).
 #pragma once
 
-#include "scalar.hpp"
+#include "arith/scalar.hpp"
 
 #include <boost/multiprecision/gmp.hpp>
 

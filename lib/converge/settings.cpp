@@ -1,7 +1,7 @@
 #include "converge/settings.hpp"
 
+#include "arith/errors.hpp"
 #include "converge/target.hpp"
-#include "errors.hpp"
 
 #include <toml++/toml.h>
 

@@ -14,9 +14,9 @@
 //   expected_note = "..."             why (which Remark 3.3 case)
 #pragma once
 
+#include "arith/engine_spec.hpp"
 #include "converge/regime.hpp"
-#include "engine_spec.hpp"
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 #include <string>
 #include <vector>

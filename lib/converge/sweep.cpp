@@ -1,13 +1,13 @@
 #include "converge/sweep.hpp"
 
+#include "arith/engine_dispatch.hpp"
+#include "arith/errors.hpp"
 #include "converge/fit.hpp"
 #include "converge/interpolant.hpp"
 #include "converge/refine.hpp"
 #include "converge/sample.hpp"
 #include "converge/target.hpp"
-#include "engine_dispatch.hpp"
-#include "errors.hpp"
-#include "fast/sweep_points.hpp"
+#include "core/sweep_points.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -16,7 +16,7 @@
 namespace enrich::converge {
 
 // One level in scalar S: every sample point is evaluated once and serves
-// every target, on the commands' sweep (fast/sweep_points.hpp: the batch call,
+// every target, on the commands' sweep (core/sweep_points.hpp: the batch call,
 // the points it does not certify through evaluate()).
 template <class S>
 void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, int per_element, LevelResult& out,

@@ -1,6 +1,6 @@
 #include "converge/target.hpp"
 
-#include "errors.hpp"
+#include "arith/errors.hpp"
 
 #include <muParser.h>
 

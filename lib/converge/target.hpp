@@ -19,7 +19,7 @@
 // them; the others need a floating engine (ScalarTraits<S>::is_exact false).
 #pragma once
 
-#include "scalar.hpp"
+#include "arith/scalar.hpp"
 
 #include <memory>
 #include <stdexcept>

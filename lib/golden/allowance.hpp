@@ -55,11 +55,11 @@
 // to. Errors of values whose exact value is 0 are measured in ulps of it.
 #pragma once
 
-#include "enrichment.hpp"
-#include "lemmas.hpp"
-#include "polynomial_basis.hpp"
-#include "roundoff.hpp"
-#include "window_magnitude.hpp"
+#include "core/enrichment.hpp"
+#include "core/lemmas.hpp"
+#include "core/roundoff.hpp"
+#include "golden/window_magnitude.hpp"
+#include "model/polynomial_basis.hpp"
 
 #include <Eigen/LU>
 
@@ -78,7 +78,7 @@ constexpr int window() { return 17; }
 /// G_j^(s) = Σ_t C(s,t) φ^(s−t) P^(t): two products and a sum of K + 1 terms.
 constexpr int leibniz(int m, int K) { return basis(m) + window() + 2 + (K + 1); }
 /// M^(k): two products P^(t) G^(k−t) C(k,t), a sum of n (K + 1) terms, ρ^k and the division.
-/// The engine forms M from window moments (Hankel, fast/batch_kernel.hpp): z^(a+b) with
+/// The engine forms M from window moments (Hankel, core/batch_kernel.hpp): z^(a+b) with
 /// a + b ≤ 2m costs 6m − 1 ≤ 2·basis(m), φ^(i) window(), and the sums and ρ^(−k) no more
 /// than the terms counted here, so the same count covers it.
 constexpr int gram(int m, int K, int n) { return basis(m) + leibniz(m, K) + 2 + n * (K + 1) + (K + 1); }

@@ -1,11 +1,12 @@
-#include "check.hpp"
+#include "golden/check.hpp"
 
-#include "engine_dispatch.hpp"
-#include "entries.hpp"
-#include "evaluation_convert.hpp"
-#include "scene.hpp"
-#include "sha256.hpp"
-#include "ulps.hpp"
+#include "arith/engine_dispatch.hpp"
+#include "core/evaluation_convert.hpp"
+#include "golden/entries.hpp"
+#include "golden/sha256.hpp"
+#include "golden/ulps.hpp"
+#include "scene/rounded_scene.hpp"
+#include "scene/scene.hpp"
 
 #include <algorithm>
 #include <cmath>

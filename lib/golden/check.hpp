@@ -4,8 +4,8 @@
 // (allowance.hpp); a table per quantity.
 #pragma once
 
-#include "engine_spec.hpp"
-#include "golden_file.hpp"
+#include "arith/engine_spec.hpp"
+#include "golden/golden_file.hpp"
 
 #include <nlohmann/json.hpp>
 

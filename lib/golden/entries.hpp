@@ -14,7 +14,7 @@
 // Indices a, b, r count from 0 (a is the power of z in P(z) = (1, z, ..., z^m)).
 #pragma once
 
-#include "allowance.hpp"
+#include "golden/allowance.hpp"
 
 #include <string>
 #include <vector>

@@ -1,8 +1,8 @@
-#include "generate.hpp"
+#include "golden/generate.hpp"
 
-#include "entries.hpp"
-#include "scene.hpp"
-#include "sha256.hpp"
+#include "golden/entries.hpp"
+#include "golden/sha256.hpp"
+#include "scene/scene.hpp"
 
 #include <filesystem>
 

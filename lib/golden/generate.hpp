@@ -3,7 +3,7 @@
 // correctly rounded double (ScalarTraits<double>::from_rational).
 #pragma once
 
-#include "golden_file.hpp"
+#include "golden/golden_file.hpp"
 
 namespace enrich::golden {
 

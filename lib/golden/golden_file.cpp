@@ -1,8 +1,8 @@
-#include "golden_file.hpp"
+#include "golden/golden_file.hpp"
 
-#include "errors.hpp"
-#include "report.hpp"
-#include "sha256.hpp"
+#include "arith/errors.hpp"
+#include "golden/sha256.hpp"
+#include "output/atomic_write.hpp"
 
 #include <charconv>
 #include <chrono>

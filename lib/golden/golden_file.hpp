@@ -18,7 +18,7 @@
 // No date and no host name: the same scene bytes give the same file bytes.
 #pragma once
 
-#include "scalar.hpp"
+#include "arith/scalar.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,6 +1,6 @@
-#include "sha256.hpp"
+#include "golden/sha256.hpp"
 
-#include "errors.hpp"
+#include "arith/errors.hpp"
 
 #include <openssl/evp.h>
 

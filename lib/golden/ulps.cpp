@@ -1,4 +1,4 @@
-#include "ulps.hpp"
+#include "golden/ulps.hpp"
 
 #include <mpfr.h>
 

@@ -1,7 +1,7 @@
 // Errors in ulps of the correctly rounded value, at a given binary precision.
 #pragma once
 
-#include "scalar.hpp"
+#include "arith/scalar.hpp"
 
 namespace enrich::golden {
 

@@ -9,7 +9,7 @@
 // magnitude, not by |φ|.
 #pragma once
 
-#include "window.hpp"
+#include "model/window.hpp"
 
 namespace enrich::golden {
 

@@ -13,8 +13,8 @@
 // 1 … n: interpolation is FLINT's fmpq_poly_interpolate_fmpz_vec.
 #pragma once
 
-#include "lagrange.hpp"  // Matrix<S>
-#include "numeric_types.hpp"
+#include "arith/numeric_types.hpp"
+#include "model/lagrange.hpp"  // Matrix<S>
 
 #include <flint/fmpq_poly.h>
 

@@ -3,7 +3,7 @@
 // functions, not copyable.
 #pragma once
 
-#include "numeric_types.hpp"
+#include "arith/numeric_types.hpp"
 
 #include <arb.h>
 #include <arb_poly.h>

@@ -10,7 +10,7 @@
 // relative width asked of the best lower bound.
 #pragma once
 
-#include "numeric_types.hpp"
+#include "arith/numeric_types.hpp"
 #include "prove/exact_poly.hpp"
 
 #include <vector>

@@ -1,7 +1,7 @@
 #include "prove/prove_report.hpp"
 
+#include "arith/scalar.hpp"
 #include "prove/exact_poly.hpp"
-#include "scalar.hpp"
 
 #include <iomanip>
 #include <sstream>

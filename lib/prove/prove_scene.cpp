@@ -1,9 +1,9 @@
 #include "prove/prove_scene.hpp"
 
-#include "enrichment.hpp"
-#include "lemmas.hpp"
-#include "parallel.hpp"
-#include "piece_degrees.hpp"
+#include "arith/parallel.hpp"
+#include "core/enrichment.hpp"
+#include "core/lemmas.hpp"
+#include "model/piece_degrees.hpp"
 #include "prove/exact_poly.hpp"
 #include "prove/inverse_norm.hpp"
 

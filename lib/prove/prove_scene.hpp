@@ -16,8 +16,8 @@
 // the exact real roots of its derivative (lib/prove/exact_poly.hpp).
 #pragma once
 
-#include "numeric_types.hpp"
-#include "scene.hpp"
+#include "arith/numeric_types.hpp"
+#include "scene/scene.hpp"
 
 #include <optional>
 #include <string>

@@ -10,19 +10,19 @@
 // Bad input raises ValueError with the text of the command's exit-2 line
 // (after "enrich: bad input: "); a non-finite value of a floating engine
 // raises ArithmeticError. Long computations release the GIL.
+#include "arith/engine_dispatch.hpp"
 #include "audit/audit_report.hpp"
 #include "audit/scene_audit.hpp"
+#include "checks/runner.hpp"
 #include "converge/settings.hpp"
 #include "converge/sweep.hpp"
 #include "converge/sweep_report.hpp"
-#include "engine_dispatch.hpp"
-#include "enrichment.hpp"
-#include "evaluation_convert.hpp"
-#include "fast/sweep_points.hpp"
+#include "core/enrichment.hpp"
+#include "core/evaluation_convert.hpp"
+#include "core/lemmas.hpp"
+#include "core/sweep_points.hpp"
 #include "golden/check.hpp"
-#include "lemmas.hpp"
-#include "runner.hpp"
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -220,7 +220,7 @@ py::object evaluate_point(const Scene& scene, const py::handle& x, const std::st
 }
 
 /// N_j^ρ(k) and α^(k) at many points in double or long double: the
-/// commands' sweep (fast/sweep_points.hpp: the batch call, evaluate() where
+/// commands' sweep (core/sweep_points.hpp: the batch call, evaluate() where
 /// the batch does not certify a point), into numpy arrays
 ///   first (n,), count (n,), N (n, stride, K + 1), alpha (n, K + 1, m + 1) if asked,
 /// N[q, i, k] = d^k N_(first[q] + i)^ρ/dx^k for i < count[q], 0 beyond.

@@ -6,7 +6,7 @@
 // integrand is polynomial: one cell.
 #pragma once
 
-#include "problem.hpp"
+#include "model/problem.hpp"
 #include "solve/enriched_space.hpp"
 
 #include <algorithm>

@@ -14,7 +14,7 @@
 // FE nodes 0..nodes−1 first, then the candidates in particle order.
 #pragma once
 
-#include "scene.hpp"
+#include "scene/scene.hpp"
 
 #include <vector>
 

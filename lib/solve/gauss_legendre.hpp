@@ -7,11 +7,11 @@
 // rule's precision) as exact rationals, so it solves exactly the discrete
 // problem with those rational nodes. That rule integrates degree 2n − 1 to a
 // relative 2⁻⁶⁴, far below the quadrature error that the solve estimates,
-// and keeps the rationals short: with 256-bit nodes the exact twin of
-// poly_p1_m2_exact_twin.toml took 6.5× as long (27.5 s against 4.2 s).
+// and keeps the rationals short (wider nodes make the exact twin's
+// rationals, and its run time, grow several-fold).
 #pragma once
 
-#include "scalar.hpp"
+#include "arith/scalar.hpp"
 
 #include <cmath>
 #include <stdexcept>

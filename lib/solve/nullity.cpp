@@ -1,8 +1,8 @@
 #include "solve/nullity.hpp"
 
-#include "enrichment.hpp"
-#include "fast/sweep_points.hpp"
-#include "piece_degrees.hpp"
+#include "core/enrichment.hpp"
+#include "core/sweep_points.hpp"
+#include "model/piece_degrees.hpp"
 #include "solve/cells.hpp"
 
 #include <optional>

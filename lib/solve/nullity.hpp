@@ -36,7 +36,7 @@
 // functions, each in the span of those before it.
 #pragma once
 
-#include "scene.hpp"
+#include "scene/scene.hpp"
 #include "solve/enriched_space.hpp"
 
 #include <vector>

@@ -4,15 +4,15 @@
 // j ∈ I_x^ρ, (2.4) and (3.24) with k ≤ 1.
 //
 // The particle functions come from the library's batch evaluation
-// (lib/fast/batch_evaluator.hpp: M^(k) by Lemma 3.2, T^(k) by (2.7) with the
+// (lib/core/batch_evaluator.hpp: M^(k) by Lemma 3.2, T^(k) by (2.7) with the
 // product form of S_(r,0), α^(k) by the recursion in the proof of Lemma 3.6),
 // many quadrature points per call and in every engine of the solve; the
 // Lagrange functions from lagrange.hpp.
 #pragma once
 
-#include "enrichment.hpp"  // evaluate(): names a singular point
-#include "fast/batch_evaluator.hpp"
-#include "lagrange.hpp"
+#include "core/batch_evaluator.hpp"
+#include "core/enrichment.hpp"  // evaluate(): names a singular point
+#include "model/lagrange.hpp"
 #include "solve/enriched_space.hpp"
 
 #include <span>

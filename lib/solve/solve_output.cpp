@@ -1,7 +1,7 @@
 #include "solve/solve_output.hpp"
 
-#include "gnuplot_runner.hpp"
-#include "report.hpp"
+#include "output/atomic_write.hpp"
+#include "output/gnuplot_runner.hpp"
 
 #include <filesystem>
 #include <iomanip>

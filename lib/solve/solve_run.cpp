@@ -1,8 +1,8 @@
 #include "solve/solve_run.hpp"
 
-#include "engine_dispatch.hpp"
-#include "solve/quadrature_choice.hpp"
+#include "arith/engine_dispatch.hpp"
 #include "solve/nullity.hpp"
+#include "solve/quadrature_choice.hpp"
 
 #include <sys/resource.h>
 
@@ -36,12 +36,6 @@ Vector<double> to_double_vector(const Vector<S>& v) {
 template <class S>
 double root(const S& square) {
   return std::sqrt(to_double(square));
-}
-
-Rational h_max(const SceneSpec& s) {
-  Rational h = 0;
-  for (std::size_t i = 0; i + 1 < s.vertices.size(); ++i) h = std::max(h, Rational(s.vertices[i + 1] - s.vertices[i]));
-  return h;
 }
 
 // Uniform FE-only scene on [a, b] whose space has about `dofs` functions.
@@ -174,7 +168,7 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
     json L{{"level", l},
            {"elements", space.elements},
            {"enriched_elements", space.enriched_count()},
-           {"h", to_double(h_max(level))},
+           {"h", to_double(largest_gap(level.vertices))},
            {"rho", to_double(level.rho)},
            {"dofs", space.dofs() - static_cast<long>(dropped.size())},
            {"particle_basis", space.summed ? "summed" : "plain"},

@@ -5,7 +5,7 @@
 // and plots are drawn from it (solve_output.hpp).
 #pragma once
 
-#include "engine_spec.hpp"
+#include "arith/engine_spec.hpp"
 #include "solve/solve_spec.hpp"
 
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
 #include "solve/solve_spec.hpp"
 
-#include "toml_reader.hpp"
+#include "scene/toml_reader.hpp"
 
 #include <algorithm>
 #include <cmath>

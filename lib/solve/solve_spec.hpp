@@ -18,8 +18,8 @@
 // M(x) to the caller (SceneOptions), both backward compatible.
 #pragma once
 
-#include "engine_spec.hpp"
-#include "scene.hpp"
+#include "arith/engine_spec.hpp"
+#include "scene/scene.hpp"
 #include "solve/target_function.hpp"
 
 #include <optional>

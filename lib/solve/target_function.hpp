@@ -8,7 +8,7 @@
 //   atan-layer  u = atan(s(x − x₀))          (steep interior layer of width 1/s)
 #pragma once
 
-#include "scalar.hpp"
+#include "arith/scalar.hpp"
 
 #include <array>
 #include <cmath>

@@ -1,8 +1,8 @@
 #include "harness.hpp"
 
-#include "errors.hpp"
-#include "eval_json.hpp"
-#include "scene.hpp"
+#include "arith/errors.hpp"
+#include "eval/eval_json.hpp"
+#include "scene/scene.hpp"
 
 #include <cstdlib>
 #include <cstdio>

@@ -8,7 +8,7 @@
 // Multiprecision types, expression templates off as in numeric_types.hpp).
 #pragma once
 
-#include "problem.hpp"
+#include "model/problem.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>

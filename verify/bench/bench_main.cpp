@@ -6,7 +6,7 @@
 // rationals) the baseline over that scalar, the scalar engine evaluate(), the
 // command path of `enrich converge` (one level, converge::measure_level: the
 // batch call with its error bound, FE values, the interpolant's error) and
-// the batch call lib/fast/ alone over that scalar (for double both also on
+// the batch call lib/core/ alone over that scalar (for double both also on
 // `--threads` threads).
 // Each side evaluates the same ascending points once per repetition (Google
 // Benchmark, one iteration per repetition; CPU time of the process, except
@@ -20,8 +20,8 @@
 #include "bench/peak.hpp"
 #include "converge/sweep.hpp"
 #include "converge/target.hpp"
-#include "enrichment.hpp"
-#include "fast/batch_evaluator.hpp"
+#include "core/batch_evaluator.hpp"
+#include "core/enrichment.hpp"
 
 #include <CLI/CLI.hpp>
 #include <benchmark/benchmark.h>

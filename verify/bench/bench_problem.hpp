@@ -4,9 +4,9 @@
 // Every number is an exact rational rounded once into the scalar.
 #pragma once
 
-#include "problem.hpp"
-#include "scalar.hpp"
-#include "scene.hpp"
+#include "arith/scalar.hpp"
+#include "model/problem.hpp"
+#include "scene/scene.hpp"
 
 #include <vector>
 

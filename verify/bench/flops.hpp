@@ -1,5 +1,5 @@
 // Floating-point operations per point of the batched double path
-// (lib/fast/batch_kernel.hpp), counted from its loops (a multiply-add counts
+// (lib/core/batch_kernel.hpp), counted from its loops (a multiply-add counts
 // 2; comparisons, abs and selections count 0): an estimate to set beside the
 // measured rate and the FMA peak (issue 7), not a hardware count. Useful work
 // only: the padding lanes of a block of four neighbours are not counted.

@@ -93,7 +93,7 @@ def shape_functions(source, x, engine="double", derivatives=None, threads=1, alp
     Returns a dict of first (n,), count (n,), N (n, stride, K+1) and, with alpha=True,
     alpha (n, K+1, m+1):
     N[q, i, k] = d^k N_(first[q]+i)^rho/dx^k (x[q]) for i < count[q], 0 beyond. In double
-    and long double the arrays are numpy's, from the batch call (fast/sweep_points.hpp);
+    and long double the arrays are numpy's, from the batch call (core/sweep_points.hpp);
     in exact and MPFR engines N and alpha are lists of per-point tables.
     """
     sc = scene(source)

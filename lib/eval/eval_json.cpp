@@ -1,0 +1,79 @@
+#include "eval/eval_json.hpp"
+
+#include "arith/engine_dispatch.hpp"
+#include "core/evaluation_convert.hpp"
+#include "core/lemmas.hpp"
+
+namespace enrich {
+
+namespace {
+
+template <class S>
+nlohmann::json point_json(const Problem<S>& pb, const PointEvaluation<S>& ev) {
+  using T = ScalarTraits<S>;
+  const int K = ev.K, m = pb.m;
+  nlohmann::json fe = nlohmann::json::array();
+  for (int l = 0; l < ev.fe.d.rows(); ++l) {
+    nlohmann::json d = nlohmann::json::array();
+    for (int k = 0; k <= K; ++k) d.push_back(T::to_json(ev.fe.d(l, k)));
+    fe.push_back({{"node", ev.fe.first_node + l}, {"x", T::to_json(pb.mesh.node(ev.fe.first_node + l))}, {"d", d}});
+  }
+  nlohmann::json gram = nlohmann::json::array();
+  for (int a = 0; a <= m; ++a) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int b = 0; b <= m; ++b) row.push_back(T::to_json(ev.gram[0](a, b)));
+    gram.push_back(row);
+  }
+  auto vectors = [&](const std::vector<Vector<S>>& vs) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& v : vs) {
+      nlohmann::json row = nlohmann::json::array();
+      for (Eigen::Index i = 0; i < v.size(); ++i) row.push_back(T::to_json(v(i)));
+      out.push_back(row);
+    }
+    return out;
+  };
+  nlohmann::json particles = nlohmann::json::array();
+  for (int j = 0; j < ev.N.rows(); ++j) {
+    nlohmann::json d = nlohmann::json::array();
+    for (int k = 0; k <= K; ++k) d.push_back(T::to_json(ev.N(j, k)));
+    particles.push_back({{"index", ev.first_particle + j},
+                         {"x", T::to_json(pb.particles.position(ev.first_particle + j))},
+                         {"d", d}});
+  }
+  nlohmann::json out = {{"x", T::to_json(ev.x)}, {"element", ev.fe.element}, {"gram", gram},
+                        {"T", vectors(ev.T)},    {"alpha", vectors(ev.alpha)}, {"particles", particles}};
+  if (pb.mls()) return out;  // no FE part: no N_i^h, no Lemma 3.3 sums
+  const auto sums = fe_moment_sums(pb.mesh, ev.fe, ev.x, m + 1);
+  nlohmann::json lemma33 = nlohmann::json::array();
+  for (int r = 0; r <= m + 1; ++r)
+    for (int k = 0; k <= K; ++k) lemma33.push_back({{"r", r}, {"k", k}, {"value", T::to_json(sums.value(r, k))}});
+  out["fe"] = fe;
+  out["lemma33"] = lemma33;
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json evaluate_to_json(const SceneSpec& scene, const std::vector<SamplePoint>& points,
+                                const EngineSpec& engine, int K) {
+  return with_engine(engine, [&](auto tag) {
+    using S = typename decltype(tag)::type;
+    const Problem<S> pb = instantiate<S>(scene);
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& pt : points) {
+      const auto ev = evaluate(pb, ScalarTraits<S>::from_rational(pt.x), K, pt.text);
+      require_finite(ev, ScalarTraits<S>::name(), pt.text);
+      pts.push_back(point_json(pb, ev));
+    }
+    return nlohmann::json{{"engine", ScalarTraits<S>::name()},
+                          {"mode", mode_name(scene.mode)},
+                          {"p", scene.order},
+                          {"m", scene.m},
+                          {"rho", ScalarTraits<S>::to_json(pb.particles.rho())},
+                          {"window", scene.window.name()},
+                          {"points", pts}};
+  });
+}
+
+}  // namespace enrich

@@ -1,9 +1,0 @@
-// The hardware batch paths: batch_kernel.hpp instantiated for double and
-// long double, and for float128, the engine's last widening step (evaluate()).
-#include "fast/batch_kernel.hpp"
-
-namespace enrich::fast {
-template class BatchEvaluatorOf<double>;
-template class BatchEvaluatorOf<long double>;
-template class BatchEvaluatorOf<Quad>;
-}  // namespace enrich::fast

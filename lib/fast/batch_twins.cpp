@@ -1,8 +1,0 @@
-// The fast twins: batch_kernel.hpp for MPFR (at the caller's precision) and
-// exact rationals, in their own translation unit (they compile slowly).
-#include "fast/batch_kernel.hpp"
-
-namespace enrich::fast {
-template class BatchEvaluatorOf<Mpfr>;
-template class BatchEvaluatorOf<Rational>;
-}  // namespace enrich::fast

@@ -1,0 +1,386 @@
+#include "scene/scene.hpp"
+
+#include "arith/engine_dispatch.hpp"
+#include "scene/toml_reader.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <sstream>
+
+namespace enrich {
+
+const std::vector<std::string>& known_checks() {
+  static const std::vector<std::string> checks{"consistency", "hierarchy",  "lemma-3.3",
+                                               "identity-3.9", "lemma-3.4", "lemma-3.5"};
+  return checks;
+}
+
+namespace {
+
+using Reader = TomlReader;
+
+std::string show(const Rational& q) { return rational_string(q); }
+
+// Bits of q's numerator and denominator: what holding it exactly costs.
+std::size_t bits(const Rational& q) {
+  return mpz_sizeinbase(mpq_numref(q.backend().data()), 2) + mpz_sizeinbase(mpq_denref(q.backend().data()), 2);
+}
+
+// Generated sets (a uniform mesh, a particle spacing, per-element points) hold
+// `count` numbers of about `bits_each` bits; refuse before building one that
+// exceeds the limit (2·10⁶ particles at spacing 10⁻³⁹⁹⁴ would be 6 GB of
+// digits).
+void require_generated_size(const Reader& in, const SceneLimits& limits, const std::string& field,
+                            const std::string& value, long count, std::size_t bits_each) {
+  const double total = static_cast<double>(count) * static_cast<double>(bits_each);
+  if (total > static_cast<double>(limits.max_generated_bits))
+    in.fail(field, value,
+            "gives " + std::to_string(count) + " exact numbers of about " + std::to_string(bits_each) +
+                " bits each, more than the limit of " + std::to_string(limits.max_generated_bits) + " bits");
+}
+
+void require_ascending(const Reader& in, const std::vector<Rational>& v, const std::string& field) {
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (!(v[i] > v[i - 1]))
+      in.fail(field + "[" + std::to_string(i) + "]", show(v[i]),
+              std::string(v[i] == v[i - 1] ? "repeats " : "is below ") + field + "[" +
+                  std::to_string(i - 1) + "] = " + show(v[i - 1]) + " (must be strictly ascending)");
+}
+
+// Distance from x to its k-th nearest particle (k ≥ 1, xs ascending, k ≤ size).
+Rational kth_nearest_distance(const std::vector<Rational>& xs, const Rational& x, std::size_t k) {
+  auto right = std::lower_bound(xs.begin(), xs.end(), x);
+  auto left = right;  // candidates: [.., left) and [right, ..)
+  Rational d = 0;
+  for (std::size_t taken = 0; taken < k; ++taken) {
+    const bool take_left =
+        right == xs.end() || (left != xs.begin() && x - *std::prev(left) <= *right - x);
+    d = take_left ? Rational(x - *--left) : Rational(*right++ - x);
+  }
+  return d;
+}
+
+}  // namespace
+
+// d_{m+1}(x) = min_i max(x − x_i, x_{i+m} − x) is a minimum of V-shaped
+// functions whose consecutive arms cross at (x_i + x_{i+m+1})/2 with value
+// (x_{i+m+1} − x_i)/2; so its supremum over [lo, hi] is the largest of those
+// crossings inside (lo, hi) and of d_{m+1}(lo), d_{m+1}(hi). Exact and O(n).
+Rational smallest_regular_dilation(const std::vector<Rational>& xs, int m, const Rational& lo, const Rational& hi) {
+  const std::size_t need = static_cast<std::size_t>(m) + 1;
+  Rational sup = std::max(kth_nearest_distance(xs, lo, need), kth_nearest_distance(xs, hi, need));
+  for (std::size_t i = 0; i + need < xs.size(); ++i) {
+    const Rational mid = (xs[i] + xs[i + need]) / 2;
+    if (mid > lo && mid < hi) sup = std::max(sup, Rational((xs[i + need] - xs[i]) / 2));
+  }
+  return sup;
+}
+
+std::string regular_dilation_advice(const std::vector<Rational>& xs, int m, const Rational& lo, const Rational& hi) {
+  if (xs.size() <= static_cast<std::size_t>(m))
+    return "add particles: there are " + std::to_string(xs.size()) + ", fewer than m + 1 whatever ρ is";
+  return "every dilation ρ > " + rational_string(smallest_regular_dilation(xs, m, lo, hi)) +
+         " makes it regular for these particles (the largest distance from a point of [" + rational_string(lo) +
+         ", " + rational_string(hi) + "] to its (m+1)-th nearest particle)";
+}
+
+namespace {
+
+// Remark 2.3 over the whole domain: M(x) is regular iff at least m + 1
+// particles have |x − x_j| < ρ (φ > 0 exactly there; 1D patterns of distinct
+// particles are never degenerate). With the particles ascending, m + 1 of them
+// lie in (x − ρ, x + ρ) iff some m + 1 consecutive ones x_i … x_{i+m} do,
+// i.e. iff x ∈ J_i = (x_{i+m} − ρ, x_i + ρ). Both ends of J_i increase with
+// i, so one pass finds the smallest uncovered point of [a, b]: a, or the
+// right end of the covered run where the next J_i starts at or after it.
+// Exact and O(n), with no sort (a 10⁶-particle scene is read in well under a
+// second; the sorted-probe version timed out under fuzz_scene).
+void require_regular_gram(const Reader& in, const SceneSpec& s) {
+  const auto& xs = s.particles;
+  const std::size_t need = static_cast<std::size_t>(s.m) + 1;
+  std::optional<Rational> reach;  // [a, reach) is covered
+  for (std::size_t i = 0; i + need <= xs.size() && !(reach && *reach > s.b()); ++i) {
+    const Rational left = xs[i + need - 1] - s.rho, right = xs[i] + s.rho;
+    if (!(left < right) || right <= s.a()) continue;  // J_i empty or left of [a, b]
+    if (!reach ? left >= s.a() : left >= *reach) break;
+    reach = right;
+  }
+  if (reach && *reach > s.b()) return;
+  const Rational x = reach ? *reach : s.a();
+  auto first = std::upper_bound(xs.begin(), xs.end(), Rational(x - s.rho));
+  auto last = std::lower_bound(first, xs.end(), Rational(x + s.rho));
+  in.fail("particles", "(at x = " + show(x) + ")",
+          "M(x) is singular: " + std::to_string(last - first) + " particle(s) with |x − x_j| < ρ, m + 1 = " +
+              std::to_string(need) + " needed (Remark 2.3 (i)); " + regular_dilation_advice(xs, s.m, s.a(), s.b()));
+}
+
+}  // namespace
+
+Rational largest_gap(const std::vector<Rational>& ascending) {
+  Rational g(0);
+  for (std::size_t i = 0; i + 1 < ascending.size(); ++i) g = std::max(g, Rational(ascending[i + 1] - ascending[i]));
+  return g;
+}
+
+void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine) {
+  if (engine.exact() && !scene.window.is_rational())
+    throw BadInput(scene.path + ": engine", engine.name(),
+                   "the " + scene.window.name() +
+                       " window is not rational, so the exact engine cannot evaluate it");
+  // Every number must round to a finite value of the engine's scalar, and ρ
+  // to a non-zero one: ρ = 1e700 rounds to +inf in double (found by
+  // fuzz_eval: "rho": null in eval's JSON), ρ = 1e-700 to 0.
+  with_engine(engine, [&](auto tag) {
+    using S = typename decltype(tag)::type;
+    auto check = [&](const Rational& q, const std::string& field) {
+      if (!ScalarTraits<S>::is_finite(ScalarTraits<S>::from_rational(q)))
+        throw BadInput(scene.path + ": " + field, show(q), "does not fit the " + engine.name() + " engine's range");
+    };
+    check(scene.rho, "particles.dilation");
+    if (ScalarTraits<S>::from_rational(scene.rho) == S(0))
+      throw BadInput(scene.path + ": particles.dilation", show(scene.rho),
+                     "rounds to 0 in the " + engine.name() + " engine");
+    for (const auto& v : scene.vertices) check(v, "mesh");
+    for (const auto& x : scene.particles) check(x, "particles");
+  });
+}
+
+void check_derivative_order(const SceneSpec& scene, int K, const std::string& field) {
+  if (K > scene.window.smoothness())
+    throw BadInput(field, std::to_string(K),
+                   "the " + scene.window.name() + " window is only C^" +
+                       std::to_string(scene.window.smoothness()) + ", derivatives above order " +
+                       std::to_string(scene.window.smoothness()) + " do not exist");
+  if (scene.mode == Mode::enriched && K > scene.order)
+    throw BadInput(field, std::to_string(K),
+                   "derivatives of order k ≤ p = " + std::to_string(scene.order) +
+                       " only (Lemma 3.3 and (3.24) need d^k N_i^h with k ≤ p)");
+}
+
+void require_enriched(const SceneSpec& scene, const std::string& command) {
+  if (scene.mode == Mode::mls)
+    throw BadInput(scene.path + ": enrichment.mode", "\"mls\"",
+                   command + " studies the FE basis enriched by particles (Section 3); "
+                             "an MLS scene runs with run, eval, plot, audit, golden and converge-engines");
+}
+
+SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const std::string& field) {
+  auto q = parse_rational(text);
+  if (!q) throw BadInput(field, text, "not an exact number (write n, n/d or d.ddd[e±x])");
+  if (*q < scene.a() || *q > scene.b())
+    throw BadInput(field, text,
+                   "outside the domain [" + show(scene.a()) + ", " + show(scene.b()) + "]");
+  return {*q, text};
+}
+
+SceneSpec parse_scene(const std::string& text, const std::string& origin, const SceneOptions& options) {
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view(origin));
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    throw BadInput(origin + ":" + std::to_string(where.line) + ":" + std::to_string(where.column),
+                   "(TOML)", std::string(e.description()));
+  }
+  Reader in(root, text, origin);
+  const SceneLimits& limits = options.limits;
+  in.allow({{"description", {}},
+            {"mesh", {"domain", "elements", "nodes", "order"}},
+            {"particles", {"spacing", "positions", "dilation", "window"}},
+            {"enrichment", {"consistency", "mode"}},
+            {"sample", {"points", "per_element", "derivatives"}},
+            {"checks", {"run", "engines", "R"}},
+            {"converge", {}}},  // read by converge/settings.cpp, which checks its keys
+           options.foreign_tables);
+  SceneSpec s;
+  s.path = origin;
+
+  // [enrichment] mode first: plain MLS needs no FE order.
+  if (in.has("enrichment", "mode")) {
+    const std::string mode = in.string(*in.find("enrichment", "mode"), "enrichment.mode");
+    if (mode == "mls")
+      s.mode = Mode::mls;
+    else if (mode != "enriched")
+      in.fail("enrichment.mode", "\"" + mode + "\"", "unknown mode (enriched or mls)");
+  }
+  const bool mls = s.mode == Mode::mls;
+
+  // [mesh] (in MLS mode only the domain and the sample points' elements;
+  // mesh.order defaults to 1 there)
+  if (!mls || in.has("mesh", "order"))
+    s.order = static_cast<int>(in.integer(in.require("mesh", "order"), "mesh.order", 1, limits.max_order));
+  if (in.has("mesh", "nodes") == in.has("mesh", "elements"))
+    in.fail("mesh", in.has("mesh", "nodes") ? "(nodes and elements)" : "(neither)",
+            "give exactly one of mesh.elements (uniform, with mesh.domain) or mesh.nodes");
+  if (in.has("mesh", "nodes")) {
+    s.vertices = in.numbers(*in.find("mesh", "nodes"), "mesh.nodes", limits.max_elements + 1);
+    if (s.vertices.size() < 2) in.fail("mesh.nodes", std::to_string(s.vertices.size()) + " value(s)", "need at least 2 end points");
+    require_ascending(in, s.vertices, "mesh.nodes");
+    if (in.has("mesh", "domain")) {
+      auto d = in.numbers(*in.find("mesh", "domain"), "mesh.domain", 2);
+      if (d.size() != 2 || d[0] != s.vertices.front() || d[1] != s.vertices.back())
+        in.fail("mesh.domain", in.literal(*in.find("mesh", "domain")), "does not match the first and last of mesh.nodes");
+    }
+  } else {
+    const auto& dn = in.require("mesh", "domain");
+    auto d = in.numbers(dn, "mesh.domain", 2);
+    if (d.size() != 2) in.fail("mesh.domain", in.literal(dn), "must be [a, b]");
+    if (!(d[0] < d[1])) in.fail("mesh.domain", in.literal(dn), "needs a < b");
+    const long N = in.integer(*in.find("mesh", "elements"), "mesh.elements", 1, limits.max_elements);
+    require_generated_size(in, limits, "mesh.elements", std::to_string(N), N + 1,
+                           bits(d[0]) + bits(d[1]) + bits(Rational(N)));
+    s.vertices.reserve(static_cast<std::size_t>(N) + 1);
+    for (long e = 0; e <= N; ++e) s.vertices.push_back(d[0] + (d[1] - d[0]) * Rational(e, N));
+  }
+
+  // [particles]
+  const auto& dil = in.require("particles", "dilation");
+  s.rho = in.number(dil, "particles.dilation");
+  if (s.rho <= 0) in.fail("particles.dilation", in.literal(dil), "the dilation ρ must be > 0");
+  const std::string wname = in.string(in.require("particles", "window"), "particles.window");
+  auto w = Window::parse(wname);
+  if (!w) in.fail("particles.window", "\"" + wname + "\"", "unknown window (cubic-spline, quartic-spline or gaussian)");
+  s.window = *w;
+  if (in.has("particles", "spacing") == in.has("particles", "positions"))
+    in.fail("particles", in.has("particles", "spacing") ? "(spacing and positions)" : "(neither)",
+            "give exactly one of particles.spacing or particles.positions");
+  if (in.has("particles", "spacing")) {
+    const auto& sp = *in.find("particles", "spacing");
+    const Rational d = in.number(sp, "particles.spacing");
+    if (d <= 0) in.fail("particles.spacing", in.literal(sp), "must be > 0");
+    const Rational count = (s.b() - s.a()) / d;
+    if (denominator(count) != 1)
+      in.fail("particles.spacing", in.literal(sp),
+              "does not divide b − a = " + show(s.b() - s.a()) + " (ratio " + show(count) + ")");
+    if (count >= limits.max_particles)
+      in.fail("particles.spacing", in.literal(sp), "gives more than " + std::to_string(limits.max_particles) + " particles");
+    const long n = numerator(count).convert_to<long>();
+    require_generated_size(in, limits, "particles.spacing", in.literal(sp), n + 1, bits(s.a()) + bits(d) + bits(count));
+    s.particles.reserve(static_cast<std::size_t>(n) + 1);
+    for (long j = 0; j <= n; ++j) s.particles.push_back(s.a() + d * j);
+  } else {
+    s.particles = in.numbers(*in.find("particles", "positions"), "particles.positions", limits.max_particles);
+    if (s.particles.empty()) in.fail("particles.positions", "[]", "needs at least one particle");
+    require_ascending(in, s.particles, "particles.positions");
+  }
+
+  // [enrichment]
+  const auto& mc = in.require("enrichment", "consistency");
+  s.m = static_cast<int>(in.integer(mc, "enrichment.consistency", mls ? 1 : 0, limits.max_consistency));
+  if (!mls && s.m <= s.order)
+    in.fail("enrichment.consistency", in.literal(mc),
+            "the consistency m must exceed the FE order p = " + std::to_string(s.order) + " (q = m − p > 0, (3.1))");
+
+  // [sample]
+  if (in.has("sample", "derivatives")) {
+    s.K = static_cast<int>(in.integer(*in.find("sample", "derivatives"), "sample.derivatives", 0, limits.max_order));
+    check_derivative_order(s, s.K, origin + ": sample.derivatives");
+  }
+  if (in.has("sample", "points")) {
+    const auto& pn = *in.find("sample", "points");
+    auto xs = in.numbers(pn, "sample.points", limits.max_points);
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const auto* arr = pn.as_array();
+      std::string text = in.literal((*arr)[i]);
+      if (!text.empty() && text.front() == '"') text = text.substr(1, text.size() - 2);
+      if (xs[i] < s.a() || xs[i] > s.b())
+        in.fail("sample.points[" + std::to_string(i) + "]", text,
+                "outside the domain [" + show(s.a()) + ", " + show(s.b()) + "]");
+      s.points.push_back({xs[i], text});
+    }
+  }
+  if (in.has("sample", "per_element")) {
+    const long n = in.integer(*in.find("sample", "per_element"), "sample.per_element", 0, limits.max_per_element);
+    if (n * static_cast<long>(s.vertices.size() - 1) > limits.max_points)
+      in.fail("sample.per_element", std::to_string(n), "gives more than " + std::to_string(limits.max_points) + " points");
+    std::size_t vertex_bits = 0;
+    for (const auto& v : s.vertices) vertex_bits = std::max(vertex_bits, bits(v));
+    require_generated_size(in, limits, "sample.per_element", std::to_string(n), n * static_cast<long>(s.vertices.size() - 1),
+                           2 * vertex_bits + bits(Rational(n)));
+    // x_e + i h_e / n for i = 0..n−1 in every element, and b.
+    for (std::size_t e = 0; n > 0 && e + 1 < s.vertices.size(); ++e)
+      for (long i = 0; i < n; ++i) {
+        Rational x = s.vertices[e] + (s.vertices[e + 1] - s.vertices[e]) * Rational(i, n);
+        s.points.push_back({x, show(x)});
+      }
+    if (n > 0) s.points.push_back({s.b(), show(s.b())});
+  }
+  std::stable_sort(s.points.begin(), s.points.end(), [](const auto& u, const auto& v) { return u.x < v.x; });
+  s.points.erase(std::unique(s.points.begin(), s.points.end(), [](const auto& u, const auto& v) { return u.x == v.x; }),
+                 s.points.end());
+  if (s.points.size() > static_cast<std::size_t>(limits.max_points))
+    in.fail("sample", std::to_string(s.points.size()) + " points", "more than the limit of " + std::to_string(limits.max_points));
+
+  // [checks]
+  // Without `checks.run` a scene runs every check its sample allows (the
+  // report says so): a run that checks nothing would be an empty pass.
+  if (in.has("checks", "run")) {
+    s.checks = in.strings(*in.find("checks", "run"), "checks.run");
+    if (s.checks.empty()) in.fail("checks.run", "[]", "lists no check (leave it out to run every check)");
+    for (std::size_t i = 0; i < s.checks.size(); ++i)
+      if (std::find(known_checks().begin(), known_checks().end(), s.checks[i]) == known_checks().end())
+        in.fail("checks.run[" + std::to_string(i) + "]", "\"" + s.checks[i] + "\"",
+                "unknown check (consistency, hierarchy, lemma-3.3, identity-3.9, lemma-3.4, lemma-3.5)");
+      else if (mls && s.checks[i] != "consistency")
+        in.fail("checks.run[" + std::to_string(i) + "]", "\"" + s.checks[i] + "\"",
+                "is a statement about the FE part, which enrichment.mode = \"mls\" has not (MLS runs consistency)");
+  } else {
+    s.checks_by_default = true;
+    for (const auto& c : known_checks())
+      if (mls ? c == "consistency" && !s.points.empty() : !s.points.empty() || c == "identity-3.9" || c == "hierarchy")
+        s.checks.push_back(c);
+  }
+  const bool needs_points = std::any_of(s.checks.begin(), s.checks.end(), [](const auto& c) {
+    return c != "identity-3.9" && c != "hierarchy";
+  });
+  if (mls && s.checks.empty())
+    in.fail("sample", "(no points)", "an MLS scene's check (consistency) needs sample.points or sample.per_element");
+  if (needs_points && s.points.empty())
+    in.fail("sample", "(no points)", "the checks need sample.points or sample.per_element");
+  if (in.has("checks", "engines")) {
+    auto names = in.strings(*in.find("checks", "engines"), "checks.engines");
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      auto e = EngineSpec::parse(names[i]);
+      if (!e)
+        in.fail("checks.engines[" + std::to_string(i) + "]", "\"" + names[i] + "\"",
+                EngineSpec::refusal(names[i]));
+      if (std::find(s.engines.begin(), s.engines.end(), *e) == s.engines.end()) s.engines.push_back(*e);
+    }
+  } else {
+    s.engines = {EngineSpec{}};
+  }
+  for (const auto& e : s.engines) check_engine_allowed(s, e);
+  if (in.has("checks", "R")) s.R = static_cast<int>(in.integer(*in.find("checks", "R"), "checks.R", 1, limits.max_R));
+
+  if (options.gram_everywhere) require_regular_gram(in, s);
+  return s;
+}
+
+std::string read_scene_text(const std::string& path) {
+  // Only a regular file has a size to check against the limit (a directory,
+  // FIFO or device would make tellg() fail or lie).
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw BadInput("scene", path, "is not a regular file");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw BadInput("scene", path, "cannot be opened");
+  f.seekg(0, std::ios::end);
+  const auto size = static_cast<long long>(f.tellg());
+  if (size < 0) throw BadInput("scene", path, "cannot be read");
+  constexpr long long max_scene_bytes = 64LL << 20;
+  if (size > max_scene_bytes)
+    throw BadInput("scene", path, std::to_string(size) + " bytes is more than the limit of 64 MiB");
+  f.seekg(0);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  f.read(text.data(), size);
+  return text;
+}
+
+SceneSpec read_scene(const std::string& path, const SceneOptions& options) {
+  return parse_scene(read_scene_text(path), path, options);
+}
+
+}  // namespace enrich
