@@ -5,6 +5,7 @@ add_library(enrich_lib STATIC
   core/enrichment_rational.cpp
   arith/scalar.cpp
   arith/engine_spec.cpp
+  scene/refinement.cpp
   scene/scene.cpp
   scene/toml_reader.cpp
   core/lemmas.cpp
@@ -62,7 +63,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   target_include_directories(enrich_lib SYSTEM PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/quadmath-include>)
 endif()
 # Conditioning audit of M(x) (`enrich audit`).
-target_sources(enrich_lib PRIVATE audit/audit_points.cpp audit/refinement.cpp audit/gram_figures.cpp
+target_sources(enrich_lib PRIVATE audit/audit_points.cpp audit/gram_figures.cpp
   audit/scene_audit.cpp audit/audit_report.cpp audit/audit_plots.cpp)
 
 

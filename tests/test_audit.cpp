@@ -5,9 +5,9 @@
 #include <doctest/doctest.h>
 
 #include "audit/audit_report.hpp"
-#include "audit/refinement.hpp"
 #include "audit/scene_audit.hpp"
 #include "core/enrichment.hpp"
+#include "scene/refinement.hpp"
 #include "scene/scene.hpp"
 
 using namespace enrich;
@@ -78,7 +78,7 @@ TEST_CASE("homothetic refinement: C^M of the scaled basis exactly unchanged - gl
   for (const auto& l : a.levels) CHECK(*l.C_M.at(Basis::scaled) == c1);
   CHECK(*a.levels[1].C_M.at(Basis::global) > *a.levels[0].C_M.at(Basis::global) * 10);
   CHECK(*a.levels[2].C_M.at(Basis::global) > *a.levels[1].C_M.at(Basis::global) * 10);
-  const SceneSpec fine = audit::refine(s, 2);
+  const SceneSpec fine = tile(s, 2);
   CHECK(fine.rho == s.rho / 2);
   CHECK(fine.particles.size() == 2 * s.particles.size() - 1);
 }

@@ -30,10 +30,11 @@ std::string header(const fs::path& file, const std::string& key) {
 
 TEST_CASE("every bad input exits 2 with one line naming field and value, and writes nothing") {
   // Each case asks for every file its command can write (run and prove:
-  // --report; solve: --report, --csv and --plot into an empty directory; eval
+  // --report; solve and converge: --report, --csv and --plot into an empty directory; eval
   // writes only stdout), so "writes nothing" is asserted of real requests.
   const std::map<std::string, std::string> outputs{
-      {"run", " --report {r}"}, {"prove", " --report {r}"}, {"solve", " --report {r} --csv {c} --plot {p}"}, {"eval", ""}};
+      {"run", " --report {r}"}, {"prove", " --report {r}"}, {"solve", " --report {r} --csv {c} --plot {p}"},
+      {"converge", " --report {r} --csv {c} --plot {p}"}, {"eval", ""}};
   int cases = 0;
   for (const auto& entry : fs::directory_iterator("tests/bad_inputs")) {
     if (entry.path().extension() != ".toml") continue;

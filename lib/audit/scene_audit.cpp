@@ -2,10 +2,10 @@
 
 #include "arith/engine_dispatch.hpp"
 #include "arith/parallel.hpp"
-#include "audit/refinement.hpp"
 #include "core/enrichment.hpp"
 #include "core/evaluation_convert.hpp"
 #include "core/forward_error.hpp"
+#include "scene/refinement.hpp"
 #include "scene/rounded_scene.hpp"
 
 #include <map>
@@ -128,7 +128,7 @@ LevelAudit audit_level(const SceneSpec& scene, const SceneAudit& done, int r) {
     }
     return level;
   }
-  const SceneSpec fine = refine(scene, r);
+  const SceneSpec fine = tile(scene, r);
   level.h_max = largest_gap(fine.vertices);
   level.rho = fine.rho;
   const Problem<R> pb = instantiate<R>(fine);

@@ -4,9 +4,9 @@
 // and/or every gap between neighbouring particles into 2^ℓ equal gaps with
 // ρ divided by 2^ℓ (regimes both, rho). Uniform particles stay uniform, so
 // the normalised pattern Λ_x^ρ of Hypothesis 2.1 repeats from level to level.
-// The refined scene is written out as scene TOML and read back through
-// parse_scene, so it passes every check a scene file passes — M(x) regular
-// everywhere (Remark 2.3) included.
+// The level is built directly (scene/refinement.hpp) and held to the scene
+// reader's limits and to M(x) regular everywhere (Remark 2.3), as a scene
+// file would be.
 #pragma once
 
 #include "converge/regime.hpp"
@@ -15,8 +15,5 @@
 namespace enrich::converge {
 
 SceneSpec refine(const SceneSpec& base, Regime regime, int level);
-
-/// Each gap of an ascending sequence split into n equal gaps.
-std::vector<Rational> subdivide(const std::vector<Rational>& v, long n);
 
 }  // namespace enrich::converge

@@ -2,96 +2,55 @@
 
 #include "arith/errors.hpp"
 #include "converge/target.hpp"
-
-#include <toml++/toml.h>
+#include "scene/scene_toml.hpp"
 
 #include <algorithm>
-#include <fstream>
-#include <set>
-#include <sstream>
+#include <string>
 
 namespace enrich::converge {
 
-namespace {
-
-std::string shown(const toml::node& n) {
-  std::ostringstream os;
-  n.visit([&](const auto& v) { os << v; });
-  return os.str();
-}
-
-long integer(const toml::node& n, const std::string& field, long lo, long hi) {
-  const auto v = n.value<int64_t>();
-  if (!n.is_integer() || !v) throw BadInput(field, shown(n), "must be an integer");
-  if (*v < lo || *v > hi)
-    throw BadInput(field, shown(n), "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
-  return static_cast<long>(*v);
-}
-
-std::string string(const toml::node& n, const std::string& field) {
-  if (!n.is_string()) throw BadInput(field, shown(n), "must be a string");
-  return std::string(*n.value<std::string_view>());
-}
-
-std::vector<std::string> strings(const toml::node& n, const std::string& field) {
-  const auto* a = n.as_array();
-  if (!a) throw BadInput(field, shown(n), "must be an array of strings");
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < a->size(); ++i) out.push_back(string((*a)[i], field + "[" + std::to_string(i) + "]"));
-  return out;
-}
-
-}  // namespace
-
 ConvergeScene parse_converge_scene(const std::string& text, const std::string& origin) {
-  ConvergeScene out{parse_scene(text, origin), {}};
+  const toml::table root = parse_toml(text, origin);
+  const TomlReader in(root, text, origin);
+  ConvergeScene out{parse_scene(in), {}};
   require_enriched(out.scene, "converge");
-  const toml::table root = toml::parse(text, std::string_view(origin));  // parse_scene accepted it
-  const auto* t = root["converge"].as_table();
-  if (!t) return out;
-  static const std::set<std::string> keys{"regime", "levels", "fit_levels", "per_element", "targets",
-                                          "engine", "expected", "expected_targets", "expected_note"};
-  const std::string at = origin + ": converge.";
-  for (const auto& [key, value] : *t)
-    if (!keys.count(std::string(key.str())))
-      throw BadInput(at + std::string(key.str()), shown(value), "unknown field");
+  in.allow_table("converge", {"regime", "levels", "fit_levels", "per_element", "targets", "engine", "expected",
+                              "expected_targets", "expected_note"});
   Settings& s = out.settings;
-  if (const auto* n = t->get("regime")) {
-    const auto r = parse_regime(string(*n, at + "regime"));
-    if (!r) throw BadInput(at + "regime", shown(*n), "must be \"both\", \"h\" or \"rho\"");
-    s.regime = *r;
+  if (const auto r = in.string("converge", "regime")) {
+    const auto regime = parse_regime(*r);
+    if (!regime) in.fail("converge.regime", in.literal(*in.find("converge", "regime")), "must be \"both\", \"h\" or \"rho\"");
+    s.regime = *regime;
   }
-  if (const auto* n = t->get("levels")) s.levels = static_cast<int>(integer(*n, at + "levels", 2, max_levels));
-  if (const auto* n = t->get("fit_levels")) s.fit_levels = static_cast<int>(integer(*n, at + "fit_levels", 2, max_levels));
-  if (const auto* n = t->get("per_element"))
-    s.per_element = static_cast<int>(integer(*n, at + "per_element", 1, max_per_element));
-  if (const auto* n = t->get("targets")) {
-    s.targets = strings(*n, at + "targets");
+  if (const auto n = in.integer("converge", "levels", 2, max_levels)) s.levels = static_cast<int>(*n);
+  if (const auto n = in.integer("converge", "fit_levels", 2, max_levels)) s.fit_levels = static_cast<int>(*n);
+  if (const auto n = in.integer("converge", "per_element", 1, max_per_element)) s.per_element = static_cast<int>(*n);
+  if (const auto* n = in.find("converge", "targets")) {
+    s.targets = in.strings(*n, "converge.targets");
     for (std::size_t i = 0; i < s.targets.size(); ++i)
-      (void)Target::parse(s.targets[i], out.scene.m, at + "targets[" + std::to_string(i) + "]");
+      (void)Target::parse(s.targets[i], out.scene.m, origin + ": converge.targets[" + std::to_string(i) + "]");
   }
-  if (const auto* n = t->get("engine")) {
-    const std::string name = string(*n, at + "engine");
-    const auto e = EngineSpec::parse(name);
-    if (!e) throw BadInput(at + "engine", shown(*n), EngineSpec::refusal(name));
+  if (const auto name = in.string("converge", "engine")) {
+    const auto e = EngineSpec::parse(*name);
+    if (!e) in.fail("converge.engine", in.literal(*in.find("converge", "engine")), EngineSpec::refusal(*name));
     s.engine = *e;
   }
-  if (const auto* n = t->get("expected")) {
+  if (const auto* n = in.find("converge", "expected")) {
     const auto* a = n->as_array();
     if (!a || a->size() != static_cast<std::size_t>(out.scene.K + 1))
-      throw BadInput(at + "expected", shown(*n),
-                     "must list one order for each k = 0..sample.derivatives = " + std::to_string(out.scene.K));
+      in.fail("converge.expected", in.literal(*n),
+              "must list one order for each k = 0..sample.derivatives = " + std::to_string(out.scene.K));
     for (std::size_t i = 0; i < a->size(); ++i) {
       const auto v = (*a)[i].value<double>();
-      if (!v) throw BadInput(at + "expected[" + std::to_string(i) + "]", shown((*a)[i]), "must be a number");
+      if (!v) in.fail("converge.expected[" + std::to_string(i) + "]", in.literal((*a)[i]), "must be a number");
       s.expected.push_back(*v);
     }
   }
-  if (const auto* n = t->get("expected_targets")) s.expected_targets = strings(*n, at + "expected_targets");
+  if (const auto* n = in.find("converge", "expected_targets")) s.expected_targets = in.strings(*n, "converge.expected_targets");
   for (const auto& name : s.expected_targets)
     if (std::find(s.targets.begin(), s.targets.end(), name) == s.targets.end())
-      throw BadInput(at + "expected_targets", name, "is not one of converge.targets");
-  if (const auto* n = t->get("expected_note")) s.expected_note = string(*n, at + "expected_note");
+      in.fail("converge.expected_targets", name, "is not one of converge.targets");
+  if (const auto note = in.string("converge", "expected_note")) s.expected_note = *note;
   return out;
 }
 
@@ -127,13 +86,6 @@ void apply_overrides(Settings& s, const Overrides& o) {
   }
 }
 
-ConvergeScene read_converge_scene(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw BadInput("scene", path, "cannot be opened");
-  std::ostringstream text;
-  text << f.rdbuf();
-  if (text.str().size() > (64u << 20)) throw BadInput("scene", path, "is more than the limit of 64 MiB");
-  return parse_converge_scene(text.str(), path);
-}
+ConvergeScene read_converge_scene(const std::string& path) { return parse_converge_scene(read_scene_text(path), path); }
 
 }  // namespace enrich::converge

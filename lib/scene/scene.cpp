@@ -1,6 +1,7 @@
 #include "scene/scene.hpp"
 
 #include "arith/engine_dispatch.hpp"
+#include "scene/scene_toml.hpp"
 #include "scene/toml_reader.hpp"
 
 #include <algorithm>
@@ -98,7 +99,9 @@ namespace {
 // right end of the covered run where the next J_i starts at or after it.
 // Exact and O(n), with no sort (a 10⁶-particle scene is read in well under a
 // second; the sorted-probe version timed out under fuzz_scene).
-void require_regular_gram(const Reader& in, const SceneSpec& s) {
+}  // namespace
+
+void require_regular_gram(const SceneSpec& s, const std::string& origin) {
   const auto& xs = s.particles;
   const std::size_t need = static_cast<std::size_t>(s.m) + 1;
   std::optional<Rational> reach;  // [a, reach) is covered
@@ -112,12 +115,10 @@ void require_regular_gram(const Reader& in, const SceneSpec& s) {
   const Rational x = reach ? *reach : s.a();
   auto first = std::upper_bound(xs.begin(), xs.end(), Rational(x - s.rho));
   auto last = std::lower_bound(first, xs.end(), Rational(x + s.rho));
-  in.fail("particles", "(at x = " + show(x) + ")",
-          "M(x) is singular: " + std::to_string(last - first) + " particle(s) with |x − x_j| < ρ, m + 1 = " +
-              std::to_string(need) + " needed (Remark 2.3 (i)); " + regular_dilation_advice(xs, s.m, s.a(), s.b()));
+  throw BadInput(origin + ": particles", "(at x = " + show(x) + ")",
+                 "M(x) is singular: " + std::to_string(last - first) + " particle(s) with |x − x_j| < ρ, m + 1 = " +
+                     std::to_string(need) + " needed (Remark 2.3 (i)); " + regular_dilation_advice(xs, s.m, s.a(), s.b()));
 }
-
-}  // namespace
 
 Rational largest_gap(const std::vector<Rational>& ascending) {
   Rational g(0);
@@ -176,16 +177,23 @@ SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const s
   return {*q, text};
 }
 
-SceneSpec parse_scene(const std::string& text, const std::string& origin, const SceneOptions& options) {
-  toml::table root;
+toml::table parse_toml(const std::string& text, const std::string& origin) {
   try {
-    root = toml::parse(text, std::string_view(origin));
+    return toml::parse(text, std::string_view(origin));
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
     throw BadInput(origin + ":" + std::to_string(where.line) + ":" + std::to_string(where.column),
                    "(TOML)", std::string(e.description()));
   }
-  Reader in(root, text, origin);
+}
+
+SceneSpec parse_scene(const std::string& text, const std::string& origin, const SceneOptions& options) {
+  const toml::table root = parse_toml(text, origin);
+  return parse_scene(Reader(root, text, origin), options);
+}
+
+SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
+  const std::string& origin = in.origin();
   const SceneLimits& limits = options.limits;
   in.allow({{"description", {}},
             {"mesh", {"domain", "elements", "nodes", "order"}},
@@ -355,7 +363,7 @@ SceneSpec parse_scene(const std::string& text, const std::string& origin, const 
   for (const auto& e : s.engines) check_engine_allowed(s, e);
   if (in.has("checks", "R")) s.R = static_cast<int>(in.integer(*in.find("checks", "R"), "checks.R", 1, limits.max_R));
 
-  if (options.gram_everywhere) require_regular_gram(in, s);
+  if (options.gram_everywhere) require_regular_gram(s, in.origin());
   return s;
 }
 

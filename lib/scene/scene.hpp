@@ -100,6 +100,11 @@ void require_enriched(const SceneSpec& scene, const std::string& command);
 void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine);
 /// Throws BadInput when K exceeds p or the window's smoothness.
 void check_derivative_order(const SceneSpec& scene, int K, const std::string& field);
+/// Throws BadInput (field `origin: particles`, naming the first such x)
+/// unless M(x) is regular at every x of [a, b]: more than m particles with
+/// |x − x_j| < ρ everywhere (Remark 2.3 (i)). Exact.
+void require_regular_gram(const SceneSpec& s, const std::string& origin);
+
 /// The largest gap between neighbours of an ascending sequence (0 for fewer
 /// than two): h of a mesh's vertices, the spacing of its particles.
 Rational largest_gap(const std::vector<Rational>& ascending);

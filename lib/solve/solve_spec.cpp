@@ -1,5 +1,7 @@
 #include "solve/solve_spec.hpp"
 
+#include "scene/refinement.hpp"
+#include "scene/scene_toml.hpp"
 #include "scene/toml_reader.hpp"
 
 #include <algorithm>
@@ -32,11 +34,10 @@ Boundary boundary(const TomlReader& in, const std::string& key) {
 
 SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) {
   SolveSpec s;
-  s.scene = parse_scene(text, origin,
-                        SceneOptions{.foreign_tables = {"problem", "solve"}, .gram_everywhere = false, .limits = {}});
+  const toml::table root = parse_toml(text, origin);
+  const TomlReader in(root, text, origin);
+  s.scene = parse_scene(in, SceneOptions{.foreign_tables = {"problem", "solve"}, .gram_everywhere = false, .limits = {}});
   require_enriched(s.scene, "solve");
-  toml::table root = toml::parse(text, std::string_view(origin));  // parse_scene accepted it
-  TomlReader in(root, text, origin);
   in.allow_table("problem", {"kappa", "c", "solution", "coefficients", "wave_number", "rate", "steepness",
                        "centre", "left", "right"});
   in.allow_table("solve", {"quadrature", "error_quadrature", "enriched", "enriched_intervals", "levels", "twin",
@@ -185,23 +186,7 @@ void check_refinement_limits(const SceneSpec& scene, int levels, const std::stri
 
 SceneSpec refine(const SceneSpec& scene, int level) {
   check_refinement_limits(scene, level + 1, "level");
-  SceneSpec out = scene;
-  for (int l = 0; l < level; ++l) {
-    auto bisect = [](const std::vector<Rational>& v) {
-      std::vector<Rational> w;
-      w.reserve(2 * v.size());
-      for (std::size_t i = 0; i + 1 < v.size(); ++i) {
-        w.push_back(v[i]);
-        w.push_back((v[i] + v[i + 1]) / 2);
-      }
-      w.push_back(v.back());
-      return w;
-    };
-    out.vertices = bisect(out.vertices);
-    out.particles = bisect(out.particles);
-    out.rho /= 2;
-  }
-  return out;
+  return subdivide(scene, 1L << level, 1L << level);
 }
 
 std::vector<char> enriched_elements(const SolveSpec& spec, const SceneSpec& scene) {

@@ -1,8 +1,29 @@
-#include "audit/refinement.hpp"
+#include "scene/refinement.hpp"
 
 #include <algorithm>
+#include <string>
 
-namespace enrich::audit {
+namespace enrich {
+
+std::vector<Rational> subdivide(const std::vector<Rational>& ascending, long n) {
+  const auto& v = ascending;
+  std::vector<Rational> out;
+  out.reserve((v.size() - 1) * static_cast<std::size_t>(n) + 1);
+  for (std::size_t i = 0; i + 1 < v.size(); ++i)
+    for (long s = 0; s < n; ++s) out.push_back(v[i] + (v[i + 1] - v[i]) * Rational(s, n));
+  out.push_back(v.back());
+  return out;
+}
+
+SceneSpec subdivide(const SceneSpec& base, long mesh, long particles) {
+  SceneSpec out = base;
+  if (mesh != 1) out.vertices = subdivide(base.vertices, mesh);
+  if (particles != 1) {
+    out.particles = subdivide(base.particles, particles);
+    out.rho = base.rho / particles;
+  }
+  return out;
+}
 
 namespace {
 
@@ -23,7 +44,7 @@ std::vector<Rational> tile(const std::vector<Rational>& v, const Rational& a, co
 
 }  // namespace
 
-SceneSpec refine(const SceneSpec& scene, int r) {
+SceneSpec tile(const SceneSpec& scene, int r) {
   SceneSpec out = scene;
   if (r == 1) return out;
   out.vertices = tile(scene.vertices, scene.a(), scene.b(), r);
@@ -34,4 +55,4 @@ SceneSpec refine(const SceneSpec& scene, int r) {
   return out;
 }
 
-}  // namespace enrich::audit
+}  // namespace enrich
