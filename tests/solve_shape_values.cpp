@@ -71,7 +71,7 @@ void compare_double(const std::string& scene_file) {
     // The core's other form (outer products, dot products, LU): M and (3.24)
     // computed independently of the Hankel form the solve's values come from.
     const auto ev = evaluate_core(
-        pb, x, 1, "x", fast::BatchOptions{.factorisation = fast::Factorisation::lu, .outer_products = true},
+        pb, x, 1, "x", core::BatchOptions{.factorisation = core::Factorisation::lu, .outer_products = true},
         static_cast<double*>(nullptr));
     REQUIRE(sv.first_node == ev.fe.first_node);
     REQUIRE(ev.fe.element == e);

@@ -49,7 +49,7 @@ TEST_CASE("golden allowance: α^(k)'s is Σ_t |∂α^(k)/∂T^(t)| e^(t) with GE
     const double eps = std::numeric_limits<double>::epsilon();
     for (const auto& sp : scene.points) {
       const double x = ScalarTraits<double>::from_rational(sp.x);
-      const auto ev = evaluate(pb, x, K, sp.text, EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
+      const auto ev = evaluate(pb, x, K, sp.text, EvalOptions{Basis::scaled, core::Factorisation::lu});
       const auto al = golden::point_allowances(pb, ev);
       INFO(file << ", x = " << sp.text);
 

@@ -23,9 +23,9 @@ TEST_CASE("N_j^rho and its derivatives are identical in the three bases - exactl
   const auto pb = instantiate<Rational>(s);
   for (const char* xt : {"0", "1/3", "0.77", "1"}) {
     const Rational x = *parse_rational(xt);
-    const auto ref = evaluate(pb, x, s.K, xt, EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
+    const auto ref = evaluate(pb, x, s.K, xt, EvalOptions{Basis::scaled, core::Factorisation::lu});
     for (Basis b : {Basis::global, Basis::legendre}) {
-      const auto ev = evaluate(pb, x, s.K, xt, EvalOptions{b, AlphaSolve::plain_lu});
+      const auto ev = evaluate(pb, x, s.K, xt, EvalOptions{b, core::Factorisation::lu});
       CHECK(ev.N == ref.N);
       CHECK(!(ev.gram[0] == ref.gram[0]));  // M itself does change
     }
@@ -37,7 +37,7 @@ TEST_CASE("the exact engine gives the same values for every solve option") {
   const auto pb = instantiate<Rational>(s);
   const Rational x(1, 3);
   const auto a = evaluate(pb, x, s.K, "1/3");
-  const auto b = evaluate(pb, x, s.K, "1/3", EvalOptions{Basis::scaled, AlphaSolve::weighted_qr});
+  const auto b = evaluate(pb, x, s.K, "1/3", EvalOptions{Basis::scaled, core::Factorisation::weighted_qr});
   CHECK(a.N == b.N);
   CHECK(a.alpha[1] == b.alpha[1]);
   CHECK(!a.extended);
@@ -55,10 +55,10 @@ TEST_CASE("the double engine is its plain batch-core result bit for bit where it
     CHECK(e.N.rows() == p.N.rows());
     if (e.extended) {
       ++widened;
-      CHECK(eta > extension_threshold);
+      CHECK(eta > core::extension_threshold);
     } else {
       ++plain_points;
-      CHECK(eta <= extension_threshold);
+      CHECK(eta <= core::extension_threshold);
       CHECK(e.N == p.N);
       for (int k = 0; k <= s.K; ++k) CHECK(e.alpha[k] == p.alpha[k]);
     }

@@ -302,7 +302,7 @@ TEST_CASE("a converge level on two threads gives the one-thread figures bit for 
   const SceneSpec spec = refine(cs.scene, cs.settings.regime, 1);
   const std::vector<Target> targets{Target::parse("sin", spec.m, "target"), Target::parse("poly-m+1", spec.m, "target")};
   const int per_element = 4096;
-  REQUIRE(fast::sweep_parts(2, dense_sample(spec.vertices, per_element).size()) == 2);
+  REQUIRE(core::sweep_parts(2, dense_sample(spec.vertices, per_element).size()) == 2);
   LevelResult one, two;
   measure_level<double>(spec, targets, per_element, one, 1);
   measure_level<double>(spec, targets, per_element, two, 2);

@@ -245,7 +245,7 @@ TEST_CASE("core: M^(k), T^(k), α^(k) and N_j^ρ(k) equal an independent exact c
     const Problem<Rational> pb = guard_problem(g);
     for (const Rational& x0 : guard_points(pb, seed++)) {
       INFO("p = " << g.p << ", m = " << g.m << ", K = " << g.K << ", window " << pb.window.name() << ", x = " << text(x0));
-      const auto ev = evaluate(pb, x0, g.K, text(x0), EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
+      const auto ev = evaluate(pb, x0, g.K, text(x0), EvalOptions{Basis::scaled, core::Factorisation::lu});
       const Reference ref = reference(pb, x0, g.K);
       REQUIRE(static_cast<std::size_t>(ev.N.rows()) == ref.Pphi.size());
       for (int k = 0; k <= g.K; ++k) {
@@ -276,7 +276,7 @@ TEST_CASE("core: the shape functions reproduce x^r, r ≤ m, with every derivati
     const Problem<Rational> pb = guard_problem(g);
     for (const Rational& x0 : guard_points(pb, seed++)) {
       INFO("p = " << g.p << ", m = " << g.m << ", x = " << text(x0));
-      const auto ev = evaluate(pb, x0, g.K, text(x0), EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
+      const auto ev = evaluate(pb, x0, g.K, text(x0), EvalOptions{Basis::scaled, core::Factorisation::lu});
       for (int r = 0; r <= g.m; ++r)
         for (int k = 0; k <= g.K; ++k) {
           Rational sum(0);
@@ -295,9 +295,9 @@ TEST_CASE("core: N_j^ρ does not depend on the basis: scaled, Legendre and globa
     const Problem<Rational> pb = guard_problem(g);
     for (const Rational& x0 : guard_points(pb, seed++)) {
       INFO("p = " << g.p << ", m = " << g.m << ", x = " << text(x0));
-      const auto scaled = evaluate(pb, x0, g.K, text(x0), EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
+      const auto scaled = evaluate(pb, x0, g.K, text(x0), EvalOptions{Basis::scaled, core::Factorisation::lu});
       for (const Basis b : {Basis::legendre, Basis::global}) {
-        const auto other = evaluate(pb, x0, g.K, text(x0), EvalOptions{b, AlphaSolve::plain_lu});
+        const auto other = evaluate(pb, x0, g.K, text(x0), EvalOptions{b, core::Factorisation::lu});
         CHECK(other.N == scaled.N);
       }
     }

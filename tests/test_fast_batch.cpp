@@ -52,7 +52,7 @@ std::vector<std::string> files(const std::string& dir, const std::string& ext) {
 /// in ε: max_j |δN_j^(k)| / max_j |N_j^(k)|; −1 where N^(k) = 0 (nothing to
 /// compare).
 template <class Exact>
-double normwise_error_eps(const fast::Batch& out, std::size_t q, int k, Exact&& exact) {
+double normwise_error_eps(const core::Batch& out, std::size_t q, int k, Exact&& exact) {
   Rational err(0), scale(0);
   for (int j = 0; j < out.count[q]; ++j) {
     const Rational& e = exact(j);
@@ -63,21 +63,21 @@ double normwise_error_eps(const fast::Batch& out, std::size_t q, int k, Exact&& 
   return to_double(Rational(err / scale)) / std::numeric_limits<double>::epsilon();
 }
 
-int fast_K(const SceneSpec& s) { return std::min({s.K, fast::max_derivative, s.window.smoothness()}); }
+int fast_K(const SceneSpec& s) { return std::min({s.K, core::max_derivative, s.window.smoothness()}); }
 
 /// Batch vs evaluate() at `x` (in the given order), in the scalar S; returns
 /// the values checked. In rationals the allowance is 0: the values are equal.
 template <class S>
 long check_against_evaluate(const Problem<S>& pb, const std::vector<S>& x, int K) {
-  const fast::BatchEvaluatorOf<S> fe(pb, K);
-  fast::BatchOf<S> out;
+  const core::BatchEvaluatorOf<S> fe(pb, K);
+  core::BatchOf<S> out;
   fe.evaluate(x, out, 1);
   long checked = 0;
   for (std::size_t q = 0; q < x.size(); ++q) {
     // The core's other form (outer products, dot products, LU; no wider
     // re-evaluation): M^(k) and (3.24) computed independently of the Hankel form.
     const auto ev = evaluate_core(
-        pb, x[q], K, "", fast::BatchOptions{.factorisation = fast::Factorisation::lu, .outer_products = true},
+        pb, x[q], K, "", core::BatchOptions{.factorisation = core::Factorisation::lu, .outer_products = true},
         static_cast<S*>(nullptr));
     const auto al = golden::point_allowances(pb, ev);
     REQUIRE(out.first[q] == ev.first_particle);
@@ -108,7 +108,7 @@ std::vector<S> points_of(const SceneSpec& scene, std::size_t step = 1) {
 void check_core_is_direct(const Problem<Rational>& pr, const Rational& x, int K) {
   const auto core = evaluate(pr, x, K, "");
   const auto direct = evaluate_core(
-      pr, x, K, "", fast::BatchOptions{.factorisation = fast::Factorisation::lu, .outer_products = true},
+      pr, x, K, "", core::BatchOptions{.factorisation = core::Factorisation::lu, .outer_products = true},
       static_cast<Rational*>(nullptr));
   REQUIRE(core.N.rows() == direct.N.rows());
   CHECK(core.first_particle == direct.first_particle);
@@ -141,7 +141,7 @@ TEST_CASE("fast batch equals evaluate() within twice the round-off allowance on 
   long checked = 0;
   for (const auto& path : files("data/scenes", ".toml")) {
     const SceneSpec scene = read_scene(path);
-    if (scene.m > fast::max_consistency) continue;
+    if (scene.m > core::max_consistency) continue;
     CAPTURE(path);
     const Problem<double> pb = instantiate<double>(scene);
     std::vector<double> x = points_of<double>(scene);
@@ -156,7 +156,7 @@ TEST_CASE("the exact fast twin equals evaluate() in rationals, value for value, 
   long checked = 0;
   for (const auto& path : files("data/scenes", ".toml")) {
     const SceneSpec scene = read_scene(path);
-    if (scene.m > fast::max_consistency || !scene.window.is_rational()) continue;
+    if (scene.m > core::max_consistency || !scene.window.is_rational()) continue;
     CAPTURE(path);
     const Problem<Rational> pb = instantiate<Rational>(scene);
     std::vector<Rational> x = points_of<Rational>(scene, 5);
@@ -172,7 +172,7 @@ TEST_CASE("the MPFR fast twin at 256 bits equals evaluate() within twice the rou
   long checked = 0;
   for (const auto& path : files("data/scenes", ".toml")) {
     const SceneSpec scene = read_scene(path);
-    if (scene.m > fast::max_consistency) continue;
+    if (scene.m > core::max_consistency) continue;
     CAPTURE(path);
     const Problem<Mpfr> pb = instantiate<Mpfr>(scene);
     std::vector<Mpfr> x = points_of<Mpfr>(scene, 3);
@@ -195,7 +195,7 @@ TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit fo
   for (std::size_t i = 0; i < paths.size(); ++i) {
     const std::string& path = paths[i];
     const SceneSpec scene = read_scene(path, options);
-    if (scene.m > fast::max_consistency) continue;
+    if (scene.m > core::max_consistency) continue;
     CAPTURE(path);
     const Problem<double> pd = instantiate<double>(scene);
     const int K = fast_K(scene);
@@ -203,8 +203,8 @@ TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit fo
     // it keeps or widens itself (long double, float128) is evaluate()'s
     // value, bit for bit.
     const std::vector<double> xd = points_of<double>(scene);
-    fast::Batch out;
-    fast::BatchEvaluator(pd, K, fast::BatchOptions{true, true}).evaluate(xd, out, 1);
+    core::Batch out;
+    core::BatchEvaluator(pd, K, core::BatchOptions{true, true}).evaluate(xd, out, 1);
     for (std::size_t q = 0; q < xd.size(); ++q) {
       if (out.singular[q] || out.needs_engine[q]) continue;
       INFO("x = ", xd[q]);
@@ -256,8 +256,8 @@ TEST_CASE("m above 12 runs on the kernel's large work space: the outer-product f
   }
   const Problem<double> pd = instantiate<double>(scene);
   const std::vector<double> xd = points_of<double>(scene);
-  fast::Batch out;
-  fast::BatchEvaluator(pd, 2, fast::BatchOptions{true, true}).evaluate(xd, out, 1);
+  core::Batch out;
+  core::BatchEvaluator(pd, 2, core::BatchOptions{true, true}).evaluate(xd, out, 1);
   // κ(M) is far beyond 1/ε there: the batch redoes every point itself, in
   // float128 on the large work space, as evaluate() does (bit for bit); its
   // values are then within 64 ε of the exact ones of the rounded problem
@@ -303,8 +303,8 @@ TEST_CASE("the MPFR engine's evaluate() is the MPFR sweep, value for value") {
     const Problem<Mpfr> pb = instantiate<Mpfr>(scene);
     const int K = fast_K(scene);
     const std::vector<Mpfr> x = points_of<Mpfr>(scene, 2);
-    fast::BatchOf<Mpfr> out;
-    fast::BatchEvaluatorOf<Mpfr>(pb, K).evaluate(x, out, 1);
+    core::BatchOf<Mpfr> out;
+    core::BatchEvaluatorOf<Mpfr>(pb, K).evaluate(x, out, 1);
     for (std::size_t q = 0; q < x.size(); ++q) {
       const auto ev = evaluate(pb, x[q], K, "");
       REQUIRE(ev.N.rows() == out.count[q]);
@@ -322,8 +322,8 @@ TEST_CASE("the twins on two threads give the one-thread values") {
   const Problem<Mpfr> pb = instantiate<Mpfr>(scene);
   std::vector<Mpfr> x;
   for (int q = 0; q < 300; ++q) x.push_back(Mpfr(2 * q + 1) / 600);
-  const fast::BatchEvaluatorOf<Mpfr> fe(pb, 2);
-  fast::BatchOf<Mpfr> one, two;
+  const core::BatchEvaluatorOf<Mpfr> fe(pb, 2);
+  core::BatchOf<Mpfr> one, two;
   fe.evaluate(x, one, 1);
   fe.evaluate(x, two, 2);
   CHECK(one.N == two.N);
@@ -342,8 +342,8 @@ TEST_CASE("a pivot that is not positive is flagged per point and still gives fin
   const int K = fast_K(scene);
   std::vector<double> grid;
   for (int q = 0; q <= 20000; ++q) grid.push_back(to_double(scene.a() + (scene.b() - scene.a()) * Rational(q, 20000)));
-  fast::Batch all;
-  fast::BatchEvaluator(pb, K).evaluate(grid, all, 1);
+  core::Batch all;
+  core::BatchEvaluator(pb, K).evaluate(grid, all, 1);
   std::vector<double> pivoted;
   for (std::size_t q = 0; q < grid.size(); ++q)
     if (all.pivoted[q]) pivoted.push_back(grid[q]);
@@ -351,8 +351,8 @@ TEST_CASE("a pivot that is not positive is flagged per point and still gives fin
   CHECK(pivoted.size() < grid.size() / 100);
   CHECK(std::all_of(all.N.begin(), all.N.end(), [](double v) { return std::isfinite(v); }));
   // A property of the point's own M(x), not of the other points in its block.
-  fast::Batch again;
-  fast::BatchEvaluator(pb, K).evaluate(pivoted, again, 1);
+  core::Batch again;
+  core::BatchEvaluator(pb, K).evaluate(pivoted, again, 1);
   CHECK(std::all_of(again.pivoted.begin(), again.pivoted.begin() + static_cast<long>(pivoted.size()),
                     [](unsigned char f) { return f == 1; }));
 }
@@ -362,8 +362,8 @@ TEST_CASE("fast batch on two threads gives the one-thread values bit for bit") {
   const Problem<double> pb = instantiate<double>(scene);
   std::vector<double> x;
   for (int q = 0; q < 5000; ++q) x.push_back((q + 0.5) / 5000.0);
-  const fast::BatchEvaluator fe(pb, 1);
-  fast::Batch one, two;
+  const core::BatchEvaluator fe(pb, 1);
+  core::Batch one, two;
   fe.evaluate(x, one, 1);
   fe.evaluate(x, two, 2);
   CHECK(one.first == two.first);
@@ -382,8 +382,8 @@ TEST_CASE("fast batch passes the golden values (data/golden) within the double a
     const int K = fast_K(scene);
     std::vector<double> x;
     for (const auto& pt : g.points) x.push_back(ScalarTraits<double>::from_rational(pt.x));
-    const fast::BatchEvaluator fe(pb, K);
-    fast::Batch out;
+    const core::BatchEvaluator fe(pb, K);
+    core::Batch out;
     fe.evaluate(x, out, 1);
     for (std::size_t q = 0; q < x.size(); ++q) {
       const auto ev = evaluate(pb, x[q], K, "");
@@ -408,7 +408,7 @@ TEST_CASE("fast batch passes the golden values (data/golden) within the double a
 TEST_CASE("fast batch refuses what it does not cover; a singular M(x) is a status of its point alone") {
   SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/data/scenes/p1_m3_cubic_uniform.toml");
   const Problem<double> pb = instantiate<double>(scene);
-  CHECK_THROWS_AS(fast::BatchEvaluator(pb, 3), BadInput);
+  CHECK_THROWS_AS(core::BatchEvaluator(pb, 3), BadInput);
   // Particles 0, 1/16, …, 1/2, none in (1/2, 1]: with ρ = 0.2 and m = 3 the
   // points beyond about 0.51 see fewer than 4 positive windows.
   std::vector<double> xs;
@@ -426,8 +426,8 @@ TEST_CASE("fast batch refuses what it does not cover; a singular M(x) is a statu
     p.particles = Particles<S>(sx, S(0.2));
     std::vector<S> sxq;
     for (double v : x) sxq.push_back(S(v));
-    const fast::BatchEvaluatorOf<S> fe(p, 1, fast::BatchOptions{true, bound});
-    fast::BatchOf<S> out;
+    const core::BatchEvaluatorOf<S> fe(p, 1, core::BatchOptions{true, bound});
+    core::BatchOf<S> out;
     fe.evaluate(sxq, out, 1);
     for (std::size_t q = 0; q < x.size(); ++q) {
       INFO("x = " << x[q]);
@@ -474,14 +474,14 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
   for (const auto& path : paths) {
     if (path.ends_with("gaussian_derivatives.toml")) continue;  // refused by the reader on purpose
     const SceneSpec scene = read_scene(path, options);
-    if (scene.m > fast::max_consistency || !scene.window.is_rational()) continue;
+    if (scene.m > core::max_consistency || !scene.window.is_rational()) continue;
     CAPTURE(path);
     const Problem<double> pb = instantiate<double>(scene);
     const Problem<Rational> rounded = instantiate<Rational>(rounded_scene(scene, pb));
     const int K = fast_K(scene);
     const std::vector<double> x = points_of<double>(scene);
-    const fast::BatchEvaluator fe(pb, K, fast::BatchOptions{false, true});
-    fast::Batch out;
+    const core::BatchEvaluator fe(pb, K, core::BatchOptions{false, true});
+    core::Batch out;
     for (std::size_t i = 0; i < x.size(); ++i) {
       fe.evaluate(std::span<const double>(&x[i], 1), out, 1);
       if (out.singular[0]) continue;  // stiff/singular_one_point: M(x) singular there
@@ -496,7 +496,7 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
         CHECK(out.widened[q]);
       } else {
         REQUIRE(out.eta[q] >= 0);
-        CHECK(out.eta[q] <= extension_threshold);
+        CHECK(out.eta[q] <= core::extension_threshold);
       }
       widened += out.widened[q];
       in_float128 += quad;
@@ -543,10 +543,10 @@ TEST_CASE("the running-error bound keeps most points from double, and still boun
   for (double v : x) xe.push_back(ScalarTraits<double>::to_rational(v));
   for (const int K : {0, 2}) {
     CAPTURE(K);
-    const fast::BatchEvaluator fe(pb, K, fast::BatchOptions{false, true});
-    const fast::BatchEvaluatorOf<Rational> ee(pe, K);
-    fast::Batch out;
-    fast::BatchOf<Rational> exact;
+    const core::BatchEvaluator fe(pb, K, core::BatchOptions{false, true});
+    const core::BatchEvaluatorOf<Rational> ee(pe, K);
+    core::Batch out;
+    core::BatchOf<Rational> exact;
     fe.evaluate(x, out, 1);
     ee.evaluate(xe, exact, 1);
     long redone = 0;
@@ -592,8 +592,8 @@ TEST_CASE("the running-error bound is the first-order quantity it states, recomp
   const std::vector<double> x = bench::make_points<double>(4000);
   for (const int K : {1, 2}) {
     CAPTURE(K);
-    const fast::BatchEvaluator fe(pb, K, fast::BatchOptions{.alpha = true, .error_bound = true, .details = true});
-    fast::Batch out;
+    const core::BatchEvaluator fe(pb, K, core::BatchOptions{.alpha = true, .error_bound = true, .details = true});
+    core::Batch out;
     fe.evaluate(x, out, 1);                            // sizes `out`
     fe.evaluate_range(x.data(), 0, x.size(), out);     // the kernel's values, none widened
     const int m1 = pb.m + 1;
@@ -682,7 +682,7 @@ TEST_CASE("the running-error bound is the first-order quantity it states, recomp
         eta_cheap = std::max(eta_cheap, Rational(worst_cheap / scale));
       }
       CHECK(eta_cheap >= eta);
-      const double cheap = to_double(eta_cheap), threshold = extension_threshold;
+      const double cheap = to_double(eta_cheap), threshold = core::extension_threshold;
       if (std::abs(cheap / threshold - 1) < 1e-6) continue;  // either bound may be the kernel's
       const bool kept_cheap = cheap < threshold;
       (kept_cheap ? by_cheap : by_full) += 1;

@@ -64,7 +64,7 @@ TEST_CASE("singular_in_double: M(x) singular once rounded - the engine widens in
   // M by outer products (the general bases' form) rounds to a singular
   // matrix there; the core's η of the NaN result is infinite.
   const auto plain = evaluate_core(
-      pb, 0.0, 1, "0", fast::BatchOptions{.factorisation = fast::Factorisation::lu, .outer_products = true}, &eta);
+      pb, 0.0, 1, "0", core::BatchOptions{.factorisation = core::Factorisation::lu, .outer_products = true}, &eta);
   CHECK_FALSE(plain.N.allFinite());
   CHECK(eta == std::numeric_limits<double>::infinity());
   const auto ev = evaluate(pb, 0.0, 1, "0");
@@ -72,8 +72,8 @@ TEST_CASE("singular_in_double: M(x) singular once rounded - the engine widens in
   CHECK(ev.N.allFinite());
   // The batch call the commands sweep with: η of a NaN point is infinite, so
   // the point is handed on (widened in long double or float128, or to evaluate()), never kept.
-  const fast::BatchEvaluator batch(pb, 1, fast::BatchOptions{.error_bound = true});
-  fast::Batch out;
+  const core::BatchEvaluator batch(pb, 1, core::BatchOptions{.error_bound = true});
+  core::Batch out;
   const std::vector<double> xs{0.0, 1.0 / 64, 0.5, 1.0};
   batch.evaluate(xs, out);
   for (std::size_t q = 0; q < xs.size(); ++q) {

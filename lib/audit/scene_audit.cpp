@@ -42,7 +42,7 @@ SolveErrors errors_against(const PointEvaluation<double>& ev, const PointEvaluat
 }
 
 SolveErrors measure(const Problem<double>& pd, double x, int K, const std::string& text, Basis b,
-                    AlphaSolve solve, const std::optional<PointEvaluation<Rational>>& ref, bool* extended) {
+                    core::Factorisation solve, const std::optional<PointEvaluation<Rational>>& ref, bool* extended) {
   SolveErrors e;
   if (!ref) {
     e.unmeasured = Unmeasured::twin_singular;
@@ -81,17 +81,17 @@ void audit_points_in(const SceneSpec& scene, SceneAudit& out) {
       ba.gram = gram_figures(exact, x, b);
       std::optional<PointEvaluation<Rational>> ref;
       try {
-        ref = to_rational_evaluation(evaluate(twin, xt, scene.K, ap.point.text, EvalOptions{b, AlphaSolve::plain_lu}));
+        ref = to_rational_evaluation(evaluate(twin, xt, scene.K, ap.point.text, EvalOptions{b, core::Factorisation::lu}));
         twin_N[b] = ref->N;
       } catch (const SingularGram&) {
       }
-      ba.plain = measure(pd, xd, scene.K, ap.point.text, b, AlphaSolve::plain_lu, ref, nullptr);
-      ba.qr = measure(pd, xd, scene.K, ap.point.text, b, AlphaSolve::weighted_qr, ref, nullptr);
-      ba.engine = measure(pd, xd, scene.K, ap.point.text, b, AlphaSolve::engine, ref, &ba.extended);
+      ba.plain = measure(pd, xd, scene.K, ap.point.text, b, core::Factorisation::lu, ref, nullptr);
+      ba.qr = measure(pd, xd, scene.K, ap.point.text, b, core::Factorisation::weighted_qr, ref, nullptr);
+      ba.engine = measure(pd, xd, scene.K, ap.point.text, b, core::Factorisation::ldlt, ref, &ba.extended);
       try {
         double eta = 0;
         // η of the plain LU solve, the figure the engine's threshold is set against.
-        evaluate_core(pd, xd, scene.K, ap.point.text, fast::BatchOptions{.basis = b, .factorisation = fast::Factorisation::lu},
+        evaluate_core(pd, xd, scene.K, ap.point.text, core::BatchOptions{.basis = b, .factorisation = core::Factorisation::lu},
                       &eta);
         if (std::isfinite(eta)) ba.eta = eta;
       } catch (const SingularGram&) {

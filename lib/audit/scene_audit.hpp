@@ -50,7 +50,7 @@ struct SolveErrors {
 
 struct BasisAudit {
   GramFigures gram;                   ///< of the exact scene at the exact point
-  SolveErrors plain, qr, engine;      ///< AlphaSolve::plain_lu, weighted_qr, engine
+  SolveErrors plain, qr, engine;      ///< core::Factorisation::lu, weighted_qr, engine
   bool extended = false;              ///< the engine redid the point in float128
   std::optional<double> eta;          ///< the engine's error bound η (in ε) for the plain solve
 };

@@ -39,8 +39,8 @@ DiscretisationCost measure(const SceneSpec& spec, const std::string& method, con
     auto run = [&](bool record) {
       const Coefficients<double> c = nodal_values(pb, u);
       CombinedValue<double> v;
-      fast::sweep_points<double>(pb, K, xs, [&](std::size_t i) { return rational_string(dense_sample_point(spec.vertices, per_element, i)); },
-                                 [&](int, std::size_t i, const fast::PointValues<double>& pv) {
+      core::sweep_points<double>(pb, K, xs, [&](std::size_t i) { return rational_string(dense_sample_point(spec.vertices, per_element, i)); },
+                                 [&](int, std::size_t i, const core::PointValues<double>& pv) {
                                    const double x = xs[i];
                                    const auto fe = lagrange(pb.mesh, pb.mesh.element_of(x), x, K);
                                    combine_into(fe, pv.first_particle(), pv.count(),

@@ -41,7 +41,7 @@ Rational max_abs(const Vector<Rational>& v) {
 // Forward errors of one engine's values against the exact ones, computed
 // in rationals (every binary float is a rational) and rounded once.
 template <class S>
-void forward_errors(const fast::PointValues<S>& pv, int K, const Reference& ref, std::size_t i, double& ea,
+void forward_errors(const core::PointValues<S>& pv, int K, const Reference& ref, std::size_t i, double& ea,
                     double& en) {
   for (int k = 0; k <= K; ++k) {
     const auto& a = ref.alpha[i][static_cast<std::size_t>(k)];
@@ -120,9 +120,9 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
       const Problem<S> pb = instantiate<S>(scene);
       std::vector<S> xS;
       for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
-      fast::sweep_points<S>(
+      core::sweep_points<S>(
           pb, scene.K, xS, [&](std::size_t i) { return rational_string(xs[i]); },
-          [&](int, std::size_t i, const fast::PointValues<S>& pv) {
+          [&](int, std::size_t i, const core::PointValues<S>& pv) {
             if (pv.count() != ref.N[i].rows())
               throw NumericalBreakdown("converge-engines: I_x^ρ of " + row.engine +
                                        " differs from the exact engine's at x = " + rational_string(xs[i]));
@@ -141,9 +141,9 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
         std::vector<S> xS;
         for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
         times[e].push_back(median_seconds(1, [&] {
-          fast::sweep_points<S>(
+          core::sweep_points<S>(
               pb, scene.K, xS, [](std::size_t) { return std::string("x"); },
-              [](int, std::size_t, const fast::PointValues<S>& pv) {
+              [](int, std::size_t, const core::PointValues<S>& pv) {
                 if (pv.count() == 0) throw std::logic_error("no particles");  // keeps the call observable
               },
               1, !plain[e]);

@@ -44,7 +44,7 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
   const Maxima zero{std::vector<std::vector<S>>(targets.size(), std::vector<S>(K + 1, S(0))),
                     std::vector<std::vector<S>>(targets.size(), std::vector<S>(K + 1, S(0))),
                     std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1), {}, {}, S(0)};
-  std::vector<Maxima> parts(static_cast<std::size_t>(fast::sweep_parts(threads, xs.size())), zero);
+  std::vector<Maxima> parts(static_cast<std::size_t>(core::sweep_parts(threads, xs.size())), zero);
   std::vector<TargetAt<S>> exact_values;
   for (const auto& u : targets) exact_values.emplace_back(u, K);
   // sup ← max(sup, |v|), with |v| in the part's scratch (no temporaries in MPFR or GMP).
@@ -52,7 +52,7 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
     InPlace<S>::abs(t, v);
     if (sup < t) sup = t;
   };
-  auto at_point = [&](int part, std::size_t i, const fast::PointValues<S>& pv) {
+  auto at_point = [&](int part, std::size_t i, const core::PointValues<S>& pv) {
     Maxima& mx = parts[static_cast<std::size_t>(part)];
     const S& x = xs[i];
     for (int k = 0; k <= K; ++k) {
@@ -71,7 +71,7 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
       }
     }
   };
-  fast::sweep_points<S>(pb, K, xs,
+  core::sweep_points<S>(pb, K, xs,
                         [&](std::size_t i) { return rational_string(dense_sample_point(spec.vertices, per_element, i)); },
                         at_point, threads);
   Maxima& all = parts.front();

@@ -2,8 +2,8 @@
 // long double, and for float128, the engine's last widening step (evaluate()).
 #include "core/batch_kernel.hpp"
 
-namespace enrich::fast {
+namespace enrich::core {
 template class BatchEvaluatorOf<double>;
 template class BatchEvaluatorOf<long double>;
 template class BatchEvaluatorOf<Quad>;
-}  // namespace enrich::fast
+}  // namespace enrich::core

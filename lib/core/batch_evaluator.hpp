@@ -41,7 +41,7 @@
 #include <span>
 #include <vector>
 
-namespace enrich::fast {
+namespace enrich::core {
 
 namespace detail {
 template <class S>
@@ -61,6 +61,14 @@ inline constexpr int max_fe_order = 12;     ///< p ≤ 12 (SceneLimits::max_orde
 ///                 M = WᵀW never formed, α = Π R⁻¹ R⁻ᵀ Πᵀ (right-hand side)
 ///                 (floating only; rationals solve by LU: no square roots).
 enum class Factorisation { ldlt, lu, weighted_qr };
+
+/// The engine redoes a point in Wider<S> when the first-order error bound η
+/// of the core (core/phases.hpp, error_bound: running errors of T, M and
+/// αᵀG_j carried through |M⁻¹|) exceeds this many ε. Measured over data/scenes and
+/// data/scenes/stiff (`enrich audit`, data/reports/audit/table.txt), the plain
+/// error stayed below 4η; 128 keeps it below the audit's goal of 1e3·ε, and
+/// the benign scenes mostly stay on the plain path.
+inline constexpr int extension_threshold = 128;
 
 /// What a batch computes and keeps beside N_j^ρ(k).
 struct BatchOptions {
@@ -181,4 +189,4 @@ extern template class BatchEvaluatorOf<Rational>;
 using Batch = BatchOf<double>;
 using BatchEvaluator = BatchEvaluatorOf<double>;
 
-}  // namespace enrich::fast
+}  // namespace enrich::core

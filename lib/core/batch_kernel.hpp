@@ -35,7 +35,6 @@
 #include "arith/errors.hpp"
 #include "arith/parallel.hpp"
 #include "core/batch_evaluator.hpp"
-#include "core/enrichment.hpp"  // extension_threshold
 #include "core/exact_moments.hpp"
 #include "core/phases.hpp"
 
@@ -47,7 +46,7 @@
 #include <type_traits>
 #include <vector>
 
-namespace enrich::fast {
+namespace enrich::core {
 
 namespace detail {
 
@@ -461,4 +460,4 @@ void BatchEvaluatorOf<S>::evaluate(std::span<const S> x, BatchOf<S>& out, int th
   if (wide_) widen(x, out);
 }
 
-}  // namespace enrich::fast
+}  // namespace enrich::core

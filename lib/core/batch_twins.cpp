@@ -2,7 +2,7 @@
 // exact rationals, in their own translation unit (they compile slowly).
 #include "core/batch_kernel.hpp"
 
-namespace enrich::fast {
+namespace enrich::core {
 template class BatchEvaluatorOf<Mpfr>;
 template class BatchEvaluatorOf<Rational>;
-}  // namespace enrich::fast
+}  // namespace enrich::core

@@ -8,7 +8,7 @@
 // One chain computes them: the batch core of core/batch_kernel.hpp called
 // for one point (evaluate_core), so `run`, `eval`, `golden`, `prove`,
 // `audit` and the commands' sweeps share one computation, value for value.
-// Its options (fast::BatchOptions) are the basis and the factorisation; the
+// Its options (core::BatchOptions) are the basis and the factorisation; the
 // engine adds the widening of a point whose error bound is too large.
 #pragma once
 
@@ -54,28 +54,16 @@ struct PointEvaluation {
   bool extended = false;         ///< the engine redid this point in Wider<S> (see evaluate)
 };
 
-/// How α = M⁻¹ T is solved (measured by `enrich audit`, verify/README.md "audit").
-///   engine      — the core's LDLᵀ (fast::Factorisation::ldlt), then, where
-///                 the running-error bound η says the result may be off by
-///                 more than extension_threshold·ε, the whole point again in
-///                 Wider<S> (long double, then float128 if needed), rounded back;
-///   plain_lu    — partial-pivoting LU of M in S (exact in rationals);
-///   weighted_qr — column-pivoted QR of W = diag(√φ_j) V (floating only;
-///                 rationals solve by LU: no square roots).
-enum class AlphaSolve { engine, plain_lu, weighted_qr };
-
+/// What evaluate() computes in: the basis, and how α = M⁻¹ T is solved
+/// (core::Factorisation; the audit measures all three, verify/README.md
+/// "audit"). The engine's solve, ldlt, is kept where its running-error bound
+/// η ≤ extension_threshold·ε and the whole point is redone in Wider<S> (long
+/// double, then float128 if needed) elsewhere; lu and weighted_qr are S's
+/// arithmetic as it comes, never widened.
 struct EvalOptions {
   Basis basis = Basis::scaled;
-  AlphaSolve solve = AlphaSolve::engine;
+  core::Factorisation factorisation = core::Factorisation::ldlt;
 };
-
-/// The engine redoes a point in Wider<S> when the first-order error bound η
-/// of the core (core/phases.hpp, error_bound: running errors of T, M and
-/// αᵀG_j carried through |M⁻¹|) exceeds this many ε. Measured over data/scenes and
-/// data/scenes/stiff (`enrich audit`, data/reports/audit/table.txt), the plain
-/// error stayed below 4η; 128 keeps it below the audit's goal of 1e3·ε, and
-/// the benign scenes mostly stay on the plain path.
-inline constexpr int extension_threshold = 128;
 
 /// Every object of Section 2 at x ∈ [a, b] for derivative orders 0..K
 /// (K ≤ min(2, smoothness of φ), m ≤ 30, p ≤ 12: the scene limits, else
@@ -89,11 +77,11 @@ inline constexpr int extension_threshold = 128;
 /// here it becomes SingularGram, naming the point by `x_text`.
 template <class S>
 PointEvaluation<S> evaluate_core(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
-                                 fast::BatchOptions options, S* indicator) {
-  fast::BatchOf<S> out;
+                                 core::BatchOptions options, S* indicator) {
+  core::BatchOf<S> out;
   options.alpha = options.details = true;
   options.error_bound = indicator != nullptr;
-  fast::BatchEvaluatorOf<S>::evaluate_one(pb, K, options, x, out);
+  core::BatchEvaluatorOf<S>::evaluate_one(pb, K, options, x, out);
   const int m1 = pb.m + 1;
   if (out.singular[0]) {
     const auto [lo, hi] = pb.particles.neighbours(x);
@@ -128,7 +116,7 @@ PointEvaluation<S> evaluate_core(const Problem<S>& pb, const S& x, int K, const 
 template <class S>
 PointEvaluation<S> evaluate_plain(const Problem<S>& pb, const S& x, int K, const std::string& x_text, Basis basis,
                                   S* indicator) {
-  return evaluate_core(pb, x, K, x_text, fast::BatchOptions{.basis = basis}, indicator);
+  return evaluate_core(pb, x, K, x_text, core::BatchOptions{.basis = basis}, indicator);
 }
 
 /// The point again in W = Wider<S>: the element of x and the neighbours
@@ -174,7 +162,7 @@ PointEvaluation<S> evaluate_wider(const Problem<S>& pb, const PointEvaluation<S>
   return ev;
 }
 
-/// AlphaSolve::engine: the direct evaluation in S, kept when its error bound
+/// The engine's solve (ldlt): the direct evaluation in S, kept when its error bound
 /// η ≤ `allowed` (in units of S's ε), else the point again in Wider<S>
 /// with the same allowance expressed in the wider ε — double → long double
 /// → float128, each step only where the one before was not accurate enough.
@@ -196,7 +184,7 @@ PointEvaluation<S> evaluate_engine(const Problem<S>& pb, const S& x, int K, cons
 }
 
 /// Evaluates every object of Section 2 at x with the options `opt`
-/// (basis; AlphaSolve::engine by default). In the exact engine every option
+/// (basis; the engine's ldlt by default). In the exact engine every option
 /// gives the exact values; in double and long double the engine keeps its
 /// plain result (evaluate_plain, bit for bit) wherever its error bound η ≤
 /// extension_threshold·ε and redoes the point in a wider scalar elsewhere
@@ -205,14 +193,13 @@ PointEvaluation<S> evaluate_engine(const Problem<S>& pb, const S& x, int K, cons
 template <class S>
 PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::string& x_text,
                             const EvalOptions& opt) {
-  if (opt.solve == AlphaSolve::engine) {
+  if (opt.factorisation == core::Factorisation::ldlt) {
     if constexpr (is_exact_v<S>)
       return evaluate_plain(pb, x, K, x_text, opt.basis, static_cast<S*>(nullptr));
     else
-      return evaluate_engine(pb, x, K, x_text, opt.basis, S(extension_threshold));
+      return evaluate_engine(pb, x, K, x_text, opt.basis, S(core::extension_threshold));
   }
-  const auto f = opt.solve == AlphaSolve::plain_lu ? fast::Factorisation::lu : fast::Factorisation::weighted_qr;
-  return evaluate_core(pb, x, K, x_text, fast::BatchOptions{.basis = opt.basis, .factorisation = f},
+  return evaluate_core(pb, x, K, x_text, core::BatchOptions{.basis = opt.basis, .factorisation = opt.factorisation},
                        static_cast<S*>(nullptr));
 }
 
@@ -229,7 +216,7 @@ PointEvaluation<S> evaluate(const Problem<S>& pb, const S& x, int K, const std::
 // ENRICH_EVALUATE_INSTANCES(extern template, S) the declaration.
 #define ENRICH_EVALUATE_INSTANCES(KIND, S)                                                             \
   KIND PointEvaluation<S> evaluate_core<S>(const Problem<S>&, const S&, int, const std::string&,        \
-                                           fast::BatchOptions, S*);                                     \
+                                           core::BatchOptions, S*);                                     \
   KIND PointEvaluation<S> evaluate<S>(const Problem<S>&, const S&, int, const std::string&,             \
                                       const EvalOptions&);                                              \
   KIND PointEvaluation<S> evaluate<S>(const Problem<S>&, const S&, int, const std::string&);

@@ -24,7 +24,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace enrich::fast::detail {
+namespace enrich::core::detail {
 
 /// An mpz_t that lives as long as the work space (no allocation after warm-up).
 class Mpz {
@@ -261,4 +261,4 @@ class ExactMoments {
   bool quartic_ = false;
 };
 
-}  // namespace enrich::fast::detail
+}  // namespace enrich::core::detail

@@ -4,7 +4,7 @@
 #include "arith/integer_factors.hpp"  // binom, falling
 #include "core/batch_evaluator.hpp"
 
-namespace enrich::fast::detail {
+namespace enrich::core::detail {
 
 // The work space's fixed sizes: m + 1 ≤ Cap, moments z^0 … z^(2m), 2m + 1 ≤
 // 2 Cap − 1. Two capacities, chosen per problem (batch_kernel.hpp, run):
@@ -19,4 +19,4 @@ void scale(S& v, long c) {
   if (c != 1) v *= c;
 }
 
-}  // namespace enrich::fast::detail
+}  // namespace enrich::core::detail

@@ -32,7 +32,7 @@
 #include <type_traits>
 #include <vector>
 
-namespace enrich::fast::detail {
+namespace enrich::core::detail {
 
 /// Lanes of the neighbour blocks and of the points solved side by side.
 template <class S>
@@ -718,4 +718,4 @@ S cheap_error_bound(const Slot<S, KK, Cap>& sl, const Work<S, Cap>& W, int m, co
   return normwise_eta<S, KK>(n, Nq, worst);
 }
 
-}  // namespace enrich::fast::detail
+}  // namespace enrich::core::detail

@@ -9,7 +9,7 @@
 
 #include <type_traits>
 
-namespace enrich::fast::detail {
+namespace enrich::core::detail {
 
 /// One chunk's work space: the factors every point shares and the scratch
 /// values of the phases (phases.hpp), created once. MPFR and rationals keep
@@ -42,4 +42,4 @@ template <class S, int KK, bool Bound = false, int Cap>
   rhs.template operator()<Bound>(nodes, x, pb.particles.rho(), &T[0][0], &T_bound[0][0], Cap);
 }
 
-}  // namespace enrich::fast::detail
+}  // namespace enrich::core::detail

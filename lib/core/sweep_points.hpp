@@ -21,7 +21,7 @@
 #include <type_traits>
 #include <vector>
 
-namespace enrich::fast {
+namespace enrich::core {
 
 /// One point's values, from the batch or from evaluate().
 template <class S>
@@ -87,4 +87,4 @@ void sweep_points(const Problem<S>& pb, int K, std::span<const S> x, const std::
                 [&](std::size_t part, std::size_t begin, std::size_t end) { run_part(static_cast<int>(part), begin, end); });
 }
 
-}  // namespace enrich::fast
+}  // namespace enrich::core

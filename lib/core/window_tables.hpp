@@ -5,7 +5,7 @@
 #include "core/kernel_common.hpp"
 #include "model/window.hpp"
 
-namespace enrich::fast::detail {
+namespace enrich::core::detail {
 
 /// φ^(k)(z), k = 0..KK, by the piecewise Horner scheme of Window::derivatives
 /// with its coefficient tables n!/(n−k)! c_n built once in S (the same
@@ -73,4 +73,4 @@ struct WindowTables {
   Piece inner, outer, quartic;
 };
 
-}  // namespace enrich::fast::detail
+}  // namespace enrich::core::detail

@@ -49,9 +49,9 @@ std::vector<std::string> plot_shapes(const SceneSpec& scene, const ShapePlotOpti
       element.push_back(e);
     }
   }
-  fast::sweep_points<double>(
+  core::sweep_points<double>(
       pb, K, xs, [&](std::size_t i) { return texts[i]; },
-      [&](int, std::size_t i, const fast::PointValues<double>& v) {
+      [&](int, std::size_t i, const core::PointValues<double>& v) {
         const double x = xs[i];
         const int e = element[i];
         if (i > 0 && element[i - 1] != e)

@@ -112,22 +112,49 @@ struct PointAllowances {
   Bounds<S> N;                   ///< card I_x^ρ × (K + 1), like PointEvaluation::N
 };
 
+namespace detail {
+
+/// The magnitudes every phase shares: |P^(t)(z_j)| and |G|_j^(s) per
+/// neighbour, G_j^(s) itself, and the powers of ρ.
 template <class S>
-PointAllowances<S> point_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev) {
-  using std::abs;
-  const S eps = ScalarTraits<S>::epsilon();
-  const int p = pb.p(), m = pb.m, K = ev.K, n = static_cast<int>(ev.N.rows());
+struct Magnitudes {
+  std::vector<Matrix<S>> Pabs, Gabs, G;
+  std::vector<S> rho_pow;
+};
+
+template <class S>
+Magnitudes<S> magnitudes(const Problem<S>& pb, const PointEvaluation<S>& ev) {
+  const int m = pb.m, K = ev.K, n = static_cast<int>(ev.N.rows());
   const S& rho = pb.particles.rho();
-  PointAllowances<S> out;
+  Magnitudes<S> g{std::vector<Matrix<S>>(n), std::vector<Matrix<S>>(n), std::vector<Matrix<S>>(n), std::vector<S>(K + 1, S(1))};
+  std::vector<S> phi(K + 1);
+  for (int j = 0; j < n; ++j) {
+    const S z = (ev.x - pb.particles.position(ev.first_particle + j)) / rho;
+    window_magnitudes(pb.window, z, K, phi.data());
+    g.Pabs[j] = monomial_derivatives(z, m, K).cwiseAbs();
+    g.Gabs[j] = Matrix<S>::Zero(m + 1, K + 1);
+    for (int s = 0; s <= K; ++s)
+      for (int t = 0; t <= s; ++t) g.Gabs[j].col(s) += binomial<S>(s, t) * phi[s - t] * g.Pabs[j].col(t);
+  }
+  for (int j = 0; j < n; ++j) {
+    const S z = (ev.x - pb.particles.position(ev.first_particle + j)) / rho;
+    pb.window.derivatives(z, K, phi.data());
+    const Matrix<S> P = monomial_derivatives(z, m, K);
+    g.G[j] = Matrix<S>::Zero(m + 1, K + 1);
+    for (int s = 0; s <= K; ++s)
+      for (int t = 0; t <= s; ++t) g.G[j].col(s) += binomial<S>(s, t) * phi[s - t] * P.col(t);
+  }
+  for (int k = 1; k <= K; ++k) g.rho_pow[k] = g.rho_pow[k - 1] * rho;
+  return g;
+}
 
-  out.fe = {S(roundoff::lagrange(p)) * eps * ev.fe.bound, ev.fe.bound};
-  const auto sums = fe_moment_sums(pb.mesh, ev.fe, ev.x, m + 1);
-  out.sums.scale = sums.bound;
-  out.sums.allowance = sums.bound;
-  for (int r = 0; r <= m + 1; ++r)
-    out.sums.allowance.row(r) *= S(roundoff::moment_sum(p, r)) * eps;
-
-  // T^(k): the product form's companion and the definition's, |T|_def.
+/// T^(k): the product form's companion and the definition's, |T|_def; returns
+/// |T^(k)|, the magnitude the α phase scales by.
+template <class S>
+std::vector<Vector<S>> rhs_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev, PointAllowances<S>& out) {
+  const S eps = ScalarTraits<S>::epsilon();
+  const int p = pb.p(), m = pb.m, K = ev.K;
+  const S& rho = pb.particles.rho();
   std::vector<Vector<S>> T_magnitude(K + 1);
   for (int k = 0; k <= K; ++k) {
     Vector<S> definition = Vector<S>::Zero(m + 1);
@@ -145,32 +172,44 @@ PointAllowances<S> point_allowances(const Problem<S>& pb, const PointEvaluation<
     out.T.push_back({S(roundoff::rhs(p, m, K)) * eps * ev.T_bound[k] + S(count::rhs_definition(p, m, K)) * eps * definition,
                      T_magnitude[k]});
   }
+  return T_magnitude;
+}
 
-  // |P^(t)(z_j)| and |G|_j^(s) per neighbour; |M|^(k) from them (Lemma 3.2).
-  std::vector<Matrix<S>> Pabs(n), Gabs(n);
-  std::vector<S> phi(K + 1);
-  for (int j = 0; j < n; ++j) {
-    const S z = (ev.x - pb.particles.position(ev.first_particle + j)) / rho;
-    window_magnitudes(pb.window, z, K, phi.data());
-    Pabs[j] = monomial_derivatives(z, m, K).cwiseAbs();
-    Gabs[j] = Matrix<S>::Zero(m + 1, K + 1);
-    for (int s = 0; s <= K; ++s)
-      for (int t = 0; t <= s; ++t) Gabs[j].col(s) += binomial<S>(s, t) * phi[s - t] * Pabs[j].col(t);
-  }
+/// |M|^(k) from the neighbours' magnitudes (Lemma 3.2) and its allowance;
+/// returns |M|^(k).
+template <class S>
+std::vector<Matrix<S>> gram_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev, const Magnitudes<S>& g,
+                                       PointAllowances<S>& out) {
+  const S eps = ScalarTraits<S>::epsilon();
+  const int m = pb.m, K = ev.K, n = static_cast<int>(ev.N.rows());
   std::vector<Matrix<S>> Mabs(K + 1, Matrix<S>::Zero(m + 1, m + 1));
-  S rho_k(1);
   for (int k = 0; k <= K; ++k) {
     for (int j = 0; j < n; ++j)
-      for (int t = 0; t <= k; ++t) Mabs[k] += binomial<S>(k, t) * Pabs[j].col(t) * Gabs[j].col(k - t).transpose();
-    Mabs[k] /= rho_k;
-    rho_k *= rho;
+      for (int t = 0; t <= k; ++t) Mabs[k] += binomial<S>(k, t) * g.Pabs[j].col(t) * g.Gabs[j].col(k - t).transpose();
+    Mabs[k] /= g.rho_pow[k];
     out.gram.push_back({S(count::gram(m, K, n)) * eps * Mabs[k], Mabs[k]});
   }
+  return Mabs;
+}
 
-  // α^(k), see the header comment. The local errors e^(t) enter α^(k) through
-  // the signed operators A_{k,t}: A_{k,k} = M⁻¹ and, for t < k,
-  // A_{k,t} = −M⁻¹ Σ_{t ≤ u < k} C(k,u) M^(k−u) A_{u,t} (the recursion of
-  // Lemma 3.6 applied to a perturbation), so |δα^(k)| ≤ Σ_t |A_{k,t}| e^(t).
+/// What the α phase leaves to the N phase: the operators A_{k,t}, the local
+/// errors e^(t) and the magnitudes they are proportional to.
+template <class S>
+struct AlphaPropagation {
+  std::vector<std::vector<Matrix<S>>> A;
+  std::vector<Vector<S>> local, magnitude;
+};
+
+/// α^(k), see the header comment. The local errors e^(t) enter α^(k) through
+/// the signed operators A_{k,t}: A_{k,k} = M⁻¹ and, for t < k,
+/// A_{k,t} = −M⁻¹ Σ_{t ≤ u < k} C(k,u) M^(k−u) A_{u,t} (the recursion of
+/// Lemma 3.6 applied to a perturbation), so |δα^(k)| ≤ Σ_t |A_{k,t}| e^(t).
+template <class S>
+AlphaPropagation<S> alpha_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev,
+                                     const std::vector<Vector<S>>& T_magnitude, const std::vector<Matrix<S>>& Mabs,
+                                     PointAllowances<S>& out) {
+  const S eps = ScalarTraits<S>::epsilon();
+  const int m = pb.m, K = ev.K;
   const Eigen::PartialPivLU<Matrix<S>> lu(ev.gram[0]);
   const Matrix<S> Minv = lu.inverse();
   const Matrix<S> LU = lu.matrixLU();
@@ -178,70 +217,86 @@ PointAllowances<S> point_allowances(const Problem<S>& pb, const PointEvaluation<
   const Matrix<S> U = Matrix<S>(LU.template triangularView<Eigen::Upper>()).cwiseAbs();
   const Matrix<S> backward = lu.permutationP().transpose() * (L * U);  // Pᵀ |L̂||Û|
   const Matrix<S> E0 = S(count::solve(m)) * eps * backward + out.gram[0].allowance;
-  std::vector<std::vector<Matrix<S>>> A(K + 1, std::vector<Matrix<S>>(K + 1));
-  std::vector<Vector<S>> local(K + 1), magnitude(K + 1);  // e^(t) and what it is proportional to
+  AlphaPropagation<S> a{std::vector<std::vector<Matrix<S>>>(K + 1, std::vector<Matrix<S>>(K + 1)),
+                        std::vector<Vector<S>>(K + 1), std::vector<Vector<S>>(K + 1)};
   for (int k = 0; k <= K; ++k) {
-    A[k][k] = Minv;
+    a.A[k][k] = Minv;
     for (int t = 0; t < k; ++t) {
       Matrix<S> sum = Matrix<S>::Zero(m + 1, m + 1);
-      for (int u = t; u < k; ++u) sum += binomial<S>(k, u) * (ev.gram[k - u] * A[u][t]);
-      A[k][t] = -(Minv * sum);
+      for (int u = t; u < k; ++u) sum += binomial<S>(k, u) * (ev.gram[k - u] * a.A[u][t]);
+      a.A[k][t] = -(Minv * sum);
     }
-    const Vector<S> a = ev.alpha[k].cwiseAbs();
-    local[k] = out.T[k].allowance.col(0) + E0 * a;
+    const Vector<S> ak = ev.alpha[k].cwiseAbs();
+    a.local[k] = out.T[k].allowance.col(0) + E0 * ak;
     Vector<S> terms = ev.T[k].cwiseAbs();  // magnitude of r^(k), for its own rounding
-    magnitude[k] = T_magnitude[k] + Mabs[0] * a;
+    a.magnitude[k] = T_magnitude[k] + Mabs[0] * ak;
     for (int s = 0; s < k; ++s) {
       const S c = binomial<S>(k, s);
       const Vector<S> as = ev.alpha[s].cwiseAbs();
-      local[k] += c * (out.gram[k - s].allowance * as);
+      a.local[k] += c * (out.gram[k - s].allowance * as);
       terms += c * (Mabs[k - s] * as);
-      magnitude[k] += c * (Mabs[k - s] * as);
+      a.magnitude[k] += c * (Mabs[k - s] * as);
     }
-    local[k] += S(count::recursion_rhs(m, K)) * eps * terms;
+    a.local[k] += S(count::recursion_rhs(m, K)) * eps * terms;
     Bounds<S> b{Matrix<S>::Zero(m + 1, 1), Matrix<S>::Zero(m + 1, 1)};
     for (int t = 0; t <= k; ++t) {
-      b.allowance += A[k][t].cwiseAbs() * local[t];
-      b.scale += A[k][t].cwiseAbs() * magnitude[t];
+      b.allowance += a.A[k][t].cwiseAbs() * a.local[t];
+      b.scale += a.A[k][t].cwiseAbs() * a.magnitude[t];
     }
     out.alpha.push_back(b);
   }
+  return a;
+}
 
-  // N_j^ρ(k) by (3.24): Σ_s C(k,s) ρ^(s−k) (α^(s)ᵀ G_j^(k−s)). Its error from
-  // α's is the row vector Σ_s C(k,s) ρ^(s−k) G_j^(k−s)ᵀ A_{s,t} applied to
-  // e^(t), taken with its signs before the absolute value: N_j^ρ is far better
-  // conditioned than the individual α_r (Lemma 3.7's bound is on N, not α).
+/// N_j^ρ(k) by (3.24): Σ_s C(k,s) ρ^(s−k) (α^(s)ᵀ G_j^(k−s)). Its error from
+/// α's is the row vector Σ_s C(k,s) ρ^(s−k) G_j^(k−s)ᵀ A_{s,t} applied to
+/// e^(t), taken with its signs before the absolute value: N_j^ρ is far better
+/// conditioned than the individual α_r (Lemma 3.7's bound is on N, not α).
+template <class S>
+void shape_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev, const Magnitudes<S>& g,
+                      const AlphaPropagation<S>& a, PointAllowances<S>& out) {
+  const S eps = ScalarTraits<S>::epsilon();
+  const int m = pb.m, K = ev.K, n = static_cast<int>(ev.N.rows());
   out.N = {Matrix<S>::Zero(n, K + 1), Matrix<S>::Zero(n, K + 1)};
-  std::vector<Matrix<S>> G(n);
   for (int j = 0; j < n; ++j) {
-    const S z = (ev.x - pb.particles.position(ev.first_particle + j)) / rho;
-    pb.window.derivatives(z, K, phi.data());
-    const Matrix<S> P = monomial_derivatives(z, m, K);
-    G[j] = Matrix<S>::Zero(m + 1, K + 1);
-    for (int s = 0; s <= K; ++s)
-      for (int t = 0; t <= s; ++t) G[j].col(s) += binomial<S>(s, t) * phi[s - t] * P.col(t);
-  }
-  std::vector<S> rho_pow(K + 1, S(1));
-  for (int k = 1; k <= K; ++k) rho_pow[k] = rho_pow[k - 1] * rho;
-  for (int j = 0; j < n; ++j) {
-    const Matrix<S> dG = S(count::leibniz(m, K)) * eps * Gabs[j];
+    const Matrix<S> dG = S(count::leibniz(m, K)) * eps * g.Gabs[j];
     for (int k = 0; k <= K; ++k) {
       for (int t = 0; t <= k; ++t) {
         Matrix<S> row = Matrix<S>::Zero(1, m + 1);
         for (int s = t; s <= k; ++s)
-          row += (binomial<S>(k, s) / rho_pow[k - s]) * (G[j].col(k - s).transpose() * A[s][t]);
-        out.N.allowance(j, k) += row.cwiseAbs().row(0).dot(local[t]);
-        out.N.scale(j, k) += row.cwiseAbs().row(0).dot(magnitude[t]);
+          row += (binomial<S>(k, s) / g.rho_pow[k - s]) * (g.G[j].col(k - s).transpose() * a.A[s][t]);
+        out.N.allowance(j, k) += row.cwiseAbs().row(0).dot(a.local[t]);
+        out.N.scale(j, k) += row.cwiseAbs().row(0).dot(a.magnitude[t]);
       }
       for (int s = 0; s <= k; ++s) {
-        const S c = binomial<S>(k, s) / rho_pow[k - s];
+        const S c = binomial<S>(k, s) / g.rho_pow[k - s];
         const Vector<S> as = ev.alpha[s].cwiseAbs();
-        const S dot = as.dot(Gabs[j].col(k - s));
+        const S dot = as.dot(g.Gabs[j].col(k - s));
         out.N.allowance(j, k) += c * (as.dot(dG.col(k - s)) + S(count::shape_dot(m, K)) * eps * dot);
         out.N.scale(j, k) += c * dot;
       }
     }
   }
+}
+
+}  // namespace detail
+
+template <class S>
+PointAllowances<S> point_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev) {
+  const S eps = ScalarTraits<S>::epsilon();
+  const int p = pb.p(), m = pb.m;
+  PointAllowances<S> out;
+  out.fe = {S(roundoff::lagrange(p)) * eps * ev.fe.bound, ev.fe.bound};
+  const auto sums = fe_moment_sums(pb.mesh, ev.fe, ev.x, m + 1);
+  out.sums.scale = sums.bound;
+  out.sums.allowance = sums.bound;
+  for (int r = 0; r <= m + 1; ++r)
+    out.sums.allowance.row(r) *= S(roundoff::moment_sum(p, r)) * eps;
+  const std::vector<Vector<S>> T_magnitude = detail::rhs_allowances(pb, ev, out);
+  const detail::Magnitudes<S> g = detail::magnitudes(pb, ev);
+  const std::vector<Matrix<S>> Mabs = detail::gram_allowances(pb, ev, g, out);
+  const detail::AlphaPropagation<S> a = detail::alpha_allowances(pb, ev, T_magnitude, Mabs, out);
+  detail::shape_allowances(pb, ev, g, a, out);
   return out;
 }
 

@@ -244,7 +244,7 @@ py::dict sweep_arrays(const Scene& scene, py::array_t<double, py::array::c_style
                      "outside the domain [" + rational_string(a) + ", " + rational_string(b) + "]");
     x[i] = static_cast<S>(v);
   }
-  const int stride = fast::BatchEvaluatorOf<S>(pb, K).max_neighbours(), m1 = pb.m + 1;
+  const int stride = core::BatchEvaluatorOf<S>(pb, K).max_neighbours(), m1 = pb.m + 1;
   py::array_t<int> first(static_cast<py::ssize_t>(n)), count(static_cast<py::ssize_t>(n));
   py::array_t<S> N({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(stride), static_cast<py::ssize_t>(K + 1)});
   py::array_t<S> alpha(with_alpha ? std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), K + 1, m1}
@@ -255,9 +255,9 @@ py::dict sweep_arrays(const Scene& scene, py::array_t<double, py::array::c_style
   S* ad = alpha.mutable_data();
   {
     py::gil_scoped_release release;
-    fast::sweep_points<S>(
+    core::sweep_points<S>(
         pb, K, std::span<const S>(x), [&](std::size_t i) { return rational_string(exact_rational(xd[i])); },
-        [&](int, std::size_t i, const fast::PointValues<S>& v) {
+        [&](int, std::size_t i, const core::PointValues<S>& v) {
           f[i] = v.first_particle();
           c[i] = v.count();
           S* row = Nd + i * static_cast<std::size_t>(stride * (K + 1));
@@ -302,9 +302,9 @@ double time_sweep(const Scene& scene, py::array_t<double, py::array::c_style | p
   py::gil_scoped_release release;
   double sink = 0;
   const auto start = std::chrono::steady_clock::now();
-  fast::sweep_points<double>(
+  core::sweep_points<double>(
       pb, K, x, [](std::size_t) { return std::string("x"); },
-      [&](int, std::size_t, const fast::PointValues<double>& v) { sink += v.N(0, 0); });
+      [&](int, std::size_t, const core::PointValues<double>& v) { sink += v.N(0, 0); });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   volatile double keep = sink;  // the visits are not optimised away
   (void)keep;

@@ -177,35 +177,11 @@ SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const s
   return {*q, text};
 }
 
-toml::table parse_toml(const std::string& text, const std::string& origin) {
-  try {
-    return toml::parse(text, std::string_view(origin));
-  } catch (const toml::parse_error& e) {
-    const auto& where = e.source().begin;
-    throw BadInput(origin + ":" + std::to_string(where.line) + ":" + std::to_string(where.column),
-                   "(TOML)", std::string(e.description()));
-  }
-}
+namespace {
 
-SceneSpec parse_scene(const std::string& text, const std::string& origin, const SceneOptions& options) {
-  const toml::table root = parse_toml(text, origin);
-  return parse_scene(Reader(root, text, origin), options);
-}
-
-SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
-  const std::string& origin = in.origin();
-  const SceneLimits& limits = options.limits;
-  in.allow({{"description", {}},
-            {"mesh", {"domain", "elements", "nodes", "order"}},
-            {"particles", {"spacing", "positions", "dilation", "window"}},
-            {"enrichment", {"consistency", "mode"}},
-            {"sample", {"points", "per_element", "derivatives"}},
-            {"checks", {"run", "engines", "R"}},
-            {"converge", {}}},  // read by converge/settings.cpp, which checks its keys
-           options.foreign_tables);
-  SceneSpec s;
-  s.path = origin;
-
+// The tables of a scene, in the order they are read ([enrichment] mode
+// first: plain MLS needs no FE order).
+void read_mode(const Reader& in, SceneSpec& s) {
   // [enrichment] mode first: plain MLS needs no FE order.
   if (in.has("enrichment", "mode")) {
     const std::string mode = in.string(*in.find("enrichment", "mode"), "enrichment.mode");
@@ -214,8 +190,10 @@ SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
     else if (mode != "enriched")
       in.fail("enrichment.mode", "\"" + mode + "\"", "unknown mode (enriched or mls)");
   }
-  const bool mls = s.mode == Mode::mls;
+}
 
+void read_mesh(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
+  const bool mls = s.mode == Mode::mls;
   // [mesh] (in MLS mode only the domain and the sample points' elements;
   // mesh.order defaults to 1 there)
   if (!mls || in.has("mesh", "order"))
@@ -243,7 +221,9 @@ SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
     s.vertices.reserve(static_cast<std::size_t>(N) + 1);
     for (long e = 0; e <= N; ++e) s.vertices.push_back(d[0] + (d[1] - d[0]) * Rational(e, N));
   }
+}
 
+void read_particles(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
   // [particles]
   const auto& dil = in.require("particles", "dilation");
   s.rho = in.number(dil, "particles.dilation");
@@ -274,18 +254,23 @@ SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
     if (s.particles.empty()) in.fail("particles.positions", "[]", "needs at least one particle");
     require_ascending(in, s.particles, "particles.positions");
   }
+}
 
+void read_enrichment(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
+  const bool mls = s.mode == Mode::mls;
   // [enrichment]
   const auto& mc = in.require("enrichment", "consistency");
   s.m = static_cast<int>(in.integer(mc, "enrichment.consistency", mls ? 1 : 0, limits.max_consistency));
   if (!mls && s.m <= s.order)
     in.fail("enrichment.consistency", in.literal(mc),
             "the consistency m must exceed the FE order p = " + std::to_string(s.order) + " (q = m − p > 0, (3.1))");
+}
 
+void read_sample(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
   // [sample]
   if (in.has("sample", "derivatives")) {
     s.K = static_cast<int>(in.integer(*in.find("sample", "derivatives"), "sample.derivatives", 0, limits.max_order));
-    check_derivative_order(s, s.K, origin + ": sample.derivatives");
+    check_derivative_order(s, s.K, in.origin() + ": sample.derivatives");
   }
   if (in.has("sample", "points")) {
     const auto& pn = *in.find("sample", "points");
@@ -321,7 +306,10 @@ SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
                  s.points.end());
   if (s.points.size() > static_cast<std::size_t>(limits.max_points))
     in.fail("sample", std::to_string(s.points.size()) + " points", "more than the limit of " + std::to_string(limits.max_points));
+}
 
+void read_checks(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
+  const bool mls = s.mode == Mode::mls;
   // [checks]
   // Without `checks.run` a scene runs every check its sample allows (the
   // report says so): a run that checks nothing would be an empty pass.
@@ -362,7 +350,44 @@ SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
   }
   for (const auto& e : s.engines) check_engine_allowed(s, e);
   if (in.has("checks", "R")) s.R = static_cast<int>(in.integer(*in.find("checks", "R"), "checks.R", 1, limits.max_R));
+}
 
+}  // namespace
+
+toml::table parse_toml(const std::string& text, const std::string& origin) {
+  try {
+    return toml::parse(text, std::string_view(origin));
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    throw BadInput(origin + ":" + std::to_string(where.line) + ":" + std::to_string(where.column),
+                   "(TOML)", std::string(e.description()));
+  }
+}
+
+SceneSpec parse_scene(const std::string& text, const std::string& origin, const SceneOptions& options) {
+  const toml::table root = parse_toml(text, origin);
+  return parse_scene(Reader(root, text, origin), options);
+}
+
+SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
+  const SceneLimits& limits = options.limits;
+  in.allow({{"description", {}},
+            {"mesh", {"domain", "elements", "nodes", "order"}},
+            {"particles", {"spacing", "positions", "dilation", "window"}},
+            {"enrichment", {"consistency", "mode"}},
+            {"sample", {"points", "per_element", "derivatives"}},
+            {"checks", {"run", "engines", "R"}},
+            {"converge", {}}},  // read by converge/settings.cpp, which checks its keys
+           options.foreign_tables);
+  SceneSpec s;
+  s.path = in.origin();
+
+  read_mode(in, s);
+  read_mesh(in, limits, s);
+  read_particles(in, limits, s);
+  read_enrichment(in, limits, s);
+  read_sample(in, limits, s);
+  read_checks(in, limits, s);
   if (options.gram_everywhere) require_regular_gram(s, in.origin());
   return s;
 }

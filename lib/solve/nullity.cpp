@@ -43,9 +43,9 @@ NullityResult sample_rank(const EnrichedSpace& space, const Problem<Rational>& p
       for (int i = 0; i < s; ++i) xs.push_back(c[k] + (c[k + 1] - c[k]) * Rational(i + 1, s + 1));
   }
   // N_j^ρ by the commands' sweep (the exact batch call), one row per point.
-  fast::sweep_points<Rational>(
+  core::sweep_points<Rational>(
       pb, 0, xs, [&](std::size_t i) { return rational_string(xs[i]); },
-      [&](int, std::size_t, const fast::PointValues<Rational>& v) {
+      [&](int, std::size_t, const core::PointValues<Rational>& v) {
         Row row;
         row.offset = -1;
         for (int t = 0; t < v.count(); ++t) {

@@ -102,8 +102,8 @@ class ShapeEvaluator {
   bool summed_;
   int order_;
   mutable std::vector<S> s0_, s1_;
-  fast::BatchEvaluatorOf<S> batch_;
-  fast::BatchOf<S> particles_;
+  core::BatchEvaluatorOf<S> batch_;
+  core::BatchOf<S> particles_;
 };
 
 }  // namespace enrich::solve

@@ -6,8 +6,10 @@
 
 #include <sys/resource.h>
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 namespace enrich::solve {
 
@@ -81,13 +83,9 @@ json engine_solution(const SolveSpec& spec, const SceneSpec& level, const Enrich
 
 }  // namespace
 
-json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
-  check_engine_allowed(spec.scene, opt.engine);
-  if (opt.engine.exact() && !spec.target.is_rational())
-    throw BadInput("--engine", "exact", "the exact engine needs a polynomial solution (" + spec.target.name() + " is not rational)");
-  const int levels = opt.levels.value_or(spec.levels);
-  check_refinement_limits(spec.scene, levels, "--levels");
-  show_progress() = opt.verbose;
+namespace {
+
+json report_header(const SolveSpec& spec, const SolveRunOptions& opt) {
   json report{{"scene", spec.scene.path},
               {"engine", opt.engine.name()},
               {"problem",
@@ -106,17 +104,135 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
   // The patch test: a polynomial u of degree ≤ m lies in the space where
   // every element is enriched (consistency (2.6)), so u_h = u up to the
   // quadrature and round-off.
-  {
-    int degree = -1;
-    for (std::size_t i = 0; i < spec.target.coefficients.size(); ++i)
-      if (spec.target.coefficients[i] != 0) degree = static_cast<int>(i);
-    report["patch_test"] = spec.target.kind == TargetKind::polynomial && degree <= spec.scene.m &&
-                           spec.enriched == SolveSpec::Enriched::all;
-  }
+  int degree = -1;
+  for (std::size_t i = 0; i < spec.target.coefficients.size(); ++i)
+    if (spec.target.coefficients[i] != 0) degree = static_cast<int>(i);
+  report["patch_test"] = spec.target.kind == TargetKind::polynomial && degree <= spec.scene.m &&
+                         spec.enriched == SolveSpec::Enriched::all;
   if (spec.expected_order_l2) report["expected_order_l2"] = *spec.expected_order_l2;
   if (spec.expected_order_h1) report["expected_order_h1"] = *spec.expected_order_h1;
   if (spec.error_quadrature) report["error_quadrature"] = *spec.error_quadrature;
-  json* prev = nullptr;
+  return report;
+}
+
+// The particle functions a level drops and why (its report entry "nullity").
+struct LevelNullity {
+  json report;
+  std::vector<int> dropped;
+  int structural = 0;
+  bool exact = false;
+};
+
+// Linear dependence: exact when affordable, else the structural kernel; the
+// summed particle basis (enriched_space.hpp) where its vanishing functions
+// are exactly the kernel, so that the rest is independent (sets space.summed).
+LevelNullity level_nullity(const SolveSpec& spec, const SceneSpec& level, EnrichedSpace& space) {
+  LevelNullity out;
+  const auto t0 = std::chrono::steady_clock::now();
+  out.structural = static_cast<int>(space.structural_drop().size());
+  int value = out.structural;
+  if (space.candidates() > 0 && space.candidates() <= spec.exact_rank_max_particles) {
+    const NullityResult nr = exact_nullity(level, space);
+    out.dropped = nr.dropped;
+    out.exact = true;
+    value = nr.nullity;
+    out.report = {{"value", nr.nullity}, {"method", "exact"}, {"exact", nr.nullity}, {"certified", nr.certified},
+                  {"points_per_cell", nr.points_per_cell}, {"matches_structural_drop", nr.matches_structural_drop},
+                  {"kernel_identity_failures", nr.kernel_residual_nonzero}};
+  } else {
+    out.dropped = space.structural_drop();
+    out.report = {{"value", out.structural}, {"method", "structural"}, {"exact", nullptr}, {"verified", false}};
+  }
+  out.report["structural"] = out.structural;
+  out.report["clusters"] = space.clusters;
+  if (spec.summed_basis) {
+    const std::vector<int> zero = space.summed_drop();
+    if (static_cast<int>(zero.size()) == value) {
+      space.summed = true;
+      out.dropped = zero;
+    }
+  }
+  out.report["dropped"] = out.dropped;
+  out.report["seconds"] = seconds_since(t0);
+  return out;
+}
+
+// double diagnostics of a level: SuiteSparseQR's rank before and after the
+// drop (which judges a structural nullity, nullity.hpp) and condition
+// estimates beside FE alone on the same mesh.
+void add_double_diagnostics(json& L, const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
+                            const LevelNullity& nullity, const QuadratureOutcome& quad, int l) {
+  auto t0 = std::chrono::steady_clock::now();
+  const Problem<double> pb = instantiate<double>(level);
+  const auto full = constrained_system(spec, pb, space, {}, quad.points);
+  double tol = 0;
+  const long rank_full = spqr_rank(full.A, tol);
+  const auto kept = constrained_system(spec, pb, space, nullity.dropped, quad.points);
+  double tol_kept = 0;
+  const long rank_kept = spqr_rank(kept.A, tol_kept);
+  L["nullity"]["spqr_double"] = full.A.rows() - rank_full;
+  L["nullity"]["spqr_double_after_drop"] = kept.A.rows() - rank_kept;
+  L["nullity"]["spqr_tolerance"] = tol;
+  if (!nullity.exact) {
+    const long before = full.A.rows() - rank_full, after = kept.A.rows() - rank_kept;
+    const StructuralVerdict verdict = judge_structural(nullity.structural, before, after);
+    L["nullity"]["verified"] = verdict == StructuralVerdict::verified;
+    if (verdict == StructuralVerdict::refuted)
+      throw NumericalBreakdown(
+          spec.scene.path + " (level " + std::to_string(l) + "): the structural nullity " +
+          std::to_string(nullity.structural) + " is below SuiteSparseQR's " + std::to_string(before) + ", which finds " +
+          std::to_string(after) + " dependent function(s) left after the drop: raise "
+          "solve.exact_rank_max_particles to at least " + std::to_string(space.candidates()) +
+          " (the candidates) so that the nullity is computed exactly");
+  }
+  L["seconds"]["spqr"] = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  const EnrichedSpace fe_space = build_space(level, std::vector<char>(space.elements, 0));
+  const auto fe = constrained_system(spec, pb, fe_space, {}, quad.points);
+  L["cond1_estimate"] = cond1_estimate(kept.A);
+  L["cond1_estimate_fe"] = cond1_estimate(fe.A);
+  L["seconds"]["condition"] = seconds_since(t0);
+}
+
+// The twin: the same discrete problem in more precision, and its difference
+// from the primary solution `coeff`.
+json twin_solution(const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
+                   const std::vector<int>& dropped, const QuadratureOutcome& quad, const Vector<double>& coeff) {
+  const QuadraturePlan reported{quad.points, 1, quad.error_points, false};  // the primary's rule
+  Vector<double> twin_coeff;
+  json twin = engine_solution(spec, level, space, dropped, *spec.twin, reported, twin_coeff);
+  const Vector<double> diff = coeff - twin_coeff;
+  const Problem<double> pb = instantiate<double>(level);
+  const auto dn = error_norms<double>(pb, space, diff, nullptr, quad.error_points);
+  twin["coefficient_difference_max"] = diff.cwiseAbs().maxCoeff();
+  twin["difference_l2"] = std::sqrt(dn.l2_sq);
+  twin["difference_h1"] = std::sqrt(dn.h1_sq);
+  return twin;
+}
+
+// FE alone with about the same number of DOFs.
+json fe_equal_dofs(const SolveSpec& spec, const SceneSpec& level, long dofs) {
+  const SceneSpec fe_level = fe_scene_with_dofs(level, dofs);
+  const EnrichedSpace fe_space = build_space(fe_level, std::vector<char>(fe_level.vertices.size() - 1, 0));
+  const auto r = galerkin_solve<double>(spec, fe_level, fe_space, {}, QuadraturePlan{spec.quadrature, 1, spec.error_quadrature, true});
+  return {{"elements", fe_space.elements}, {"dofs", fe_space.nodes}, {"error_l2", std::sqrt(r.error.l2_sq)},
+          {"error_h1", std::sqrt(r.error.h1_sq)}, {"quadrature_points", r.quadrature.points}};
+}
+
+}  // namespace
+
+json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
+  check_engine_allowed(spec.scene, opt.engine);
+  if (opt.engine.exact() && !spec.target.is_rational())
+    throw BadInput("--engine", "exact", "the exact engine needs a polynomial solution (" + spec.target.name() + " is not rational)");
+  const int levels = opt.levels.value_or(spec.levels);
+  check_refinement_limits(spec.scene, levels, "--levels");
+  show_progress() = opt.verbose;
+  json report = report_header(spec, opt);
+  struct Previous {
+    double h, error_l2, error_h1;
+  };
+  std::optional<Previous> prev;
   QuadraturePlan plan{spec.quadrature, 1, spec.error_quadrature, true};
   for (int l = 0; l < levels; ++l) {
     const auto t_level = std::chrono::steady_clock::now();
@@ -128,134 +244,51 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
     if (opt.verbose)
       std::cerr << "level " << l << ": " << space.elements << " elements, " << space.candidates()
                 << " particle functions\n";
-
-    // Linear dependence: exact when affordable, else the structural kernel.
-    json nullity;
-    std::vector<int> dropped;
-    auto t0 = std::chrono::steady_clock::now();
-    const int structural = static_cast<int>(space.structural_drop().size());
-    if (space.candidates() > 0 && space.candidates() <= spec.exact_rank_max_particles) {
-      const NullityResult nr = exact_nullity(level, space);
-      dropped = nr.dropped;
-      nullity = {{"value", nr.nullity}, {"method", "exact"}, {"exact", nr.nullity}, {"certified", nr.certified},
-                 {"points_per_cell", nr.points_per_cell}, {"matches_structural_drop", nr.matches_structural_drop},
-                 {"kernel_identity_failures", nr.kernel_residual_nonzero}};
-    } else {
-      dropped = space.structural_drop();
-      nullity = {{"value", structural}, {"method", "structural"}, {"exact", nullptr}, {"verified", false}};
-    }
-    nullity["structural"] = structural;
-    nullity["clusters"] = space.clusters;
-    // The summed particle basis (enriched_space.hpp) when its vanishing
-    // functions are exactly the kernel: then the rest is independent.
-    if (spec.summed_basis) {
-      const std::vector<int> zero = space.summed_drop();
-      if (static_cast<int>(zero.size()) == nullity["value"].get<int>()) {
-        space.summed = true;
-        dropped = zero;
-      }
-    }
-    nullity["dropped"] = dropped;
-    nullity["seconds"] = seconds_since(t0);
+    const LevelNullity nullity = level_nullity(spec, level, space);
+    const std::vector<int>& dropped = nullity.dropped;
 
     // The primary solve.
     Vector<double> coeff;
     QuadratureOutcome quad;
-    json primary = engine_solution(spec, level, space, dropped, opt.engine, plan, coeff, &quad);
+    const json primary = engine_solution(spec, level, space, dropped, opt.engine, plan, coeff, &quad);
     plan.start = quad.next_start;
-    // The twin and the diagnostics use the reported solution's rule.
-    const QuadraturePlan reported{quad.points, 1, quad.error_points, false};
+    const double h = to_double(largest_gap(level.vertices));
+    const long dofs = space.dofs() - static_cast<long>(dropped.size());
     json L{{"level", l},
            {"elements", space.elements},
            {"enriched_elements", space.enriched_count()},
-           {"h", to_double(largest_gap(level.vertices))},
+           {"h", h},
            {"rho", to_double(level.rho)},
-           {"dofs", space.dofs() - static_cast<long>(dropped.size())},
+           {"dofs", dofs},
            {"particle_basis", space.summed ? "summed" : "plain"},
            {"dofs_fe", space.nodes},
            {"dofs_particle", space.candidates() - static_cast<long>(dropped.size())},
            {"particle_candidates", space.candidates()},
            {"dropped", dropped.size()},
-           {"nullity", nullity},
+           {"nullity", nullity.report},
            {"nnz", primary["nnz"]},
            {"solver", primary["solver"]},
            {"quadrature", primary["quadrature"]},
            {"error_l2", primary["error_l2"]},
            {"error_h1", primary["error_h1"]},
            {"seconds", primary["seconds"]}};
-    L["seconds"]["nullity"] = nullity["seconds"];
+    L["seconds"]["nullity"] = nullity.report["seconds"];
     L["seconds"]["setup"] = setup_seconds;  // exact refinement, regularity sweep, index sets
-
-    // double diagnostics: SuiteSparseQR's rank before dropping, condition estimates.
-    if (space.dofs() <= spec.spqr_max_dofs) {
-      t0 = std::chrono::steady_clock::now();
-      const Problem<double> pb = instantiate<double>(level);
-      const auto full = constrained_system(spec, pb, space, {}, quad.points);
-      double tol = 0;
-      const long rank_full = spqr_rank(full.A, tol);
-      const auto kept = constrained_system(spec, pb, space, dropped, quad.points);
-      double tol_kept = 0;
-      const long rank_kept = spqr_rank(kept.A, tol_kept);
-      L["nullity"]["spqr_double"] = full.A.rows() - rank_full;
-      L["nullity"]["spqr_double_after_drop"] = kept.A.rows() - rank_kept;
-      L["nullity"]["spqr_tolerance"] = tol;
-      // A structural nullity is a lower bound (nullity.hpp, judge_structural).
-      if (nullity["method"] == "structural") {
-        const long before = full.A.rows() - rank_full, after = kept.A.rows() - rank_kept;
-        const StructuralVerdict verdict = judge_structural(structural, before, after);
-        L["nullity"]["verified"] = verdict == StructuralVerdict::verified;
-        if (verdict == StructuralVerdict::refuted)
-          throw NumericalBreakdown(
-              spec.scene.path + " (level " + std::to_string(l) + "): the structural nullity " +
-              std::to_string(structural) + " is below SuiteSparseQR's " + std::to_string(before) + ", which finds " +
-              std::to_string(after) + " dependent function(s) left after the drop: raise "
-              "solve.exact_rank_max_particles to at least " + std::to_string(space.candidates()) +
-              " (the candidates) so that the nullity is computed exactly");
-      }
-      L["seconds"]["spqr"] = seconds_since(t0);
-      t0 = std::chrono::steady_clock::now();
-      const EnrichedSpace fe_space = build_space(level, std::vector<char>(space.elements, 0));
-      const auto fe = constrained_system(spec, pb, fe_space, {}, quad.points);
-      L["cond1_estimate"] = cond1_estimate(kept.A);
-      L["cond1_estimate_fe"] = cond1_estimate(fe.A);
-      L["seconds"]["condition"] = seconds_since(t0);
-    }
-
-    // The twin: the same discrete problem in more precision.
-    if (spec.twin && L["dofs"].get<long>() <= spec.twin_max_dofs) {
-      Vector<double> twin_coeff;
-      json twin = engine_solution(spec, level, space, dropped, *spec.twin, reported, twin_coeff);
-      const Vector<double> diff = coeff - twin_coeff;
-      const Problem<double> pb = instantiate<double>(level);
-      const auto dn = error_norms<double>(pb, space, diff, nullptr, quad.error_points);
-      twin["coefficient_difference_max"] = diff.cwiseAbs().maxCoeff();
-      twin["difference_l2"] = std::sqrt(dn.l2_sq);
-      twin["difference_h1"] = std::sqrt(dn.h1_sq);
-      L["twin"] = twin;
-    }
-
-    // FE alone with the same number of DOFs.
-    if (spec.compare_fe) {
-      const SceneSpec fe_level = fe_scene_with_dofs(level, L["dofs"].get<long>());
-      const EnrichedSpace fe_space = build_space(fe_level, std::vector<char>(fe_level.vertices.size() - 1, 0));
-      const auto r = galerkin_solve<double>(spec, fe_level, fe_space, {}, QuadraturePlan{spec.quadrature, 1, spec.error_quadrature, true});
-      L["fe_equal_dofs"] = {{"elements", fe_space.elements}, {"dofs", fe_space.nodes},
-                            {"error_l2", std::sqrt(r.error.l2_sq)}, {"error_h1", std::sqrt(r.error.h1_sq)},
-                            {"quadrature_points", r.quadrature.points}};
-    }
-
+    if (space.dofs() <= spec.spqr_max_dofs) add_double_diagnostics(L, spec, level, space, nullity, quad, l);
+    if (spec.twin && dofs <= spec.twin_max_dofs) L["twin"] = twin_solution(spec, level, space, dropped, quad, coeff);
+    if (spec.compare_fe) L["fe_equal_dofs"] = fe_equal_dofs(spec, level, dofs);
+    const double error_l2 = primary["error_l2"], error_h1 = primary["error_h1"];
     if (prev) {
-      const double hp = (*prev)["h"], h = L["h"];
-      if (auto o = observed_order((*prev)["error_l2"], L["error_l2"], hp, h)) L["order_l2"] = *o;
-      if (auto o = observed_order((*prev)["error_h1"], L["error_h1"], hp, h)) L["order_h1"] = *o;
+      if (auto o = observed_order(prev->error_l2, error_l2, prev->h, h)) L["order_l2"] = *o;
+      if (auto o = observed_order(prev->error_h1, error_h1, prev->h, h)) L["order_h1"] = *o;
     }
+    prev = Previous{h, error_l2, error_h1};
     L["seconds"]["total"] = seconds_since(t_level);
     L["peak_rss_mib"] = peak_rss_mib();
     if (opt.verbose)
       std::cerr << "level " << l << ": dofs " << L["dofs"] << ", L2 error " << L["error_l2"] << ", "
                 << L["seconds"]["total"].get<double>() << " s\n";
     report["levels"].push_back(L);
-    prev = &report["levels"].back();
   }
   return report;
 }

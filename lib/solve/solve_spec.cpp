@@ -32,19 +32,9 @@ Boundary boundary(const TomlReader& in, const std::string& key) {
 
 }  // namespace
 
-SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) {
-  SolveSpec s;
-  const toml::table root = parse_toml(text, origin);
-  const TomlReader in(root, text, origin);
-  s.scene = parse_scene(in, SceneOptions{.foreign_tables = {"problem", "solve"}, .gram_everywhere = false, .limits = {}});
-  require_enriched(s.scene, "solve");
-  in.allow_table("problem", {"kappa", "c", "solution", "coefficients", "wave_number", "rate", "steepness",
-                       "centre", "left", "right"});
-  in.allow_table("solve", {"quadrature", "error_quadrature", "enriched", "enriched_intervals", "levels", "twin",
-                     "twin_max_dofs", "exact_rank_max_particles", "spqr_max_dofs", "compare_fe", "particle_basis",
-                     "expected_order_l2", "expected_order_h1"});
-  if (!root.get("problem")) in.fail("problem", "(missing)", "a solve scene needs a [problem] table");
+namespace {
 
+void read_problem(const TomlReader& in, SolveSpec& s) {
   // [problem]
   if (auto k = in.number("problem", "kappa")) s.kappa = *k;
   if (!(s.kappa > 0)) in.fail("problem.kappa", rational_string(s.kappa), "κ must be > 0");
@@ -85,7 +75,36 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
   if (s.left == Boundary::neumann && s.right == Boundary::neumann && s.c == 0)
     in.fail("problem", "(neumann at both ends, c = 0)",
             "u is then fixed only up to a constant: make one end Dirichlet or c > 0");
+}
 
+// solve.enriched_intervals: disjoint, inside [a, b], each holding a whole element.
+void read_intervals(const TomlReader& in, SolveSpec& s) {
+  const auto* arr = in.find("solve", "enriched_intervals")->as_array();
+  if (!arr || arr->empty())
+    in.fail("solve.enriched_intervals", in.literal(*in.find("solve", "enriched_intervals")), "must be [[lo, hi], ...]");
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const std::string f = "solve.enriched_intervals[" + std::to_string(i) + "]";
+    const auto* pair = (*arr)[i].as_array();
+    if (!pair || pair->size() != 2) in.fail(f, in.literal((*arr)[i]), "must be [lo, hi]");
+    Rational lo = in.number((*pair)[0], f + "[0]"), hi = in.number((*pair)[1], f + "[1]");
+    const std::string value = "[" + rational_string(lo) + ", " + rational_string(hi) + "]";
+    if (!(lo < hi)) in.fail(f, value, "needs lo < hi");
+    const Rational a = s.scene.vertices.front(), b = s.scene.vertices.back();
+    if (lo < a || hi > b)
+      in.fail(f, value, "lies outside the domain [" + rational_string(a) + ", " + rational_string(b) + "]");
+    for (std::size_t j = 0; j < s.intervals.size(); ++j)
+      if (lo < s.intervals[j].second && s.intervals[j].first < hi)
+        in.fail(f, value, "overlaps solve.enriched_intervals[" + std::to_string(j) + "]");
+    s.intervals.emplace_back(lo, hi);
+    // An element is enriched when it lies inside an interval: one that
+    // holds no whole element would enrich nothing.
+    const auto [first, last] = elements_inside(s.scene.vertices, lo, hi);
+    if (first == last)
+      in.fail(f, value, "holds no whole element (an element is enriched when it lies inside the interval)");
+  }
+}
+
+void read_solve_table(const TomlReader& in, SolveSpec& s) {
   // [solve]
   if (const auto* q = in.find("solve", "quadrature"); q && q->is_string()) {
     if (in.string(*q, "solve.quadrature") != "auto")
@@ -106,31 +125,7 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
   if ((s.enriched == SolveSpec::Enriched::intervals) != has_intervals)
     in.fail("solve.enriched_intervals", has_intervals ? "(given)" : "(missing)",
             "give enriched_intervals exactly when enriched = \"intervals\"");
-  if (has_intervals) {
-    const auto* arr = in.find("solve", "enriched_intervals")->as_array();
-    if (!arr || arr->empty())
-      in.fail("solve.enriched_intervals", in.literal(*in.find("solve", "enriched_intervals")), "must be [[lo, hi], ...]");
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      const std::string f = "solve.enriched_intervals[" + std::to_string(i) + "]";
-      const auto* pair = (*arr)[i].as_array();
-      if (!pair || pair->size() != 2) in.fail(f, in.literal((*arr)[i]), "must be [lo, hi]");
-      Rational lo = in.number((*pair)[0], f + "[0]"), hi = in.number((*pair)[1], f + "[1]");
-      const std::string value = "[" + rational_string(lo) + ", " + rational_string(hi) + "]";
-      if (!(lo < hi)) in.fail(f, value, "needs lo < hi");
-      const Rational a = s.scene.vertices.front(), b = s.scene.vertices.back();
-      if (lo < a || hi > b)
-        in.fail(f, value, "lies outside the domain [" + rational_string(a) + ", " + rational_string(b) + "]");
-      for (std::size_t j = 0; j < s.intervals.size(); ++j)
-        if (lo < s.intervals[j].second && s.intervals[j].first < hi)
-          in.fail(f, value, "overlaps solve.enriched_intervals[" + std::to_string(j) + "]");
-      s.intervals.emplace_back(lo, hi);
-      // An element is enriched when it lies inside an interval: one that
-      // holds no whole element would enrich nothing.
-      const auto [first, last] = elements_inside(s.scene.vertices, lo, hi);
-      if (first == last)
-        in.fail(f, value, "holds no whole element (an element is enriched when it lies inside the interval)");
-    }
-  }
+  if (has_intervals) read_intervals(in, s);
   if (auto t = in.string("solve", "twin"); t && *t != "none") {
     auto e = EngineSpec::parse(*t);
     if (!e) in.fail("solve.twin", "\"" + *t + "\"", EngineSpec::refusal(*t) + " (or none)");
@@ -147,6 +142,25 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
   s.compare_fe = in.boolean("solve", "compare_fe").value_or(false);
   if (auto r = in.number("solve", "expected_order_l2")) s.expected_order_l2 = to_double(*r);
   if (auto r = in.number("solve", "expected_order_h1")) s.expected_order_h1 = to_double(*r);
+}
+
+}  // namespace
+
+SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) {
+  SolveSpec s;
+  const toml::table root = parse_toml(text, origin);
+  const TomlReader in(root, text, origin);
+  s.scene = parse_scene(in, SceneOptions{.foreign_tables = {"problem", "solve"}, .gram_everywhere = false, .limits = {}});
+  require_enriched(s.scene, "solve");
+  in.allow_table("problem", {"kappa", "c", "solution", "coefficients", "wave_number", "rate", "steepness",
+                       "centre", "left", "right"});
+  in.allow_table("solve", {"quadrature", "error_quadrature", "enriched", "enriched_intervals", "levels", "twin",
+                     "twin_max_dofs", "exact_rank_max_particles", "spqr_max_dofs", "compare_fe", "particle_basis",
+                     "expected_order_l2", "expected_order_h1"});
+  if (!root.get("problem")) in.fail("problem", "(missing)", "a solve scene needs a [problem] table");
+
+  read_problem(in, s);
+  read_solve_table(in, s);
 
   // The H¹ Galerkin method needs N_j^ρ′: φ ∈ C¹ and k = 1 ≤ p.
   check_derivative_order(s.scene, 1, origin + ": particles.window (the solve needs first derivatives)");

@@ -163,8 +163,8 @@ void add_fast_sides(std::vector<Row>& rows, Store& store, const std::string& sca
                     const bench::ProblemSpec& spec, int K, long n, int repetitions, int threads) {
   const auto& pb = store.keep(bench::make_problem<S>(spec));
   const auto& x = store.keep(bench::make_points<S>(n));
-  const auto& fast = store.keep(std::make_shared<fast::BatchEvaluatorOf<S>>(pb, K));
-  auto& out = store.keep(fast::BatchOf<S>{});
+  const auto& fast = store.keep(std::make_shared<core::BatchEvaluatorOf<S>>(pb, K));
+  auto& out = store.keep(core::BatchOf<S>{});
   fast->evaluate(x, out, 1);  // sizes `out` once, outside the timing
   const std::string base = scase + "/" + engine + "/";
   add(rows, {base + "fast1", scase, engine, "fast batch, 1 thread", n, base + "baseline"},
@@ -187,15 +187,15 @@ void add_sweep_sides(std::vector<Row>& rows, Store& store, const std::string& sc
                      const bench::ProblemSpec& spec, int K, long n, int repetitions) {
   const auto& pb = store.keep(bench::make_problem<double>(spec));
   const auto& x = store.keep(bench::make_points<double>(n));
-  const auto& fast = store.keep(std::make_shared<fast::BatchEvaluator>(pb, K));
-  auto& out = store.keep(fast::Batch{});
+  const auto& fast = store.keep(std::make_shared<core::BatchEvaluator>(pb, K));
+  auto& out = store.keep(core::Batch{});
   fast->evaluate(x, out, 1);
   const std::string base = scase + "/double/";
   // The plain double path (LU, no wider re-evaluation of stiff points) is
   // what the batch implements, so that is the reference here.
   add(rows, {base + "evaluate", scase, "double", "evaluate(), plain LU", n, ""}, repetitions, [&pb, &x, K] {
     for (const double xq : x) {
-      const auto ev = evaluate(pb, xq, K, "", EvalOptions{Basis::scaled, AlphaSolve::plain_lu});
+      const auto ev = evaluate(pb, xq, K, "", EvalOptions{Basis::scaled, core::Factorisation::lu});
       benchmark::DoNotOptimize(ev.N(0, K));
     }
   });
@@ -214,8 +214,8 @@ void add_sweep_sides(std::vector<Row>& rows, Store& store, const std::string& sc
 void print_agreement(const bench::ProblemSpec& spec, int K, long n) {
   const auto pb = bench::make_problem<double>(spec);
   const auto x = bench::make_points<double>(n);
-  const fast::BatchEvaluator fe(pb, K);
-  fast::Batch out;
+  const core::BatchEvaluator fe(pb, K);
+  core::Batch out;
   fe.evaluate(x, out, 1);
   const bench::Baseline<double, 4> bl(pb, K);
   std::array<std::array<double, 3>, bench::Baseline<double, 4>::max_neighbours> N;
@@ -334,8 +334,8 @@ int main(int argc, char** argv) {
       if (!median_rate.count(name)) continue;
       const auto pb = bench::make_problem<double>(spec);
       const auto x = bench::make_points<double>(std::min(n_double, 20000L));
-      fast::Batch out;
-      fast::BatchEvaluator(pb, K).evaluate(x, out, 1);
+      core::Batch out;
+      core::BatchEvaluator(pb, K).evaluate(x, out, 1);
       double mean = 0;
       for (std::size_t q = 0; q < x.size(); ++q) mean += out.count[q];
       mean /= static_cast<double>(x.size());

@@ -49,7 +49,7 @@ def main():
         print(f"| {K} | {1 if K == 0 else 2} | {args.points} | {c:.3f} | {p:.3f} | {p / c:.2f}x |")
     print()
     print(f"Medians of {args.repeats} alternating repeats in one run (1 thread). The C++ column is "
-          "fast::sweep_points visiting every point without storing its values; the Python column "
+          "core::sweep_points visiting every point without storing its values; the Python column "
           "includes converting the points, the same sweep, and filling the numpy arrays it returns.")
 
 
