@@ -8,7 +8,7 @@ py=${1:-python3}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cp -r "$root/lib" "$tmp/lib"
-echo '#include "checks/context.hpp"' >> "$tmp/lib/audit/refinement.hpp"
+echo '#include "checks/context.hpp"' >> "$tmp/lib/audit/audit_points.hpp"
 echo '#include "eval/eval_json.hpp"' >> "$tmp/lib/core/phases.hpp"
 echo '#include "scalar.hpp"' >> "$tmp/lib/model/window.hpp"
 touch "$tmp/lib/stray.hpp"
