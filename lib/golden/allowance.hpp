@@ -127,22 +127,20 @@ Magnitudes<S> magnitudes(const Problem<S>& pb, const PointEvaluation<S>& ev) {
   const int m = pb.m, K = ev.K, n = static_cast<int>(ev.N.rows());
   const S& rho = pb.particles.rho();
   Magnitudes<S> g{std::vector<Matrix<S>>(n), std::vector<Matrix<S>>(n), std::vector<Matrix<S>>(n), std::vector<S>(K + 1, S(1))};
-  std::vector<S> phi(K + 1);
+  std::vector<S> phi_abs(K + 1), phi(K + 1);
   for (int j = 0; j < n; ++j) {
     const S z = (ev.x - pb.particles.position(ev.first_particle + j)) / rho;
-    window_magnitudes(pb.window, z, K, phi.data());
-    g.Pabs[j] = monomial_derivatives(z, m, K).cwiseAbs();
-    g.Gabs[j] = Matrix<S>::Zero(m + 1, K + 1);
-    for (int s = 0; s <= K; ++s)
-      for (int t = 0; t <= s; ++t) g.Gabs[j].col(s) += binomial<S>(s, t) * phi[s - t] * g.Pabs[j].col(t);
-  }
-  for (int j = 0; j < n; ++j) {
-    const S z = (ev.x - pb.particles.position(ev.first_particle + j)) / rho;
+    window_magnitudes(pb.window, z, K, phi_abs.data());
     pb.window.derivatives(z, K, phi.data());
     const Matrix<S> P = monomial_derivatives(z, m, K);
+    g.Pabs[j] = P.cwiseAbs();
+    g.Gabs[j] = Matrix<S>::Zero(m + 1, K + 1);
     g.G[j] = Matrix<S>::Zero(m + 1, K + 1);
     for (int s = 0; s <= K; ++s)
-      for (int t = 0; t <= s; ++t) g.G[j].col(s) += binomial<S>(s, t) * phi[s - t] * P.col(t);
+      for (int t = 0; t <= s; ++t) {
+        g.Gabs[j].col(s) += binomial<S>(s, t) * phi_abs[s - t] * g.Pabs[j].col(t);
+        g.G[j].col(s) += binomial<S>(s, t) * phi[s - t] * P.col(t);
+      }
   }
   for (int k = 1; k <= K; ++k) g.rho_pow[k] = g.rho_pow[k - 1] * rho;
   return g;
