@@ -1,8 +1,8 @@
 add_library(enrich_lib STATIC
-  core/enrichment_double.cpp
-  core/enrichment_long_double.cpp
-  core/enrichment_mpfr.cpp
-  core/enrichment_rational.cpp
+  core/evaluator_double.cpp
+  core/evaluator_long_double.cpp
+  core/evaluator_mpfr.cpp
+  core/evaluator_rational.cpp
   arith/scalar.cpp
   arith/engine_spec.cpp
   scene/refinement.cpp

@@ -102,6 +102,8 @@ enrich_test(test_suite_figures)
 
 # Batched double path (issue 7), and a smoke run of the benchmark (< 10 s).
 enrich_test(test_fast_batch)
+# The point evaluator: update flags, precision policy, GramSolver.
+enrich_test(test_evaluator)
 add_test(NAME bench_smoke COMMAND enrich-bench --smoke)
 
 # CI stops at the first failing stage (issue 11): .ci/run against stand-ins.
@@ -113,7 +115,7 @@ add_test(NAME ci_regenerate_fails_on_failed_check COMMAND bash ${PROJECT_SOURCE_
 # so that a mutation recompiles only the file that instantiates it.
 enrich_test(test_core_guards)
 target_sources(test_core_guards PRIVATE guards_main.cpp)
-# Its own copy of the evaluation chain (no extern templates, core/enrichment.hpp):
+# Its own copy of the evaluation chain (no extern templates, core/evaluator.hpp):
 # a mutation of a header of the chain then reaches it by recompiling this file.
 target_compile_definitions(test_core_guards PRIVATE ENRICH_EVALUATE_EVERYWHERE)
 enrich_test(test_solve_guards enrich_solve)

@@ -14,7 +14,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "solve/assembly.hpp"
 #include "solve/enriched_space.hpp"
 #include "solve/solve_spec.hpp"
@@ -70,9 +70,7 @@ void compare_double(const std::string& scene_file) {
   const Visited v = visit<double>(scene_file, [&](int e, double x, const ShapeValues<double>& sv, bool enriched) {
     // The core's other form (outer products, dot products, LU): M and (3.24)
     // computed independently of the Hankel form the solve's values come from.
-    const auto ev = evaluate_core(
-        pb, x, 1, "x", core::BatchOptions{.factorisation = core::Factorisation::lu, .outer_products = true},
-        static_cast<double*>(nullptr));
+    const auto ev = evaluate(pb, x, 1, "x", EvalOptions{.factorisation = core::Factorisation::lu, .outer_products = true});
     REQUIRE(sv.first_node == ev.fe.first_node);
     REQUIRE(ev.fe.element == e);
     for (int i = 0; i <= pb.p(); ++i) {  // the same lagrange() call: equal

@@ -47,10 +47,12 @@ TEST_CASE("golden allowance: α^(k)'s is Σ_t |∂α^(k)/∂T^(t)| e^(t) with GE
     const Problem<double> pb = instantiate<double>(scene);
     const int m = pb.m, K = scene.K;
     const double eps = std::numeric_limits<double>::epsilon();
+    Evaluator<double> point(pb, K, core::update_default | core::update_inverse,
+                            EvalOptions{Basis::scaled, core::Factorisation::lu});
     for (const auto& sp : scene.points) {
       const double x = ScalarTraits<double>::from_rational(sp.x);
-      const auto ev = evaluate(pb, x, K, sp.text, EvalOptions{Basis::scaled, core::Factorisation::lu});
-      const auto al = golden::point_allowances(pb, ev);
+      const auto& ev = point.reinit(x, sp.text);
+      const auto al = golden::point_allowances(pb, point);
       INFO(file << ", x = " << sp.text);
 
       // A_{k,t}, column i: the exact recursion with T^(t) = e_i, T^(s≠t) = 0.

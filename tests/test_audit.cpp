@@ -6,7 +6,7 @@
 
 #include "audit/audit_report.hpp"
 #include "audit/scene_audit.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "scene/refinement.hpp"
 #include "scene/scene.hpp"
 
@@ -50,15 +50,17 @@ TEST_CASE("the double engine is its plain batch-core result bit for bit where it
   for (int i = 0; i <= 40; ++i) {
     const double x = i / 40.0;
     const auto e = evaluate(pb, x, s.K, "x");
-    double eta = 0;
-    const auto p = evaluate_plain(pb, x, s.K, "x", Basis::scaled, &eta);
+    Evaluator<double> plain(pb, s.K, core::update_default | core::update_error_bound, {},
+                            core::PrecisionPolicy::plain());
+    const auto& p = plain.reinit(x, "x");
+    const double eta = plain.error_bound();
     CHECK(e.N.rows() == p.N.rows());
     if (e.extended) {
       ++widened;
-      CHECK(eta > core::extension_threshold);
+      CHECK(eta > core::PrecisionPolicy{}.threshold);
     } else {
       ++plain_points;
-      CHECK(eta <= core::extension_threshold);
+      CHECK(eta <= core::PrecisionPolicy{}.threshold);
       CHECK(e.N == p.N);
       for (int k = 0; k <= s.K; ++k) CHECK(e.alpha[k] == p.alpha[k]);
     }

@@ -11,7 +11,7 @@
 #include "converge/sweep.hpp"
 #include "converge/sweep_report.hpp"
 #include "converge/target.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "core/sweep_points.hpp"
 #include "scene/scene.hpp"
 

@@ -17,7 +17,7 @@
 #include "../verify/bench/bench_problem.hpp"
 #include "arith/engine_dispatch.hpp"
 #include "core/batch_evaluator.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "core/evaluation_convert.hpp"
 #include "core/right_hand_side.hpp"
 #include "golden/allowance.hpp"
@@ -73,13 +73,12 @@ long check_against_evaluate(const Problem<S>& pb, const std::vector<S>& x, int K
   core::BatchOf<S> out;
   fe.evaluate(x, out, 1);
   long checked = 0;
+  // The core's other form (outer products, dot products, LU; no wider
+  // re-evaluation): M^(k) and (3.24) computed independently of the Hankel form.
+  Evaluator<S> direct(pb, K, core::update_default | core::update_inverse, EvalOptions{.factorisation = core::Factorisation::lu, .outer_products = true});
   for (std::size_t q = 0; q < x.size(); ++q) {
-    // The core's other form (outer products, dot products, LU; no wider
-    // re-evaluation): M^(k) and (3.24) computed independently of the Hankel form.
-    const auto ev = evaluate_core(
-        pb, x[q], K, "", core::BatchOptions{.factorisation = core::Factorisation::lu, .outer_products = true},
-        static_cast<S*>(nullptr));
-    const auto al = golden::point_allowances(pb, ev);
+    const auto& ev = direct.reinit(x[q], "");
+    const auto al = golden::point_allowances(pb, direct);
     REQUIRE(out.first[q] == ev.first_particle);
     REQUIRE(out.count[q] == ev.N.rows());
     for (int j = 0; j < ev.N.rows(); ++j)
@@ -107,9 +106,7 @@ std::vector<S> points_of(const SceneSpec& scene, std::size_t step = 1) {
 /// N_bound included.
 void check_core_is_direct(const Problem<Rational>& pr, const Rational& x, int K) {
   const auto core = evaluate(pr, x, K, "");
-  const auto direct = evaluate_core(
-      pr, x, K, "", core::BatchOptions{.factorisation = core::Factorisation::lu, .outer_products = true},
-      static_cast<Rational*>(nullptr));
+  const auto direct = evaluate(pr, x, K, "", EvalOptions{.factorisation = core::Factorisation::lu, .outer_products = true});
   REQUIRE(core.N.rows() == direct.N.rows());
   CHECK(core.first_particle == direct.first_particle);
   CHECK(core.positive_window == direct.positive_window);
@@ -204,7 +201,7 @@ TEST_CASE("evaluate() is the batch core for one point: the sweep's values bit fo
     // value, bit for bit.
     const std::vector<double> xd = points_of<double>(scene);
     core::Batch out;
-    core::BatchEvaluator(pd, K, core::BatchOptions{true, true}).evaluate(xd, out, 1);
+    core::BatchEvaluator(pd, K, core::BatchOptions(core::update_alpha | core::update_error_bound)).evaluate(xd, out, 1);
     for (std::size_t q = 0; q < xd.size(); ++q) {
       if (out.singular[q] || out.needs_engine[q]) continue;
       INFO("x = ", xd[q]);
@@ -257,7 +254,7 @@ TEST_CASE("m above 12 runs on the kernel's large work space: the outer-product f
   const Problem<double> pd = instantiate<double>(scene);
   const std::vector<double> xd = points_of<double>(scene);
   core::Batch out;
-  core::BatchEvaluator(pd, 2, core::BatchOptions{true, true}).evaluate(xd, out, 1);
+  core::BatchEvaluator(pd, 2, core::BatchOptions(core::update_alpha | core::update_error_bound)).evaluate(xd, out, 1);
   // κ(M) is far beyond 1/ε there: the batch redoes every point itself, in
   // float128 on the large work space, as evaluate() does (bit for bit); its
   // values are then within 64 ε of the exact ones of the rounded problem
@@ -385,9 +382,10 @@ TEST_CASE("fast batch passes the golden values (data/golden) within the double a
     const core::BatchEvaluator fe(pb, K);
     core::Batch out;
     fe.evaluate(x, out, 1);
+    Evaluator<double> point(pb, K, core::update_default | core::update_inverse);
     for (std::size_t q = 0; q < x.size(); ++q) {
-      const auto ev = evaluate(pb, x[q], K, "");
-      const auto al = golden::point_allowances(pb, ev);
+      point.reinit(x[q], "");
+      const auto al = golden::point_allowances(pb, point);
       const auto shifted = evaluate(rounded, ScalarTraits<double>::to_rational(x[q]), K, "");
       for (const auto& v : g.points[q].values) {
         if (v.quantity != "N_rho" || v.indices[1] > K) continue;
@@ -426,7 +424,7 @@ TEST_CASE("fast batch refuses what it does not cover; a singular M(x) is a statu
     p.particles = Particles<S>(sx, S(0.2));
     std::vector<S> sxq;
     for (double v : x) sxq.push_back(S(v));
-    const core::BatchEvaluatorOf<S> fe(p, 1, core::BatchOptions{true, bound});
+    const core::BatchEvaluatorOf<S> fe(p, 1, core::BatchOptions(bound ? core::update_alpha | core::update_error_bound : core::update_alpha));
     core::BatchOf<S> out;
     fe.evaluate(sxq, out, 1);
     for (std::size_t q = 0; q < x.size(); ++q) {
@@ -459,7 +457,7 @@ TEST_CASE("fast batch refuses what it does not cover; a singular M(x) is a statu
 }
 
 TEST_CASE("the batch's running-error bound η certifies the points it keeps, on data/scenes and data/scenes/stiff") {
-  // Where η ≤ extension_threshold (needs_engine = 0, in double or after the
+  // Where η ≤ the policy's threshold (needs_engine = 0, in double or after the
   // batch's own widening to long double) the batch's N_j^ρ(k) are within a
   // small multiple of η ε of the exact values of the same rounded problem,
   // normwise per k (‖δN^(k)‖∞ / ‖N^(k)‖∞, the audit's measure); where the
@@ -480,7 +478,7 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
     const Problem<Rational> rounded = instantiate<Rational>(rounded_scene(scene, pb));
     const int K = fast_K(scene);
     const std::vector<double> x = points_of<double>(scene);
-    const core::BatchEvaluator fe(pb, K, core::BatchOptions{false, true});
+    const core::BatchEvaluator fe(pb, K, core::BatchOptions(core::update_error_bound));
     core::Batch out;
     for (std::size_t i = 0; i < x.size(); ++i) {
       fe.evaluate(std::span<const double>(&x[i], 1), out, 1);
@@ -496,7 +494,7 @@ TEST_CASE("the batch's running-error bound η certifies the points it keeps, on 
         CHECK(out.widened[q]);
       } else {
         REQUIRE(out.eta[q] >= 0);
-        CHECK(out.eta[q] <= core::extension_threshold);
+        CHECK(out.eta[q] <= core::PrecisionPolicy{}.threshold);
       }
       widened += out.widened[q];
       in_float128 += quad;
@@ -543,7 +541,7 @@ TEST_CASE("the running-error bound keeps most points from double, and still boun
   for (double v : x) xe.push_back(ScalarTraits<double>::to_rational(v));
   for (const int K : {0, 2}) {
     CAPTURE(K);
-    const core::BatchEvaluator fe(pb, K, core::BatchOptions{false, true});
+    const core::BatchEvaluator fe(pb, K, core::BatchOptions(core::update_error_bound));
     const core::BatchEvaluatorOf<Rational> ee(pe, K);
     core::Batch out;
     core::BatchOf<Rational> exact;
@@ -581,7 +579,7 @@ TEST_CASE("the running-error bound is the first-order quantity it states, recomp
   // z_j = (x − x_j)/ρ. The kernel tries the cheaper bound first (μ_r
   // through the matrices B_(r,v), absolute values before the sum over the
   // neighbours), recomputed here from its definition, and keeps it where it
-  // is within extension_threshold: η is that bound there and error_bound's
+  // is within the policy's threshold: η is that bound there and error_bound's
   // elsewhere, and the cheaper one is never below error_bound's. The
   // kernel's μ and B come from its computed M⁻¹ (relative error about κ ε):
   // the two agree within 10⁻⁹ relative (measured 6e-14 at K = 2, 4e-14 at
@@ -592,7 +590,7 @@ TEST_CASE("the running-error bound is the first-order quantity it states, recomp
   const std::vector<double> x = bench::make_points<double>(4000);
   for (const int K : {1, 2}) {
     CAPTURE(K);
-    const core::BatchEvaluator fe(pb, K, core::BatchOptions{.alpha = true, .error_bound = true, .details = true});
+    const core::BatchEvaluator fe(pb, K, core::BatchOptions(core::update_alpha | core::update_error_bound | core::update_gram));
     core::Batch out;
     fe.evaluate(x, out, 1);                            // sizes `out`
     fe.evaluate_range(x.data(), 0, x.size(), out);     // the kernel's values, none widened
@@ -682,7 +680,7 @@ TEST_CASE("the running-error bound is the first-order quantity it states, recomp
         eta_cheap = std::max(eta_cheap, Rational(worst_cheap / scale));
       }
       CHECK(eta_cheap >= eta);
-      const double cheap = to_double(eta_cheap), threshold = core::extension_threshold;
+      const double cheap = to_double(eta_cheap), threshold = core::PrecisionPolicy{}.threshold;
       if (std::abs(cheap / threshold - 1) < 1e-6) continue;  // either bound may be the kernel's
       const bool kept_cheap = cheap < threshold;
       (kept_cheap ? by_cheap : by_full) += 1;

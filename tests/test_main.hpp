@@ -3,7 +3,7 @@
 #pragma once
 
 #include "arith/scalar.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 
 #include <doctest/doctest.h>
 

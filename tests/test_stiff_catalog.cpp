@@ -7,7 +7,7 @@
 #include "checks/check_result.hpp"
 #include "checks/runner.hpp"
 #include "core/batch_evaluator.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "core/evaluation_convert.hpp"
 #include "scene/scene.hpp"
 
@@ -60,19 +60,18 @@ TEST_CASE("singular_in_double: M(x) singular once rounded - the engine widens in
   // was 0 and the NaN was kept: `enrich run` stopped with exit 4).
   const SceneSpec scene = read_scene(stiff("singular_in_double"));
   const Problem<double> pb = instantiate<double>(scene);
-  double eta = 0;
   // M by outer products (the general bases' form) rounds to a singular
   // matrix there; the core's η of the NaN result is infinite.
-  const auto plain = evaluate_core(
-      pb, 0.0, 1, "0", core::BatchOptions{.factorisation = core::Factorisation::lu, .outer_products = true}, &eta);
+  Evaluator<double> direct(pb, 1, core::update_default | core::update_error_bound, EvalOptions{.factorisation = core::Factorisation::lu, .outer_products = true});
+  const auto& plain = direct.reinit(0.0, "0");
   CHECK_FALSE(plain.N.allFinite());
-  CHECK(eta == std::numeric_limits<double>::infinity());
+  CHECK(direct.error_bound() == std::numeric_limits<double>::infinity());
   const auto ev = evaluate(pb, 0.0, 1, "0");
   CHECK(ev.extended);
   CHECK(ev.N.allFinite());
   // The batch call the commands sweep with: η of a NaN point is infinite, so
   // the point is handed on (widened in long double or float128, or to evaluate()), never kept.
-  const core::BatchEvaluator batch(pb, 1, core::BatchOptions{.error_bound = true});
+  const core::BatchEvaluator batch(pb, 1, core::BatchOptions(core::update_error_bound));
   core::Batch out;
   const std::vector<double> xs{0.0, 1.0 / 64, 0.5, 1.0};
   batch.evaluate(xs, out);

@@ -1,5 +1,5 @@
 // The wider scalar the double engine falls back to on stiff points
-// (enrichment.hpp, core::Factorisation::ldlt): IEEE binary128 through
+// (core/evaluator.hpp, core::Factorisation::ldlt): IEEE binary128 through
 // Boost.Multiprecision's float128 (libquadmath, 113-bit significand).
 // Only the evaluation of a single point is ever carried out in it, so it
 // needs just the traits Eigen's LU and the window use.

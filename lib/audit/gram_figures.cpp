@@ -1,6 +1,7 @@
 #include "audit/gram_figures.hpp"
 
 #include "arith/engine_spec.hpp"
+#include "core/gram_solver.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -64,7 +65,7 @@ GramFigures gram_figures(const Problem<R>& pb, const R& x, Basis basis) {
     f.singular_reason = reason(f.card, f.positive, f.rank, f.size);
     return f;
   }
-  const Matrix<R> inv = Eigen::PartialPivLU<Matrix<R>>(M).inverse();
+  const Matrix<R> inv = GramSolver<R>(M).inverse();
   const R ni = inf_norm(inv), n1 = one_norm(inv);
   f.inv_norm_inf = ScalarTraits<R>::to_rational(ni);
   f.kappa_inf = ScalarTraits<R>::to_rational(R(inf_norm(M) * ni));

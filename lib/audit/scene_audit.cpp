@@ -2,7 +2,7 @@
 
 #include "arith/engine_dispatch.hpp"
 #include "arith/parallel.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "core/evaluation_convert.hpp"
 #include "core/forward_error.hpp"
 #include "scene/refinement.hpp"
@@ -88,14 +88,11 @@ void audit_points_in(const SceneSpec& scene, SceneAudit& out) {
       ba.plain = measure(pd, xd, scene.K, ap.point.text, b, core::Factorisation::lu, ref, nullptr);
       ba.qr = measure(pd, xd, scene.K, ap.point.text, b, core::Factorisation::weighted_qr, ref, nullptr);
       ba.engine = measure(pd, xd, scene.K, ap.point.text, b, core::Factorisation::ldlt, ref, &ba.extended);
-      try {
-        double eta = 0;
-        // η of the plain LU solve, the figure the engine's threshold is set against.
-        evaluate_core(pd, xd, scene.K, ap.point.text, core::BatchOptions{.basis = b, .factorisation = core::Factorisation::lu},
-                      &eta);
-        if (std::isfinite(eta)) ba.eta = eta;
-      } catch (const SingularGram&) {
-      }
+      // η of the plain LU solve, the figure the engine's threshold is set against.
+      Evaluator<double> plain(pd, scene.K, core::update_error_bound, EvalOptions{b, core::Factorisation::lu},
+                              {.singular = core::PrecisionPolicy::Singular::report});
+      plain.reinit(xd, ap.point.text);
+      if (!plain.singular() && std::isfinite(plain.error_bound())) ba.eta = plain.error_bound();
       pa.bases[b] = ba;
     }
     if (is_exact_v<R> && twin_N.size() == all_bases().size())

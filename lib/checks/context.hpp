@@ -4,7 +4,7 @@
 #pragma once
 
 #include "checks/check_result.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "scene/scene.hpp"
 
 #include <vector>

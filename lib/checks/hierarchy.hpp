@@ -6,8 +6,6 @@
 #include "core/roundoff.hpp"
 #include "model/polynomial_basis.hpp"
 
-#include <Eigen/LU>
-
 namespace enrich {
 
 template <class S>
@@ -16,18 +14,19 @@ CheckResult check_hierarchy(const CheckContext<S>& ctx) {
   CheckResult out = ctx.start("hierarchy");
   const auto& pb = ctx.problem;
   IdentityTally<S> tally;
+  Evaluator<S> point(pb, 0, is_exact_v<S> ? core::update_default : core::update_default | core::update_inverse);
   for (int node = 0; node < pb.mesh.node_count(); ++node) {
     const S& x = pb.mesh.node(node);
     const std::string label = "node " + std::to_string(node) + " (x = " +
                               rational_string(ScalarTraits<S>::to_rational(x)) + ")";
-    const auto ev = evaluate(pb, x, 0, label);
+    const auto& ev = point.reinit(x, label);
     // Allowance: φ_j |P(z_j)|ᵀ |M⁻¹| · c ε T_bound (roundoff::hierarchy).
     Vector<S> propagated = Vector<S>::Zero(pb.m + 1);
     if (!is_exact_v<S>) {
-      const Matrix<S> Minv = Eigen::PartialPivLU<Matrix<S>>(ev.gram[0]).inverse();
+      const Matrix<S> Minv = point.gram_solver().inverse();
       propagated = Minv.cwiseAbs() * ev.T_bound[0];
       // Where M(x) is singular once rounded to S, M⁻¹ is not finite and there
-      // is no first-order allowance: evaluate() redid the point wider, and
+      // is no first-order allowance: the evaluator redid the point wider, and
       // the value must then be exactly 0 (it is: α = M⁻¹·0 there).
       if (!propagated.allFinite()) propagated.setZero();
     }

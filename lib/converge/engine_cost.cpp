@@ -5,7 +5,7 @@
 #include "converge/gnuplot.hpp"
 #include "converge/sample.hpp"
 #include "converge/timing.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "core/sweep_points.hpp"
 #include "output/atomic_write.hpp"
 
@@ -77,11 +77,12 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
   double condition = 0;
   {
     const Problem<Rational> pb = instantiate<Rational>(scene);
+    Evaluator<Rational> point(pb, scene.K, core::update_default | core::update_inverse);
     for (const auto& x : xs) {
-      const auto ev = evaluate(pb, x, scene.K, rational_string(x));
+      const auto& ev = point.reinit(x, rational_string(x));
       ref.alpha.push_back(ev.alpha);
       ref.N.push_back(ev.N);
-      const Matrix<Rational> inv = ev.gram[0].inverse();
+      const Matrix<Rational> inv = point.gram_solver().inverse();
       const auto norm = [](const Matrix<Rational>& A) {
         Rational best(0);
         for (int r = 0; r < A.rows(); ++r) {
@@ -99,7 +100,7 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
   // falls on all engines alike; each engine's median is taken over its
   // repeats (the exact engine, ~10³× slower, runs in at most 3 of them).
   // The engines, and after double its plain arithmetic (plain[e]: the
-  // sweep without certification, sweep_points' `certify` off).
+  // sweep without certification, PrecisionPolicy::plain()).
   std::vector<EngineSpec> engines;
   std::vector<bool> plain;
   for (const auto& engine : cost_engines()) {
@@ -128,7 +129,7 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
                                        " differs from the exact engine's at x = " + rational_string(xs[i]));
             forward_errors(pv, scene.K, ref, i, row.alpha_error, row.N_error);
           },
-          1, !plain[e]);
+          1, plain[e] ? core::PrecisionPolicy::plain() : core::PrecisionPolicy{});
     });
     rows.push_back(row);
   }
@@ -146,7 +147,7 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
               [](int, std::size_t, const core::PointValues<S>& pv) {
                 if (pv.count() == 0) throw std::logic_error("no particles");  // keeps the call observable
               },
-              1, !plain[e]);
+              1, plain[e] ? core::PrecisionPolicy::plain() : core::PrecisionPolicy{});
         }));
       });
     }

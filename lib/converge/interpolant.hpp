@@ -1,14 +1,14 @@
 // Evaluating a function of the combined space at a point: given coefficients
 // c_i on the FE nodes and c_j on the particles,
 //   d^k/dx^k [ Σ_i c_i N_i^h + Σ_j c_j N_j^ρ ] (x),  k = 0..K,
-// from one PointEvaluation (enrichment.hpp). With c_i = u(x_i), c_j = u(x_j)
+// from one PointEvaluation (evaluator.hpp). With c_i = u(x_i), c_j = u(x_j)
 // this is the interpolant u^h + u^ρ of (2.1)–(2.3) and its derivatives
 // (3.27); a Galerkin solution passes its computed coefficients instead.
 #pragma once
 
 #include "arith/inplace.hpp"
 #include "converge/target.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 
 #include <vector>
 

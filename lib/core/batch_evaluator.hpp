@@ -3,8 +3,8 @@
 // long double, Mpfr, Rational, and float128 for the engine's last widening
 // step). The commands' sweeps (core/sweep_points.hpp: converge, plot, the
 // solve's nullity), the Galerkin solve's shape values
-// (lib/solve/shape_values.hpp) and evaluate() itself (enrichment.hpp,
-// evaluate_core: one point, with BatchOptions::details) run on it;
+// (lib/solve/shape_values.hpp) and the point evaluator (evaluator.hpp,
+// Evaluator::reinit: one point, with BatchOptions::details) run on it;
 // enrich-bench times it beside the baseline. The mathematics of Section 2 —
 // M^(k) by Lemma 3.2, T^(k) with T_r = 0 for r ≤ p (Lemma 3.4) and the
 // product form of S_{r,0} (right_hand_side.hpp), α^(k) by the recursion in
@@ -18,7 +18,7 @@
 //   * the neighbour range I_x^ρ and the element of x are advanced from the
 //     previous point when the points ascend (binary search otherwise), with
 //     the same predicates as Particles::neighbours and FeMesh::element_of, so
-//     the sets are those evaluate() uses;
+//     the sets are those the point evaluator uses;
 //   * N_j^ρ(k) is returned, α^(k) on request, and in double and long double
 //     on request the running-error bound η with a per-point status saying
 //     where it exceeds the engine's threshold (BatchOptions);
@@ -27,13 +27,13 @@
 //     not positive.
 // In double and MPFR the results agree with the outer-product form
 // (BatchOptions::outer_products) within the per-value round-off allowances of
-// lib/golden/allowance.hpp; in rationals they are equal; and evaluate() gives
+// lib/golden/allowance.hpp; in rationals they are equal; and the point evaluator gives
 // the sweep's values bit for bit (tests/test_fast_batch.cpp).
 #pragma once
 
 #include "arith/extended_precision.hpp"
 #include "arith/numeric_types.hpp"
-#include "model/basis_kind.hpp"
+#include "core/evaluation_settings.hpp"
 #include "model/problem.hpp"
 
 #include <cstddef>
@@ -52,39 +52,24 @@ inline constexpr int max_consistency = 30;  ///< m ≤ 30 (SceneLimits::max_cons
 inline constexpr int max_derivative = 2;    ///< K ≤ 2 (the splines are C²)
 inline constexpr int max_fe_order = 12;     ///< p ≤ 12 (SceneLimits::max_order)
 
-/// How α^(k) is solved from M^(0) (the audit measures all three, verify/README.md "audit"):
-///   ldlt        — unpivoted LDLᵀ (M^(0) is symmetric positive definite when
-///                 regular, Remark 2.3), partial-pivoting LU where a pivot is
-///                 not positive (BatchOf::pivoted); the engine's solve;
-///   lu          — partial-pivoting LU of M^(0) (exact in rationals);
-///   weighted_qr — column-pivoted QR of W = diag(√φ_j) V (rows √φ_j P(z_j)ᵀ),
-///                 M = WᵀW never formed, α = Π R⁻¹ R⁻ᵀ Πᵀ (right-hand side)
-///                 (floating only; rationals solve by LU: no square roots).
-enum class Factorisation { ldlt, lu, weighted_qr };
-
-/// The engine redoes a point in Wider<S> when the first-order error bound η
-/// of the core (core/phases.hpp, error_bound: running errors of T, M and
-/// αᵀG_j carried through |M⁻¹|) exceeds this many ε. Measured over data/scenes and
-/// data/scenes/stiff (`enrich audit`, data/reports/audit/table.txt), the plain
-/// error stayed below 4η; 128 keeps it below the audit's goal of 1e3·ε, and
-/// the benign scenes mostly stay on the plain path.
-inline constexpr int extension_threshold = 128;
-
-/// What a batch computes and keeps beside N_j^ρ(k).
+/// What a batch computes and keeps beside N_j^ρ(k), made from the update
+/// flags and the method of evaluation_settings.hpp (the kernel reads the
+/// fields).
 struct BatchOptions {
+  BatchOptions() = default;
+  explicit BatchOptions(UpdateFlags update, EvalOptions method = {})
+      : alpha(has(update, update_alpha)),
+        error_bound(has(update, update_error_bound)),
+        details(has(update, update_gram | update_inverse)),
+        basis(method.basis),
+        factorisation(method.factorisation),
+        outer_products(method.outer_products) {}
+  explicit BatchOptions(EvalOptions method) : BatchOptions(update_shapes, method) {}
   bool alpha = false;        ///< α^(k) of every point (BatchOf::alpha)
   bool error_bound = false;  ///< hardware floats: η of every point and needs_engine (BatchOf::eta)
-  /// The other objects of a point that evaluate() returns (enrichment.hpp):
-  /// M^(k), T^(k) with its running-error companion T_bound, N_bound and the
-  /// count of positive windows (BatchOf).
-  bool details = false;
-  /// The polynomial basis of M, T and α (basis_kind.hpp). The scaled basis
-  /// takes the Hankel form of M^(k) and Horner sums for (3.24); the others
-  /// (global, Legendre: the audit's) outer products of the basis vectors.
+  bool details = false;      ///< M^(k), T^(k), T_bound, N_bound, positive (BatchOf)
   Basis basis = Basis::scaled;
   Factorisation factorisation = Factorisation::ldlt;
-  /// M^(k) and (3.24) by outer products and dot products even in the scaled
-  /// basis: the Hankel form's independent check (tests/test_fast_batch.cpp).
   bool outer_products = false;
 };
 
@@ -92,17 +77,18 @@ struct BatchOptions {
 /// i < count[q], at N[(q · stride + i) · (K + 1) + k]; singular[q] = 1 where
 /// fewer than m + 1 windows are positive, so M(x) is singular (Remark 2.3):
 /// count[q] = 0 and no values there (the batch's status per point, never an
-/// exception; evaluate() names such a point in its SingularGram); pivoted[q] = 1 where
+/// exception; the point evaluator names such a point in its SingularGram); pivoted[q] = 1 where
 /// the unpivoted LDLᵀ met a pivot that was not positive and partial-pivoting
 /// LU solved instead (round-off on a nearly singular M(x); never in rationals).
 /// With BatchOptions::alpha, α^(k)_a at alpha[(q · (K + 1) + k) · (m + 1) + a].
 /// With BatchOptions::error_bound (double, long double), eta[q] is the
 /// first-order running-error bound η (phases.hpp, error_bound), in
 /// units of ε, for the batch's own M, T and α (phases.hpp, error_bound), and
-/// needs_engine[q] = 1 where η > extension_threshold (or the constructor's `allowed`): there the batch's
+/// needs_engine[q] = 1 where η > the policy's threshold: there the batch's
 /// values are not certified to the engine's goal and the point must be
-/// redone with evaluate(), which widens it (evaluate_engine). The batch
-/// first redoes such points itself as evaluate_engine would, at the batch's
+/// redone by the point evaluator, which widens it (evaluator.hpp). With the
+/// policy's widening the batch first redoes such points itself as the point
+/// evaluator would, at the batch's
 /// speed: in Wider<S> on the problem converted exactly, kept where that
 /// meets the same absolute bound (128 ε of S), else in float128 (from
 /// double: long double first), the last resort, kept without a bound; such
@@ -140,11 +126,13 @@ template <class S>
 class BatchEvaluatorOf {
  public:
   /// Throws BadInput when m is outside 2..30 (1..30 in MLS mode), K > min(2, smoothness of φ) or p > 12.
-  BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options = {});
-  /// With error_bound, a point's values are kept where η ≤ `allowed` (in
-  /// units of S's ε; extension_threshold above) and redone in the wider
-  /// scalar elsewhere (BatchOf).
-  BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options, const S& allowed);
+  /// With options.error_bound, a point's values are kept where η ≤
+  /// policy.threshold·ε and, with the policy's widening, redone in the
+  /// wider scalar elsewhere (BatchOf).
+  BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options = {}, PrecisionPolicy policy = {});
+  /// The same with the allowance `allowed` in units of S's ε (the wider
+  /// batch's, which keeps the narrow one's absolute allowance).
+  BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options, PrecisionPolicy policy, const S& allowed);
 
   /// The most particles any point can have in I_x^ρ (the batch stride).
   int max_neighbours() const { return stride_; }
@@ -163,9 +151,13 @@ class BatchEvaluatorOf {
 
   /// The batch for the single point x into `out` (point 0), with the stride
   /// of x's own neighbours: no set-up that grows with the particles. No
-  /// widening (options.error_bound gives η; evaluate() decides). This is
-  /// evaluate()'s call. Throws BadInput as the constructor does.
+  /// widening (options.error_bound gives η; the point evaluator decides).
+  /// This is Evaluator::reinit's call. Throws BadInput as the constructor does.
   static void evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x, BatchOf<S>& out);
+
+  /// BadInput when m is outside 2..30 (1..30 in MLS mode), K > min(2,
+  /// smoothness of φ) or p > 12: the core's limits (the scene limits).
+  static void check_limits(const Problem<S>& pb, int K);
 
  private:
   /// The points of `x` with needs_engine set, again in Wider<S> (hardware

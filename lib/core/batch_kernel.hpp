@@ -4,7 +4,7 @@
 // the highest derivative KK ≤ 2 and the work space's capacity Cap ≥ m + 1
 // (kernel_common.hpp).
 //
-// The mathematics is evaluate()'s (enrichment.hpp); what changes is how much
+// The mathematics is evaluate()'s (evaluator.hpp); what changes is how much
 // of it is computed. In 1D with the scaled basis P(z) = (1, z, …, z^m),
 // z_j = (x − x_j)/ρ, the Gram matrix of (2.8) is a Hankel matrix,
 //     M^(0)_ab = Σ_j φ_j z_j^(a+b),
@@ -285,11 +285,11 @@ template <class S>
 inline constexpr bool has_wider = !std::is_void_v<typename Wider<S>::type>;
 
 /// A problem converted exactly into W = Wider<S> (the element nodes and
-/// particles as the S engine has them, as evaluate_wider does) and its batch
+/// particles as the S engine has them, as the point evaluator widens) and its batch
 /// with the error bound on, keeping a point within the same absolute
 /// allowance as the S batch: `allowed` S-ε in W's ε. That batch has its own
 /// twin where W has a wider type (long double → float128), which has no
-/// bound: float128 is the last resort, kept as evaluate_engine keeps it.
+/// bound: float128 is the last resort, kept as the point evaluator keeps it.
 template <class S>
 struct WideTwin {
   using W = typename Wider<S>::type;
@@ -305,20 +305,20 @@ struct WideTwin {
   }
   /// S's ε in W's ε (a power of 2: exact).
   static W ratio() { return W(ScalarTraits<S>::epsilon()) / ScalarTraits<W>::epsilon(); }
-  WideTwin(const Problem<S>& narrow, int K, const BatchOptions& o, const S& allowed)
+  WideTwin(const Problem<S>& narrow, int K, const BatchOptions& o, const PrecisionPolicy& policy, const S& allowed)
       : pb(convert(narrow)),
-        batch(pb, K, BatchOptions{o.alpha, true, false, o.basis, o.factorisation}, W(allowed) * ratio()) {}
+        batch(pb, K,
+              BatchOptions((o.alpha ? update_alpha : update_shapes) | update_error_bound,
+                           EvalOptions{o.basis, o.factorisation, o.outer_products}),
+              policy, W(allowed) * ratio()) {}
   Problem<W> pb;
   BatchEvaluatorOf<W> batch;
 };
 
 }  // namespace detail
 
-namespace detail {
-
-/// The batch's limits (the scene limits), as BadInput.
 template <class S>
-void check_limits(const Problem<S>& pb, int K) {
+void BatchEvaluatorOf<S>::check_limits(const Problem<S>& pb, int K) {
   const int m_min = pb.mls() ? 1 : 2;  // enriched: m > p ≥ 1
   if (pb.m < m_min || pb.m > max_consistency)
     throw BadInput("consistency", std::to_string(pb.m),
@@ -328,17 +328,16 @@ void check_limits(const Problem<S>& pb, int K) {
   if (pb.p() > max_fe_order) throw BadInput("order", std::to_string(pb.p()), "the evaluation core takes p ≤ 12");
 }
 
-}  // namespace detail
+template <class S>
+BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options, PrecisionPolicy policy)
+    : BatchEvaluatorOf(pb, K, options, policy, S(policy.threshold)) {}
 
 template <class S>
-BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options)
-    : BatchEvaluatorOf(pb, K, options, S(extension_threshold)) {}
-
-template <class S>
-BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options, const S& allowed)
+BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options, PrecisionPolicy policy,
+                                      const S& allowed)
     : pb_(pb), K_(K), options_(options), allowed_(allowed) {
   if constexpr (!std::is_floating_point_v<S>) options_.error_bound = false;  // no wider engine to hand over to
-  detail::check_limits(pb, K);
+  check_limits(pb, K);
   // The widest I_x^ρ: particles in a closed interval of length 2ρ, widened by
   // 8ε relative for the rounding of the membership tests (checked per point;
   // exactly 2ρ in rationals).
@@ -352,7 +351,8 @@ BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions 
   }
   stride_ = widest + 1;
   if constexpr (detail::has_wider<S>)
-    if (options_.error_bound) wide_ = std::make_shared<const detail::WideTwin<S>>(pb, K, options_, allowed_);
+    if (options_.error_bound && policy.widens())
+      wide_ = std::make_shared<const detail::WideTwin<S>>(pb, K, options_, policy, allowed_);
 }
 
 template <class S>
@@ -369,7 +369,7 @@ void BatchEvaluatorOf<S>::widen(std::span<const S> x, BatchOf<S>& out) const {
     if (flagged.empty()) return;
     BatchOf<W> wide;
     wide_->batch.evaluate(xw, wide, 1);  // which widens its own uncertified points further
-    // W's values rounded back (float128 through long double, as evaluate_wider rounds them).
+    // W's values rounded back (float128 through long double, as the point evaluator rounds them).
     using Via = std::conditional_t<std::is_same_v<W, Quad>, long double, W>;
     auto down = [](const W& v) { return static_cast<S>(static_cast<Via>(v)); };
     const int m1 = pb_.m + 1;
@@ -383,7 +383,7 @@ void BatchEvaluatorOf<S>::widen(std::span<const S> x, BatchOf<S>& out) const {
       if (options_.alpha)
         for (int k = 0; k <= K_; ++k)
           for (int a = 0; a < m1; ++a) out.alpha[out.alpha_index(q, k, a)] = down(wide.alpha_of(i, k, a));
-      // η in S's ε; float128 has no bound (NaN), as evaluate() keeps its values without one.
+      // η in S's ε; float128 has no bound (NaN), as the point evaluator keeps its values without one.
       if constexpr (std::is_floating_point_v<W>)
         out.eta[q] = down(wide.eta[i] / detail::WideTwin<S>::ratio());
       else
@@ -438,11 +438,11 @@ template <class S>
 void BatchEvaluatorOf<S>::evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x,
                                        BatchOf<S>& out) {
   if constexpr (!std::is_floating_point_v<S>) options.error_bound = false;
-  detail::check_limits(pb, K);
+  check_limits(pb, K);
   const auto [lo, hi] = pb.particles.neighbours(x);
   const int stride = std::max(hi - lo, 1);
   detail::prepare(out, 1, K, stride, pb.m, options);
-  detail::run<S>(K, pb, stride, options, S(extension_threshold), &x, 0, 1, out);
+  detail::run<S>(K, pb, stride, options, S(PrecisionPolicy{}.threshold), &x, 0, 1, out);
 }
 
 template <class S>

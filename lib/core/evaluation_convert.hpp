@@ -2,7 +2,7 @@
 #pragma once
 
 #include "arith/errors.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 
 namespace enrich {
 

@@ -3,12 +3,15 @@
 #pragma once
 
 #include "arith/scalar.hpp"
-#include "core/enrichment.hpp"
+#include "model/lagrange.hpp"  // Vector<S>
 
 #include <algorithm>
 #include <optional>
 
 namespace enrich {
+
+template <class S>
+struct PointEvaluation;  // core/evaluator.hpp: included where particle_error_eps is called
 
 /// Normwise forward error of a computed vector against the reference, in
 /// units of ε: max_i |v̂_i − v_i| / (ε max_i |v_i|). Differences are taken

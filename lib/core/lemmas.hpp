@@ -6,7 +6,7 @@
 #pragma once
 
 #include "arith/numeric_types.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 
 #include <cmath>
 #include <vector>

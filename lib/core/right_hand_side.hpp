@@ -1,6 +1,6 @@
 // The right-hand side T(x) of (2.7) and its derivatives T^(k), k = 0..K, in
 // product form, in every basis: the one implementation that evaluate()
-// (enrichment.hpp) and the batch kernel (core/point_work.hpp) call.
+// (evaluator.hpp) and the batch kernel (core/point_work.hpp) call.
 //
 // Why a product form. T = b(x; x) − Σ_i b_i N_i^h(x) is an interpolation
 // error: of size (h/ρ)^(p+1), and 0 at the FE nodes. Its direct sum is formed

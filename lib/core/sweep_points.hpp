@@ -2,9 +2,9 @@
 // `converge-cost`): N_j^ρ(k) and α^(k) at every point, in order, from the
 // batch call (batch_evaluator.hpp) with its running-error bound, a chunk of
 // points per call. The batch redoes a point it does not certify in the
-// wider scalars itself, as evaluate() would (double → long double →
-// float128); a point it still hands over (needs_engine: I_x^ρ moved in the
-// wider scalar) is evaluated by evaluate() (enrichment.hpp), so every point
+// wider scalars itself, as the point evaluator would (double → long double
+// → float128); a point it still hands over (needs_engine: I_x^ρ moved in the
+// wider scalar) goes to the point evaluator (evaluator.hpp), so every point
 // meets the engine's accuracy. The batch takes every scene the reader accepts
 // (K ≤ 2, m ≤ 30, p ≤ 12); a problem beyond them is refused with BadInput.
 #pragma once
@@ -12,7 +12,7 @@
 #include "arith/parallel.hpp"
 #include "arith/scalar.hpp"
 #include "core/batch_evaluator.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 
 #include <algorithm>
 #include <functional>
@@ -23,7 +23,7 @@
 
 namespace enrich::core {
 
-/// One point's values, from the batch or from evaluate().
+/// One point's values, from the batch or from the point evaluator.
 template <class S>
 class PointValues {
  public:
@@ -58,23 +58,24 @@ inline int sweep_parts(int threads, std::size_t n) {
 /// what belongs to its part. The values do not depend on the split. An MPFR
 /// sweep runs at the calling thread's precision in every part. `text(i)`
 /// names point i in the error raised where M(x) is singular; the first
-/// part's error (in part order) is rethrown. Without `certify`, the batch
-/// runs without its error bound, so nothing is widened: S's arithmetic as it
-/// comes (converge-engines' plain row); a singular point still goes to
-/// evaluate(), which names it.
+/// part's error (in part order) is rethrown. With PrecisionPolicy::plain()
+/// the batch runs without its error bound, so nothing is widened: S's
+/// arithmetic as it comes (converge-engines' plain row); a singular point
+/// still goes to the point evaluator, which names it.
 template <class S, class Visit>
 void sweep_points(const Problem<S>& pb, int K, std::span<const S> x, const std::function<std::string(std::size_t)>& text,
-                  Visit&& visit, int threads = 1, bool certify = true) {
-  const BatchEvaluatorOf<S> batch(pb, K, BatchOptions{true, certify});
+                  Visit&& visit, int threads = 1, PrecisionPolicy policy = {}) {
+  const BatchEvaluatorOf<S> batch(
+      pb, K, BatchOptions(policy.widens() ? update_alpha | update_error_bound : update_alpha), policy);
   auto run_part = [&](int part, std::size_t begin, std::size_t end) {
     BatchOf<S> values;
+    Evaluator<S> point(pb, K, update_alpha, {}, policy);
     for (std::size_t c0 = begin; c0 < end; c0 += sweep_chunk) {
       const std::size_t c1 = std::min(end, c0 + sweep_chunk);
       batch.evaluate(x.subspan(c0, c1 - c0), values, 1);
       for (std::size_t q = 0; q < c1 - c0; ++q) {
-        if (values.needs_engine[q] || values.singular[q]) {  // evaluate() widens, or names the singular point
-          const PointEvaluation<S> ev = evaluate(pb, x[c0 + q], K, text(c0 + q));
-          visit(part, c0 + q, PointValues<S>(ev));
+        if (values.needs_engine[q] || values.singular[q]) {  // widened, or the singular point named
+          visit(part, c0 + q, PointValues<S>(point.reinit(x[c0 + q], text(c0 + q))));
         } else {
           visit(part, c0 + q, PointValues<S>(values, q));
         }

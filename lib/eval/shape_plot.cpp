@@ -1,7 +1,7 @@
 #include "eval/shape_plot.hpp"
 
 #include "arith/errors.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "core/sweep_points.hpp"
 #include "output/atomic_write.hpp"
 #include "output/gnuplot_runner.hpp"

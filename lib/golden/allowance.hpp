@@ -55,13 +55,12 @@
 // to. Errors of values whose exact value is 0 are measured in ulps of it.
 #pragma once
 
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "core/lemmas.hpp"
 #include "core/roundoff.hpp"
 #include "golden/window_magnitude.hpp"
 #include "model/polynomial_basis.hpp"
 
-#include <Eigen/LU>
 
 #include <vector>
 
@@ -203,18 +202,13 @@ struct AlphaPropagation {
 /// A_{k,t} = −M⁻¹ Σ_{t ≤ u < k} C(k,u) M^(k−u) A_{u,t} (the recursion of
 /// Lemma 3.6 applied to a perturbation), so |δα^(k)| ≤ Σ_t |A_{k,t}| e^(t).
 template <class S>
-AlphaPropagation<S> alpha_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev,
+AlphaPropagation<S> alpha_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev, const GramSolver<S>& solver,
                                      const std::vector<Vector<S>>& T_magnitude, const std::vector<Matrix<S>>& Mabs,
                                      PointAllowances<S>& out) {
   const S eps = ScalarTraits<S>::epsilon();
   const int m = pb.m, K = ev.K;
-  const Eigen::PartialPivLU<Matrix<S>> lu(ev.gram[0]);
-  const Matrix<S> Minv = lu.inverse();
-  const Matrix<S> LU = lu.matrixLU();
-  const Matrix<S> L = Matrix<S>(LU.template triangularView<Eigen::UnitLower>()).cwiseAbs();
-  const Matrix<S> U = Matrix<S>(LU.template triangularView<Eigen::Upper>()).cwiseAbs();
-  const Matrix<S> backward = lu.permutationP().transpose() * (L * U);  // Pᵀ |L̂||Û|
-  const Matrix<S> E0 = S(count::solve(m)) * eps * backward + out.gram[0].allowance;
+  const Matrix<S> Minv = solver.inverse();
+  const Matrix<S> E0 = S(count::solve(m)) * eps * solver.backward_scale() + out.gram[0].allowance;
   AlphaPropagation<S> a{std::vector<std::vector<Matrix<S>>>(K + 1, std::vector<Matrix<S>>(K + 1)),
                         std::vector<Vector<S>>(K + 1), std::vector<Vector<S>>(K + 1)};
   for (int k = 0; k <= K; ++k) {
@@ -279,8 +273,11 @@ void shape_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev, const 
 
 }  // namespace detail
 
+/// The allowances of every value of the point evaluator's last point
+/// (update_default | update_inverse: M⁻¹ from its GramSolver).
 template <class S>
-PointAllowances<S> point_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev) {
+PointAllowances<S> point_allowances(const Problem<S>& pb, const Evaluator<S>& point) {
+  const PointEvaluation<S>& ev = point.values();
   const S eps = ScalarTraits<S>::epsilon();
   const int p = pb.p(), m = pb.m;
   PointAllowances<S> out;
@@ -293,7 +290,7 @@ PointAllowances<S> point_allowances(const Problem<S>& pb, const PointEvaluation<
   const std::vector<Vector<S>> T_magnitude = detail::rhs_allowances(pb, ev, out);
   const detail::Magnitudes<S> g = detail::magnitudes(pb, ev);
   const std::vector<Matrix<S>> Mabs = detail::gram_allowances(pb, ev, g, out);
-  const detail::AlphaPropagation<S> a = detail::alpha_allowances(pb, ev, T_magnitude, Mabs, out);
+  const detail::AlphaPropagation<S> a = detail::alpha_allowances(pb, ev, point.gram_solver(), T_magnitude, Mabs, out);
   detail::shape_allowances(pb, ev, g, a, out);
   return out;
 }

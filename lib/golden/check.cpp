@@ -115,15 +115,16 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
                         ": each allowance includes the exact effect of rounding them");
   }
   std::vector<Recomputed> result;
+  Evaluator<S> point(pb, scene.K, is_exact_v<S> ? core::update_default : core::update_default | core::update_inverse);
   for (const auto& sp : scene.points) {
     const S x = ScalarTraits<S>::from_rational(sp.x);
-    const auto ev = evaluate(pb, x, scene.K, sp.text);
+    const auto& ev = point.reinit(x, sp.text);
     require_finite(ev, ScalarTraits<S>::name(), sp.text);
     std::vector<Entry<S>> entries;
     if constexpr (is_exact_v<S>) {
       entries = point_entries<S>(pb, ev, nullptr);
     } else {
-      const auto al = point_allowances(pb, ev);
+      const auto al = point_allowances(pb, point);
       entries = point_entries<S>(pb, ev, &al);
     }
     Recomputed rc;

@@ -1,7 +1,7 @@
 #include "prove/prove_scene.hpp"
 
 #include "arith/parallel.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "core/lemmas.hpp"
 #include "model/piece_degrees.hpp"
 #include "prove/exact_poly.hpp"

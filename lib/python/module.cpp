@@ -17,7 +17,7 @@
 #include "converge/settings.hpp"
 #include "converge/sweep.hpp"
 #include "converge/sweep_report.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "core/evaluation_convert.hpp"
 #include "core/lemmas.hpp"
 #include "core/sweep_points.hpp"
@@ -175,7 +175,7 @@ py::list index_range(int first, int n) {
   return out;
 }
 
-/// Every object of Section 2 at x (evaluate(), enrichment.hpp) as a dict.
+/// Every object of Section 2 at x (evaluate(), evaluator.hpp) as a dict.
 template <class S>
 py::dict point_dict(const Problem<S>& pb, const PointEvaluation<S>& ev) {
   using P = ToPython<S>;

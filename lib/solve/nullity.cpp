@@ -1,6 +1,6 @@
 #include "solve/nullity.hpp"
 
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 #include "core/sweep_points.hpp"
 #include "model/piece_degrees.hpp"
 #include "solve/cells.hpp"

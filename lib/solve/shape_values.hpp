@@ -11,7 +11,7 @@
 #pragma once
 
 #include "core/batch_evaluator.hpp"
-#include "core/enrichment.hpp"  // evaluate(): names a singular point
+#include "core/evaluator.hpp"  // evaluate(): names a singular point
 #include "model/lagrange.hpp"
 #include "solve/enriched_space.hpp"
 

@@ -4,7 +4,7 @@
 // prints N_j^ρ(x); then it checks the partition of unity of the enriched
 // basis, Σ_i N_i^h(x) + Σ_j N_j^ρ(x) = 1 ((2.5) for the constant), exactly:
 // exit 0 only when the sum is 1 as a rational.
-#include <enrich/core/enrichment.hpp>
+#include <enrich/core/evaluator.hpp>
 #include <enrich/scene/scene.hpp>
 
 #include <iostream>

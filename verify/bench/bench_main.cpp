@@ -21,7 +21,7 @@
 #include "converge/sweep.hpp"
 #include "converge/target.hpp"
 #include "core/batch_evaluator.hpp"
-#include "core/enrichment.hpp"
+#include "core/evaluator.hpp"
 
 #include <CLI/CLI.hpp>
 #include <benchmark/benchmark.h>

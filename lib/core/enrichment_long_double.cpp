@@ -1,8 +1,0 @@
-// The evaluation chain of enrichment.hpp (evaluate, evaluate_core) for the
-// long double engine, compiled once for the whole library (see the end of enrichment.hpp).
-#include "core/enrichment.hpp"
-
-namespace enrich {
-ENRICH_EVALUATE_INSTANCES(template, long double)
-ENRICH_EVALUATE_ENGINE_INSTANCE(template, long double)
-}  // namespace enrich
