@@ -7,6 +7,7 @@
 #include "converge/refine.hpp"
 #include "converge/sample.hpp"
 #include "converge/target.hpp"
+#include "scene/refinement.hpp"
 #include "core/sweep_points.hpp"
 
 #include <chrono>
@@ -142,6 +143,8 @@ SweepResult run_sweep(const SceneSpec& base, const Settings& settings, std::ostr
   if (settings.levels < 2 || settings.levels > max_levels)
     throw BadInput("levels", std::to_string(settings.levels), "must be between 2 and " + std::to_string(max_levels));
   if (settings.fit_levels < 2) throw BadInput("fit_levels", std::to_string(settings.fit_levels), "must be at least 2");
+  check_refinement_limits(base, settings.levels, "levels", settings.regime != Regime::rho,
+                          settings.regime != Regime::h);
 
   SweepResult r;
   r.scene = base.path;

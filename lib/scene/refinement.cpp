@@ -1,6 +1,7 @@
 #include "scene/refinement.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace enrich {
@@ -53,6 +54,22 @@ SceneSpec tile(const SceneSpec& scene, int r) {
   out.points.clear();
   out.path = scene.path + " (refined ×" + std::to_string(r) + ")";
   return out;
+}
+
+void check_refinement_limits(const SceneSpec& base, int levels, const std::string& field, bool mesh, bool particles) {
+  const SceneLimits limits;
+  // Each bisection doubles the elements and puts a particle between every
+  // two neighbours; long double holds 2^l for any level asked for.
+  const long double twice = std::ldexp(1.0L, levels - 1);
+  const long double elements = static_cast<long double>(base.vertices.size() - 1) * (mesh ? twice : 1);
+  const long double count = static_cast<long double>(base.particles.size() - 1) * (particles ? twice : 1) + 1;
+  auto refuse = [&](const char* what, long double n, long limit) {
+    throw BadInput(base.path + ": " + field, std::to_string(levels),
+                   "level " + std::to_string(levels - 1) + " would have " + std::to_string(static_cast<long long>(n)) +
+                       " " + what + ", more than the limit of " + std::to_string(limit));
+  };
+  if (elements > limits.max_elements) refuse("elements", elements, limits.max_elements);
+  if (count > limits.max_particles) refuse("particles", count, limits.max_particles);
 }
 
 }  // namespace enrich

@@ -31,4 +31,12 @@ SceneSpec subdivide(const SceneSpec& base, long mesh, long particles);
 /// sample points are dropped: the audit makes its own.
 SceneSpec tile(const SceneSpec& scene, int r);
 
+/// Refuses (BadInput naming `field` = `levels`, after the scene's path) a
+/// study of `levels` levels l = 0..levels − 1 of subdivide(base, 2^l, 2^l)
+/// — the mesh alone or the particles alone when `particles` or `mesh` is
+/// false — whose last level would exceed the scene limits on elements or
+/// particles: called before any level is computed.
+void check_refinement_limits(const SceneSpec& base, int levels, const std::string& field, bool mesh = true,
+                             bool particles = true);
+
 }  // namespace enrich

@@ -175,29 +175,6 @@ SolveSpec read_solve_scene(const std::string& path) {
   return parse_solve_scene(read_scene_text(path), path);
 }
 
-namespace {
-// Elements and particles of refinement level ℓ: each bisection doubles the
-// elements and puts a particle between every two neighbours.
-std::pair<long double, long double> sizes_at(const SceneSpec& scene, int level) {
-  const long double twice = std::ldexp(1.0L, level);
-  return {static_cast<long double>(scene.vertices.size() - 1) * twice,
-          static_cast<long double>(scene.particles.size() - 1) * twice + 1};
-}
-}  // namespace
-
-void check_refinement_limits(const SceneSpec& scene, int levels, const std::string& field) {
-  const SceneLimits limits;
-  const auto [elements, particles] = sizes_at(scene, levels - 1);
-  auto refuse = [&](const char* what, long double count, long limit) {
-    throw BadInput(scene.path + ": " + field, std::to_string(levels),
-                   "level " + std::to_string(levels - 1) + " would have " +
-                       std::to_string(static_cast<long long>(count)) + " " + what + ", more than the limit of " +
-                       std::to_string(limit));
-  };
-  if (elements > limits.max_elements) refuse("elements", elements, limits.max_elements);
-  if (particles > limits.max_particles) refuse("particles", particles, limits.max_particles);
-}
-
 SceneSpec refine(const SceneSpec& scene, int level) {
   check_refinement_limits(scene, level + 1, "level");
   return subdivide(scene, 1L << level, 1L << level);

@@ -65,7 +65,6 @@ SceneSpec refine(const SceneSpec& scene, int level);
 /// Throws BadInput, naming `field` = `levels`, when the last of `levels`
 /// refinement levels (0..levels − 1) would exceed the scene limits on
 /// elements or particles: checked before any level is computed.
-void check_refinement_limits(const SceneSpec& scene, int levels, const std::string& field);
 
 /// Throws BadInput unless M(x) is regular on every enriched element of the
 /// scene (Remark 2.3 (i), exact): an exact sweep over the events x_j ± ρ.
