@@ -9,8 +9,6 @@
 #include "core/sweep_points.hpp"
 #include "output/atomic_write.hpp"
 
-#include <Eigen/LU>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -60,6 +58,58 @@ void forward_errors(const core::PointValues<S>& pv, int K, const Reference& ref,
   }
 }
 
+// The exact values at `xs` and the largest κ∞(M) = ‖M‖∞‖M⁻¹‖∞ among them.
+Reference exact_reference(const SceneSpec& scene, const std::vector<Rational>& xs, double& condition) {
+  Reference ref;
+  condition = 0;
+  const Problem<Rational> pb = instantiate<Rational>(scene);
+  Evaluator<Rational> point(pb, scene.K, core::update_default | core::update_inverse);
+  const auto norm = [](const Matrix<Rational>& A) {
+    Rational best(0);
+    for (int r = 0; r < A.rows(); ++r) {
+      Rational s(0);
+      for (int c = 0; c < A.cols(); ++c) s += abs(A(r, c));
+      best = std::max(best, s);
+    }
+    return best;
+  };
+  for (const auto& x : xs) {
+    const auto& ev = point.reinit(x, rational_string(x));
+    ref.alpha.push_back(ev.alpha);
+    ref.N.push_back(ev.N);
+    condition = std::max(condition, round_to_double(norm(ev.gram[0]) * norm(point.gram_solver().inverse())));
+  }
+  return ref;
+}
+
+// The engines of the table and, after double, its plain arithmetic
+// (plain[e]: the sweep without certification, PrecisionPolicy::plain()).
+std::vector<std::pair<EngineSpec, bool>> table_engines() {
+  std::vector<std::pair<EngineSpec, bool>> out;
+  for (const auto& engine : cost_engines()) {
+    out.emplace_back(engine, false);
+    if (engine.kind == EngineSpec::Kind::double_) out.emplace_back(engine, true);
+  }
+  return out;
+}
+
+core::PrecisionPolicy policy_of(bool plain) { return plain ? core::PrecisionPolicy::plain() : core::PrecisionPolicy{}; }
+
+// One engine's sweep over `xs`: `visit(pv)` at every point.
+template <class Visit>
+void engine_sweep(const SceneSpec& scene, const EngineSpec& engine, bool plain, const std::vector<Rational>& xs,
+                  Visit&& visit) {
+  with_engine(engine, [&](auto tag) {
+    using S = typename decltype(tag)::type;
+    const Problem<S> pb = instantiate<S>(scene);
+    std::vector<S> xS;
+    for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
+    core::sweep_points<S>(
+        pb, scene.K, xS, [&](std::size_t i) { return rational_string(xs[i]); },
+        [&](int, std::size_t i, const core::PointValues<S>& pv) { visit(i, pv); }, 1, policy_of(plain));
+  });
+}
+
 }  // namespace
 
 std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int repeats, std::ostream* progress) {
@@ -72,84 +122,35 @@ std::vector<EngineCost> engine_costs(const SceneSpec& scene, int points, int rep
   std::vector<Rational> xs;
   for (int i = 0; i < points; ++i)
     xs.push_back(all[static_cast<std::size_t>((static_cast<long>(i) * 2 + 1) * (all.size() - 1) / (2 * points))]);
-
-  Reference ref;
   double condition = 0;
-  {
-    const Problem<Rational> pb = instantiate<Rational>(scene);
-    Evaluator<Rational> point(pb, scene.K, core::update_default | core::update_inverse);
-    for (const auto& x : xs) {
-      const auto& ev = point.reinit(x, rational_string(x));
-      ref.alpha.push_back(ev.alpha);
-      ref.N.push_back(ev.N);
-      const Matrix<Rational> inv = point.gram_solver().inverse();
-      const auto norm = [](const Matrix<Rational>& A) {
-        Rational best(0);
-        for (int r = 0; r < A.rows(); ++r) {
-          Rational s(0);
-          for (int c = 0; c < A.cols(); ++c) s += abs(A(r, c));
-          best = std::max(best, s);
-        }
-        return best;
-      };
-      condition = std::max(condition, round_to_double(norm(ev.gram[0]) * norm(inv)));
-    }
-  }
+  const Reference ref = exact_reference(scene, xs, condition);
   // Forward errors first, then the timing: every repeat runs every engine
   // once, round robin, so load from other processes on a shared machine
   // falls on all engines alike; each engine's median is taken over its
   // repeats (the exact engine, ~10³× slower, runs in at most 3 of them).
-  // The engines, and after double its plain arithmetic (plain[e]: the
-  // sweep without certification, PrecisionPolicy::plain()).
-  std::vector<EngineSpec> engines;
-  std::vector<bool> plain;
-  for (const auto& engine : cost_engines()) {
-    engines.push_back(engine);
-    plain.push_back(false);
-    if (engine.kind == EngineSpec::Kind::double_) {
-      engines.push_back(engine);
-      plain.push_back(true);
-    }
-  }
+  const auto engines = table_engines();
   std::vector<EngineCost> rows;
   std::vector<std::vector<double>> times(engines.size());
-  for (std::size_t e = 0; e < engines.size(); ++e) {
-    const EngineSpec& engine = engines[e];
-    EngineCost row{scene.path, engine.name() + (plain[e] ? "-plain" : ""), 0, 0, 0, 0, condition};
-    with_engine(engine, [&](auto tag) {
-      using S = typename decltype(tag)::type;
-      const Problem<S> pb = instantiate<S>(scene);
-      std::vector<S> xS;
-      for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
-      core::sweep_points<S>(
-          pb, scene.K, xS, [&](std::size_t i) { return rational_string(xs[i]); },
-          [&](int, std::size_t i, const core::PointValues<S>& pv) {
-            if (pv.count() != ref.N[i].rows())
-              throw NumericalBreakdown("converge-engines: I_x^ρ of " + row.engine +
-                                       " differs from the exact engine's at x = " + rational_string(xs[i]));
-            forward_errors(pv, scene.K, ref, i, row.alpha_error, row.N_error);
-          },
-          1, plain[e] ? core::PrecisionPolicy::plain() : core::PrecisionPolicy{});
+  for (const auto& [engine, plain] : engines) {
+    EngineCost row{scene.path, engine.name() + (plain ? "-plain" : ""), 0, 0, 0, 0, condition};
+    engine_sweep(scene, engine, plain, xs, [&](std::size_t i, const auto& pv) {
+      if (pv.count() != ref.N[i].rows())
+        throw NumericalBreakdown("converge-engines: I_x^ρ of " + row.engine +
+                                 " differs from the exact engine's at x = " + rational_string(xs[i]));
+      forward_errors(pv, scene.K, ref, i, row.alpha_error, row.N_error);
     });
     rows.push_back(row);
   }
   for (int rep = 0; rep < repeats; ++rep) {
     for (std::size_t e = 0; e < engines.size(); ++e) {
-      if (engines[e].exact() && rep >= 3) continue;
-      with_engine(engines[e], [&](auto tag) {
-        using S = typename decltype(tag)::type;
-        const Problem<S> pb = instantiate<S>(scene);
-        std::vector<S> xS;
-        for (const auto& x : xs) xS.push_back(ScalarTraits<S>::from_rational(x));
-        times[e].push_back(median_seconds(1, [&] {
-          core::sweep_points<S>(
-              pb, scene.K, xS, [](std::size_t) { return std::string("x"); },
-              [](int, std::size_t, const core::PointValues<S>& pv) {
-                if (pv.count() == 0) throw std::logic_error("no particles");  // keeps the call observable
-              },
-              1, plain[e] ? core::PrecisionPolicy::plain() : core::PrecisionPolicy{});
-        }));
-      });
+      const EngineSpec& engine = engines[e].first;  // not a structured binding: the lambda below captures it
+      const bool plain = engines[e].second;
+      if (engine.exact() && rep >= 3) continue;
+      times[e].push_back(median_seconds(1, [&] {
+        engine_sweep(scene, engine, plain, xs, [](std::size_t, const auto& pv) {
+          if (pv.count() == 0) throw std::logic_error("no particles");  // keeps the call observable
+        });
+      }));
     }
     if (progress) *progress << "converge-engines: " << scene.path << " repeat " << rep + 1 << "/" << repeats << "\n" << std::flush;
   }

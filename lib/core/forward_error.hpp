@@ -47,13 +47,14 @@ inline void keep_max(std::optional<double>& into, std::optional<double> v) {
 /// point. The engine and its twin may disagree on I_x^ρ by a particle at
 /// distance ρ (where φ = 0 in exact arithmetic but |x − x_j| rounds either
 /// way), so values are aligned by particle index, a missing one counting as 0.
-template <class S>
-std::optional<double> particle_error_eps(const PointEvaluation<S>& ev, const PointEvaluation<Rational>& ref, int k) {
+/// (R is Rational; a template parameter so that PointEvaluation may stay incomplete here.)
+template <class S, class R>
+std::optional<double> particle_error_eps(const PointEvaluation<S>& ev, const PointEvaluation<R>& ref, int k) {
   const int first = std::min(ev.first_particle, ref.first_particle);
   const int last = std::max(ev.first_particle + static_cast<int>(ev.N.rows()),
                             ref.first_particle + static_cast<int>(ref.N.rows()));
   Vector<S> computed = Vector<S>::Zero(last - first);
-  Vector<Rational> reference = Vector<Rational>::Zero(last - first);
+  Vector<R> reference = Vector<R>::Zero(last - first);
   for (int j = 0; j < ev.N.rows(); ++j) computed(ev.first_particle + j - first) = ev.N(j, k);
   for (int j = 0; j < ref.N.rows(); ++j) reference(ref.first_particle + j - first) = ref.N(j, k);
   return normwise_error_eps<S>(computed, reference);
