@@ -8,7 +8,7 @@
 #include "audit/audit_report.hpp"
 #include "commands.hpp"
 #include "output/atomic_write.hpp"
-#include "version.hpp"
+#include "output/version.hpp"
 
 #include <chrono>
 #include <iostream>

@@ -6,7 +6,7 @@
 #include "golden/check.hpp"
 #include "golden/generate.hpp"
 #include "output/atomic_write.hpp"
-#include "version.hpp"
+#include "output/version.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -16,15 +16,6 @@
 #include <memory>
 
 namespace enrich::cli {
-
-namespace {
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-}  // namespace
 
 Action add_golden(CLI::App& app) {
   struct Options {
@@ -53,30 +44,8 @@ Action add_golden(CLI::App& app) {
       // Everything is computed before anything is written.
       std::vector<golden::GoldenFile> files;
       for (const auto& s : opt->scenes) files.push_back(golden::generate_golden(s, version));
-      // A committed golden file is the reference: replacing it by different
-      // values needs --update. Checked for every file before any is written.
-      std::vector<std::pair<std::string, std::string>> writes;
+      golden::write_golden_files(files, opt->out, opt->update);
       for (const auto& g : files) {
-        writes.emplace_back(golden::json_path(opt->out, g.name), golden::to_json_text(g));
-        writes.emplace_back(golden::csv_path(opt->out, g.name), golden::to_csv_text(g));
-      }
-      if (!opt->update) {
-        // An unchanged JSON whose write was interrupted before its CSV was
-        // renamed into place has that CSV pending: finish it first.
-        for (const auto& g : files) {
-          const std::string json = golden::json_path(opt->out, g.name);
-          if (std::filesystem::exists(json) && read_text(json) == golden::to_json_text(g))
-            golden::complete_golden_pair(json);
-        }
-        for (const auto& [path, text] : writes)
-          if (std::filesystem::exists(path) && read_text(path) != text)
-            throw BadInput("golden file", path, "exists with different content (pass --update to overwrite it)");
-      }
-      std::error_code ec;
-      std::filesystem::create_directories(opt->out, ec);
-      if (ec) throw WriteFailed("--out " + opt->out + ": cannot create the directory: " + ec.message());
-      for (const auto& g : files) {
-        golden::write_golden_pair(opt->out, g);
         std::size_t n = 0;
         for (const auto& p : g.points) n += p.values.size();
         std::cout << golden::json_path(opt->out, g.name) << ", " << golden::csv_path(opt->out, g.name) << ": "

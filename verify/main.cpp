@@ -4,7 +4,7 @@
 #include "commands.hpp"
 #include "output/atomic_write.hpp"
 #include "suggest.hpp"
-#include "version.hpp"
+#include "output/version.hpp"
 
 #include <iostream>
 #include <map>

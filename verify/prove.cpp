@@ -8,7 +8,7 @@
 #include "output/atomic_write.hpp"
 #include "prove/prove_report.hpp"
 #include "prove/prove_scene.hpp"
-#include "version.hpp"
+#include "output/version.hpp"
 
 #include <algorithm>
 #include <iostream>

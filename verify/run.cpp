@@ -5,7 +5,7 @@
 #include "checks/run_table.hpp"
 #include "commands.hpp"
 #include "output/atomic_write.hpp"
-#include "version.hpp"
+#include "output/version.hpp"
 
 #include <chrono>
 #include <iostream>

@@ -194,6 +194,37 @@ void complete_golden_pair(const std::string& path) {
 
 namespace {
 
+std::string read_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+void write_golden_files(const std::vector<GoldenFile>& files, const std::string& dir, bool update) {
+  if (!update) {
+    // An unchanged JSON whose write was interrupted before its CSV was
+    // renamed into place has that CSV pending: finish it first.
+    for (const auto& g : files) {
+      const std::string json = json_path(dir, g.name);
+      if (fs::exists(json) && read_text(json) == to_json_text(g)) complete_golden_pair(json);
+    }
+    for (const auto& g : files)
+      for (const auto& [path, text] : {std::pair{json_path(dir, g.name), to_json_text(g)},
+                                        std::pair{csv_path(dir, g.name), to_csv_text(g)}})
+        if (fs::exists(path) && read_text(path) != text)
+          throw BadInput("golden file", path, "exists with different content (pass --update to overwrite it)");
+  }
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw WriteFailed("golden directory " + dir + ": cannot create it: " + ec.message());
+  for (const auto& g : files) write_golden_pair(dir, g);
+}
+
+namespace {
+
 Rational rational_field(const nlohmann::json& j, const std::string& path, const std::string& field) {
   if (!j.is_string()) throw BadInput(path + ": " + field, j.dump(), "must be a string \"n/d\"");
   auto q = parse_rational(j.get<std::string>());

@@ -80,6 +80,15 @@ void write_golden_pair(const std::string& dir, const GoldenFile& g);
 /// regenerates them).
 void complete_golden_pair(const std::string& json_path);
 
+/// `golden generate`'s writes (the command's and Python's): the pairs of
+/// `files` into `dir`, created if missing. A golden file on disk is the
+/// reference: without `update`, one that exists with different content is
+/// refused (BadInput "golden file" = its path) before anything is written,
+/// after an unchanged JSON whose CSV write was interrupted has been
+/// completed. Throws WriteFailed naming a directory or file that cannot be
+/// written.
+void write_golden_files(const std::vector<GoldenFile>& files, const std::string& dir, bool update);
+
 /// Reads a golden JSON file after complete_golden_pair, and checks that its
 /// values render to the CSV it records; throws BadInput naming the file and
 /// field.

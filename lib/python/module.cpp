@@ -22,6 +22,9 @@
 #include "core/lemmas.hpp"
 #include "core/sweep_points.hpp"
 #include "golden/check.hpp"
+#include "golden/generate.hpp"
+#include "golden/golden_file.hpp"
+#include "output/version.hpp"
 #include "scene/scene.hpp"
 
 #include <pybind11/numpy.h>
@@ -387,6 +390,29 @@ py::object golden_check(const std::string& golden, const std::string& engine_nam
   return json_to_python(doc);
 }
 
+/// `enrich golden generate`: the exact golden pairs of `scenes` written into
+/// `out` with the command's overwrite policy (golden::write_golden_files).
+py::list golden_generate(const std::vector<std::string>& scenes, const std::string& out, bool update) {
+  std::vector<golden::GoldenFile> files;
+  {
+    py::gil_scoped_release release;
+    for (const auto& s : scenes) files.push_back(golden::generate_golden(s, version));
+    golden::write_golden_files(files, out, update);
+  }
+  py::list written;
+  for (const auto& g : files) {
+    std::size_t n = 0;
+    for (const auto& p : g.points) n += p.values.size();
+    py::dict d;
+    d["json"] = golden::json_path(out, g.name);
+    d["csv"] = golden::csv_path(out, g.name);
+    d["points"] = g.points.size();
+    d["values"] = n;
+    written.append(d);
+  }
+  return written;
+}
+
 py::list rationals(const std::vector<Rational>& v) {
   const py::object fraction = fraction_type();
   py::list out;
@@ -402,7 +428,7 @@ PYBIND11_MODULE(_enrich, m) {
   using namespace enrich;
   using namespace enrich::python;
   m.doc() = "enrich: FE enriched with mesh-less particle shape functions (the C++ library's Python module)";
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = version;
   // Held for the life of the process (never destroyed after the interpreter).
   static auto* breakdown = new py::exception<NumericalBreakdown>(m, "NumericalBreakdown", PyExc_ArithmeticError);
   py::register_exception_translator([](std::exception_ptr p) {
@@ -469,4 +495,5 @@ PYBIND11_MODULE(_enrich, m) {
       py::arg("engine"), py::arg("targets"), py::arg("threads"));
   m.def("_golden_compare", &golden_compare, py::arg("golden"), py::arg("csv"));
   m.def("_golden_check", &golden_check, py::arg("golden"), py::arg("engine"));
+  m.def("_golden_generate", &golden_generate, py::arg("scenes"), py::arg("out"), py::arg("update"));
 }

@@ -192,6 +192,28 @@ def test_golden_check_and_compare_judge_like_the_command(tmp_path):
     assert outcome["result"] == "fail" and outcome["exceeded"]
 
 
+def test_golden_generate_writes_the_commands_files_and_keeps_its_overwrite_policy(tmp_path):
+    scene = "data/scenes/golden/mls_m2_quartic_nonuniform.toml"
+    ours, theirs = tmp_path / "module", tmp_path / "command"
+    written = enrich.golden_generate(scene, ours)
+    assert command("golden", "generate", scene, "--out", str(theirs)).returncode == 0
+    assert [os.path.basename(w["json"]) for w in written] == ["mls_m2_quartic_nonuniform.json"]
+    for ext in ("json", "csv"):
+        name = f"mls_m2_quartic_nonuniform.{ext}"
+        made = (ours / name).read_bytes()
+        assert made == (theirs / name).read_bytes()
+        assert made == open(f"data/golden/{name}", "rb").read()  # the committed reference
+    assert written[0]["values"] == sum(1 for _ in open(ours / "mls_m2_quartic_nonuniform.csv")) - 1
+    # Different content on disk is refused, nothing written; update=True replaces it.
+    json_file = ours / "mls_m2_quartic_nonuniform.json"
+    json_file.write_text(json_file.read_text() + " ")
+    with pytest.raises(ValueError, match="exists with different content"):
+        enrich.golden_generate(scene, ours)
+    assert json_file.read_text().endswith(" ")
+    enrich.golden_generate(scene, ours, update=True)
+    assert json_file.read_bytes() == (theirs / "mls_m2_quartic_nonuniform.json").read_bytes()
+
+
 @pytest.mark.parametrize("name", ["unknown_window", "dilation_zero", "too_few_particles", "mls_mode_unknown",
                                   "mls_check_hierarchy", "point_outside"])
 def test_bad_scene_raises_value_error_with_the_commands_text(name):

@@ -31,7 +31,7 @@ except ImportError as e:  # another interpreter: say which one the module is for
 from ._enrich import NumericalBreakdown, Scene, __version__, parse_scene, read_scene, scene_from_dict
 
 __all__ = ["Scene", "NumericalBreakdown", "read_scene", "parse_scene", "scene_from_dict", "scene",
-           "evaluate", "shape_functions", "run", "audit", "converge", "golden_check", "golden_compare",
+           "evaluate", "shape_functions", "run", "audit", "converge", "golden_check", "golden_compare", "golden_generate",
            "__version__"]
 
 
@@ -131,6 +131,16 @@ def converge(source, regime="", levels=0, fit_levels=0, per_element=0, engine=""
 def golden_check(golden, engine="double"):
     """``enrich golden check``: every value of a golden file recomputed in ``engine``."""
     return _enrich._golden_check(os.fspath(golden), engine)
+
+
+def golden_generate(scenes, out="data/golden", update=False):
+    """``enrich golden generate``: each scene (a path) evaluated in the exact engine, written as
+    OUT/<scene>.json and .csv. A golden file that exists with different content is refused
+    (ValueError, nothing written) unless ``update`` (the command's ``--update``). Returns one dict
+    per scene: ``json``, ``csv``, ``points``, ``values``."""
+    if isinstance(scenes, (str, os.PathLike)):
+        scenes = [scenes]
+    return _enrich._golden_generate([os.fspath(s) for s in scenes], os.fspath(out), bool(update))
 
 
 def golden_compare(golden, csv):
