@@ -7,8 +7,8 @@
 #include "converge/refine.hpp"
 #include "converge/sample.hpp"
 #include "converge/target.hpp"
-#include "scene/refinement.hpp"
 #include "core/sweep_points.hpp"
+#include "scene/refinement.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -16,13 +16,76 @@
 
 namespace enrich::converge {
 
+namespace {
+
+// The suprema of one part of a level's sweep, with the part's scratch (FE
+// values, the combination, the target's values and |·|); parts are joined
+// at the end (max is exact, so the figures do not depend on the number of
+// threads). A cache line of its own: the parts write their scratch at every
+// point.
+template <class S>
+struct alignas(64) LevelMaxima {
+  LevelMaxima(std::size_t targets, int K)
+      : err(targets, std::vector<S>(K + 1, S(0))), mag(targets, std::vector<S>(K + 1, S(0))),
+        alpha_sup(K + 1, S(0)), N_sup(K + 1, S(0)), exact(K + 1), t(0) {}
+  std::vector<std::vector<S>> err, mag;  ///< [target][k]: sup |u − u_h|^(k), sup of the combination's magnitude
+  std::vector<S> alpha_sup, N_sup, exact;
+  CombinedValue<S> v;
+  LagrangeValues<S> fe;
+  S t;
+
+  void join(const LevelMaxima& other) {
+    for (std::size_t k = 0; k < alpha_sup.size(); ++k) {
+      alpha_sup[k] = std::max(alpha_sup[k], other.alpha_sup[k]);
+      N_sup[k] = std::max(N_sup[k], other.N_sup[k]);
+      for (std::size_t u = 0; u < err.size(); ++u) {
+        err[u][k] = std::max(err[u][k], other.err[u][k]);
+        mag[u][k] = std::max(mag[u][k], other.mag[u][k]);
+      }
+    }
+  }
+};
+
+// The level's figures from its suprema: the Theorem 3.1 constants and each
+// target's error, floor and round-off verdict.
+template <class S>
+void record_level(const SceneSpec& spec, const std::vector<Target>& targets, const LevelMaxima<S>& all,
+                  LevelResult& out) {
+  const auto& err = all.err;
+  const auto& mag = all.mag;
+  const double h = to_double(out.h), rho = to_double(out.rho);
+  const int p = spec.order, K = spec.K;
+  for (int k = 0; k <= K; ++k) {
+    out.alpha_sup.push_back(to_double(all.alpha_sup[k]));
+    out.N_sup.push_back(to_double(all.N_sup[k]));
+    const double scale = std::pow(rho, p + 1) / std::pow(h, p + 1 - k);
+    out.alpha_constant.push_back(out.alpha_sup.back() * scale);
+    out.N_constant.push_back(out.N_sup.back() * scale);
+  }
+  const double eps = to_double(ScalarTraits<S>::epsilon());
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    TargetErrors te{targets[t].name(), {}, {}, {}, {}};
+    for (int k = 0; k <= K; ++k) {
+      if (!ScalarTraits<S>::is_finite(err[t][k]))
+        throw NumericalBreakdown("non-finite error for target " + targets[t].name() + " at level " +
+                                 std::to_string(out.level) + " in " + ScalarTraits<S>::name());
+      te.error.push_back(to_double(err[t][k]));
+      te.exact_zero.push_back(err[t][k] == S(0));
+      te.floor.push_back(eps * to_double(mag[t][k]));
+      te.roundoff.push_back(!is_exact_v<S> && te.error.back() <= roundoff_factor * te.floor.back());
+    }
+    out.targets.push_back(std::move(te));
+  }
+}
+
+}  // namespace
+
 // One level in scalar S: every sample point is evaluated once and serves
 // every target, on the commands' sweep (core/sweep_points.hpp: the batch call,
-// the points it does not certify through evaluate()).
+// the points it does not certify through the point evaluator).
 template <class S>
 void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, int per_element, LevelResult& out,
                    int threads) {
-  using std::abs;
   const auto start = std::chrono::steady_clock::now();
   const Problem<S> pb = instantiate<S>(spec);
   const int K = spec.K, m1 = pb.m + 1;
@@ -32,20 +95,8 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
   for (const auto& u : targets)
     if (u.double_only()) threads = 1;
   const std::vector<S> xs = dense_sample_in<S>(spec.vertices, per_element);
-  // Maxima per part of the sweep, joined at the end (max is exact, so the
-  // figures do not depend on the number of threads), with each part's
-  // scratch: FE values, the combination, the target's values and |·|.
-  struct alignas(64) Maxima {  // a cache line of its own: the parts write their scratch at every point
-    std::vector<std::vector<S>> err, mag;
-    std::vector<S> alpha_sup, N_sup, exact;
-    CombinedValue<S> v;
-    LagrangeValues<S> fe;
-    S t;
-  };
-  const Maxima zero{std::vector<std::vector<S>>(targets.size(), std::vector<S>(K + 1, S(0))),
-                    std::vector<std::vector<S>>(targets.size(), std::vector<S>(K + 1, S(0))),
-                    std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1, S(0)), std::vector<S>(K + 1), {}, {}, S(0)};
-  std::vector<Maxima> parts(static_cast<std::size_t>(core::sweep_parts(threads, xs.size())), zero);
+  std::vector<LevelMaxima<S>> parts(static_cast<std::size_t>(core::sweep_parts(threads, xs.size())),
+                                    LevelMaxima<S>(targets.size(), K));
   std::vector<TargetAt<S>> exact_values;
   for (const auto& u : targets) exact_values.emplace_back(u, K);
   // sup ← max(sup, |v|), with |v| in the part's scratch (no temporaries in MPFR or GMP).
@@ -54,7 +105,7 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
     if (sup < t) sup = t;
   };
   auto at_point = [&](int part, std::size_t i, const core::PointValues<S>& pv) {
-    Maxima& mx = parts[static_cast<std::size_t>(part)];
+    LevelMaxima<S>& mx = parts[static_cast<std::size_t>(part)];
     const S& x = xs[i];
     for (int k = 0; k <= K; ++k) {
       for (int r = 0; r < m1; ++r) raise(mx.alpha_sup[k], mx.t, pv.alpha(k, r));
@@ -75,44 +126,9 @@ void measure_level(const SceneSpec& spec, const std::vector<Target>& targets, in
   core::sweep_points<S>(pb, K, xs,
                         [&](std::size_t i) { return rational_string(dense_sample_point(spec.vertices, per_element, i)); },
                         at_point, threads);
-  Maxima& all = parts.front();
-  for (std::size_t p = 1; p < parts.size(); ++p)
-    for (int k = 0; k <= K; ++k) {
-      all.alpha_sup[k] = std::max(all.alpha_sup[k], parts[p].alpha_sup[k]);
-      all.N_sup[k] = std::max(all.N_sup[k], parts[p].N_sup[k]);
-      for (std::size_t t = 0; t < targets.size(); ++t) {
-        all.err[t][k] = std::max(all.err[t][k], parts[p].err[t][k]);
-        all.mag[t][k] = std::max(all.mag[t][k], parts[p].mag[t][k]);
-      }
-    }
-  const auto& err = all.err;
-  const auto& mag = all.mag;
-  const auto& alpha_sup = all.alpha_sup;
-  const auto& N_sup = all.N_sup;
+  for (std::size_t p = 1; p < parts.size(); ++p) parts.front().join(parts[p]);
   out.points = static_cast<long>(xs.size());
-  const double h = to_double(out.h), rho = to_double(out.rho);
-  const int p = spec.order;
-  for (int k = 0; k <= K; ++k) {
-    out.alpha_sup.push_back(to_double(alpha_sup[k]));
-    out.N_sup.push_back(to_double(N_sup[k]));
-    const double scale = std::pow(rho, p + 1) / std::pow(h, p + 1 - k);
-    out.alpha_constant.push_back(out.alpha_sup.back() * scale);
-    out.N_constant.push_back(out.N_sup.back() * scale);
-  }
-  const double eps = to_double(ScalarTraits<S>::epsilon());
-  for (std::size_t t = 0; t < targets.size(); ++t) {
-    TargetErrors te{targets[t].name(), {}, {}, {}, {}};
-    for (int k = 0; k <= K; ++k) {
-      if (!ScalarTraits<S>::is_finite(err[t][k]))
-        throw NumericalBreakdown("non-finite error for target " + targets[t].name() + " at level " +
-                                 std::to_string(out.level) + " in " + ScalarTraits<S>::name());
-      te.error.push_back(to_double(err[t][k]));
-      te.exact_zero.push_back(err[t][k] == S(0));
-      te.floor.push_back(eps * to_double(mag[t][k]));
-      te.roundoff.push_back(!is_exact_v<S> && te.error.back() <= roundoff_factor * te.floor.back());
-    }
-    out.targets.push_back(std::move(te));
-  }
+  record_level(spec, targets, parts.front(), out);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
