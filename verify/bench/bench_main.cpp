@@ -238,6 +238,84 @@ void print_agreement(const bench::ProblemSpec& spec, int K, long n) {
 
 }  // namespace
 
+namespace {
+
+/// The m, ρ/spacing and point-count rows of --sweep (double).
+void add_sweep_rows(std::vector<Row>& rows, Store& store, const bench::ProblemSpec& spec, long n_double,
+                    int repetitions) {
+  // M(x) is regular on all of [0, 1] only if the m + 1 particles nearest
+  // an end lie inside the support there: ρ/h > m (Remark 2.3); ρ/h = 1.5
+  // leaves 2 particles with φ > 0 between two particles, too few for m ≥ 2.
+  const std::vector<std::pair<int, Rational>> shapes{{2, Rational(5, 2)}, {3, Rational(8)}, {4, Rational(9, 2)},
+                                                     {6, Rational(13, 2)}, {8, Rational(17, 2)}, {12, Rational(25, 2)}};
+  for (const auto& [m, ratio] : shapes) {
+    bench::ProblemSpec s;
+    s.m = m;
+    s.rho_over_spacing = ratio;
+    add_sweep_sides(rows, store, "m" + std::to_string(m) + "_rho" + rational_string(ratio) + "h_k0", s, 0,
+                    n_double / 4, repetitions);
+  }
+  for (long n : {1000L, 10000L, 100000L, 1000000L, 10000000L})
+    add_sweep_sides(rows, store, "m3_k0_n" + std::to_string(n), spec, 0, n, repetitions);
+}
+
+/// Google Benchmark over the registered rows; the medians land in median_rate.
+void run_benchmarks(const char* argv0, const std::string& filter) {
+  std::vector<std::string> gb_args{argv0, "--benchmark_counters_tabular=false", "--benchmark_color=false"};
+  if (!filter.empty()) gb_args.push_back("--benchmark_filter=" + filter);
+  std::vector<char*> gb_argv;
+  for (auto& a : gb_args) gb_argv.push_back(a.data());
+  int gb_argc = static_cast<int>(gb_argv.size());
+  benchmark::Initialize(&gb_argc, gb_argv.data());
+  Capture reporter;
+  reporter.SetOutputStream(&std::cerr);
+  reporter.SetErrorStream(&std::cerr);
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+}
+
+/// The table of rates and ratios, from median_rate.
+void print_rates(const std::vector<Row>& rows, int repetitions) {
+  std::printf("\n| case | engine | side | points | points/s (median of %d) | ratio to baseline | ratio to 1 thread |\n"
+              "|---|---|---|---:|---:|---:|---:|\n", repetitions);
+  for (const Row& r : rows) {
+    if (!median_rate.count(r.name)) continue;
+    const double rate = median_rate[r.name];
+    auto ratio = [&](const std::string& ref) {
+      if (ref.empty() || !median_rate.count(ref)) return std::string("");
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.2f×", rate / median_rate[ref]);
+      return std::string(buf);
+    };
+    std::printf("| %s | %s | %s | %ld | %.4g | %s | %s |\n", r.scase.c_str(), r.engine.c_str(),
+                r.side.c_str(), r.points, rate, r.versus.empty() ? "1" : r.versus == "-" ? "—" : ratio(r.versus).c_str(),
+                ratio(r.versus2).c_str());
+  }
+}
+
+/// Flops per point of the batched path (an estimate from its loops) against the peak.
+void print_flops(const bench::ProblemSpec& spec, long n_double, double peak_flops) {
+  if (peak_flops <= 0) return;
+  std::printf("\n| case | mean card I_x^ρ | flops per point (estimate) | fast batch, 1 thread, flop/s | fraction of FMA peak |\n"
+              "|---|---:|---:|---:|---:|\n");
+  for (int K : {0, 2}) {
+    const std::string name = "m3_k" + std::to_string(K) + "/double/fast1";
+    if (!median_rate.count(name)) continue;
+    const auto pb = bench::make_problem<double>(spec);
+    const auto x = bench::make_points<double>(std::min(n_double, 20000L));
+    core::Batch out;
+    core::BatchEvaluator(pb, K).evaluate(x, out, 1);
+    double mean = 0;
+    for (std::size_t q = 0; q < x.size(); ++q) mean += out.count[q];
+    mean /= static_cast<double>(x.size());
+    const double flops = bench::fast_flops_per_point(spec.m, spec.p, mean, K);
+    const double rate = flops * median_rate[name];
+    std::printf("| m3_k%d | %.2f | %.0f | %.3g | %.1f%% |\n", K, mean, flops, rate, 100.0 * rate / peak_flops);
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"enrich-bench: enrich's engines against the straightforward baseline (issue 7)"};
   long n_double = 200000, n_mpfr = 2000, n_exact = 500;
@@ -274,22 +352,7 @@ int main(int argc, char** argv) {
       add_fast_sides<Rational>(rows, store, scase, "exact", spec, K, n_exact, repetitions, 1);
     }
   }
-  if (sweep) {
-    // M(x) is regular on all of [0, 1] only if the m + 1 particles nearest
-    // an end lie inside the support there: ρ/h > m (Remark 2.3); ρ/h = 1.5
-    // leaves 2 particles with φ > 0 between two particles, too few for m ≥ 2.
-    const std::vector<std::pair<int, Rational>> shapes{{2, Rational(5, 2)}, {3, Rational(8)}, {4, Rational(9, 2)},
-                                                       {6, Rational(13, 2)}, {8, Rational(17, 2)}, {12, Rational(25, 2)}};
-    for (const auto& [m, ratio] : shapes) {
-      bench::ProblemSpec s;
-      s.m = m;
-      s.rho_over_spacing = ratio;
-      add_sweep_sides(rows, store, "m" + std::to_string(m) + "_rho" + rational_string(ratio) + "h_k0", s, 0,
-                      n_double / 4, repetitions);
-    }
-    for (long n : {1000L, 10000L, 100000L, 1000000L, 10000000L})
-      add_sweep_sides(rows, store, "m3_k0_n" + std::to_string(n), spec, 0, n, repetitions);
-  }
+  if (sweep) add_sweep_rows(rows, store, spec, n_double, repetitions);
   if (filter.empty()) {
     for (int K : {0, 2}) print_agreement(spec, K, std::min(n_double, 20000L));
     const double peak = bench::fma_peak_flops(smoke ? 1L << 22 : 1L << 28);
@@ -297,52 +360,8 @@ int main(int argc, char** argv) {
     peak_flops = peak;
   }
 
-  std::vector<std::string> gb_args{argv[0], "--benchmark_counters_tabular=false", "--benchmark_color=false"};
-  if (!filter.empty()) gb_args.push_back("--benchmark_filter=" + filter);
-  std::vector<char*> gb_argv;
-  for (auto& a : gb_args) gb_argv.push_back(a.data());
-  int gb_argc = static_cast<int>(gb_argv.size());
-  benchmark::Initialize(&gb_argc, gb_argv.data());
-  Capture reporter;
-  reporter.SetOutputStream(&std::cerr);
-  reporter.SetErrorStream(&std::cerr);
-  benchmark::RunSpecifiedBenchmarks(&reporter);
-  benchmark::Shutdown();
-
-  std::printf("\n| case | engine | side | points | points/s (median of %d) | ratio to baseline | ratio to 1 thread |\n"
-              "|---|---|---|---:|---:|---:|---:|\n", repetitions);
-  for (const Row& r : rows) {
-    if (!median_rate.count(r.name)) continue;
-    const double rate = median_rate[r.name];
-    auto ratio = [&](const std::string& ref) {
-      if (ref.empty() || !median_rate.count(ref)) return std::string("");
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.2f×", rate / median_rate[ref]);
-      return std::string(buf);
-    };
-    std::printf("| %s | %s | %s | %ld | %.4g | %s | %s |\n", r.scase.c_str(), r.engine.c_str(),
-                r.side.c_str(), r.points, rate, r.versus.empty() ? "1" : r.versus == "-" ? "—" : ratio(r.versus).c_str(),
-                ratio(r.versus2).c_str());
-  }
-
-  // Flops per point of the batched path (an estimate from its loops) against the peak.
-  if (peak_flops > 0) {
-    std::printf("\n| case | mean card I_x^ρ | flops per point (estimate) | fast batch, 1 thread, flop/s | fraction of FMA peak |\n"
-                "|---|---:|---:|---:|---:|\n");
-    for (int K : {0, 2}) {
-      const std::string name = "m3_k" + std::to_string(K) + "/double/fast1";
-      if (!median_rate.count(name)) continue;
-      const auto pb = bench::make_problem<double>(spec);
-      const auto x = bench::make_points<double>(std::min(n_double, 20000L));
-      core::Batch out;
-      core::BatchEvaluator(pb, K).evaluate(x, out, 1);
-      double mean = 0;
-      for (std::size_t q = 0; q < x.size(); ++q) mean += out.count[q];
-      mean /= static_cast<double>(x.size());
-      const double flops = bench::fast_flops_per_point(spec.m, spec.p, mean, K);
-      const double rate = flops * median_rate[name];
-      std::printf("| m3_k%d | %.2f | %.0f | %.3g | %.1f%% |\n", K, mean, flops, rate, 100.0 * rate / peak_flops);
-    }
-  }
+  run_benchmarks(argv[0], filter);
+  print_rates(rows, repetitions);
+  print_flops(spec, n_double, peak_flops);
   return 0;
 }
