@@ -102,8 +102,11 @@ enrich_test(test_suite_figures)
 
 # Batched double path (issue 7), and a smoke run of the benchmark (< 10 s).
 enrich_test(test_fast_batch)
-# The point evaluator: update flags, precision policy, GramSolver.
+# The point evaluator: update flags, precision policy, GramSolver; its own copy
+# of the evaluator (no extern templates), so that a mutant of core/evaluator.hpp
+# reaches it by recompiling this file alone.
 enrich_test(test_evaluator)
+target_compile_definitions(test_evaluator PRIVATE ENRICH_EVALUATE_EVERYWHERE)
 add_test(NAME bench_smoke COMMAND enrich-bench --smoke)
 
 # CI stops at the first failing stage (issue 11): .ci/run against stand-ins.
