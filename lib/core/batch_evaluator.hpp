@@ -64,7 +64,6 @@ struct BatchOptions {
         basis(method.basis),
         factorisation(method.factorisation),
         outer_products(method.outer_products) {}
-  explicit BatchOptions(EvalOptions method) : BatchOptions(update_shapes, method) {}
   bool alpha = false;        ///< α^(k) of every point (BatchOf::alpha)
   bool error_bound = false;  ///< hardware floats: η of every point and needs_engine (BatchOf::eta)
   bool details = false;      ///< M^(k), T^(k), T_bound, N_bound, positive (BatchOf)
@@ -88,9 +87,9 @@ struct BatchOptions {
 /// values are not certified to the engine's goal and the point must be
 /// redone by the point evaluator, which widens it (evaluator.hpp). With the
 /// policy's widening the batch first redoes such points itself as the point
-/// evaluator would, at the batch's
-/// speed: in Wider<S> on the problem converted exactly, kept where that
-/// meets the same absolute bound (128 ε of S), else in float128 (from
+/// evaluator would, at the batch's speed: in Wider<S> on the problem
+/// converted exactly, kept where that meets the same absolute bound (128 ε
+/// of S), else in float128 (from
 /// double: long double first), the last resort, kept without a bound; such
 /// a point's values are rounded back, widened[q] = 1, needs_engine[q] = 0
 /// and eta[q] is the wider bound in S's ε (NaN from float128). A point
