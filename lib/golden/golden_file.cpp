@@ -107,13 +107,20 @@ std::string pending_csv_path(const std::string& dir, const std::string& name, co
   return (fs::path(dir) / (pending_prefix(name) + sha256)).string();
 }
 
-// The SHA-256 of a file's bytes, or nothing when it cannot be read.
-std::optional<std::string> file_sha256(const std::string& path) {
+// A file's bytes, or nothing when it cannot be read.
+std::optional<std::string> file_bytes(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return std::nullopt;
   std::ostringstream os;
   os << f.rdbuf();
-  return sha256_hex(os.str());
+  return os.str();
+}
+
+// The SHA-256 of a file's bytes, or nothing when it cannot be read.
+std::optional<std::string> file_sha256(const std::string& path) {
+  const auto bytes = file_bytes(path);
+  if (!bytes) return std::nullopt;
+  return sha256_hex(*bytes);
 }
 
 // Pending CSVs of writes killed before their commit point: the JSON now
@@ -192,29 +199,18 @@ void complete_golden_pair(const std::string& path) {
   }
 }
 
-namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-}  // namespace
-
 void write_golden_files(const std::vector<GoldenFile>& files, const std::string& dir, bool update) {
   if (!update) {
     // An unchanged JSON whose write was interrupted before its CSV was
     // renamed into place has that CSV pending: finish it first.
     for (const auto& g : files) {
       const std::string json = json_path(dir, g.name);
-      if (fs::exists(json) && read_text(json) == to_json_text(g)) complete_golden_pair(json);
+      if (fs::exists(json) && file_bytes(json) == to_json_text(g)) complete_golden_pair(json);
     }
     for (const auto& g : files)
       for (const auto& [path, text] : {std::pair{json_path(dir, g.name), to_json_text(g)},
                                         std::pair{csv_path(dir, g.name), to_csv_text(g)}})
-        if (fs::exists(path) && read_text(path) != text)
+        if (fs::exists(path) && file_bytes(path) != text)
           throw BadInput("golden file", path, "exists with different content (pass --update to overwrite it)");
   }
   std::error_code ec;
