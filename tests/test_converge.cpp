@@ -178,7 +178,7 @@ TEST_CASE("least-squares orders recover a known slope") {
 }
 
 TEST_CASE("targets: derivatives agree with their definitions") {
-  const Target p = Target::parse("poly:3", 3, "t");
+  const Target p = parse_target("poly:3", 3, "t");
   Rational out[4];
   p.derivatives(Rational(1, 2), 3, out);
   // u = 1 + x/2 + x²/3 + x³/4 at 1/2; u' = 1/2 + 2x/3 + 3x²/4; u'' = 2/3 + 3x/2; u''' = 3/2.
@@ -188,7 +188,7 @@ TEST_CASE("targets: derivatives agree with their definitions") {
   CHECK(out[3] == Rational(3, 2));
   // atan50 and sin: central differences of the lower derivative (long double).
   for (const char* name : {"atan50", "sin", "exp"}) {
-    const Target t = Target::parse(name, 3, "t");
+    const Target t = parse_target(name, 3, "t");
     const long double x = 0.47L, d = 1e-6L;
     long double a[3], b[3], c[3];
     t.derivatives(x, 2, a);
@@ -202,15 +202,62 @@ TEST_CASE("targets: derivatives agree with their definitions") {
   }
 }
 
+TEST_CASE("targets: every parameter of the family, against central differences in MPFR-256") {
+  // The solve's members with parameters other than converge's (k = 3/2,
+  // λ = −7/4, s = 20 at x₀ = 2/5, a polynomial with signed coefficients):
+  // (u^(k)(x + d) − u^(k)(x − d))/(2d) = u^(k+1)(x) + O(d²) with d = 2^-40,
+  // so they agree to about 1e-24 relative; a wrong factor in one derivative
+  // or a wrong parameter in the rounding of TargetAt fails by far more.
+  const MpfrPrecisionScope bits(256);
+  auto q = [](const Rational& r) { return ScalarTraits<Mpfr>::from_rational(r); };
+  const std::vector<model::Target> family{
+      model::Target::sine("sin", Rational(3, 2)), model::Target::exponential("exp", Rational(-7, 4)),
+      model::Target::atan_layer("atan-layer", 20, Rational(2, 5)),
+      model::Target::polynomial("polynomial", {Rational(1, 3), -2, 0, Rational(5, 7), -1})};
+  const Mpfr d = ldexp(Mpfr(1), -40);
+  for (const auto& u : family) {
+    const int K = u.max_derivative() < 4 ? u.max_derivative() : 4;
+    const model::TargetAt<Mpfr> at(u, K);
+    for (const Mpfr& x : {q(Rational(3, 10)), q(Rational(41, 100))}) {
+      std::vector<Mpfr> a(K + 1), b(K + 1), c(K + 1);
+      at(x, a.data());
+      at(x + d, b.data());
+      at(x - d, c.data());
+      for (int k = 0; k < K; ++k) {
+        INFO(u.name() << " k=" << k);
+        const Mpfr fd = (b[k] - c[k]) / (2 * d);
+        CHECK(static_cast<double>(abs(fd - a[k + 1]) / (1 + abs(a[k + 1]))) < 1e-20);
+      }
+    }
+  }
+  // The closed forms at one point, so that the differences above cannot
+  // agree with a consistently wrong family: sin(3π/2 · 1/3) = 1, exp(−7/4·0)
+  // = 1 with slope −7/4, atan(20(2/5 − 2/5)) = 0 with slope 20.
+  Mpfr v[2];
+  model::TargetAt<Mpfr>(family[0], 1)(q(Rational(1, 3)), v);
+  CHECK(static_cast<double>(abs(v[0] - 1)) < 1e-70);
+  model::TargetAt<Mpfr>(family[1], 1)(Mpfr(0), v);
+  CHECK(v[0] == 1);
+  CHECK(v[1] == q(Rational(-7, 4)));
+  model::TargetAt<Mpfr>(family[2], 1)(q(Rational(2, 5)), v);
+  CHECK(static_cast<double>(abs(v[0])) < 1e-70);
+  CHECK(static_cast<double>(abs(v[1] - 20)) < 1e-70);
+  // The polynomial exactly: u″(1/2) = 2·0 + 6·(5/7)·(1/2) − 12·(1/4) in rationals.
+  Rational r[3];
+  model::TargetAt<Rational>(family[3], 2)(Rational(1, 2), r);
+  CHECK(r[2] == Rational(15, 7) - 3);
+  CHECK(family[3].degree() == 4);
+}
+
 TEST_CASE("muparser expressions: double only, value and first derivative") {
-  const Target e = Target::parse("expr:exp(x)", 3, "t");
-  const Target s = Target::parse("exp", 3, "t");
+  const Target e = parse_target("expr:exp(x)", 3, "t");
+  const Target s = parse_target("exp", 3, "t");
   double a[2], b[2];
   e.derivatives(0.3, 1, a);
   s.derivatives(0.3, 1, b);
   CHECK(a[0] == b[0]);
   CHECK(std::abs(a[1] - b[1]) < 1e-12);  // muparser's Diff: a finite difference (target.cpp)
-  CHECK_THROWS_AS(Target::parse("expr:sin(x", 3, "t"), BadInput);
+  CHECK_THROWS_AS(parse_target("expr:sin(x", 3, "t"), BadInput);
   ConvergeScene cs = read_converge_scene(dir + "both.toml");
   cs.settings.targets = {"expr:x^5"};
   cs.settings.engine = *EngineSpec::parse("mpfr:128");
@@ -218,7 +265,7 @@ TEST_CASE("muparser expressions: double only, value and first derivative") {
 }
 
 TEST_CASE("bad input is refused with BadInput") {
-  CHECK_THROWS_AS(Target::parse("cos", 3, "t"), BadInput);
+  CHECK_THROWS_AS(parse_target("cos", 3, "t"), BadInput);
   CHECK_THROWS_AS(parse_converge_scene("[mesh]\ndomain=[0,1]\nelements=2\norder=1\n[particles]\nspacing=\"1/8\"\n"
                                        "dilation=\"0.45\"\nwindow=\"cubic-spline\"\n[enrichment]\nconsistency=3\n"
                                        "[converge]\nlevelz = 3\n",
@@ -271,7 +318,7 @@ TEST_CASE("a converge level on the batch call gives the engine's figures: equal 
     CAPTURE(name);
     const ConvergeScene cs = read_converge_scene(dir + name);
     const SceneSpec spec = refine(cs.scene, cs.settings.regime, 1);
-    const std::vector<Target> targets{Target::parse("poly-m+1", spec.m, "target"), Target::parse("poly-m", spec.m, "target")};
+    const std::vector<Target> targets{parse_target("poly-m+1", spec.m, "target"), parse_target("poly-m", spec.m, "target")};
     const int per_element = 7;
     LevelResult batch;
     measure_level<double>(spec, targets, per_element, batch);
@@ -288,7 +335,7 @@ TEST_CASE("a converge level on the batch call gives the engine's figures: equal 
   }
   const ConvergeScene cs = read_converge_scene(dir + "both.toml");
   const SceneSpec spec = refine(cs.scene, cs.settings.regime, 0);
-  const std::vector<Target> targets{Target::parse("poly-m+1", spec.m, "target")};
+  const std::vector<Target> targets{parse_target("poly-m+1", spec.m, "target")};
   LevelResult batch;
   measure_level<Rational>(spec, targets, 3, batch);
   const LevelResult engine = engine_level<Rational>(spec, targets, 3);
@@ -300,7 +347,7 @@ TEST_CASE("a converge level on the batch call gives the engine's figures: equal 
 TEST_CASE("a converge level on two threads gives the one-thread figures bit for bit") {
   const ConvergeScene cs = read_converge_scene(dir + "both.toml");
   const SceneSpec spec = refine(cs.scene, cs.settings.regime, 1);
-  const std::vector<Target> targets{Target::parse("sin", spec.m, "target"), Target::parse("poly-m+1", spec.m, "target")};
+  const std::vector<Target> targets{parse_target("sin", spec.m, "target"), parse_target("poly-m+1", spec.m, "target")};
   const int per_element = 4096;
   REQUIRE(core::sweep_parts(2, dense_sample(spec.vertices, per_element).size()) == 2);
   LevelResult one, two;

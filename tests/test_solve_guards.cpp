@@ -26,7 +26,7 @@ struct DenseSystem {
   Vector<int> F_terms;
 };
 DenseSystem dense_assembly(const Problem<double>& pb, const solve::EnrichedSpace& space,
-                           const solve::Target<double>& u, double kappa, double c, int q) {
+                           const model::TargetAt<double>& u, double kappa, double c, int q) {
   const int n = space.dofs();
   DenseSystem out{Matrix<double>::Zero(n, n), Matrix<double>::Zero(n, n), Vector<double>::Zero(n),
                   Vector<double>::Zero(n), Matrix<int>::Zero(n, n), Vector<int>::Zero(n)};
@@ -50,7 +50,7 @@ DenseSystem dense_assembly(const Problem<double>& pb, const solve::EnrichedSpace
           if (space.enriched[e] && j >= space.first[e] && j < space.last[e])
             f.push_back({space.dof_of_particle[j], {sv.pa0[t], sv.pa1[t]}});
         }
-        const auto uu = u(x);
+        const auto uu = u.up_to_second(x);
         const double rhs = c * uu[0] - kappa * uu[2];
         for (const auto& [a, va] : f) {
           out.F(a) += w * rhs * va.first;
@@ -87,10 +87,9 @@ TEST_CASE("core: the Galerkin assembly equals a dense assembly written out direc
     std::vector<char> enriched(static_cast<std::size_t>(scene.vertices.size() - 1), 1);
     enriched[0] = 0;  // one plain FE element: both kinds of element are assembled
     const solve::EnrichedSpace space = solve::build_space(scene, enriched);
-    solve::TargetSpec spec;
-    spec.kind = solve::TargetKind::polynomial;
-    spec.coefficients = {Rational(1, 3), -1, 0, 1};  // u = x³ − x + 1/3: f = c u − 6κx
-    const solve::Target<double> u(spec);
+    // u = x³ − x + 1/3: f = c u − 6κx
+    const model::Target target = model::Target::polynomial("polynomial", {Rational(1, 3), -1, 0, 1});
+    const model::TargetAt<double> u(target, 2);
     const double kappa = 1.5, c = 2;
     const int q = 4;
     const auto sys = solve::assemble<double>(pb, space, u, kappa, c, q);

@@ -43,7 +43,7 @@ Action add_converge(CLI::App& app) {
   sub->add_option("--fit-levels", opt->fit_levels, "levels in the least-squares fit (default 3)");
   sub->add_option("--per-element", opt->per_element, "sample points per element for the L-infinity norms");
   sub->add_option("--engine", opt->engine, "double (default), long-double, exact, mpfr:BITS");
-  sub->add_option("--target", opt->targets, converge::Target::known_names());
+  sub->add_option("--target", opt->targets, converge::target_names());
   sub->add_option("--report", opt->report, "write the sweep as JSON to FILE");
   sub->add_option("--plot", opt->plot, "write PNG plots (gnuplot) into DIR");
   sub->add_option("--csv", opt->csv, "write FILE (errors), FILE-constants and FILE-fits (.csv)");

@@ -86,7 +86,7 @@ std::vector<DiscretisationCost> discretisation_costs(const SceneSpec& scene, int
   if (scene.K > scene.m) throw BadInput("sample.derivatives", std::to_string(scene.K), "must not exceed m");
   std::vector<DiscretisationCost> rows;
   for (const std::string target : {"sin", "atan50"}) {
-    const Target u = Target::parse(target, scene.m, "target");
+    const Target u = parse_target(target, scene.m, "target");
     for (int level = 0; level < levels; ++level) {
       const SceneSpec spec = refine(scene, Regime::both, level);
       for (const auto& method : methods()) {

@@ -28,7 +28,7 @@ ConvergeScene parse_converge_scene(const std::string& text, const std::string& o
   if (const auto* n = in.find("converge", "targets")) {
     s.targets = in.strings(*n, "converge.targets");
     for (std::size_t i = 0; i < s.targets.size(); ++i)
-      (void)Target::parse(s.targets[i], out.scene.m, origin + ": converge.targets[" + std::to_string(i) + "]");
+      (void)parse_target(s.targets[i], out.scene.m, origin + ": converge.targets[" + std::to_string(i) + "]");
   }
   if (const auto name = in.string("converge", "engine")) {
     const auto e = EngineSpec::parse(*name);

@@ -146,7 +146,7 @@ SweepResult run_sweep(const SceneSpec& base, const Settings& settings, std::ostr
   check_engine_allowed(base, settings.engine);
   std::vector<Target> targets;
   for (const auto& name : settings.targets) {
-    Target t = Target::parse(name, base.m, "target");
+    Target t = parse_target(name, base.m, "target");
     if (settings.engine.exact() && !t.is_rational())
       throw BadInput("target", name, "is not rational: the exact engine takes polynomial targets only");
     if (t.double_only() && settings.engine.kind != EngineSpec::Kind::double_)

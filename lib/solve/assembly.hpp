@@ -10,7 +10,7 @@
 #include "solve/cells.hpp"
 #include "solve/gauss_legendre.hpp"
 #include "solve/shape_values.hpp"
-#include "solve/target_function.hpp"
+#include "model/target.hpp"
 
 #include <Eigen/SparseCore>
 
@@ -107,7 +107,7 @@ inline std::function<void(int)> progress(const std::string& what, int elements) 
 }
 
 template <class S>
-LinearSystem<S> assemble(const Problem<S>& pb, const EnrichedSpace& space, const Target<S>& u,
+LinearSystem<S> assemble(const Problem<S>& pb, const EnrichedSpace& space, const model::TargetAt<S>& u,
                          const S& kappa, const S& c, int points) {
   const int n = space.dofs();
   // Exact column counts: the union of the element DOF sets that hold the column.
@@ -151,7 +151,7 @@ LinearSystem<S> assemble(const Problem<S>& pb, const EnrichedSpace& space, const
       v0[p1 + j - space.first[e]] = sv.pa0[t];
       v1[p1 + j - space.first[e]] = sv.pa1[t];
     }
-    const auto uu = u(x);
+    const auto uu = u.up_to_second(x);
     const S f = c * uu[0] - kappa * uu[2];
     for (int b = 0; b < L; ++b) {
       if (v0[b] == S(0) && v1[b] == S(0)) continue;

@@ -17,15 +17,15 @@ namespace enrich::solve {
 template <class S>
 LinearSystem<S> constrained_system(const SolveSpec& spec, const Problem<S>& pb, const EnrichedSpace& space,
                                    const std::vector<int>& dropped, int points) {
-  const Target<S> u(spec.target);
+  const model::TargetAt<S> u(spec.target, 2);
   const S kappa = ScalarTraits<S>::from_rational(spec.kappa), c = ScalarTraits<S>::from_rational(spec.c);
   LinearSystem<S> sys = assemble(pb, space, u, kappa, c, points);
   std::map<int, S> fixed;
   const int last = space.nodes - 1;
-  if (spec.left == Boundary::dirichlet) fixed[0] = u(pb.mesh.a())[0];
-  else add_neumann(sys, 0, S(-(kappa * u(pb.mesh.a())[1])));
-  if (spec.right == Boundary::dirichlet) fixed[last] = u(pb.mesh.b())[0];
-  else add_neumann(sys, last, S(kappa * u(pb.mesh.b())[1]));
+  if (spec.left == Boundary::dirichlet) fixed[0] = u.up_to_second(pb.mesh.a())[0];
+  else add_neumann(sys, 0, S(-(kappa * u.up_to_second(pb.mesh.a())[1])));
+  if (spec.right == Boundary::dirichlet) fixed[last] = u.up_to_second(pb.mesh.b())[0];
+  else add_neumann(sys, last, S(kappa * u.up_to_second(pb.mesh.b())[1]));
   for (int d : dropped) fixed[d] = S(0);
   constrain(sys, fixed);
   return sys;

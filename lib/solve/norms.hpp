@@ -20,7 +20,7 @@ struct ErrorNorms {
 
 template <class S>
 ErrorNorms<S> error_norms(const Problem<S>& pb, const EnrichedSpace& space, const Vector<S>& coeff,
-                          const Target<S>* u, int points, const Vector<S>* other = nullptr,
+                          const model::TargetAt<S>* u, int points, const Vector<S>* other = nullptr,
                           ErrorNorms<S>* difference = nullptr) {
   S l2(0), h1(0), d2(0), d1(0);
   // u_h and u_h′ of one coefficient vector at a point.
@@ -50,7 +50,7 @@ ErrorNorms<S> error_norms(const Problem<S>& pb, const EnrichedSpace& space, cons
       d1 += w * o1 * o1;
     }
     if (u) {
-      const auto uu = (*u)(x);
+      const auto uu = u->up_to_second(x);
       v0 = uu[0] - v0;
       v1 = uu[1] - v1;
     }

@@ -83,7 +83,7 @@ template <class S>
 GalerkinResult<S> galerkin_solve(const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
                                  const std::vector<int>& dropped, const QuadraturePlan& plan) {
   const Problem<S> pb = instantiate<S>(level);
-  const Target<S> u(spec.target);
+  const model::TargetAt<S> u(spec.target, 2);
   GalerkinResult<S> r;
   const S share_sq = S(1) / S(quadrature_share_inverse * quadrature_share_inverse);  // squares of norms
   auto within_share = [&](const ErrorNorms<S>& d, const ErrorNorms<S>& e) {

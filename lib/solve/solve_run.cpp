@@ -105,10 +105,7 @@ json report_header(const SolveSpec& spec, const SolveRunOptions& opt) {
   // The patch test: a polynomial u of degree ≤ m lies in the space where
   // every element is enriched (consistency (2.6)), so u_h = u up to the
   // quadrature and round-off.
-  int degree = -1;
-  for (std::size_t i = 0; i < spec.target.coefficients.size(); ++i)
-    if (spec.target.coefficients[i] != 0) degree = static_cast<int>(i);
-  report["patch_test"] = spec.target.kind == TargetKind::polynomial && degree <= spec.scene.m &&
+  report["patch_test"] = spec.target.is_rational() && spec.target.degree() <= spec.scene.m &&
                          spec.enriched == SolveSpec::Enriched::all;
   if (spec.expected_order_l2) report["expected_order_l2"] = *spec.expected_order_l2;
   if (spec.expected_order_h1) report["expected_order_h1"] = *spec.expected_order_h1;

@@ -41,35 +41,35 @@ void read_problem(const TomlReader& in, SolveSpec& s) {
   if (auto c = in.number("problem", "c")) s.c = *c;
   if (s.c < 0) in.fail("problem.c", rational_string(s.c), "c must be ≥ 0");
   const std::string sol = in.string("problem", "solution").value_or("");
-  if (sol == "polynomial") s.target.kind = TargetKind::polynomial;
-  else if (sol == "sin") s.target.kind = TargetKind::sin;
-  else if (sol == "exp") s.target.kind = TargetKind::exp;
-  else if (sol == "atan-layer") s.target.kind = TargetKind::atan_layer;
-  else in.fail("problem.solution", "\"" + sol + "\"", "must be polynomial, sin, exp or atan-layer");
+  if (sol != "polynomial" && sol != "sin" && sol != "exp" && sol != "atan-layer")
+    in.fail("problem.solution", "\"" + sol + "\"", "must be polynomial, sin, exp or atan-layer");
+  std::vector<Rational> coefficients;
   if (const auto* n = in.find("problem", "coefficients")) {
-    if (s.target.kind != TargetKind::polynomial)
-      in.fail("problem.coefficients", in.literal(*n), "only for solution = \"polynomial\"");
+    if (sol != "polynomial") in.fail("problem.coefficients", in.literal(*n), "only for solution = \"polynomial\"");
     const auto* arr = n->as_array();
     if (!arr || arr->empty()) in.fail("problem.coefficients", in.literal(*n), "must be a non-empty array of numbers");
     for (std::size_t i = 0; i < arr->size(); ++i)
-      s.target.coefficients.push_back(in.number((*arr)[i], "problem.coefficients[" + std::to_string(i) + "]"));
-  } else if (s.target.kind == TargetKind::polynomial) {
+      coefficients.push_back(in.number((*arr)[i], "problem.coefficients[" + std::to_string(i) + "]"));
+  } else if (sol == "polynomial") {
     in.fail("problem.coefficients", "(missing)", "a polynomial solution needs its coefficients c_0, c_1, ...");
   }
   // Each parameter belongs to one solution: given with another it would be
   // ignored, so it is refused.
-  auto parameter = [&](const char* key, TargetKind owner, const char* solution) -> std::optional<Rational> {
+  auto parameter = [&](const char* key, const char* owner, Rational fallback) -> Rational {
     const auto* node = in.find("problem", key);
-    if (!node) return std::nullopt;
-    if (s.target.kind != owner)
+    if (!node) return fallback;
+    if (sol != owner)
       in.fail(std::string("problem.") + key, in.literal(*node),
-              std::string("only for solution = \"") + solution + "\" (solution is \"" + sol + "\")");
-    return in.number("problem", key);
+              std::string("only for solution = \"") + owner + "\" (solution is \"" + sol + "\")");
+    return *in.number("problem", key);
   };
-  if (auto v = parameter("wave_number", TargetKind::sin, "sin")) s.target.k = *v;
-  if (auto v = parameter("rate", TargetKind::exp, "exp")) s.target.lambda = *v;
-  if (auto v = parameter("steepness", TargetKind::atan_layer, "atan-layer")) s.target.steepness = *v;
-  if (auto v = parameter("centre", TargetKind::atan_layer, "atan-layer")) s.target.centre = *v;
+  const Rational wave_number = parameter("wave_number", "sin", 1), rate = parameter("rate", "exp", 1),
+                 steepness = parameter("steepness", "atan-layer", 50),
+                 centre = parameter("centre", "atan-layer", Rational(1, 2));
+  if (sol == "polynomial") s.target = model::Target::polynomial(sol, std::move(coefficients));
+  else if (sol == "sin") s.target = model::Target::sine(sol, wave_number);
+  else if (sol == "exp") s.target = model::Target::exponential(sol, rate);
+  else s.target = model::Target::atan_layer(sol, steepness, centre);
   s.left = boundary(in, "left");
   s.right = boundary(in, "right");
   if (s.left == Boundary::neumann && s.right == Boundary::neumann && s.c == 0)

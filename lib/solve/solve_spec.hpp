@@ -20,7 +20,7 @@
 
 #include "arith/engine_spec.hpp"
 #include "scene/scene.hpp"
-#include "solve/target_function.hpp"
+#include "model/target.hpp"
 
 #include <optional>
 #include <utility>
@@ -33,7 +33,7 @@ enum class Boundary { dirichlet, neumann };
 struct SolveSpec {
   SceneSpec scene;  ///< level 0
   Rational kappa = 1, c = 0;
-  TargetSpec target;
+  model::Target target = model::Target::polynomial("polynomial", {});
   Boundary left = Boundary::dirichlet, right = Boundary::dirichlet;
   /// Gauss points per integration cell: none = "auto", chosen per level
   /// (quadrature_choice.hpp); error_quadrature none = the level's + 4.

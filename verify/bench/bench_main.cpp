@@ -139,7 +139,7 @@ void add_scalar_sides(std::vector<Row>& rows, Store& store, const std::string& s
   // the interpolant's error and the suprema at every point).
   const auto& scene = store.keep(bench::make_scene(spec, K));
   const int per_element = static_cast<int>(std::max<long>(1, n / spec.elements));
-  const auto& targets = store.keep(std::vector<converge::Target>{converge::Target::parse("poly-m+1", spec.m, "target")});
+  const auto& targets = store.keep(std::vector<converge::Target>{converge::parse_target("poly-m+1", spec.m, "target")});
   const long points = per_element * static_cast<long>(spec.elements) + 1;
   add(rows, {base + "converge", scase, engine, "command path: converge level (poly-m+1)", points, base + "baseline"},
       repetitions, [&scene, &targets, per_element] {
