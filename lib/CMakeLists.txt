@@ -5,7 +5,7 @@ add_library(enrich_lib STATIC
   core/evaluator_rational.cpp
   arith/scalar.cpp
   arith/engine_spec.cpp
-  scene/refinement.cpp
+  scene/refinement.cpp scene/gram_regularity.cpp
   scene/scene.cpp
   scene/toml_reader.cpp
   core/lemmas.cpp

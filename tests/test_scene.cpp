@@ -2,6 +2,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
+#include "scene/gram_regularity.hpp"
 #include "scene_builder.hpp"
 
 #include <algorithm>
@@ -69,18 +70,21 @@ TEST_CASE("every shipped scene of the plain format reads and validates") {
 // count is constant in between), and report the smallest failing point.
 namespace {
 
-std::optional<Rational> first_singular_point(const std::vector<Rational>& xs, const Rational& rho, int m) {
-  std::vector<Rational> probes{0, 1};
-  for (const auto& xj : xs)
-    for (const Rational& y : {Rational(xj - rho), Rational(xj + rho)})
-      if (y > 0 && y < 1) probes.push_back(y);
-  std::sort(probes.begin(), probes.end());
-  const std::size_t n = probes.size();
-  for (std::size_t i = 0; i + 1 < n; ++i) probes.push_back((probes[i] + probes[i + 1]) / 2);
-  std::sort(probes.begin(), probes.end());
-  for (const auto& x : probes) {
-    const auto count = std::count_if(xs.begin(), xs.end(), [&](const Rational& xj) { return abs(x - xj) < rho; });
-    if (count < m + 1) return x;
+std::optional<Rational> counted_singular_point(const std::vector<Rational>& xs, const Rational& rho, int m,
+                                              const std::vector<std::pair<Rational, Rational>>& where = {{0, 1}}) {
+  for (const auto& [lo, hi] : where) {
+    std::vector<Rational> probes{lo, hi};
+    for (const auto& xj : xs)
+      for (const Rational& y : {Rational(xj - rho), Rational(xj + rho)})
+        if (y > lo && y < hi) probes.push_back(y);
+    std::sort(probes.begin(), probes.end());
+    const std::size_t n = probes.size();
+    for (std::size_t i = 0; i + 1 < n; ++i) probes.push_back((probes[i] + probes[i + 1]) / 2);
+    std::sort(probes.begin(), probes.end());
+    for (const auto& x : probes) {
+      const auto count = std::count_if(xs.begin(), xs.end(), [&](const Rational& xj) { return abs(x - xj) < rho; });
+      if (count < m + 1) return x;
+    }
   }
   return std::nullopt;
 }
@@ -120,7 +124,7 @@ TEST_CASE("the regularity test of M(x) over [a, b] agrees with a direct count at
     p.rho = rational_string(rho);
     std::string text = test::scene_text(p);
     text.replace(text.find("spacing = \"1/10\""), 16, "positions = " + list);
-    const auto expected = first_singular_point(xs, rho, p.m);
+    const auto expected = counted_singular_point(xs, rho, p.m);
     INFO(text);
     if (!expected) {
       CHECK_NOTHROW(parse_scene(text, "t"));
@@ -139,9 +143,58 @@ TEST_CASE("the regularity test of M(x) over [a, b] agrees with a direct count at
   CHECK(accepted > 20);
 }
 
+TEST_CASE("the regularity of M(x) on marked elements agrees with a direct count on each of them") {
+  // Random particles and random marks on 8 elements of [0, 1]: the first
+  // singular point of the marked runs against the count at every interval
+  // end, event x_j ± ρ and midpoint between them (the singular set is closed,
+  // so its first point is an end or an event).
+  std::mt19937 rng(20261221);
+  int singular = 0, regular = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = 1 + static_cast<int>(rng() % 24), m = 1 + static_cast<int>(rng() % 3);
+    const RandomParticles drawn = random_particles(rng, n, -4, 40, 32);  // in [−1/8, 9/8]
+    const Rational rho(1 + static_cast<int>(rng() % 10), 32);
+    std::vector<Rational> vertices;
+    for (int v = 0; v <= 8; ++v) vertices.emplace_back(v, 8);
+    std::vector<char> marked(8);
+    for (auto& e : marked) e = static_cast<char>(rng() % 2);
+    std::vector<std::pair<Rational, Rational>> runs;
+    for (std::size_t e = 0; e < 8; ++e)
+      if (marked[e]) {
+        if (!runs.empty() && runs.back().second == vertices[e]) runs.back().second = vertices[e + 1];
+        else runs.emplace_back(vertices[e], vertices[e + 1]);
+      }
+    const auto expected = counted_singular_point(drawn.xs, rho, m, runs);
+    const auto found = first_singular_point(drawn.xs, m, rho, runs);
+    INFO("particles " << drawn.list << ", rho = " << rational_string(rho) << ", m = " << m);
+    REQUIRE(found.has_value() == expected.has_value());
+    if (found) CHECK(*found == *expected);
+    (found ? singular : regular)++;
+    // The solve's check reads the same marks and names the point.
+    SceneSpec scene;
+    scene.vertices = vertices;
+    scene.particles = drawn.xs;
+    scene.rho = rho;
+    scene.m = m;
+    if (!found) {
+      CHECK_NOTHROW(require_regular_gram_on(scene, marked, "t"));
+      continue;
+    }
+    try {
+      require_regular_gram_on(scene, marked, "t");
+      FAIL("expected a refusal");
+    } catch (const BadInput& e) {
+      CHECK(std::string(e.what()).find("(at x = " + rational_string(*found) + "): M(x) is singular on an enriched element") !=
+            std::string::npos);
+    }
+  }
+  CHECK(singular > 200);  // 278 and 122 with this seed
+  CHECK(regular > 100);
+}
+
 TEST_CASE("a refused regularity names the smallest dilation: refused at ρ₀, regular just above it") {
   // ρ₀ from the V-function supremum (scene.cpp) against the direct count at
-  // every breakpoint (first_singular_point): M(x) singular somewhere at ρ = ρ₀
+  // every breakpoint (counted_singular_point): M(x) singular somewhere at ρ = ρ₀
   // and regular everywhere at ρ₀ + 2⁻²⁰, on random particle sets.
   std::mt19937 rng(20261216);
   int trials = 0;
@@ -152,8 +205,8 @@ TEST_CASE("a refused regularity names the smallest dilation: refused at ρ₀, r
     const auto& list = drawn.list;  // (no structured binding: clang 14 cannot capture one in INFO)
     const Rational rho0 = smallest_regular_dilation(xs, m, 0, 1);
     INFO("m = " << m << ", particles " << list << ", rho0 = " << rational_string(rho0));
-    CHECK(first_singular_point(xs, rho0, m).has_value());
-    CHECK_FALSE(first_singular_point(xs, rho0 + Rational(1, 1 << 20), m).has_value());
+    CHECK(counted_singular_point(xs, rho0, m).has_value());
+    CHECK_FALSE(counted_singular_point(xs, rho0 + Rational(1, 1 << 20), m).has_value());
     test::SceneParams p;
     p.p = 1;
     p.m = m;

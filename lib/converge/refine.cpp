@@ -1,5 +1,6 @@
 #include "converge/refine.hpp"
 
+#include "scene/gram_regularity.hpp"
 #include "scene/refinement.hpp"
 
 #include <string>

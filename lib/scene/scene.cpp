@@ -1,6 +1,7 @@
 #include "scene/scene.hpp"
 
 #include "arith/engine_dispatch.hpp"
+#include "scene/gram_regularity.hpp"
 #include "scene/scene_toml.hpp"
 #include "scene/toml_reader.hpp"
 
@@ -51,74 +52,7 @@ void require_ascending(const Reader& in, const std::vector<Rational>& v, const s
                   std::to_string(i - 1) + "] = " + show(v[i - 1]) + " (must be strictly ascending)");
 }
 
-// Distance from x to its k-th nearest particle (k ≥ 1, xs ascending, k ≤ size).
-Rational kth_nearest_distance(const std::vector<Rational>& xs, const Rational& x, std::size_t k) {
-  auto right = std::lower_bound(xs.begin(), xs.end(), x);
-  auto left = right;  // candidates: [.., left) and [right, ..)
-  Rational d = 0;
-  for (std::size_t taken = 0; taken < k; ++taken) {
-    const bool take_left =
-        right == xs.end() || (left != xs.begin() && x - *std::prev(left) <= *right - x);
-    d = take_left ? Rational(x - *--left) : Rational(*right++ - x);
-  }
-  return d;
-}
-
 }  // namespace
-
-// d_{m+1}(x) = min_i max(x − x_i, x_{i+m} − x) is a minimum of V-shaped
-// functions whose consecutive arms cross at (x_i + x_{i+m+1})/2 with value
-// (x_{i+m+1} − x_i)/2; so its supremum over [lo, hi] is the largest of those
-// crossings inside (lo, hi) and of d_{m+1}(lo), d_{m+1}(hi). Exact and O(n).
-Rational smallest_regular_dilation(const std::vector<Rational>& xs, int m, const Rational& lo, const Rational& hi) {
-  const std::size_t need = static_cast<std::size_t>(m) + 1;
-  Rational sup = std::max(kth_nearest_distance(xs, lo, need), kth_nearest_distance(xs, hi, need));
-  for (std::size_t i = 0; i + need < xs.size(); ++i) {
-    const Rational mid = (xs[i] + xs[i + need]) / 2;
-    if (mid > lo && mid < hi) sup = std::max(sup, Rational((xs[i + need] - xs[i]) / 2));
-  }
-  return sup;
-}
-
-std::string regular_dilation_advice(const std::vector<Rational>& xs, int m, const Rational& lo, const Rational& hi) {
-  if (xs.size() <= static_cast<std::size_t>(m))
-    return "add particles: there are " + std::to_string(xs.size()) + ", fewer than m + 1 whatever ρ is";
-  return "every dilation ρ > " + rational_string(smallest_regular_dilation(xs, m, lo, hi)) +
-         " makes it regular for these particles (the largest distance from a point of [" + rational_string(lo) +
-         ", " + rational_string(hi) + "] to its (m+1)-th nearest particle)";
-}
-
-namespace {
-
-// Remark 2.3 over the whole domain: M(x) is regular iff at least m + 1
-// particles have |x − x_j| < ρ (φ > 0 exactly there; 1D patterns of distinct
-// particles are never degenerate). With the particles ascending, m + 1 of them
-// lie in (x − ρ, x + ρ) iff some m + 1 consecutive ones x_i … x_{i+m} do,
-// i.e. iff x ∈ J_i = (x_{i+m} − ρ, x_i + ρ). Both ends of J_i increase with
-// i, so one pass finds the smallest uncovered point of [a, b]: a, or the
-// right end of the covered run where the next J_i starts at or after it.
-// Exact and O(n), with no sort (a 10⁶-particle scene is read in well under a
-// second; the sorted-probe version timed out under fuzz_scene).
-}  // namespace
-
-void require_regular_gram(const SceneSpec& s, const std::string& origin) {
-  const auto& xs = s.particles;
-  const std::size_t need = static_cast<std::size_t>(s.m) + 1;
-  std::optional<Rational> reach;  // [a, reach) is covered
-  for (std::size_t i = 0; i + need <= xs.size() && !(reach && *reach > s.b()); ++i) {
-    const Rational left = xs[i + need - 1] - s.rho, right = xs[i] + s.rho;
-    if (!(left < right) || right <= s.a()) continue;  // J_i empty or left of [a, b]
-    if (!reach ? left >= s.a() : left >= *reach) break;
-    reach = right;
-  }
-  if (reach && *reach > s.b()) return;
-  const Rational x = reach ? *reach : s.a();
-  auto first = std::upper_bound(xs.begin(), xs.end(), Rational(x - s.rho));
-  auto last = std::lower_bound(first, xs.end(), Rational(x + s.rho));
-  throw BadInput(origin + ": particles", "(at x = " + show(x) + ")",
-                 "M(x) is singular: " + std::to_string(last - first) + " particle(s) with |x − x_j| < ρ, m + 1 = " +
-                     std::to_string(need) + " needed (Remark 2.3 (i)); " + regular_dilation_advice(xs, s.m, s.a(), s.b()));
-}
 
 Rational largest_gap(const std::vector<Rational>& ascending) {
   Rational g(0);

@@ -100,22 +100,9 @@ void require_enriched(const SceneSpec& scene, const std::string& command);
 void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine);
 /// Throws BadInput when K exceeds p or the window's smoothness.
 void check_derivative_order(const SceneSpec& scene, int K, const std::string& field);
-/// Throws BadInput (field `origin: particles`, naming the first such x)
-/// unless M(x) is regular at every x of [a, b]: more than m particles with
-/// |x − x_j| < ρ everywhere (Remark 2.3 (i)). Exact.
-void require_regular_gram(const SceneSpec& s, const std::string& origin);
-
 /// The largest gap between neighbours of an ascending sequence (0 for fewer
 /// than two): h of a mesh's vertices, the spacing of its particles.
 Rational largest_gap(const std::vector<Rational>& ascending);
-
-/// Remark 2.3 (i) for ascending particles xs (more than m of them): M(x) is
-/// regular at every x of [lo, hi] iff ρ > ρ₀ = sup_x d_{m+1}(x), the distance
-/// from x to its (m+1)-th nearest particle. Returns ρ₀, exactly.
-Rational smallest_regular_dilation(const std::vector<Rational>& xs, int m, const Rational& lo, const Rational& hi);
-/// The cure a refused regularity names: "every dilation ρ > ρ₀ makes it
-/// regular …", or that there are too few particles for any ρ.
-std::string regular_dilation_advice(const std::vector<Rational>& xs, int m, const Rational& lo, const Rational& hi);
 
 /// Parses a point given on the command line and checks it lies in [a, b].
 SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const std::string& field);

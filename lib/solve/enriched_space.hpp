@@ -7,7 +7,7 @@
 // an element end is where N_j^ρ vanishes anyway, so the restricted function
 // is still continuous and lies in H¹: a conforming Galerkin space. α(x), and
 // hence M(x)⁻¹, is needed only where the function is kept: M must be regular
-// on the enriched elements only (require_regular_gram_on, solve_spec.hpp).
+// on the enriched elements only (require_regular_gram_on, scene/gram_regularity.hpp).
 //
 // A particle j is a candidate when its support (x_j − ρ, x_j + ρ) meets the
 // interior of an enriched element; otherwise its restriction is zero. DOFs:

@@ -1,6 +1,7 @@
 #include "solve/solve_run.hpp"
 
 #include "arith/engine_dispatch.hpp"
+#include "scene/gram_regularity.hpp"
 #include "scene/refinement.hpp"
 #include "solve/nullity.hpp"
 #include "solve/quadrature_choice.hpp"

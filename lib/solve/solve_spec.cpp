@@ -1,5 +1,6 @@
 #include "solve/solve_spec.hpp"
 
+#include "scene/gram_regularity.hpp"
 #include "scene/refinement.hpp"
 #include "scene/scene_toml.hpp"
 #include "scene/toml_reader.hpp"
@@ -189,65 +190,6 @@ std::vector<char> enriched_elements(const SolveSpec& spec, const SceneSpec& scen
     std::fill(out.begin() + static_cast<long>(first), out.begin() + static_cast<long>(last), 1);
   }
   return out;
-}
-
-// M(x) is regular iff more than m particles have |x − x_j| < ρ (Remark 2.3;
-// 1D patterns of distinct particles are never degenerate). The count changes
-// only at the events x_j − ρ (j enters, to the right) and x_j + ρ (j leaves,
-// at the point itself), both ascending in j: one exact merge sweep, O(n).
-// At an event point y the count is #{x_j − ρ < y} − #{x_j + ρ ≤ y}; on the
-// open gap after y it is #{x_j − ρ ≤ y} − #{x_j + ρ ≤ y}.
-void require_regular_gram_on(const SceneSpec& scene, const std::vector<char>& enriched,
-                             const std::string& where) {
-  const auto& xs = scene.particles;
-  const auto& v = scene.vertices;
-  const std::size_t n = xs.size();
-  std::size_t enter = 0, leave = 0, e = 0;  // e: element of the current point
-  // Does an enriched element contain the point lo (open = false) or meet the
-  // open gap (lo, hi) (open = true)? Points ascend, so e only moves forward.
-  auto touches = [&](const Rational& lo, const Rational& hi, bool open) {
-    while (e + 2 < v.size() && v[e + 1] < lo) ++e;
-    for (std::size_t k = e; k + 1 < v.size() && v[k] <= hi; ++k)
-      if (enriched[k] && (open ? (v[k] < hi && v[k + 1] > lo) : (v[k] <= lo && v[k + 1] >= lo)))
-        return true;
-    return false;
-  };
-  // The cure names the dilation that every enriched run of elements needs.
-  auto advice = [&] {
-    if (n <= static_cast<std::size_t>(scene.m)) return regular_dilation_advice(xs, scene.m, v.front(), v.back());
-    Rational rho0 = 0;
-    for (std::size_t k = 0; k + 1 < v.size();) {
-      if (!enriched[k]) { ++k; continue; }
-      std::size_t end = k;
-      while (end + 1 < v.size() && enriched[end]) ++end;
-      rho0 = std::max(rho0, smallest_regular_dilation(xs, scene.m, v[k], v[end]));
-      k = end;
-    }
-    return "every dilation ρ > " + rational_string(rho0) + " makes it regular on the enriched elements";
-  };
-  auto fail = [&](const Rational& x, long count) {
-    throw BadInput(where + ": particles", "(at x = " + rational_string(x) + ")",
-                   "M(x) is singular on an enriched element: " + std::to_string(count) +
-                       " particle(s) with |x − x_j| < ρ, m + 1 = " + std::to_string(scene.m + 1) +
-                       " needed (Remark 2.3 (i)); " + advice() + "; or add particles or enrich fewer elements");
-  };
-  Rational y = v.front();
-  while (true) {
-    // Counts at the point y and on the gap that follows it.
-    while (enter < n && xs[enter] - scene.rho < y) ++enter;
-    while (leave < n && xs[leave] + scene.rho <= y) ++leave;
-    const long at_point = static_cast<long>(enter) - static_cast<long>(leave);
-    std::size_t enter_gap = enter;
-    while (enter_gap < n && xs[enter_gap] - scene.rho == y) ++enter_gap;
-    const long on_gap = static_cast<long>(enter_gap) - static_cast<long>(leave);
-    Rational next = v.back();
-    if (enter_gap < n && xs[enter_gap] - scene.rho < next) next = xs[enter_gap] - scene.rho;
-    if (leave < n && xs[leave] + scene.rho < next) next = xs[leave] + scene.rho;
-    if (at_point < scene.m + 1 && touches(y, y, false)) fail(y, at_point);
-    if (y == v.back()) break;
-    if (on_gap < scene.m + 1 && touches(y, next, true)) fail((y + next) / 2, on_gap);
-    y = next;
-  }
 }
 
 }  // namespace enrich::solve

@@ -66,11 +66,6 @@ SceneSpec refine(const SceneSpec& scene, int level);
 /// refinement levels (0..levels − 1) would exceed the scene limits on
 /// elements or particles: checked before any level is computed.
 
-/// Throws BadInput unless M(x) is regular on every enriched element of the
-/// scene (Remark 2.3 (i), exact): an exact sweep over the events x_j ± ρ.
-void require_regular_gram_on(const SceneSpec& scene, const std::vector<char>& enriched,
-                             const std::string& where);
-
 /// Which elements of `scene` are enriched (1) under the spec's choice.
 std::vector<char> enriched_elements(const SolveSpec& spec, const SceneSpec& scene);
 
