@@ -79,66 +79,80 @@ struct GalerkinResult {
 /// The share of the error that the quadrature estimate may take: 1/100.
 inline constexpr int quadrature_share_inverse = 100;
 
+namespace detail {
+
+// One level's solves with several rules and the errors of their solutions,
+// every time and solver summed into the result.
 template <class S>
-GalerkinResult<S> galerkin_solve(const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
-                                 const std::vector<int>& dropped, const QuadraturePlan& plan) {
-  const Problem<S> pb = instantiate<S>(level);
-  const model::TargetAt<S> u(spec.target, 2);
-  GalerkinResult<S> r;
-  const S share_sq = S(1) / S(quadrature_share_inverse * quadrature_share_inverse);  // squares of norms
-  auto within_share = [&](const ErrorNorms<S>& d, const ErrorNorms<S>& e) {
-    return d.l2_sq <= share_sq * e.l2_sq && d.h1_sq <= share_sq * e.h1_sq;
-  };
-  auto error_points = [&](int points) {
-    return plan.error_points.value_or(std::min(points + 4, SolveLimits::max_quadrature));
-  };
-  auto solve = [&](int points) {
-    RuleSolution<S> s = solve_with_rule(spec, pb, space, dropped, points);
-    r.quadrature.tried.push_back(points);
-    r.nnz = s.nnz;
-    r.info.solver = s.info.solver;
-    r.info.factor_seconds += s.info.factor_seconds;
-    r.info.solve_seconds += s.info.solve_seconds;
-    r.assembly_seconds += s.assembly_seconds;
+class RuleTrials {
+ public:
+  RuleTrials(const SolveSpec& spec, const Problem<S>& pb, const EnrichedSpace& space, const std::vector<int>& dropped,
+             const QuadraturePlan& plan, GalerkinResult<S>& r)
+      : spec_(spec), pb_(pb), space_(space), dropped_(dropped), plan_(plan), r_(r), u_(spec.target, 2) {}
+
+  Vector<S> solve(int points) {
+    RuleSolution<S> s = solve_with_rule(spec_, pb_, space_, dropped_, points);
+    r_.quadrature.tried.push_back(points);
+    r_.nnz = s.nnz;
+    r_.info.solver = s.info.solver;
+    r_.info.factor_seconds += s.info.factor_seconds;
+    r_.info.solve_seconds += s.info.solve_seconds;
+    r_.assembly_seconds += s.assembly_seconds;
     return s.coeff;
-  };
+  }
   // The error of `coeff` and, given `other`, the estimate ‖other − coeff‖.
-  auto measure = [&](const Vector<S>& coeff, int points, const Vector<S>* other) {
+  void measure(const Vector<S>& coeff, int points, const Vector<S>* other) {
     const auto t0 = std::chrono::steady_clock::now();
     ErrorNorms<S> d{S(0), S(0)};
-    r.quadrature.error_points = error_points(points);
-    r.error = error_norms(pb, space, coeff, &u, r.quadrature.error_points, other, &d);
-    if (other) r.estimate = d;
-    r.error_seconds += seconds_since(t0);
-  };
-
-  if (plan.fixed) {
-    const int n = *plan.fixed;
-    r.coeff = solve(n);
-    r.quadrature.points = n;
-    r.quadrature.next_start = n;
-    if (!plan.compare) {
-      r.quadrature.status = "single";
-      measure(r.coeff, n, nullptr);
-      return r;
-    }
-    const Vector<S> b = solve(n + quadrature_step);
-    r.quadrature.compared_with = n + quadrature_step;
-    measure(r.coeff, n, &b);
-    r.quadrature.status = within_share(*r.estimate, r.error) ? "met" : "not met";
-    return r;
+    r_.quadrature.error_points = plan_.error_points.value_or(std::min(points + 4, SolveLimits::max_quadrature));
+    r_.error = error_norms(pb_, space_, coeff, &u_, r_.quadrature.error_points, other, &d);
+    if (other) r_.estimate = d;
+    r_.error_seconds += seconds_since(t0);
   }
+  // Whether a square of the estimate is within its share of the error's.
+  bool within_share(const S& estimate_sq, const S& error_sq) const { return estimate_sq <= share_sq_ * error_sq; }
 
-  // auto: compare n with n + 2 until the estimate is within its share.
-  int n = std::max(plan.start, space.order + 1);
-  Vector<S> a = solve(n);
+ private:
+  const SolveSpec& spec_;
+  const Problem<S>& pb_;
+  const EnrichedSpace& space_;
+  const std::vector<int>& dropped_;
+  const QuadraturePlan& plan_;
+  GalerkinResult<S>& r_;
+  const model::TargetAt<S> u_;
+  const S share_sq_ = S(1) / S(quadrature_share_inverse * quadrature_share_inverse);  // squares of norms
+};
+
+// A fixed rule n: u_a, and the estimate against n + 2 unless no comparison.
+template <class S>
+void fixed_rule(RuleTrials<S>& trials, int n, bool compare, GalerkinResult<S>& r) {
+  r.coeff = trials.solve(n);
+  r.quadrature.points = n;
+  r.quadrature.next_start = n;
+  if (!compare) {
+    r.quadrature.status = "single";
+    trials.measure(r.coeff, n, nullptr);
+    return;
+  }
+  const Vector<S> b = trials.solve(n + quadrature_step);
+  r.quadrature.compared_with = n + quadrature_step;
+  trials.measure(r.coeff, n, &b);
+  const bool met = trials.within_share(r.estimate->l2_sq, r.error.l2_sq) &&
+                   trials.within_share(r.estimate->h1_sq, r.error.h1_sq);
+  r.quadrature.status = met ? "met" : "not met";
+}
+
+// auto: compare n with n + 2 until the estimate is within its share.
+template <class S>
+void auto_rule(RuleTrials<S>& trials, int n, int lowest, GalerkinResult<S>& r) {
+  Vector<S> a = trials.solve(n);
   std::optional<ErrorNorms<S>> last;
   for (;;) {
     const int nb = n + quadrature_step;
-    Vector<S> b = solve(nb);
-    measure(b, nb, &a);
+    Vector<S> b = trials.solve(nb);
+    trials.measure(b, nb, &a);
     const ErrorNorms<S>& d = *r.estimate;
-    const bool l2_met = d.l2_sq <= share_sq * r.error.l2_sq, h1_met = d.h1_sq <= share_sq * r.error.h1_sq;
+    const bool l2_met = trials.within_share(d.l2_sq, r.error.l2_sq), h1_met = trials.within_share(d.h1_sq, r.error.h1_sq);
     // Stalled: more than half the last estimate (squares: a quarter).
     const bool l2_stalled = last && d.l2_sq * S(4) > last->l2_sq, h1_stalled = last && d.h1_sq * S(4) > last->h1_sq;
     r.coeff = std::move(b);
@@ -147,24 +161,45 @@ GalerkinResult<S> galerkin_solve(const SolveSpec& spec, const SceneSpec& level, 
     r.quadrature.next_start = n;
     if (l2_met && h1_met) {
       r.quadrature.status = "met";
-      return r;
+      return;
     }
     if ((l2_met || l2_stalled) && (h1_met || h1_stalled)) {
       r.quadrature.status = "round-off";
       // Round-off grows with the level while the quadrature's relative error
       // stays: the next level tries one rule fewer, so that it can see the
       // estimate stall again instead of adding points that round-off hides.
-      r.quadrature.next_start = std::max(n - quadrature_step, space.order + 1);
-      return r;
+      r.quadrature.next_start = std::max(n - quadrature_step, lowest);
+      return;
     }
     if (nb + quadrature_step > SolveLimits::max_quadrature) {
       r.quadrature.status = "limit";
-      return r;
+      return;
     }
     last = d;
     a = std::move(r.coeff);
     n = nb;
   }
+}
+
+}  // namespace detail
+
+/// The level's Galerkin solution in S with the plan's rule (fixed, or chosen
+/// as above), its error against the target, and the quadrature estimate.
+template <class S>
+GalerkinResult<S> galerkin_solve(const SolveSpec& spec, const Problem<S>& pb, const EnrichedSpace& space,
+                                 const std::vector<int>& dropped, const QuadraturePlan& plan) {
+  GalerkinResult<S> r;
+  detail::RuleTrials<S> trials(spec, pb, space, dropped, plan, r);
+  if (plan.fixed) detail::fixed_rule(trials, *plan.fixed, plan.compare, r);
+  else detail::auto_rule(trials, std::max(plan.start, space.order + 1), space.order + 1, r);
+  return r;
+}
+
+/// The same, instantiating the level in S.
+template <class S>
+GalerkinResult<S> galerkin_solve(const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
+                                 const std::vector<int>& dropped, const QuadraturePlan& plan) {
+  return galerkin_solve<S>(spec, instantiate<S>(level), space, dropped, plan);
 }
 
 }  // namespace enrich::solve

@@ -51,12 +51,29 @@ SceneSpec fe_scene_with_dofs(const SceneSpec& like, long dofs) {
   return s;
 }
 
-json engine_solution(const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
+// The level in double, instantiated once for every double computation of it.
+class DoubleLevel {
+ public:
+  explicit DoubleLevel(const SceneSpec& level) : level_(level) {}
+  const Problem<double>& problem() {
+    if (!pb_) pb_.emplace(instantiate<double>(level_));
+    return *pb_;
+  }
+
+ private:
+  const SceneSpec& level_;
+  std::optional<Problem<double>> pb_;
+};
+
+json engine_solution(const SolveSpec& spec, const SceneSpec& level, DoubleLevel& in_double, const EnrichedSpace& space,
                      const std::vector<int>& dropped, const EngineSpec& engine, const QuadraturePlan& plan,
                      Vector<double>& coeff, QuadratureOutcome* outcome = nullptr) {
   return with_engine(engine, [&](auto tag) {
     using S = typename decltype(tag)::type;
-    const auto r = galerkin_solve<S>(spec, level, space, dropped, plan);
+    const auto r = [&] {
+      if constexpr (std::is_same_v<S, double>) return galerkin_solve<S>(spec, in_double.problem(), space, dropped, plan);
+      else return galerkin_solve<S>(spec, level, space, dropped, plan);
+    }();
     coeff = to_double_vector(r.coeff);
     if (outcome) *outcome = r.quadrature;
     json q{{"points", r.quadrature.points},
@@ -159,14 +176,21 @@ LevelNullity level_nullity(const SolveSpec& spec, const SceneSpec& level, Enrich
 // double diagnostics of a level: SuiteSparseQR's rank before and after the
 // drop (which judges a structural nullity, nullity.hpp) and condition
 // estimates beside FE alone on the same mesh.
-void add_double_diagnostics(json& L, const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
-                            const LevelNullity& nullity, const QuadratureOutcome& quad, int l) {
+void add_double_diagnostics(json& L, const SolveSpec& spec, const SceneSpec& level, DoubleLevel& in_double,
+                            const EnrichedSpace& space, const LevelNullity& nullity, const QuadratureOutcome& quad,
+                            int l) {
   auto t0 = std::chrono::steady_clock::now();
-  const Problem<double> pb = instantiate<double>(level);
+  const Problem<double>& pb = in_double.problem();
   const auto full = constrained_system(spec, pb, space, {}, quad.points);
   double tol = 0;
   const long rank_full = spqr_rank(full.A, tol);
-  const auto kept = constrained_system(spec, pb, space, nullity.dropped, quad.points);
+  // The dropped functions fixed to 0 in the same system: what
+  // constrained_system(…, dropped, …) assembles (the ends were constrained
+  // first, and a zero value moves nothing to the right-hand side).
+  LinearSystem<double> kept = full;
+  std::map<int, double> zero;
+  for (int d : nullity.dropped) zero[d] = 0;
+  constrain(kept, zero);
   double tol_kept = 0;
   const long rank_kept = spqr_rank(kept.A, tol_kept);
   L["nullity"]["spqr_double"] = full.A.rows() - rank_full;
@@ -195,14 +219,13 @@ void add_double_diagnostics(json& L, const SolveSpec& spec, const SceneSpec& lev
 
 // The twin: the same discrete problem in more precision, and its difference
 // from the primary solution `coeff`.
-json twin_solution(const SolveSpec& spec, const SceneSpec& level, const EnrichedSpace& space,
+json twin_solution(const SolveSpec& spec, const SceneSpec& level, DoubleLevel& in_double, const EnrichedSpace& space,
                    const std::vector<int>& dropped, const QuadratureOutcome& quad, const Vector<double>& coeff) {
   const QuadraturePlan reported{quad.points, 1, quad.error_points, false};  // the primary's rule
   Vector<double> twin_coeff;
-  json twin = engine_solution(spec, level, space, dropped, *spec.twin, reported, twin_coeff);
+  json twin = engine_solution(spec, level, in_double, space, dropped, *spec.twin, reported, twin_coeff);
   const Vector<double> diff = coeff - twin_coeff;
-  const Problem<double> pb = instantiate<double>(level);
-  const auto dn = error_norms<double>(pb, space, diff, nullptr, quad.error_points);
+  const auto dn = error_norms<double>(in_double.problem(), space, diff, nullptr, quad.error_points);
   twin["coefficient_difference_max"] = diff.cwiseAbs().maxCoeff();
   twin["difference_l2"] = std::sqrt(dn.l2_sq);
   twin["difference_h1"] = std::sqrt(dn.h1_sq);
@@ -249,7 +272,8 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
     // The primary solve.
     Vector<double> coeff;
     QuadratureOutcome quad;
-    const json primary = engine_solution(spec, level, space, dropped, opt.engine, plan, coeff, &quad);
+    DoubleLevel in_double(level);
+    const json primary = engine_solution(spec, level, in_double, space, dropped, opt.engine, plan, coeff, &quad);
     plan.start = quad.next_start;
     const double h = to_double(largest_gap(level.vertices));
     const long dofs = space.dofs() - static_cast<long>(dropped.size());
@@ -273,8 +297,8 @@ json run_solve(const SolveSpec& spec, const SolveRunOptions& opt) {
            {"seconds", primary["seconds"]}};
     L["seconds"]["nullity"] = nullity.report["seconds"];
     L["seconds"]["setup"] = setup_seconds;  // exact refinement, regularity sweep, index sets
-    if (space.dofs() <= spec.spqr_max_dofs) add_double_diagnostics(L, spec, level, space, nullity, quad, l);
-    if (spec.twin && dofs <= spec.twin_max_dofs) L["twin"] = twin_solution(spec, level, space, dropped, quad, coeff);
+    if (space.dofs() <= spec.spqr_max_dofs) add_double_diagnostics(L, spec, level, in_double, space, nullity, quad, l);
+    if (spec.twin && dofs <= spec.twin_max_dofs) L["twin"] = twin_solution(spec, level, in_double, space, dropped, quad, coeff);
     if (spec.compare_fe) L["fe_equal_dofs"] = fe_equal_dofs(spec, level, dofs);
     const double error_l2 = primary["error_l2"], error_h1 = primary["error_h1"];
     if (prev) {
