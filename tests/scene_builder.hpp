@@ -13,15 +13,24 @@ struct SceneParams {
   int p = 1, m = 2, K = 0, elements = 4;
   std::string window = "cubic-spline", spacing = "1/10", rho = "0.35", domain = "[0, 1]";
   std::string points = "[]", engines = "[\"double\"]";
+  std::string positions;  ///< a TOML list of particle positions: written instead of the spacing
 };
 
-inline std::string scene_text(const SceneParams& s) {
+/// [mesh], [particles] and [enrichment]: the tables every command reads.
+inline std::string shared_tables(const SceneParams& s) {
   std::ostringstream t;
   t << "[mesh]\ndomain = " << s.domain << "\nelements = " << s.elements << "\norder = " << s.p
-    << "\n[particles]\nspacing = \"" << s.spacing << "\"\ndilation = \"" << s.rho << "\"\nwindow = \""
-    << s.window << "\"\n[enrichment]\nconsistency = " << s.m << "\n[sample]\npoints = " << s.points
-    << "\nderivatives = " << s.K << "\n[checks]\nengines = " << s.engines << "\n";
+    << "\n[particles]\n"
+    << (s.positions.empty() ? "spacing = \"" + s.spacing + "\"" : "positions = " + s.positions)
+    << "\ndilation = \"" << s.rho << "\"\nwindow = \""
+    << s.window << "\"\n[enrichment]\nconsistency = " << s.m << "\n";
   return t.str();
+}
+
+/// The shared tables with `enrich run`'s [sample] and [checks].
+inline std::string scene_text(const SceneParams& s) {
+  return shared_tables(s) + "[sample]\npoints = " + s.points + "\nderivatives = " + std::to_string(s.K) +
+         "\n[checks]\nengines = " + s.engines + "\n";
 }
 
 inline SceneSpec make_scene(const SceneParams& s) { return parse_scene(scene_text(s), "test-scene"); }

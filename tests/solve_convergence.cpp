@@ -6,6 +6,7 @@
 
 #include "solve/solve_output.hpp"
 #include "solve/solve_run.hpp"
+#include "scene_builder.hpp"
 #include "solve_scene.hpp"
 
 using namespace enrich;
@@ -13,12 +14,11 @@ using namespace enrich::solve;
 using nlohmann::json;
 
 namespace {
-SolveSpec scene(const std::string& name) { return test::solve_scene(name); }
 json run(const SolveSpec& s, int levels) { return run_solve(s, SolveRunOptions{levels, EngineSpec{}, false}); }
 }  // namespace
 
 TEST_CASE("Theorem 3.2, p = 1, m = 2: L2 order m + 1 = 3, H1 order m = 2; nullity exact = SPQR; MPFR twin") {
-  const SolveSpec s = scene("sin_p1_m2.toml");
+  const SolveSpec s = test::solve_scene("sin_p1_m2.toml");
   json r = run(s, 4);
   CHECK(check_solve_report(r));
   const auto& last = r["levels"].back();
@@ -43,7 +43,7 @@ TEST_CASE("Theorem 3.2, p = 1, m = 2: L2 order m + 1 = 3, H1 order m = 2; nullit
 }
 
 TEST_CASE("Theorem 3.2, p = 2, m = 3, Neumann end: L2 order 4, H1 order 3") {
-  json r = run(scene("exp_neumann_p2_m3.toml"), 4);
+  json r = run(test::solve_scene("exp_neumann_p2_m3.toml"), 4);
   CHECK(check_solve_report(r));
   CHECK(r["levels"].back()["order_l2"].get<double>() >= 4.0 - order_slack);
   CHECK(r["levels"].back()["order_h1"].get<double>() >= 3.0 - order_slack);
@@ -51,7 +51,7 @@ TEST_CASE("Theorem 3.2, p = 2, m = 3, Neumann end: L2 order 4, H1 order 3") {
 }
 
 TEST_CASE("steep layer: local enrichment beats uniform FE refinement at equal DOFs") {
-  json r = run(scene("layer_local_p1_m3.toml"), 3);
+  json r = run(test::solve_scene("layer_local_p1_m3.toml"), 3);
   for (const auto& L : r["levels"]) {
     CHECK(L["enriched_elements"].get<int>() < L["elements"].get<int>());
     CHECK(L["nullity"]["value"] == 2);
@@ -62,7 +62,7 @@ TEST_CASE("steep layer: local enrichment beats uniform FE refinement at equal DO
 }
 
 TEST_CASE("quadrature: one Gauss point per cell is visibly worse than four") {
-  SolveSpec s = scene("exp_neumann_p2_m3.toml");
+  SolveSpec s = test::solve_scene("exp_neumann_p2_m3.toml");
   s.twin.reset();
   const double e4 = run(s, 2)["levels"].back()["error_l2"];
   s.quadrature = 1;
@@ -71,25 +71,17 @@ TEST_CASE("quadrature: one Gauss point per cell is visibly worse than four") {
 }
 
 TEST_CASE("exact twin: the double solution equals the exact rational one to round-off") {
-  json r = run(scene("poly_p1_m2_exact_twin.toml"), 1);
+  json r = run(test::solve_scene("poly_p1_m2_exact_twin.toml"), 1);
   const auto& t = r["levels"][0]["twin"];
   CHECK(t["engine"] == "exact");
   CHECK(t["coefficient_difference_max"].get<double>() < 1e-12);
 }
 
 TEST_CASE("bad input names the field") {
-  const std::string base = R"(
-[mesh]
-domain = [0, 1]
-elements = 4
-order = 1
-[particles]
-spacing = "1/8"
-dilation = "0.3"
-window = "cubic-spline"
-[enrichment]
-consistency = 2
-)";
+  test::SceneParams params;
+  params.spacing = "1/8";
+  params.rho = "0.3";
+  const std::string base = test::shared_tables(params);
   CHECK_THROWS_AS(parse_solve_scene(base, "x"), BadInput);  // no [problem]
   CHECK_THROWS_AS(parse_solve_scene(base + "[problem]\nsolution = \"sin\"\nleft = \"neumann\"\nright = \"neumann\"\n", "x"),
                   BadInput);
@@ -97,20 +89,9 @@ consistency = 2
   CHECK_THROWS_AS(parse_solve_scene(base + "[problem]\nsolution = \"sin\"\n[solve]\ntwin = \"exact\"\n", "x"), BadInput);
   CHECK_NOTHROW(parse_solve_scene(base + "[problem]\nsolution = \"sin\"\n", "x"));
   // Local enrichment: M(x) only needs to be regular on the enriched elements.
-  const std::string sparse = R"(
-[mesh]
-domain = [0, 1]
-elements = 4
-order = 1
-[particles]
-positions = ["0.2", "0.3", "0.4", "0.5", "0.6", "0.7", "0.8"]
-dilation = "0.25"
-window = "cubic-spline"
-[enrichment]
-consistency = 2
-[problem]
-solution = "sin"
-)";
+  params.positions = R"(["0.2", "0.3", "0.4", "0.5", "0.6", "0.7", "0.8"])";
+  params.rho = "0.25";
+  const std::string sparse = test::shared_tables(params) + "[problem]\nsolution = \"sin\"\n";
   CHECK_THROWS_AS(parse_solve_scene(sparse, "x"), BadInput);  // enriched everywhere: singular near 0
   CHECK_NOTHROW(parse_solve_scene(sparse + "[solve]\nenriched_intervals = [[\"0.25\", \"0.75\"]]\n", "x"));
 }

@@ -16,14 +16,10 @@ using namespace enrich;
 using namespace enrich::solve;
 using nlohmann::json;
 
-namespace {
-SolveSpec scene(const std::string& name) { return test::solve_scene(name); }
-}  // namespace
-
 TEST_CASE("summed basis: the same discrete solution as the N_j, in MPFR-128") {
   MpfrPrecisionScope scope(128);
   for (const char* name : {"sin_p1_m2.toml", "exp_neumann_p2_m3.toml", "layer_local_p1_m3.toml"}) {
-    const SolveSpec spec = scene(name);
+    const SolveSpec spec = test::solve_scene(name);
     for (int l = 0; l < 3; ++l) {
       INFO(name << ", level " << l);
       const SceneSpec level = refine(spec.scene, l);
@@ -43,7 +39,7 @@ TEST_CASE("summed basis: the same discrete solution as the N_j, in MPFR-128") {
 }
 
 TEST_CASE("summed basis: the condition number stays that of FE; the N_j lose h^(-2) per level (p = 1)") {
-  SolveSpec spec = scene("sin_p1_m2.toml");
+  SolveSpec spec = test::solve_scene("sin_p1_m2.toml");
   spec.twin.reset();
   const json s = run_solve(spec, SolveRunOptions{6, EngineSpec{}, false});
   spec.summed_basis = false;
@@ -71,7 +67,7 @@ TEST_CASE("summed basis: Ñ_k vanishes where I_x starts at or after k − p, exa
   // In rationals, from the plain N_j at points of every enriched element:
   // Σ_{j ∈ I_x} π_k(x_j) N_j(x) = 0 for every k with first(I_x) ≥ k − p,
   // k − p ≥ 1, by (2.6).
-  const SolveSpec spec = scene("exp_neumann_p2_m3.toml");
+  const SolveSpec spec = test::solve_scene("exp_neumann_p2_m3.toml");
   const SceneSpec level = refine(spec.scene, 1);
   const EnrichedSpace space = build_space(level, enriched_elements(spec, level));
   const Problem<Rational> pb = instantiate<Rational>(level);

@@ -10,6 +10,7 @@
 #include "solve/quadrature_choice.hpp"
 #include "solve/solve_output.hpp"
 #include "solve/solve_run.hpp"
+#include "scene_builder.hpp"
 
 using namespace enrich;
 using namespace enrich::solve;
@@ -25,17 +26,7 @@ SolveSpec patch_scene() {
 
 // p = 2, m = 3 with the quartic spline and a Neumann end: the case whose
 // orders stopped at 3/2 and 1/2 with 5 points per cell.
-const std::string p2_m3_scene = R"(
-[mesh]
-domain = [0, 1]
-elements = 4
-order = 2
-[particles]
-spacing = "1/8"
-dilation = "0.45"
-window = "quartic-spline"
-[enrichment]
-consistency = 3
+const std::string p2_m3_scene = test::shared_tables({2, 3, 0, 4, "quartic-spline", "1/8", "0.45"}) + R"(
 [problem]
 kappa = "1/2"
 c = 2

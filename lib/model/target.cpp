@@ -16,29 +16,25 @@ Target Target::polynomial(std::string name, std::vector<Rational> coefficients) 
   return t;
 }
 
-Target Target::sine(std::string name, const Rational& wave_number) {
+Target Target::parametrised(std::string name, TargetKind kind, const Rational& rate, const Rational& centre) {
   Target t;
   t.name_ = std::move(name);
-  t.kind_ = TargetKind::sine;
-  t.rate_ = wave_number;
+  t.kind_ = kind;
+  t.rate_ = rate;
+  t.centre_ = centre;
   return t;
+}
+
+Target Target::sine(std::string name, const Rational& wave_number) {
+  return parametrised(std::move(name), TargetKind::sine, wave_number, 0);
 }
 
 Target Target::exponential(std::string name, const Rational& rate) {
-  Target t;
-  t.name_ = std::move(name);
-  t.kind_ = TargetKind::exponential;
-  t.rate_ = rate;
-  return t;
+  return parametrised(std::move(name), TargetKind::exponential, rate, 0);
 }
 
 Target Target::atan_layer(std::string name, const Rational& steepness, const Rational& centre) {
-  Target t;
-  t.name_ = std::move(name);
-  t.kind_ = TargetKind::atan_layer;
-  t.rate_ = steepness;
-  t.centre_ = centre;
-  return t;
+  return parametrised(std::move(name), TargetKind::atan_layer, steepness, centre);
 }
 
 Target Target::expression(std::string name, const std::string& text, const std::string& field) {

@@ -67,6 +67,8 @@ class Target {
   double expression_derivative(double x, int k) const;
 
  private:
+  static Target parametrised(std::string name, TargetKind kind, const Rational& rate, const Rational& centre);
+
   std::string name_;
   TargetKind kind_ = TargetKind::polynomial;
   std::vector<Rational> coefficients_;
