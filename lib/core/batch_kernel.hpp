@@ -104,6 +104,157 @@ void keep_shape_bounds(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& s
   }
 }
 
+/// C(k,s), C(k,s) ρ^(s−k) of (3.24) and the Hankel coefficients C(k,s) (n)_s
+/// of Lemma 3.2 into the work space.
+template <class S, int KK, int Cap>
+void init_coefficients(Work<S, Cap>& W, const S& rho, int n_moments) {
+  W.rho_pow[0] = 1;
+  for (int k = 1; k <= KK; ++k) InPlace<S>::mul(W.rho_pow[k], W.rho_pow[k - 1], rho);
+  for (int k = 0; k <= KK; ++k)
+    for (int s = 0; s <= k; ++s) {
+      W.binomial[k][s] = binom(k, s);
+      InPlace<S>::div(W.coef[k][s], W.binomial[k][s], W.rho_pow[k - s]);
+      for (int nn = 0; nn < n_moments; ++nn) W.hankel_coef[k][s][nn] = nn < s ? 0 : binom(k, s) * falling(nn, s);
+    }
+}
+
+/// I_x^ρ = [lo(), lo() + n) and the element of x: advanced from the previous
+/// point while the points ascend (the predicates of Particles::neighbours and
+/// FeMesh::element_of), by binary search otherwise.
+template <class S>
+class PointLocator {
+ public:
+  PointLocator(const Problem<S>& pb, int stride)
+      : pb_(pb), xp_(pb.particles.positions()), vertices_(pb.mesh.vertices()), stride_(stride) {}
+
+  /// n = card I_x^ρ and the element of x; x must outlive the next call.
+  std::pair<int, int> operator()(const S& x) {
+    const S& rho = pb_.particles.rho();
+    const int np = static_cast<int>(xp_.size()), nv = static_cast<int>(vertices_.size());
+    if (previous_ && x >= *previous_) {
+      auto outside_left = [&](int j) {
+        InPlace<S>::sub(u_, x, xp_[static_cast<std::size_t>(j)]);
+        return u_ > rho;
+      };
+      auto inside_right = [&](int j) {
+        InPlace<S>::sub(u_, xp_[static_cast<std::size_t>(j)], x);
+        return u_ <= rho;
+      };
+      while (lo_ < np && outside_left(lo_)) ++lo_;
+      hi_ = std::max(hi_, lo_);
+      while (hi_ < np && inside_right(hi_)) ++hi_;
+      while (below_ < nv && vertices_[static_cast<std::size_t>(below_)] <= x) ++below_;
+    } else {
+      std::tie(lo_, hi_) = pb_.particles.neighbours(x);
+      below_ = static_cast<int>(std::upper_bound(vertices_.begin(), vertices_.end(), x) - vertices_.begin());
+    }
+    previous_ = &x;
+    const int n = hi_ - lo_;
+    if (n > stride_) throw std::logic_error("fast batch: more neighbours than the stride");
+    return {n, std::clamp(below_ - 1, 0, pb_.mesh.elements() - 1)};
+  }
+  int lo() const { return lo_; }
+
+ private:
+  const Problem<S>& pb_;
+  const std::vector<S>& xp_;
+  const std::vector<S>& vertices_;
+  int stride_;
+  int lo_ = 0, hi_ = 0, below_ = 0;  // `below_` vertices are ≤ x
+  const S* previous_ = nullptr;
+  S u_;
+};
+
+/// The exact engine's moments on one common denominator (exact_moments.hpp);
+/// nothing for the other scalars.
+struct NoExactMoments {
+  NoExactMoments(const Window&, int) {}
+};
+template <class S, int KK, int Cap>
+using ExactMomentsOf = std::conditional_t<is_exact_v<S>, ExactMoments<KK, Cap>, NoExactMoments>;
+
+/// A point's first phase into its slot: z_j, φ^(i)(z_j) and the window
+/// moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n, then, where M(x) is regular,
+/// M^(k) (Lemma 3.2, or the general basis's products) and T^(k). A singular
+/// M(x) (Remark 2.3) is a status, not an exception: the slot is not solved
+/// and gives no values.
+template <class S, int M1, int KK, int Cap, bool General>
+void prepare_slot(Slot<S, KK, Cap>& sl, const S& x, int e, const Problem<S>& pb, const BatchOptions& opt,
+                  const WindowTables<S>& window, RightHandSide<S, KK>& rhs, ExactMomentsOf<S, KK, Cap>& exact_moments,
+                  Work<S, Cap>& W, int n_moments) {
+  const S& rho = pb.particles.rho();
+  const S* near = &pb.particles.positions()[static_cast<std::size_t>(sl.lo)];
+  if constexpr (is_exact_v<S> && !General) {
+    sl.positive = exact_moments(x, near, rho, sl.n, n_moments, sl.V.z.data(), sl.V.phi.data(), sl.V.padded, sl.hankel);
+  } else {
+    sl.positive = window_values<S, KK>(window, x, near, rho, sl.n, sl.V, W);
+    if constexpr (!General) moments<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(sl.n, n_moments, sl.V, W, sl.hankel);
+  }
+  sl.singular = sl.positive < pb.m + 1;
+  if (sl.singular) return;
+  if constexpr (General)
+    general_gram(opt.basis, x, near, rho, sl, W);
+  else
+    hankel_derivatives<S, KK>(sl.hankel, n_moments, W);  // M^(k), Lemma 3.2
+  if (opt.error_bound || opt.details)
+    remainder_terms<S, KK, true>(pb, x, e, rhs, sl.T, sl.T_bound);
+  else
+    remainder_terms<S, KK>(pb, x, e, rhs, sl.T, sl.T_bound);
+}
+
+/// A solved point's values into out: N_j^ρ(k) by (3.24) with q_s^(t)(z_j)
+/// by Horner over β_(s,t),a = (a+t)_t α^(s)_(a+t), α and the details if
+/// asked, and in hardware floats the running-error bound η, with
+/// needs_engine where η > `allowed`.
+template <class S, int M1, int KK, int Cap, bool General>
+void finish_point(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl, bool pivoted, int stride, int m,
+                  const S& rho, const BatchOptions& opt, const S& allowed, ExactMomentsOf<S, KK, Cap>& exact_moments,
+                  Work<S, Cap>& W) {
+  const int m1 = m + 1;
+  out.first[q] = sl.lo;
+  out.singular[q] = sl.singular;
+  if (opt.details) out.positive[q] = sl.positive;
+  if (sl.singular) {
+    out.count[q] = 0;
+    out.pivoted[q] = 0;
+    if (opt.error_bound) {
+      out.eta[q] = 0;
+      out.needs_engine[q] = 0;
+    }
+    return;
+  }
+  out.count[q] = sl.n;
+  out.pivoted[q] = pivoted;
+  S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
+  if constexpr (!General) derivative_coefficients(sl, W, m1);
+  if constexpr (General)
+    shapes_general(sl, W, Nq);
+  else if constexpr (is_exact_v<S>)
+    exact_moments.shapes([&](int s, int t) { return t == 0 ? sl.alpha[s] : W.beta[s][t]; }, m, rho, sl.n, Nq);
+  else
+    shapes<S, KK, M1>(sl, m, W, Nq);
+  if (opt.alpha) keep_alpha(out, q, m1, sl.alpha);
+  if (opt.details) {
+    keep_details<General>(out, q, sl);
+    keep_shape_bounds<General>(out, q, sl, m, W);
+  }
+  if constexpr (std::is_floating_point_v<S>)
+    if (opt.error_bound) {
+      // The cheaper bound first where it pays: at K = 0, and at K ≥ 1
+      // where m + 1 is a compile-time size, whose matrix products with
+      // M⁻¹ unroll; at run-time sizes it costs nearly as much as
+      // error_bound, so there error_bound alone. The decisions are the
+      // same either way (tests/test_fast_batch.cpp; costs in
+      // data/reports/perf/callgrind.md).
+      S res[KK + 1][Cap];
+      residual_bounds<General>(sl, W, m1, res);
+      out.eta[q] = std::numeric_limits<S>::infinity();
+      if constexpr (KK == 0 || M1 > 0) out.eta[q] = cheap_error_bound<General, M1>(sl, W, m, Nq, res);
+      if (!(out.eta[q] <= allowed)) out.eta[q] = error_bound<General, M1>(sl, W, m, Nq, res);
+      out.needs_engine[q] = !(out.eta[q] <= allowed);
+    }
+}
+
 /// The chain for the points [begin, end) of xs into out (already sized),
 /// with a work space for m + 1 ≤ Cap: blocks of lanes_of<S> points, each
 /// phase once (phases.hpp). General: a basis other than the scaled one.
@@ -112,57 +263,13 @@ template <class S, int M1, int KK, int Cap, bool General>
 void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& allowed, const S* xs,
             std::size_t begin, std::size_t end, BatchOf<S>& out) {
   constexpr int L = lanes_of<S>;
-  const int m1 = M1 > 0 ? M1 : pb.m + 1, m = m1 - 1, n_moments = 2 * m + 1;
-  const S& rho = pb.particles.rho();
-  const std::vector<S>& xp = pb.particles.positions();
-  const std::vector<S>& vertices = pb.mesh.vertices();
-  const int np = static_cast<int>(xp.size()), nv = static_cast<int>(vertices.size());
+  const int m1 = M1 > 0 ? M1 : pb.m + 1, n_moments = 2 * m1 - 1;
   const WindowTables<S> window(pb.window);
   Work<S, Cap> W;
   RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, opt.basis, pb.mode);  // T^(k)
-  struct NoExactMoments {
-    NoExactMoments(const Window&, int) {}
-  };
-  std::conditional_t<is_exact_v<S>, ExactMoments<KK, Cap>, NoExactMoments> exact_moments(pb.window, stride);
-  W.rho_pow[0] = 1;
-  for (int k = 1; k <= KK; ++k) InPlace<S>::mul(W.rho_pow[k], W.rho_pow[k - 1], rho);
-  for (int k = 0; k <= KK; ++k)
-    for (int s = 0; s <= k; ++s) {  // C(k,s) ρ^(s−k) of (3.24)
-      W.binomial[k][s] = binom(k, s);
-      InPlace<S>::div(W.coef[k][s], W.binomial[k][s], W.rho_pow[k - s]);
-      for (int nn = 0; nn < n_moments; ++nn) W.hankel_coef[k][s][nn] = nn < s ? 0 : binom(k, s) * falling(nn, s);
-    }
-
-  int lo = 0, hi = 0, below = 0;  // I_x^ρ = [lo, hi); `below` vertices are ≤ x
-  bool ascending_from_previous = false;
-  const S* previous = nullptr;
-  // I_x^ρ and the element of x: returns n = card I_x^ρ and the element.
-  auto locate = [&](const S& x) {
-    if (ascending_from_previous && x >= *previous) {
-      // The predicates of Particles::neighbours and FeMesh::element_of, advanced.
-      auto outside_left = [&](int j) {
-        InPlace<S>::sub(W.u, x, xp[static_cast<std::size_t>(j)]);
-        return W.u > rho;
-      };
-      auto inside_right = [&](int j) {
-        InPlace<S>::sub(W.u, xp[static_cast<std::size_t>(j)], x);
-        return W.u <= rho;
-      };
-      while (lo < np && outside_left(lo)) ++lo;
-      hi = std::max(hi, lo);
-      while (hi < np && inside_right(hi)) ++hi;
-      while (below < nv && vertices[static_cast<std::size_t>(below)] <= x) ++below;
-    } else {
-      std::tie(lo, hi) = pb.particles.neighbours(x);
-      below = static_cast<int>(std::upper_bound(vertices.begin(), vertices.end(), x) - vertices.begin());
-    }
-    ascending_from_previous = true;
-    previous = &x;
-    const int n = hi - lo;
-    if (n > stride) throw std::logic_error("fast batch: more neighbours than the stride");
-    return std::pair<int, int>(n, std::clamp(below - 1, 0, pb.mesh.elements() - 1));
-  };
-
+  ExactMomentsOf<S, KK, Cap> exact_moments(pb.window, stride);
+  init_coefficients<S, KK>(W, pb.particles.rho(), n_moments);
+  PointLocator<S> locate(pb, stride);
   std::vector<Slot<S, KK, Cap>> slots;
   for (int l = 0; l < L; ++l) slots.emplace_back(stride, m1, General);
   for (std::size_t qb = begin; qb < end; qb += L) {
@@ -171,79 +278,17 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& 
       const S& x = xs[qb + static_cast<std::size_t>(l)];
       Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
       const auto [n, e] = locate(x);
-      sl.lo = lo;
+      sl.lo = locate.lo();
       sl.n = n;
-      // z_j, φ^(i)(z_j) and the window moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n.
-      if constexpr (is_exact_v<S> && !General) {
-        sl.positive = exact_moments(x, &xp[static_cast<std::size_t>(lo)], rho, n, n_moments, sl.V.z.data(),
-                                    sl.V.phi.data(), sl.V.padded, sl.hankel);
-      } else {
-        sl.positive = window_values<S, KK>(window, x, &xp[static_cast<std::size_t>(lo)], rho, n, sl.V, W);
-        if constexpr (!General) moments<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.V, W, sl.hankel);
-      }
-      // A singular M(x) (Remark 2.3) is a status, not an exception: the
-      // slot is not solved and gives no values.
-      sl.singular = sl.positive < m + 1;
-      if (sl.singular) continue;
-      if constexpr (General)
-        general_gram(opt.basis, x, &xp[static_cast<std::size_t>(lo)], rho, sl, W);
-      else
-        hankel_derivatives<S, KK>(sl.hankel, n_moments, W);  // M^(k), Lemma 3.2
-      if (opt.error_bound || opt.details)
-        remainder_terms<S, KK, true>(pb, x, e, rhs, sl.T, sl.T_bound);
-      else
-        remainder_terms<S, KK>(pb, x, e, rhs, sl.T, sl.T_bound);
+      prepare_slot<S, M1, KK, Cap, General>(sl, x, e, pb, opt, window, rhs, exact_moments, W, n_moments);
     }
     // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)], the block's points side by side.
     bool pivoted[L];
     solve_slots<S, M1, KK, Cap, General>(pivoted, slots, count, m1, W, opt.error_bound, opt.factorisation);
-    for (int l = 0; l < count; ++l) {
-      const std::size_t q = qb + static_cast<std::size_t>(l);
-      const Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
-      out.first[q] = sl.lo;
-      out.singular[q] = sl.singular;
-      if (opt.details) out.positive[q] = sl.positive;
-      if (sl.singular) {
-        out.count[q] = 0;
-        out.pivoted[q] = 0;
-        if (opt.error_bound) {
-          out.eta[q] = 0;
-          out.needs_engine[q] = 0;
-        }
-        continue;
-      }
-      out.count[q] = sl.n;
-      out.pivoted[q] = pivoted[l];
-      // (3.24) with q_s^(t)(z_j) by Horner over β_(s,t),a = (a+t)_t α^(s)_(a+t).
-      S* Nq = out.N.data() + q * static_cast<std::size_t>(stride) * (KK + 1);
-      if constexpr (!General) derivative_coefficients(sl, W, m1);
-      if constexpr (General)
-        shapes_general(sl, W, Nq);
-      else if constexpr (is_exact_v<S>)
-        exact_moments.shapes([&](int s, int t) { return t == 0 ? sl.alpha[s] : W.beta[s][t]; }, m, rho, sl.n, Nq);
-      else
-        shapes<S, KK, M1>(sl, m, W, Nq);
-      if (opt.alpha) keep_alpha(out, q, m1, sl.alpha);
-      if (opt.details) {
-        keep_details<General>(out, q, sl);
-        keep_shape_bounds<General>(out, q, sl, m, W);
-      }
-      if constexpr (std::is_floating_point_v<S>)
-        if (opt.error_bound) {
-          // The cheaper bound first where it pays: at K = 0, and at K ≥ 1
-          // where m + 1 is a compile-time size, whose matrix products with
-          // M⁻¹ unroll; at run-time sizes it costs nearly as much as
-          // error_bound, so there error_bound alone. The decisions are the
-          // same either way (tests/test_fast_batch.cpp; costs in
-          // data/reports/perf/callgrind.md).
-          S res[KK + 1][Cap];
-          residual_bounds<General>(sl, W, m1, res);
-          out.eta[q] = std::numeric_limits<S>::infinity();
-          if constexpr (KK == 0 || M1 > 0) out.eta[q] = cheap_error_bound<General, M1>(sl, W, m, Nq, res);
-          if (!(out.eta[q] <= allowed)) out.eta[q] = error_bound<General, M1>(sl, W, m, Nq, res);
-          out.needs_engine[q] = !(out.eta[q] <= allowed);
-        }
-    }
+    for (int l = 0; l < count; ++l)
+      finish_point<S, M1, KK, Cap, General>(out, qb + static_cast<std::size_t>(l), slots[static_cast<std::size_t>(l)],
+                                            pivoted[l], stride, m1 - 1, pb.particles.rho(), opt, allowed,
+                                            exact_moments, W);
   }
 }
 

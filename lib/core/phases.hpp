@@ -238,6 +238,122 @@ void recursion_rhs(S& out, S& mv, const Slot<S, KK, Cap>& sl, Work<S, Cap>& W, i
   }
 }
 
+/// α^(k) and, with `inverse`, M^(0)⁻¹ for the lanes of slots[0..count) by an
+/// LDLᵀ without pivoting, side by side: F[a][b][l] holds the lower triangle
+/// (unit L below the diagonal, D on it); inv_d, w, b and mv are scratch
+/// (stack arrays for hardware floats, the work space's otherwise). solved[l]
+/// is false where the lane is singular or a pivot was not positive.
+template <bool General, class S, int M1, int KK, int Cap>
+void ldlt_lanes(auto& F, auto& inv_d, auto& w, auto& b, auto& mv, bool (&solved)[lanes_of<S>],
+                std::vector<Slot<S, KK, Cap>>& slots, int count, int m1_run, Work<S, Cap>& W, bool inverse) {
+  constexpr int L = lanes_of<S>;
+  const int m1 = M1 > 0 ? M1 : m1_run;
+  for (int l = 0; l < L; ++l) {
+    const bool used = l < count && !slots[static_cast<std::size_t>(l)].singular;
+    solved[l] = used;
+    for (int a = 0; a < m1; ++a)
+      for (int c = 0; c <= a; ++c)
+        if (used)
+          F[a][c][l] = slots[static_cast<std::size_t>(l)].template M<General>(0, a, c);
+        else
+          F[a][c][l] = a == c ? 1 : 0;
+  }
+  for (int j = 0; j < m1; ++j) {
+    for (int k = 0; k < j; ++k)
+      for (int l = 0; l < L; ++l) {
+        InPlace<S>::mul(w[k][l], F[j][k][l], F[k][k][l]);  // L(j,k) D(k)
+        W.ops.mul_sub(F[j][j][l], F[j][k][l], w[k][l]);
+      }
+    for (int l = 0; l < L; ++l) {
+      const S& d = F[j][j][l];
+      solved[l] = solved[l] && d > 0;
+      InPlace<S>::div(inv_d[j][l], W.one, d > 0 ? d : W.one);
+    }
+    for (int i = j + 1; i < m1; ++i)
+      for (int l = 0; l < L; ++l) {
+        S& v = F[i][j][l];
+        for (int k = 0; k < j; ++k) W.ops.mul_sub(v, F[i][k][l], w[k][l]);
+        InPlace<S>::mul(v, v, inv_d[j][l]);
+      }
+  }
+  // L D Lᵀ y = b in place, every lane.
+  auto solve_in_place = [&] {
+    for (int i = 1; i < m1; ++i)
+      for (int c = 0; c < i; ++c)
+        for (int l = 0; l < L; ++l) W.ops.mul_sub(b[i][l], F[i][c][l], b[c][l]);
+    for (int i = 0; i < m1; ++i)
+      for (int l = 0; l < L; ++l) InPlace<S>::mul(b[i][l], b[i][l], inv_d[i][l]);
+    for (int i = m1 - 2; i >= 0; --i)
+      for (int c = i + 1; c < m1; ++c)
+        for (int l = 0; l < L; ++l) W.ops.mul_sub(b[i][l], F[c][i][l], b[c][l]);
+  };
+  for (int k = 0; k <= KK; ++k) {
+    for (int a = 0; a < m1; ++a)
+      for (int l = 0; l < L; ++l)
+        recursion_rhs<General>(b[a][l], mv, slots[static_cast<std::size_t>(l < count ? l : 0)], W, k, a, m1);
+    solve_in_place();
+    for (int l = 0; l < count; ++l)
+      for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].alpha[k][a] = b[a][l];
+  }
+  if constexpr (std::is_floating_point_v<S>)
+    for (int c = 0; inverse && c < m1; ++c) {
+      for (int a = 0; a < m1; ++a)
+        for (int l = 0; l < L; ++l) b[a][l] = S(a == c);
+      solve_in_place();
+      for (int l = 0; l < count; ++l)
+        for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].inverse[a][c] = b[a][l];
+    }
+}
+
+/// α^(k) and, with `inverse`, M^(0)⁻¹ of one slot by Eigen's decompositions:
+/// partial-pivoting LU, or (weighted_qr, floating scalars) the column-pivoting
+/// QR of the weighted Vandermonde rows √φ_j P(z_j)ᵀ, whose RᵀR is M^(0).
+template <bool General, class S, int KK, int Cap>
+void solve_by_decomposition(Slot<S, KK, Cap>& sl, int m1, Work<S, Cap>& W, bool inverse, Factorisation f) {
+  using std::sqrt;
+  using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+  Mat M0(m1, m1);
+  for (int a = 0; a < m1; ++a)
+    for (int c = 0; c < m1; ++c) M0(a, c) = sl.template M<General>(0, a, c);
+  const Eigen::PartialPivLU<Mat> lu(M0);
+  std::function<Vec(const Vec&)> solve = [&](const Vec& r) { return Vec(lu.solve(r)); };
+  std::optional<Eigen::ColPivHouseholderQR<Mat>> qr;
+  if constexpr (!is_exact_v<S>) {
+    if (f == Factorisation::weighted_qr) {
+      Mat Wq(sl.n, m1);  // rows √φ_j P(z_j)ᵀ
+      for (int j = 0; j < sl.n; ++j) {
+        const S root = sqrt(sl.V.phi_at(j, 0));
+        S power = 1;
+        for (int a = 0; a < m1; ++a) {
+          Wq(j, a) = root * (General ? sl.P[sl.at(j, 0, a)] : power);
+          power *= sl.V.z[static_cast<std::size_t>(j)];
+        }
+      }
+      qr.emplace(Wq);
+      solve = [&](const Vec& r) {
+        const auto R = qr->matrixR().topLeftCorner(m1, m1).template triangularView<Eigen::Upper>();
+        Vec y = qr->colsPermutation().transpose() * r;
+        R.transpose().solveInPlace(y);
+        R.solveInPlace(y);
+        return Vec(qr->colsPermutation() * y);
+      };
+    }
+  }
+  Vec rhs(m1);
+  for (int k = 0; k <= KK; ++k) {
+    for (int a = 0; a < m1; ++a) recursion_rhs<General>(rhs(a), W.v, sl, W, k, a, m1);
+    const Vec y = solve(rhs);
+    for (int a = 0; a < m1; ++a) sl.alpha[k][a] = y(a);
+  }
+  if constexpr (std::is_floating_point_v<S>)
+    if (inverse) {
+      const Mat inv = lu.inverse();
+      for (int a = 0; a < m1; ++a)
+        for (int c = 0; c < m1; ++c) sl.inverse[a][c] = inv(a, c);
+    }
+}
+
 /// α^(k) of the recursion for slots[0..count), side by side, by the
 /// factorisation `f`. ldlt: an LDLᵀ without pivoting per lane (M^(0) is
 /// symmetric positive definite when regular, Remark 2.3); a lane whose pivot
@@ -248,123 +364,24 @@ void recursion_rhs(S& out, S& mv, const Slot<S, KK, Cap>& sl, Work<S, Cap>& W, i
 template <class S, int M1, int KK, int Cap, bool General>
 void solve_slots(bool (&pivoted)[lanes_of<S>], std::vector<Slot<S, KK, Cap>>& slots, int count, int m1_run,
                  Work<S, Cap>& W, bool inverse, Factorisation f) {
-  using std::sqrt;
   constexpr int L = lanes_of<S>;
   const int m1 = M1 > 0 ? M1 : m1_run;
   bool solved[L];  // by the LDLᵀ
-  auto body = [&](auto& F, auto& inv_d, auto& w, auto& b, auto& mv) {
-    // F[a][b][l]: the lower triangle, unit L below the diagonal, D on it.
-    for (int l = 0; l < L; ++l) {
-      const bool used = l < count && !slots[static_cast<std::size_t>(l)].singular;
-      solved[l] = used;
-      for (int a = 0; a < m1; ++a)
-        for (int c = 0; c <= a; ++c)
-          if (used)
-            F[a][c][l] = slots[static_cast<std::size_t>(l)].template M<General>(0, a, c);
-          else
-            F[a][c][l] = a == c ? 1 : 0;
-    }
-    for (int j = 0; j < m1; ++j) {
-      for (int k = 0; k < j; ++k)
-        for (int l = 0; l < L; ++l) {
-          InPlace<S>::mul(w[k][l], F[j][k][l], F[k][k][l]);  // L(j,k) D(k)
-          W.ops.mul_sub(F[j][j][l], F[j][k][l], w[k][l]);
-        }
-      for (int l = 0; l < L; ++l) {
-        const S& d = F[j][j][l];
-        solved[l] = solved[l] && d > 0;
-        InPlace<S>::div(inv_d[j][l], W.one, d > 0 ? d : W.one);
-      }
-      for (int i = j + 1; i < m1; ++i)
-        for (int l = 0; l < L; ++l) {
-          S& v = F[i][j][l];
-          for (int k = 0; k < j; ++k) W.ops.mul_sub(v, F[i][k][l], w[k][l]);
-          InPlace<S>::mul(v, v, inv_d[j][l]);
-        }
-    }
-    // L D Lᵀ y = b in place, every lane.
-    auto solve_in_place = [&] {
-      for (int i = 1; i < m1; ++i)
-        for (int c = 0; c < i; ++c)
-          for (int l = 0; l < L; ++l) W.ops.mul_sub(b[i][l], F[i][c][l], b[c][l]);
-      for (int i = 0; i < m1; ++i)
-        for (int l = 0; l < L; ++l) InPlace<S>::mul(b[i][l], b[i][l], inv_d[i][l]);
-      for (int i = m1 - 2; i >= 0; --i)
-        for (int c = i + 1; c < m1; ++c)
-          for (int l = 0; l < L; ++l) W.ops.mul_sub(b[i][l], F[c][i][l], b[c][l]);
-    };
-    for (int k = 0; k <= KK; ++k) {
-      for (int a = 0; a < m1; ++a)
-        for (int l = 0; l < L; ++l)
-          recursion_rhs<General>(b[a][l], mv, slots[static_cast<std::size_t>(l < count ? l : 0)], W, k, a, m1);
-      solve_in_place();
-      for (int l = 0; l < count; ++l)
-        for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].alpha[k][a] = b[a][l];
-    }
-    if constexpr (std::is_floating_point_v<S>)
-      for (int c = 0; inverse && c < m1; ++c) {
-        for (int a = 0; a < m1; ++a)
-          for (int l = 0; l < L; ++l) b[a][l] = S(a == c);
-        solve_in_place();
-        for (int l = 0; l < count; ++l)
-          for (int a = 0; a < m1; ++a) slots[static_cast<std::size_t>(l)].inverse[a][c] = b[a][l];
-      }
-  };
   if (f == Factorisation::ldlt) {
     if constexpr (std::is_floating_point_v<S>) {
       S F[Cap][Cap][L], inv_d[Cap][L], w[Cap][L], b[Cap][L], mv;
-      body(F, inv_d, w, b, mv);
+      ldlt_lanes<General, S, M1>(F, inv_d, w, b, mv, solved, slots, count, m1, W, inverse);
     } else {
-      body(W.solve.F, W.solve.inv_d, W.solve.w, W.solve.b, W.v);
+      ldlt_lanes<General, S, M1>(W.solve.F, W.solve.inv_d, W.solve.w, W.solve.b, W.v, solved, slots, count, m1, W,
+                                 inverse);
     }
   } else {
     for (int l = 0; l < L; ++l) solved[l] = false;
   }
-  using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
-  using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
   for (int l = 0; l < count; ++l) {
     Slot<S, KK, Cap>& sl = slots[static_cast<std::size_t>(l)];
     pivoted[l] = f == Factorisation::ldlt && !solved[l] && !sl.singular;
-    if (solved[l] || sl.singular) continue;
-    Mat M0(m1, m1);
-    for (int a = 0; a < m1; ++a)
-      for (int c = 0; c < m1; ++c) M0(a, c) = sl.template M<General>(0, a, c);
-    const Eigen::PartialPivLU<Mat> lu(M0);
-    std::function<Vec(const Vec&)> solve = [&](const Vec& r) { return Vec(lu.solve(r)); };
-    std::optional<Eigen::ColPivHouseholderQR<Mat>> qr;
-    if constexpr (!is_exact_v<S>) {
-      if (f == Factorisation::weighted_qr) {
-        Mat Wq(sl.n, m1);  // rows √φ_j P(z_j)ᵀ
-        for (int j = 0; j < sl.n; ++j) {
-          const S root = sqrt(sl.V.phi_at(j, 0));
-          S power = 1;
-          for (int a = 0; a < m1; ++a) {
-            Wq(j, a) = root * (General ? sl.P[sl.at(j, 0, a)] : power);
-            power *= sl.V.z[static_cast<std::size_t>(j)];
-          }
-        }
-        qr.emplace(Wq);
-        solve = [&](const Vec& r) {
-          const auto R = qr->matrixR().topLeftCorner(m1, m1).template triangularView<Eigen::Upper>();
-          Vec y = qr->colsPermutation().transpose() * r;
-          R.transpose().solveInPlace(y);
-          R.solveInPlace(y);
-          return Vec(qr->colsPermutation() * y);
-        };
-      }
-    }
-    Vec rhs(m1);
-    for (int k = 0; k <= KK; ++k) {
-      for (int a = 0; a < m1; ++a) recursion_rhs<General>(rhs(a), W.v, sl, W, k, a, m1);
-      const Vec y = solve(rhs);
-      for (int a = 0; a < m1; ++a) sl.alpha[k][a] = y(a);
-    }
-    if constexpr (std::is_floating_point_v<S>)
-      if (inverse) {
-        const Mat inv = lu.inverse();
-        for (int a = 0; a < m1; ++a)
-          for (int c = 0; c < m1; ++c) sl.inverse[a][c] = inv(a, c);
-      }
+    if (!solved[l] && !sl.singular) solve_by_decomposition<General>(sl, m1, W, inverse, f);
   }
 }
 
