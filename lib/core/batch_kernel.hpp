@@ -173,22 +173,24 @@ struct NoExactMoments {
 template <class S, int KK, int Cap>
 using ExactMomentsOf = std::conditional_t<is_exact_v<S>, ExactMoments<KK, Cap>, NoExactMoments>;
 
-/// A point's first phase into its slot: z_j, φ^(i)(z_j) and the window
+/// A point's first phase into its slot (its n = card I_x^ρ neighbours from
+/// sl.lo): z_j, φ^(i)(z_j) and the window
 /// moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n, then, where M(x) is regular,
 /// M^(k) (Lemma 3.2, or the general basis's products) and T^(k). A singular
 /// M(x) (Remark 2.3) is a status, not an exception: the slot is not solved
 /// and gives no values.
 template <class S, int M1, int KK, int Cap, bool General>
-void prepare_slot(Slot<S, KK, Cap>& sl, const S& x, int e, const Problem<S>& pb, const BatchOptions& opt,
+void prepare_slot(Slot<S, KK, Cap>& sl, const S& x, int n, int e, const Problem<S>& pb, const BatchOptions& opt,
                   const WindowTables<S>& window, RightHandSide<S, KK>& rhs, ExactMomentsOf<S, KK, Cap>& exact_moments,
-                  Work<S, Cap>& W, int n_moments) {
+                  Work<S, Cap>& W) {
+  const int n_moments = M1 > 0 ? 2 * M1 - 1 : 2 * pb.m + 1;  // a compile-time size where M1 is
   const S& rho = pb.particles.rho();
   const S* near = &pb.particles.positions()[static_cast<std::size_t>(sl.lo)];
   if constexpr (is_exact_v<S> && !General) {
-    sl.positive = exact_moments(x, near, rho, sl.n, n_moments, sl.V.z.data(), sl.V.phi.data(), sl.V.padded, sl.hankel);
+    sl.positive = exact_moments(x, near, rho, n, n_moments, sl.V.z.data(), sl.V.phi.data(), sl.V.padded, sl.hankel);
   } else {
-    sl.positive = window_values<S, KK>(window, x, near, rho, sl.n, sl.V, W);
-    if constexpr (!General) moments<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(sl.n, n_moments, sl.V, W, sl.hankel);
+    sl.positive = window_values<S, KK>(window, x, near, rho, n, sl.V, W);
+    if constexpr (!General) moments<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.V, W, sl.hankel);
   }
   sl.singular = sl.positive < pb.m + 1;
   if (sl.singular) return;
@@ -207,10 +209,10 @@ void prepare_slot(Slot<S, KK, Cap>& sl, const S& x, int e, const Problem<S>& pb,
 /// asked, and in hardware floats the running-error bound η, with
 /// needs_engine where η > `allowed`.
 template <class S, int M1, int KK, int Cap, bool General>
-void finish_point(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl, bool pivoted, int stride, int m,
+void finish_point(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl, bool pivoted, int stride, int m_run,
                   const S& rho, const BatchOptions& opt, const S& allowed, ExactMomentsOf<S, KK, Cap>& exact_moments,
                   Work<S, Cap>& W) {
-  const int m1 = m + 1;
+  const int m1 = M1 > 0 ? M1 : m_run + 1, m = m1 - 1;  // compile-time sizes where M1 is
   out.first[q] = sl.lo;
   out.singular[q] = sl.singular;
   if (opt.details) out.positive[q] = sl.positive;
@@ -280,7 +282,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& 
       const auto [n, e] = locate(x);
       sl.lo = locate.lo();
       sl.n = n;
-      prepare_slot<S, M1, KK, Cap, General>(sl, x, e, pb, opt, window, rhs, exact_moments, W, n_moments);
+      prepare_slot<S, M1, KK, Cap, General>(sl, x, n, e, pb, opt, window, rhs, exact_moments, W);
     }
     // α^(k) = M⁻¹ [T^(k) − Σ_{s<k} C(k,s) M^(k−s) α^(s)], the block's points side by side.
     bool pivoted[L];

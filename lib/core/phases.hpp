@@ -182,7 +182,7 @@ void moments(int n, int nm_run, const NeighbourValues<S, KK>& V, Work<S, Cap>& W
 /// descending, so every ν read is still a moment):
 ///   M^(k)_n = ρ^(−k) Σ_t C(k,t) (n)_t ν_(k−t, n−t)   (Lemma 3.2, Leibniz).
 template <class S, int KK, int Cap>
-void hankel_derivatives(S (&h)[max_derivative + 1][2 * Cap - 1], int nm, Work<S, Cap>& W) {
+[[gnu::always_inline]] inline void hankel_derivatives(S (&h)[max_derivative + 1][2 * Cap - 1], int nm, Work<S, Cap>& W) {
   for (int k = KK; k >= 1; --k)
     for (int nn = 0; nn < nm; ++nn) {
       S& hk = h[k][nn];  // t = 0: C(k,0) (n)_0 = 1
