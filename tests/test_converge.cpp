@@ -180,7 +180,7 @@ TEST_CASE("least-squares orders recover a known slope") {
 TEST_CASE("targets: derivatives agree with their definitions") {
   const Target p = parse_target("poly:3", 3, "t");
   Rational out[4];
-  p.derivatives(Rational(1, 2), 3, out);
+  TargetAt<Rational>(p, 3)(Rational(1, 2), out);
   // u = 1 + x/2 + x²/3 + x³/4 at 1/2; u' = 1/2 + 2x/3 + 3x²/4; u'' = 2/3 + 3x/2; u''' = 3/2.
   CHECK(out[0] == Rational(1) + Rational(1, 4) + Rational(1, 12) + Rational(1, 32));
   CHECK(out[1] == Rational(1, 2) + Rational(1, 3) + Rational(3, 16));
@@ -191,9 +191,10 @@ TEST_CASE("targets: derivatives agree with their definitions") {
     const Target t = parse_target(name, 3, "t");
     const long double x = 0.47L, d = 1e-6L;
     long double a[3], b[3], c[3];
-    t.derivatives(x, 2, a);
-    t.derivatives(x + d, 2, b);
-    t.derivatives(x - d, 2, c);
+    const TargetAt<long double> at(t, 2);
+    at(x, a);
+    at(x + d, b);
+    at(x - d, c);
     for (int k = 0; k < 2; ++k) {
       const long double fd = (b[k] - c[k]) / (2 * d);
       INFO(name << " k=" << k);
@@ -253,8 +254,8 @@ TEST_CASE("muparser expressions: double only, value and first derivative") {
   const Target e = parse_target("expr:exp(x)", 3, "t");
   const Target s = parse_target("exp", 3, "t");
   double a[2], b[2];
-  e.derivatives(0.3, 1, a);
-  s.derivatives(0.3, 1, b);
+  TargetAt<double>(e, 1)(0.3, a);
+  TargetAt<double>(s, 1)(0.3, b);
   CHECK(a[0] == b[0]);
   CHECK(std::abs(a[1] - b[1]) < 1e-12);  // muparser's Diff: a finite difference (target.cpp)
   CHECK_THROWS_AS(parse_target("expr:sin(x", 3, "t"), BadInput);
@@ -299,7 +300,7 @@ LevelResult engine_level(const SceneSpec& spec, const std::vector<Target>& targe
     }
     for (std::size_t t = 0; t < targets.size(); ++t) {
       const auto v = combine(ev, nodal_values(pb, targets[t]));
-      targets[t].derivatives(x, spec.K, exact.data());
+      TargetAt<S>(targets[t], spec.K)(x, exact.data());
       for (int k = 0; k <= spec.K; ++k) err[t][k] = std::max(err[t][k], S(abs(exact[k] - v.value[k])));
     }
   }

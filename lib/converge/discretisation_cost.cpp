@@ -29,8 +29,9 @@ DiscretisationCost measure(const SceneSpec& spec, const std::string& method, con
   DiscretisationCost row{spec.path, method, u.name(), 0, 0, round_to_double(largest_gap(spec.vertices)),
                          std::vector<double>(K + 1, 0.0), 0};
   std::vector<double> exact(K + 1);
+  const TargetAt<double> u_at(u, K), u_value(u, 0);
   auto error_at = [&](double x, const std::vector<double>& value) {
-    u.derivatives(x, K, exact.data());
+    u_at(x, exact.data());
     for (int k = 0; k <= K; ++k) row.error[k] = std::max(row.error[k], std::abs(exact[k] - value[k]));
   };
   if (method == "fe-p+rho") {
@@ -59,7 +60,7 @@ DiscretisationCost measure(const SceneSpec& spec, const std::string& method, con
       std::vector<double> c;
       double value[1];
       for (double xi : mesh.nodes()) {
-        u.derivatives(xi, 0, value);
+        u_value(xi, value);
         c.push_back(value[0]);
       }
       for (double x : xs) {

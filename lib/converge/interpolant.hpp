@@ -27,15 +27,16 @@ struct Coefficients {
 template <class S>
 Coefficients<S> nodal_values(const Problem<S>& pb, const Target& u) {
   Coefficients<S> c;
+  const TargetAt<S> at(u, 0);
   S value[1];
   c.fe.reserve(static_cast<std::size_t>(pb.mesh.node_count()));
   for (const S& xi : pb.mesh.nodes()) {
-    u.derivatives(xi, 0, value);
+    at(xi, value);
     c.fe.push_back(value[0]);
   }
   c.particles.reserve(static_cast<std::size_t>(pb.particles.count()));
   for (const S& xj : pb.particles.positions()) {
-    u.derivatives(xj, 0, value);
+    at(xj, value);
     c.particles.push_back(value[0]);
   }
   return c;

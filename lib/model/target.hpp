@@ -58,11 +58,6 @@ class Target {
   /// Highest derivative order available.
   int max_derivative() const;
 
-  /// d^k u/dx^k (x) for k = 0..K into out[0..K], one point (through
-  /// TargetAt, which serves many).
-  template <class S>
-  void derivatives(const S& x, int K, S* out) const;
-
   /// d^k u/dx^k (x), k = 0 or 1 (muparser expressions only).
   double expression_derivative(double x, int k) const;
 
@@ -78,7 +73,8 @@ class Target {
 };
 
 /// A target's derivatives up to order K in one scalar, its parameters rounded
-/// into S once, not at every point. A polynomial's derivatives are Horner
+/// into S once (exactly, from rationals: build it once, outside the loop over
+/// points). A polynomial's derivatives are Horner
 /// sums on the coefficients (n)_k c_n of d^k/dx^k Σ c_n x^n, each rounded
 /// once from its exact value and summed in place (no temporary per
 /// operation in MPFR or GMP).
@@ -193,10 +189,5 @@ class TargetAt {
   std::vector<std::vector<S>> coefficients_;  ///< coefficients_[k][n − k] = (n)_k c_n
   S a_ = S(0), x0_ = S(0);
 };
-
-template <class S>
-void Target::derivatives(const S& x, int K, S* out) const {
-  TargetAt<S>(*this, K)(x, out);
-}
 
 }  // namespace enrich::model
