@@ -4,7 +4,6 @@
 #include "commands.hpp"
 #include "eval/eval_json.hpp"
 
-#include <charconv>
 #include <iostream>
 #include <memory>
 
@@ -34,22 +33,8 @@ Action add_eval(CLI::App& app) {
     std::vector<SamplePoint> points;
     for (const auto& x : opt->xs) points.push_back(parse_point(scene, x, "--x"));
     for (const auto& g : opt->grids) {
-      const auto a = g.find(':'), b = a == std::string::npos ? a : g.find(':', a + 1);
-      if (b == std::string::npos || g.find(':', b + 1) != std::string::npos)
-        throw BadInput("--grid", g, "expected A:B:N (two points of [a, b] and a count)");
-      const SamplePoint lo = parse_point(scene, g.substr(0, a), "--grid");
-      const SamplePoint hi = parse_point(scene, g.substr(a + 1, b - a - 1), "--grid");
-      const std::string count = g.substr(b + 1);
-      const long max_points = SceneLimits{}.max_points;
-      long n = 0;
-      const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
-      if (ec != std::errc() || end != count.data() + count.size() || n < 2 || n > max_points)
-        throw BadInput("--grid", g, "N = " + count + " must be a whole number, 2 ≤ N ≤ " + std::to_string(max_points));
-      if (!(lo.x < hi.x)) throw BadInput("--grid", g, "needs A < B");
-      for (long i = 0; i < n; ++i) {
-        const Rational xi = lo.x + (hi.x - lo.x) * Rational(i, n - 1);
-        points.push_back({xi, rational_string(xi)});
-      }
+      const auto grid = parse_grid(scene, g, "--grid");
+      points.insert(points.end(), grid.begin(), grid.end());
     }
     if (points.size() > static_cast<std::size_t>(SceneLimits{}.max_points))
       throw BadInput("--x/--grid", std::to_string(points.size()) + " points",

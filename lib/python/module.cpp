@@ -463,6 +463,14 @@ PYBIND11_MODULE(_enrich, m) {
         for (const auto& e : s.spec.engines) names.push_back(e.name());
         return names;
       })
+      .def(
+          "grid",
+          [](const Scene& s, const std::string& text) {
+            std::vector<Rational> x;
+            for (const auto& p : parse_grid(s.spec, text, "grid")) x.push_back(p.x);
+            return rationals(x);
+          },
+          py::arg("text"), "the exact points of a grid \"A:B:N\" of the domain, as enrich eval --grid reads it")
       .def("__repr__", [](const Scene& s) {
         return "<enrich.Scene " + s.spec.path + ": " + mode_name(s.spec.mode) + ", p = " + std::to_string(s.spec.order) +
                ", m = " + std::to_string(s.spec.m) + ", " + std::to_string(s.spec.particles.size()) + " particles>";

@@ -6,6 +6,7 @@
 #include "scene/toml_reader.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -109,6 +110,27 @@ SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const s
     throw BadInput(field, text,
                    "outside the domain [" + show(scene.a()) + ", " + show(scene.b()) + "]");
   return {*q, text};
+}
+
+std::vector<SamplePoint> parse_grid(const SceneSpec& scene, const std::string& text, const std::string& field) {
+  const auto a = text.find(':'), b = a == std::string::npos ? a : text.find(':', a + 1);
+  if (b == std::string::npos || text.find(':', b + 1) != std::string::npos)
+    throw BadInput(field, text, "expected A:B:N (two points of [a, b] and a count)");
+  const SamplePoint lo = parse_point(scene, text.substr(0, a), field);
+  const SamplePoint hi = parse_point(scene, text.substr(a + 1, b - a - 1), field);
+  const std::string count = text.substr(b + 1);
+  const long max_points = SceneLimits{}.max_points;
+  long n = 0;
+  const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
+  if (ec != std::errc() || end != count.data() + count.size() || n < 2 || n > max_points)
+    throw BadInput(field, text, "N = " + count + " must be a whole number, 2 ≤ N ≤ " + std::to_string(max_points));
+  if (!(lo.x < hi.x)) throw BadInput(field, text, "needs A < B");
+  std::vector<SamplePoint> points;
+  for (long i = 0; i < n; ++i) {
+    const Rational xi = lo.x + (hi.x - lo.x) * Rational(i, n - 1);
+    points.push_back({xi, rational_string(xi)});
+  }
+  return points;
 }
 
 namespace {

@@ -106,6 +106,10 @@ Rational largest_gap(const std::vector<Rational>& ascending);
 
 /// Parses a point given on the command line and checks it lies in [a, b].
 SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const std::string& field);
+/// Parses a grid "A:B:N": N ≥ 2 equispaced exact points A + i(B − A)/(N − 1)
+/// of [a, b], A < B, N at most SceneLimits::max_points (`enrich eval --grid`,
+/// the Python module's Scene.grid). Throws BadInput naming `field`.
+std::vector<SamplePoint> parse_grid(const SceneSpec& scene, const std::string& text, const std::string& field);
 
 /// The scene rounded into scalar S (each number rounded once).
 template <class S>

@@ -69,6 +69,18 @@ def test_double_values_equal_the_eval_commands_bit_for_bit():
         assert point["N_h"].tolist() == [f["d"] for f in cli["fe"]]
 
 
+def test_a_grid_is_the_eval_commands_grid_exactly():
+    sc = enrich.read_scene(FIRST)
+    points = sc.grid("1/3:1:4")
+    assert points == [Fraction(1, 3), Fraction(5, 9), Fraction(7, 9), Fraction(1)]
+    out = command("eval", FIRST, "--grid", "1/3:1:4", "--engine", "exact", "--derivatives", "0")
+    assert out.returncode == 0, out.stderr
+    assert [Fraction(p["x"]) for p in json.loads(out.stdout)["points"]] == points
+    for bad, why in (("0:1:1", "2 ≤ N"), ("1:0:3", "A < B"), ("0:2:3", "outside the domain"), ("0:1", "A:B:N")):
+        with pytest.raises(ValueError, match=why):
+            sc.grid(bad)
+
+
 def test_the_array_call_is_the_sweep_and_gives_the_one_point_values_bit_for_bit():
     x = np.linspace(0, 1, 1001)
     for engine, dtype in (("double", np.float64), ("long-double", np.longdouble)):
