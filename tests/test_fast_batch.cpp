@@ -118,6 +118,11 @@ void check_core_is_direct(const Problem<Rational>& pr, const Rational& x, int K)
     CHECK(core.alpha[k] == direct.alpha[k]);
   }
   CHECK(core.N_bound == direct.N_bound);
+  // Both forms above build N_bound the same way; the triangle inequality
+  // judges it on its own: |N_j^(k)| = |Σ_s C(k,s) ρ^(s−k) α^(s)ᵀ G_j^(k−s)|
+  // ≤ Σ_s C(k,s) ρ^(s−k) |α^(s)|ᵀ |G_j^(k−s)| = N_bound(j, k), exactly.
+  for (Eigen::Index j = 0; j < core.N.rows(); ++j)
+    for (int k = 0; k <= K; ++k) CHECK(core.N_bound(j, k) >= abs(core.N(j, k)));
   // T^(k) and T_bound straight from right_hand_side.hpp (both forms above
   // copy them out of the kernel the same way).
   const int m1 = pr.m + 1;
