@@ -44,7 +44,7 @@ target_link_libraries(enrich_lib PUBLIC OpenSSL::Crypto)
 find_library(ENRICH_MUPARSER muparser)
 enrich_require(ENRICH_MUPARSER libmuparser-dev "muparser (user-given target expressions)")
 target_sources(enrich_lib PRIVATE
-  model/target.cpp converge/target.cpp converge/regime.cpp converge/refine.cpp converge/settings.cpp
+  model/window.cpp model/target.cpp converge/target.cpp converge/regime.cpp converge/refine.cpp converge/settings.cpp
   converge/fit.cpp converge/sweep.cpp converge/sweep_report.cpp converge/gnuplot.cpp converge/plot.cpp
   converge/engine_cost.cpp converge/discretisation_cost.cpp)
 target_link_libraries(enrich_lib PUBLIC ${ENRICH_MUPARSER})

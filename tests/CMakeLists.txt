@@ -20,6 +20,7 @@ endfunction()
 
 enrich_test(test_scalar)
 enrich_test(test_window)
+enrich_test(test_window_kernel)
 enrich_test(test_lagrange)
 enrich_test(test_right_hand_side)
 enrich_test(test_particles)

@@ -62,7 +62,8 @@ std::string write_pair(const std::string& dir, const golden::GoldenFile& g) {
 
 const char* scenes[] = {"p1_cubic_uniform",          "p2_quartic_nonuniform",     "p3_cubic_nonuniform_mesh",
                         "p4_quartic_uniform_mesh",   "mls_m1_cubic_nonuniform",   "mls_m2_quartic_nonuniform",
-                        "mls_m3_cubic_nonuniform",   "mls_m4_quartic_nonuniform"};
+                        "mls_m3_cubic_nonuniform",   "mls_m4_quartic_nonuniform", "mls_m1_power_2_3",
+                        "mls_m2_wendland_c4",        "mls_m3_cardinal_bspline",   "p2_wendland_c2_uniform"};
 
 }  // namespace
 
@@ -107,7 +108,7 @@ TEST_CASE("each committed golden JSON records the SHA-256 of the CSV beside it")
   }
 }
 
-TEST_CASE("the committed catalogue covers p = 1..4, both polynomial windows and orders up to 2") {
+TEST_CASE("the committed catalogue covers p = 1..4, six polynomial windows and orders up to 2") {
   std::set<int> orders, derivatives;
   std::set<std::string> windows;
   long values = 0;
@@ -122,7 +123,8 @@ TEST_CASE("the committed catalogue covers p = 1..4, both polynomial windows and 
     for (const auto& p : g.points) values += static_cast<long>(p.values.size());
   }
   CHECK(orders == std::set<int>{1, 2, 3, 4});
-  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline"});
+  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "power(2,3)",
+                                         "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)"});
   CHECK(derivatives.count(2) == 1);
   CHECK(values > 2000);
 }
@@ -178,7 +180,8 @@ TEST_CASE("the MLS golden files cover m = 1..4 and reproduce degree m exactly") 
     }
   }
   CHECK(ms == std::set<int>{1, 2, 3, 4});
-  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline"});
+  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "power(2,3)",
+                                         "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)"});
 }
 
 TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbed value at its point") {

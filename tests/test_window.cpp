@@ -109,11 +109,35 @@ TEST_CASE("Gaussian: 1 at the centre, 0 at |z| = 1, only C⁰, not rational") {
 // alike; asserted at 1 ε × scale, so an error twice the measured one fails,
 // and a changed constant (c = 1/2 for 2/5 moves φ(1/2) from 0.208 to 0.356)
 // is 10¹⁵ times outside.
+/// The windows of tests/reference/window_values.txt under its labels; every
+/// one takes the pieces' derivatives (the reference differentiates them too,
+/// one-sided at r = 0 from z ≥ 0).
+Window reference_window(const std::string& label) {
+  Window w = Window(WindowKind::cubic_spline);
+  if (label == "power-2-3") {
+    w = Window::power(2, 3);
+  } else if (label == "power-1-4") {
+    w = Window::power(1, 4);
+  } else if (label == "compadre-cardinal-bspline") {
+    w = Window::piecewise({Rational(1, 2), Rational(1)}, {{1, 0, -6, 6}, {2, -6, 6, -2}});
+  } else if (label == "gaussian-decay-9/2-cut") {
+    w = Window::gaussian_decay(Rational(9, 2), false);
+  } else if (label == "gaussian-shape-2/5-shifted") {
+    w = Window::gaussian_shape(Rational(2, 5), true);
+  } else {
+    w = *Window::parse(label);
+  }
+  w.set_one_sided(true);
+  return w;
+}
+
 TEST_CASE_TEMPLATE("every window matches its independent reference values", S, double, long double, Mpfr, Rational) {
   double worst = 0;  // max |error| / (ε scale), reported below
   int compared = 0;
-  for (const std::string name : {"cubic-spline", "quartic-spline", "gaussian"}) {
-    const Window w = *Window::parse(name);
+  for (const std::string name : {"cubic-spline", "quartic-spline", "gaussian", "wendland-c2", "wendland-c4", "wendland-c6",
+                                 "power-2-3", "power-1-4", "compadre-cardinal-bspline", "gaussian-decay-9/2-cut",
+                                 "gaussian-shape-2/5-shifted"}) {
+    const Window w = reference_window(name);
     if (is_exact_v<S> && !w.is_rational()) continue;
     for (const auto& rec : test::reference_records("window_values.txt", name)) {
       const Rational z = test::reference_rational(rec[1]), expected = test::reference_rational(rec[3]);
@@ -133,7 +157,7 @@ TEST_CASE_TEMPLATE("every window matches its independent reference values", S, d
       }
     }
   }
-  CHECK(compared >= 100);
+  CHECK(compared == (is_exact_v<S> ? 432 : 558));
   MESSAGE(ScalarTraits<S>::name() << ": " << compared << " window values, worst error " << worst
                                   << " ε × condition scale");
 }
@@ -141,4 +165,75 @@ TEST_CASE_TEMPLATE("every window matches its independent reference values", S, d
 TEST_CASE("window names round-trip") {
   for (const auto& n : Window::names()) CHECK(Window::parse(n)->name() == n);
   CHECK_FALSE(Window::parse("cubic"));
+}
+
+// Smoothness decided exactly from the pieces: the known orders of each
+// family (Wendland ψ_{3,k} is C^(2k); (1 − r^a)^b is C^(b−1) at the edge and
+// only C⁰ at z = 0 when a = 1; the cardinal B-spline is C²).
+TEST_CASE("every family's smoothness is its textbook order") {
+  CHECK(Window(WindowKind::cubic_spline).smoothness() == 2);
+  CHECK(Window(WindowKind::quartic_spline).smoothness() == 2);
+  CHECK(Window(WindowKind::wendland_c2).smoothness() == 2);
+  CHECK(Window(WindowKind::wendland_c4).smoothness() == 4);
+  CHECK(Window(WindowKind::wendland_c6).smoothness() == 6);
+  CHECK(Window::power(2, 3).smoothness() == 2);
+  CHECK(Window::power(2, 1).smoothness() == 0);
+  CHECK(Window::power(1, 4).smoothness() == 0);
+  CHECK(Window::power(4, 5).smoothness() == 4);
+  CHECK(Window::piecewise({Rational(1, 2), Rational(1)}, {{1, 0, -6, 6}, {2, -6, 6, -2}}).smoothness() == 2);
+  // A join that matches in value only: 1 − r/2 and (3/2)(1 − r), both 3/4 at r = 1/2.
+  CHECK(Window::piecewise({Rational(1, 2), Rational(1)}, {{1, Rational(-1, 2)}, {Rational(3, 2), Rational(-3, 2)}}).smoothness() == 0);
+  CHECK(Window::gaussian_shape(Rational(2, 5), true).smoothness() == 0);
+  CHECK(Window::gaussian_decay(Rational(9, 2), false).smoothness() == -1);
+  CHECK(Window::piecewise({Rational(1)}, {{1}}).smoothness() == -1);  // the boxcar
+  CHECK(Window(WindowKind::wendland_c6).degree() == 11);
+  CHECK(Window::power(4, 5).degree() == 20);
+}
+
+TEST_CASE("the cubic spline is Compadre's cardinal B-spline times 2/3, exactly") {
+  const Window ours(WindowKind::cubic_spline);
+  const Window theirs = Window::piecewise({Rational(1, 2), Rational(1)}, {{1, 0, -6, 6}, {2, -6, 6, -2}});
+  for (int i = -20; i <= 20; ++i) {
+    Rational a[3], b[3];
+    ours.derivatives(Rational(i, 17), 2, a);
+    theirs.derivatives(Rational(i, 17), 2, b);
+    for (int k = 0; k < 3; ++k) CHECK(a[k] == Rational(2, 3) * b[k]);
+  }
+}
+
+TEST_CASE("a user's piecewise window is refused unless it is a window") {
+  auto refused = [](const std::vector<Rational>& ends, const std::vector<std::vector<Rational>>& pieces, const char* why) {
+    try {
+      Window::piecewise(ends, pieces);
+      FAIL("accepted");
+    } catch (const std::invalid_argument& e) {
+      CHECK(std::string(e.what()).find(why) != std::string::npos);
+    }
+  };
+  refused({Rational(1)}, {{1, -2}}, "must be > 0");                      // 1 − 2r vanishes at 1/2
+  refused({Rational(1)}, {{Rational(1, 4), -1, 1}}, "must be > 0");      // (r − 1/2)², a double root inside
+  refused({Rational(1)}, {{0, 1}}, "must be > 0");                       // 0 at the centre
+  refused({Rational(1, 2)}, {{1, -1}}, "must end at r = 1");
+  refused({Rational(1, 2), Rational(1, 4), Rational(1)}, {{1}, {1}, {1}}, "must increase");
+  refused({Rational(1, 2), Rational(1)}, {{1}}, "one coefficient list per piece");
+  refused({Rational(1, 2), Rational(1)}, {{1, -2}, {1}}, "must be > 0");  // 0 at the join r = 1/2
+  std::vector<Rational> high(Window::max_degree + 2, Rational(0));
+  high[0] = 1;
+  high.back() = -1;
+  refused({Rational(1)}, {high}, "degree");
+  CHECK_THROWS_AS(Window::power(0, 2), std::invalid_argument);
+  CHECK_THROWS_AS(Window::power(5, 5), std::invalid_argument);
+  CHECK_THROWS_AS(Window::gaussian_decay(Rational(0), true), std::invalid_argument);
+}
+
+TEST_CASE("an open support drops the edge, a closed one keeps it") {
+  Window box = Window::piecewise({Rational(1)}, {{1}});
+  Rational v;
+  box.derivatives(Rational(-1), 0, &v);
+  CHECK(v == 1);
+  box.set_open(true);
+  box.derivatives(Rational(-1), 0, &v);
+  CHECK(v == 0);
+  box.derivatives(Rational(99, 100), 0, &v);
+  CHECK(v == 1);
 }

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include <stdexcept>
+
 namespace enrich {
 
 using Quad = boost::multiprecision::float128;
@@ -22,6 +24,16 @@ struct ScalarTraits<Quad> {
   static unsigned bits() { return 113; }
   static Quad epsilon() { return std::numeric_limits<Quad>::epsilon(); }
   static bool is_finite(const Quad& v) { return boost::multiprecision::isfinite(v); }
+  /// q rounded once, correctly: the window's rationals have numerators and
+  /// denominators of a few digits, exact in binary128, and one IEEE division
+  /// of exact operands is correctly rounded. Larger ones are refused.
+  static Quad from_rational(const Rational& q) {
+    const Integer& n = numerator(q);
+    const Integer& d = denominator(q);
+    if (abs(n) >= (Integer(1) << 62) || d >= (Integer(1) << 62))
+      throw std::logic_error("float128 takes rationals with numerator and denominator below 2^62, not " + rational_string(q));
+    return Quad(n.convert_to<long long>()) / Quad(d.convert_to<long long>());
+  }
 };
 
 /// Wider<S>::type: the scalar a stiff point of engine S is redone in, or

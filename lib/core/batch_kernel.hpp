@@ -370,7 +370,7 @@ void BatchEvaluatorOf<S>::check_limits(const Problem<S>& pb, int K) {
   if (pb.m < m_min || pb.m > max_consistency)
     throw BadInput("consistency", std::to_string(pb.m),
                    pb.mls() ? "the evaluation core takes 1 ≤ m ≤ 30 in MLS mode" : "the evaluation core takes 2 ≤ m ≤ 30");
-  if (K < 0 || K > std::min(max_derivative, pb.window.smoothness()))
+  if (K < 0 || K > std::min(max_derivative, pb.window.derivative_limit()))
     throw BadInput("derivatives", std::to_string(K), "the evaluation core takes K ≤ min(2, smoothness of the window)");
   if (pb.p() > max_fe_order) throw BadInput("order", std::to_string(pb.p()), "the evaluation core takes p ≤ 12");
 }

@@ -8,9 +8,9 @@
 // A_j / C with integers A_j = (x − x_j) E ρ_d and C = E ρ_n > 0. On a spline
 // piece in t (t = r or s = 1 − r, r = |z|), t = T_j / C with T_j = |A_j| or
 // C − |A_j|, and with L the common denominator of the piece coefficients
-// (n)_i c_n of Window::derivatives,
-//     φ^(i)(z_j) = ± Φ_(i,j) / (L C^(4−i)),  Φ_(i,j) = Σ_n L (n)_i c_n T_j^(n−i) C^(4−n),
-// so ν_(i,k) = Σ_j φ^(i)(z_j) z_j^k = V_(i,k) / (L C^(4−i+k)) with the integer
+// (n)_i c_n of Window::derivatives and d the highest degree of a piece,
+//     φ^(i)(z_j) = ± Φ_(i,j) / (L C^(d−i)),  Φ_(i,j) = Σ_n L (n)_i c_n T_j^(n−i) C^(d−n),
+// so ν_(i,k) = Σ_j φ^(i)(z_j) z_j^k = V_(i,k) / (L C^(d−i+k)) with the integer
 // sums V_(i,k) = Σ_j ±Φ_(i,j) A_j^k. The values are the generic loop's, exactly
 // (tests/test_fast_batch.cpp compares the exact batch with evaluate()).
 #pragma once
@@ -47,35 +47,43 @@ class Mpz {
 template <int KK, int Cap>
 class ExactMoments {
  public:
-  static constexpr int degree = 4;  // every spline piece is a polynomial of degree ≤ 4 in t
-
   ExactMoments(const Window& window, int stride) : A_(static_cast<std::size_t>(stride)) {
     if (!window.is_rational()) throw std::logic_error("the exact batch needs a rational window");
     for (auto& Phi : Phi_) Phi.resize(static_cast<std::size_t>(stride));
-    const enrich::detail::Piece* pieces[3] = {&enrich::detail::cubic_inner, &enrich::detail::cubic_outer,
-                                              &enrich::detail::quartic};
+    open_ = window.open();
+    degree = window.degree();
     mpz_set_ui(L_.get(), 1);
-    for (const auto* piece : pieces)
-      for (int n = 0; n <= degree; ++n) mpz_lcm_ui(L_.get(), L_.get(), static_cast<unsigned long>(piece->c[n][1]));
-    for (int p = 0; p < 3; ++p) {
-      in_s_[p] = pieces[p]->in_s;
+    for (const auto& piece : window.pieces())
+      for (const auto& c : piece.c) mpz_lcm(L_.get(), L_.get(), mpq_denref(c.backend().data()));
+    pieces_.resize(window.pieces().size());
+    for (std::size_t p = 0; p < pieces_.size(); ++p) {
+      const WindowPiece& wp = window.pieces()[p];
+      Piece& pc = pieces_[p];
+      pc.in_s = wp.in_s;
+      pc.end_num = numerator(wp.end);
+      pc.end_den = denominator(wp.end);
+      pc.c.resize(static_cast<std::size_t>((KK + 1) * (degree + 1)));
       for (int i = 0; i <= KK; ++i)
         for (int n = 0; n <= degree; ++n) {
-          long f = 1;  // (n)_i
-          for (int t = 0; t < i; ++t) f *= n - t;
           // L (n)_i c_n, an integer: c_n = num/den with den | L.
-          mpz_divexact_ui(c_[p][i][n].get(), L_.get(), static_cast<unsigned long>(pieces[p]->c[n][1]));
-          mpz_mul_si(c_[p][i][n].get(), c_[p][i][n].get(), static_cast<long>(pieces[p]->c[n][0]) * (n < i ? 0 : f));
+          mpz_ptr v = pc.at(i, n, degree);
+          if (n < i || n >= static_cast<int>(wp.c.size())) {
+            mpz_set_ui(v, 0);
+            continue;
+          }
+          mpq_srcptr cn = wp.c[static_cast<std::size_t>(n)].backend().data();
+          mpz_divexact(v, L_.get(), mpq_denref(cn));
+          mpz_mul(v, v, mpq_numref(cn));
+          mpz_mul_si(v, v, falling(n, i));
         }
     }
-    quartic_ = window.kind() == WindowKind::quartic_spline;
   }
 
   /// Fills z[0..n), phi[i·padded + j] and nu[i][0..nm) for the neighbours
   /// xp[0..n) of x; returns how many have φ > 0.
   int operator()(const Rational& x, const Rational* xp, const Rational& rho, int n, int nm, Rational* z,
                  Rational* phi, int padded, Rational (&nu)[max_derivative + 1][2 * Cap - 1]) {
-    mpz_ptr E = E_.get(), C = C_.get(), t = t_.get(), u = u_.get();
+    mpz_ptr E = E_.get(), C = C_.get(), t = t_.get(), u = u_.get(), w = scratch_.get();
     mpq_srcptr xq = x.backend().data();
     // E = lcm(den x, den x_j); A_j = (x − x_j) E ρ_d; C = E ρ_n.
     mpz_set(E, mpq_denref(xq));
@@ -103,10 +111,16 @@ class ExactMoments {
     for (int j = 0; j < n; ++j) {
       mpz_srcptr a = A_[static_cast<std::size_t>(j)].get();
       mpz_abs(t, a);  // |A_j|
-      const bool inside = mpz_cmp(t, C) <= 0;
-      mpz_mul_2exp(u, t, 1);
-      const int piece = quartic_ ? 2 : (mpz_cmp(u, C) <= 0 ? 0 : 1);
-      if (in_s_[piece]) mpz_sub(t, C, t);  // T_j
+      const int edge = mpz_cmp(t, C);
+      const bool inside = open_ ? edge < 0 : edge <= 0;
+      std::size_t piece = 0;  // the first with |A_j| end_den ≤ end_num C
+      for (; piece + 1 < pieces_.size(); ++piece) {
+        mpz_mul(u, t, pieces_[piece].end_den.backend().data());
+        mpz_mul(w, C, pieces_[piece].end_num.backend().data());
+        if (mpz_cmp(u, w) <= 0) break;
+      }
+      Piece& pc = pieces_[piece];
+      if (pc.in_s) mpz_sub(t, C, t);  // T_j
       const bool negative = mpz_sgn(a) < 0;
       for (int i = 0; i <= KK; ++i) {
         mpz_ptr v = Phi_[i][static_cast<std::size_t>(j)].get();
@@ -114,17 +128,17 @@ class ExactMoments {
           mpz_set_ui(v, 0);
           continue;
         }
-        mpz_set(v, c_[piece][i][degree].get());
+        mpz_set(v, pc.at(i, degree, degree));
         for (int nn = degree - 1; nn >= i; --nn) {
           mpz_mul(v, v, t);
-          mpz_addmul(v, c_[piece][i][nn].get(), Cpow_[static_cast<std::size_t>(degree - nn)].get());
+          mpz_addmul(v, pc.at(i, nn, degree), Cpow_[static_cast<std::size_t>(degree - nn)].get());
         }
-        if (i % 2 == 1 && negative != in_s_[piece]) mpz_neg(v, v);
+        if (i % 2 == 1 && negative != pc.in_s) mpz_neg(v, v);
       }
       if (mpz_sgn(Phi_[0][static_cast<std::size_t>(j)].get()) > 0) ++positive;
     }
 
-    // V_(i,k) = Σ_j Φ_(i,j) A_j^k, then ν = V / (L C^(4−i+k)), z and φ.
+    // V_(i,k) = Σ_j Φ_(i,j) A_j^k, then ν = V / (L C^(d−i+k)), z and φ.
     for (int i = 0; i <= KK; ++i) {
       for (int k = 0; k < nm; ++k) mpz_set_ui(V_[i][k].get(), 0);
       for (int j = 0; j < n; ++j) {
@@ -150,8 +164,8 @@ class ExactMoments {
   /// q_s^(t)(z) = Σ_a c_a z^a (c = α^(s), or β_(s,t) for t ≥ 1, rationals put
   /// over D_(s,t)), q_s^(t)(A_j/C) = Q_(s,t,j) / (D_(s,t) C^(m−t)) for the
   /// integer Q = Σ_a D c_a A_j^a C^(m−t−a); every term φ^(k−s−t) q_s^(t) of
-  /// d^k N_j^ρ/dx^k then has the denominator L D_(s,t) C^(4−k+s+m), and with
-  /// ρ = ρ_n/ρ_d the whole sum is one integer over L C^(4−k+m) H_k,
+  /// d^k N_j^ρ/dx^k then has the denominator L D_(s,t) C^(d−k+s+m), and with
+  /// ρ = ρ_n/ρ_d the whole sum is one integer over L C^(d−k+m) H_k,
   /// H_k = lcm_s(ρ_n^(k−s) G_s C^s), G_s = lcm_t D_(s,t). One gcd per value.
   /// `coef(s, t)` gives c for (s, t); Nq[j (KK+1) + k] receives the values.
   template <class Coefficients>
@@ -175,7 +189,7 @@ class ExactMoments {
       }
       for (int tt = 0; tt <= KK - s; ++tt) mpz_divexact(g_[s][tt].get(), G_[s].get(), D_[s][tt].get());
     }
-    // H_k and f_(k,s) = C(k,s) ρ_d^(k−s) H_k / (ρ_n^(k−s) G_s C^s); den_k = L C^(4−k+m) H_k.
+    // H_k and f_(k,s) = C(k,s) ρ_d^(k−s) H_k / (ρ_n^(k−s) G_s C^s); den_k = L C^(d−k+m) H_k.
     for (int k = 0; k <= KK; ++k) {
       mpz_ptr H = H_[k].get();
       mpz_set_ui(H, 1);
@@ -252,13 +266,20 @@ class ExactMoments {
 
   std::vector<Mpz> A_, Phi_[KK + 1], Cpow_;
   Mpz V_[KK + 1][2 * Cap - 1];
-  Mpz c_[3][KK + 1][degree + 1];
+  /// A window piece: its end end_num/end_den and L (n)_i c_n at i (degree + 1) + n.
+  struct Piece {
+    bool in_s = false;
+    Integer end_num, end_den;
+    std::vector<Mpz> c;
+    mpz_ptr at(int i, int n, int degree) { return c[static_cast<std::size_t>(i * (degree + 1) + n)].get(); }
+  };
+  std::vector<Piece> pieces_;
+  int degree = 0;  // the highest degree of a piece
+  bool open_ = false;
   // shapes(): P_(s,t),a, D_(s,t), g_(s,t), G_s, H_k, f_(k,s), ρ_n^(k−s) G_s C^s, den_k, Q_(s,t).
   Mpz P_[KK + 1][KK + 1][Cap], D_[KK + 1][KK + 1], g_[KK + 1][KK + 1], G_[KK + 1], H_[KK + 1];
   Mpz f_[KK + 1][KK + 1], w_[KK + 1][KK + 1], den_[KK + 1], Q_[KK + 1][KK + 1], num_;
-  Mpz L_, E_, C_, t_, u_;
-  bool in_s_[3] = {};
-  bool quartic_ = false;
+  Mpz L_, E_, C_, t_, u_, scratch_;
 };
 
 }  // namespace enrich::core::detail

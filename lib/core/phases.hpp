@@ -88,9 +88,10 @@ struct Slot {
 };
 
 /// z_j and φ^(i)(z_j) for the n neighbours from `xp`; returns how many have
-/// φ > 0. Hardware floats evaluate both spline pieces and select one,
-/// branch-free, a block of lanes at a time; the Gaussian and the other
-/// scalars go through WindowTables (the same Horner tables).
+/// φ > 0. Hardware floats evaluate both pieces of a window of at most two
+/// pieces of degree ≤ 4 (WindowTables::branch_free) and select one,
+/// branch-free, a block of lanes at a time; the other windows and scalars go
+/// through WindowTables (the same Horner tables).
 template <class S, int KK, int Cap>
 int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rho, int n, NeighbourValues<S, KK>& V,
                   Work<S, Cap>& W) {
@@ -104,11 +105,11 @@ int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rh
     InPlace<S>::div(z[j], z[j], rho);
   }
   for (int j = n; j < nb; ++j) z[j] = 2;
-  if (!std::is_floating_point_v<S> || w.window.kind() == WindowKind::gaussian) {
+  if (!w.branch_free) {
     for (int j = 0; j < nb; ++j) w.template operator()<KK>(z[j], &phi[j], W.r, W.t, V.padded);
   } else if constexpr (std::is_floating_point_v<S>) {
-    const auto& A = w.window.kind() == WindowKind::quartic_spline ? w.quartic : w.inner;
-    const auto& B = w.window.kind() == WindowKind::quartic_spline ? w.quartic : w.outer;
+    const auto& A = w.pieces.front();
+    const auto& B = w.pieces.back();
     const S sa = A.in_s ? S(-1) : S(1), sb = B.in_s ? S(-1) : S(1);  // t = ±r + (0 or 1)
     const S oa = A.in_s ? S(1) : S(0), ob = B.in_s ? S(1) : S(0);
     for (int jb = 0; jb < nb; jb += L) {
@@ -127,10 +128,10 @@ int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rh
         // d^k/dz^k = sign(z)^k d^k/dr^k, and d/dr = −d/ds on a piece in s.
         const S fa = k % 2 == 1 ? sa : S(1), fb = k % 2 == 1 ? sb : S(1);
         for (int l = 0; l < L; ++l) {
-          S va = A.c[k][4], vb = B.c[k][4];
+          S va = A.small[k][4], vb = B.small[k][4];
           for (int nn = 3; nn >= k; --nn) {  // Σ_n c_(k,n) t^(n−k)
-            va = va * ta[l] + A.c[k][nn];
-            vb = vb * tb[l] + B.c[k][nn];
+            va = va * ta[l] + A.small[k][nn];
+            vb = vb * tb[l] + B.small[k][nn];
           }
           const S v = first[l] ? S(fa * va) : S(fb * vb);
           const S signed_v = k % 2 == 1 ? S(sign[l] * v) : v;

@@ -5,29 +5,49 @@
 #include "core/kernel_common.hpp"
 #include "model/window.hpp"
 
+#include <type_traits>
+#include <vector>
+
 namespace enrich::core::detail {
 
 /// φ^(k)(z), k = 0..KK, by the piecewise Horner scheme of Window::derivatives
-/// with its coefficient tables n!/(n−k)! c_n built once in S (the same
-/// roundings of the same rationals, so the same φ^(k) in every scalar).
+/// with its coefficient tables (n)_k c_n built once in S (the same roundings
+/// of the same rationals, so the same φ^(k) in every scalar).
 template <class S>
 struct WindowTables {
+  struct None {};
   struct Piece {
     bool in_s = false;
-    int top = 4;  // highest n with c_n ≠ 0
-    S c[max_derivative + 1][5];
+    int top = 0;                ///< highest n with c_n ≠ 0
+    S end_num, end_den;         ///< the piece holds r·end_den ≤ end_num
+    std::vector<S> c;           ///< c[k (top + 1) + n] = (n)_k c_n
+    const S& at(int k, int n) const { return c[static_cast<std::size_t>(k * (top + 1) + n)]; }
+    /// The same table for the branch-free float path (top ≤ 4).
+    std::conditional_t<std::is_floating_point_v<S>, S[max_derivative + 1][5], None> small;
   };
+
   explicit WindowTables(const Window& w) : window(w) {
-    fill(inner, enrich::detail::cubic_inner);
-    fill(outer, enrich::detail::cubic_outer);
-    fill(quartic, enrich::detail::quartic);
-  }
-  static void fill(Piece& t, const enrich::detail::Piece& piece) {
-    t.in_s = piece.in_s;
-    while (t.top > 0 && piece.c[t.top][0] == 0) --t.top;
-    for (int k = 0; k <= max_derivative; ++k)
-      for (int n = 0; n < 5; ++n)
-        t.c[k][n] = n < k ? S(0) : S(piece.c[n][0] * falling(n, k)) / S(piece.c[n][1]);
+    if (w.kind() == WindowKind::gaussian) return;
+    for (const auto& wp : w.pieces()) {
+      Piece& t = pieces.emplace_back();
+      t.in_s = wp.in_s;
+      t.top = static_cast<int>(wp.c.size()) - 1;
+      t.end_num = ScalarTraits<S>::from_rational(Rational(numerator(wp.end)));
+      t.end_den = ScalarTraits<S>::from_rational(Rational(denominator(wp.end)));
+      t.c.assign(static_cast<std::size_t>((max_derivative + 1) * (t.top + 1)), S(0));
+      for (int k = 0; k <= max_derivative; ++k)
+        for (int n = k; n <= t.top; ++n)
+          t.c[static_cast<std::size_t>(k * (t.top + 1) + n)] =
+              ScalarTraits<S>::from_rational(Rational(wp.c[static_cast<std::size_t>(n)] * falling(n, k)));
+      if constexpr (std::is_floating_point_v<S>)
+        for (int k = 0; k <= max_derivative; ++k)
+          for (int n = 0; n < 5; ++n) t.small[k][n] = n <= t.top ? t.at(k, n) : S(0);
+    }
+    // The float path evaluates both pieces of a two-piece window split at
+    // 1/2 (or the one piece of a one-piece window) and selects, branch-free.
+    branch_free = std::is_floating_point_v<S> && !w.open() && pieces.size() <= 2 &&
+                  (pieces.size() == 1 || w.pieces()[0].end == Rational(1, 2));
+    for (const auto& p : pieces) branch_free = branch_free && p.top <= 4;
   }
 
   /// φ^(k)(z) for k ≤ KK into out[k · step]; `r`, `t` are scratch.
@@ -35,7 +55,7 @@ struct WindowTables {
   void operator()(const S& z, S* out, S& r, S& t, int step) const {
     using std::abs;
     r = abs(z);
-    if (r > 1) {
+    if (!window.inside(r)) {
       for (int k = 0; k <= KK; ++k) out[k * step] = 0;
       return;
     }
@@ -45,8 +65,12 @@ struct WindowTables {
       for (int k = 0; k <= KK; ++k) out[k * step] = values[k];
       return;
     }
-    InPlace<S>::add(t, r, r);
-    const Piece& pc = window.kind() == WindowKind::quartic_spline ? quartic : (t <= 1) ? inner : outer;
+    std::size_t p = 0;
+    for (; p + 1 < pieces.size(); ++p) {
+      InPlace<S>::mul(t, r, pieces[p].end_den);
+      if (t <= pieces[p].end_num) break;
+    }
+    const Piece& pc = pieces[p];
     if (pc.in_s) {
       t = 1;
       t -= r;
@@ -60,17 +84,18 @@ struct WindowTables {
         v = 0;
         continue;
       }
-      v = pc.c[k][pc.top];
+      v = pc.at(k, pc.top);
       for (int n = pc.top - 1; n >= k; --n) {
         InPlace<S>::mul(v, v, t);
-        v += pc.c[k][n];
+        v += pc.at(k, n);
       }
       if ((negative && k % 2 == 1) != (pc.in_s && k % 2 == 1)) InPlace<S>::neg(v);
     }
   }
 
   const Window& window;
-  Piece inner, outer, quartic;
+  std::vector<Piece> pieces;
+  bool branch_free = false;
 };
 
 }  // namespace enrich::core::detail

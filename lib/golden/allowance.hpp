@@ -62,6 +62,7 @@
 #include "model/polynomial_basis.hpp"
 
 
+#include <algorithm>
 #include <vector>
 
 namespace enrich::golden {
@@ -71,16 +72,20 @@ namespace count {
 /// P^(t)(z) entries n!/(n−t)! z^(n−t): z = (x − x_j)/ρ has 2 roundings, its
 /// n-th power 3n − 1, the falling factorial one more: 3m.
 constexpr int basis(int m) { return 3 * m; }
-/// φ^(k) by Horner in r = |z| of degree ≤ 4: one rounding in each rational
-/// coefficient, two per step (8), and r's own 2 roundings times the degree (8).
-constexpr int window() { return 17; }
-/// G_j^(s) = Σ_t C(s,t) φ^(s−t) P^(t): two products and a sum of K + 1 terms.
-constexpr int leibniz(int m, int K) { return basis(m) + window() + 2 + (K + 1); }
+/// φ^(k) by Horner in r = |z| of degree d (counted as at least 4): one
+/// rounding in each rational coefficient, two per step (2d), and r's own 2
+/// roundings times the degree (2d). The Gaussian: the 17 of its value (u = z/c, u², the exponentials, the
+/// difference and the quotient, as a degree-4 Horner sum would cost) and 4 per
+/// step of the recursion q_(k+1) = −2a (z q_k + k q_(k−1)).
+inline int window(const Window& w, int K) { return w.kind() == WindowKind::gaussian ? 17 + 4 * K : 4 * std::max(w.degree(), 4) + 1; }
+/// G_j^(s) = Σ_t C(s,t) φ^(s−t) P^(t): two products and a sum of K + 1 terms;
+/// wc = window(w, K).
+constexpr int leibniz(int m, int K, int wc) { return basis(m) + wc + 2 + (K + 1); }
 /// M^(k): two products P^(t) G^(k−t) C(k,t), a sum of n (K + 1) terms, ρ^k and the division.
 /// The engine forms M from window moments (Hankel, core/batch_kernel.hpp): z^(a+b) with
 /// a + b ≤ 2m costs 6m − 1 ≤ 2·basis(m), φ^(i) window(), and the sums and ρ^(−k) no more
 /// than the terms counted here, so the same count covers it.
-constexpr int gram(int m, int K, int n) { return basis(m) + leibniz(m, K) + 2 + n * (K + 1) + (K + 1); }
+constexpr int gram(int m, int K, int n, int wc) { return basis(m) + leibniz(m, K, wc) + 2 + n * (K + 1) + (K + 1); }
 /// T^(k) by the direct sum of (2.7): z_i = (x − x_i)/ρ (2), z^(n−t) (m),
 /// C/ρ^t (t + 1 ≤ K + 1), the product with N_i^(k−t) (1) and a sum of
 /// (p + 1)(K + 1) terms, on top of N_i^h's own count.
@@ -184,7 +189,7 @@ std::vector<Matrix<S>> gram_allowances(const Problem<S>& pb, const PointEvaluati
     for (int j = 0; j < n; ++j)
       for (int t = 0; t <= k; ++t) Mabs[k] += binomial<S>(k, t) * g.Pabs[j].col(t) * g.Gabs[j].col(k - t).transpose();
     Mabs[k] /= g.rho_pow[k];
-    out.gram.push_back({S(count::gram(m, K, n)) * eps * Mabs[k], Mabs[k]});
+    out.gram.push_back({S(count::gram(m, K, n, count::window(pb.window, K))) * eps * Mabs[k], Mabs[k]});
   }
   return Mabs;
 }
@@ -251,7 +256,7 @@ void shape_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev, const 
   const int m = pb.m, K = ev.K, n = static_cast<int>(ev.N.rows());
   out.N = {Matrix<S>::Zero(n, K + 1), Matrix<S>::Zero(n, K + 1)};
   for (int j = 0; j < n; ++j) {
-    const Matrix<S> dG = S(count::leibniz(m, K)) * eps * g.Gabs[j];
+    const Matrix<S> dG = S(count::leibniz(m, K, count::window(pb.window, K))) * eps * g.Gabs[j];
     for (int k = 0; k <= K; ++k) {
       for (int t = 0; t <= k; ++t) {
         Matrix<S> row = Matrix<S>::Zero(1, m + 1);

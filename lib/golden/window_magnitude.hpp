@@ -5,8 +5,8 @@
 // (the piece's variable, window.hpp), 0 outside the support, on the piece
 // that holds r. Horner's rule in floating point satisfies
 // |fl(φ^(k)) − φ^(k)| ≤ γ_{2d} |φ|^(k) (Higham §5.1), so near the edge of the
-// support, where φ itself vanishes like (1 − r)³, the error is set by this
-// magnitude, not by |φ|.
+// support, where φ itself vanishes like a power of 1 − r, the error is set by
+// this magnitude, not by |φ|. The Gaussian's magnitude is |φ^(k)| itself.
 #pragma once
 
 #include "model/window.hpp"
@@ -18,18 +18,20 @@ void window_magnitudes(const Window& window, const S& z, int K, S* out) {
   using std::abs;
   for (int k = 0; k <= K; ++k) out[k] = S(0);
   const S r = abs(z);
-  if (r > S(1)) return;
-  const detail::Piece& piece = window.kind() == WindowKind::quartic_spline ? detail::quartic
-                               : (r * S(2) <= S(1))                         ? detail::cubic_inner
-                                                                            : detail::cubic_outer;
+  if (!window.inside(r)) return;
+  if (window.kind() == WindowKind::gaussian) {
+    window.derivatives(z, K, out);
+    for (int k = 0; k <= K; ++k) out[k] = abs(out[k]);
+    return;
+  }
+  const WindowPiece& piece = window.pieces()[static_cast<std::size_t>(window.piece_of(r))];
   const S t = piece.in_s ? S(S(1) - r) : r;
   for (int k = 0; k <= K; ++k) {
     S value(0);
     for (int n = static_cast<int>(piece.c.size()) - 1; n >= k; --n) {
-      long long falling = 1;
+      Rational falling(1);
       for (int f = 0; f < k; ++f) falling *= n - f;
-      const long long c = piece.c[n][0] * falling;
-      value = value * t + S(c < 0 ? -c : c) / S(piece.c[n][1]);
+      value = value * t + ScalarTraits<S>::from_rational(Rational(abs(piece.c[static_cast<std::size_t>(n)]) * falling));
     }
     out[k] = value;
   }

@@ -12,19 +12,11 @@
 
 #include "model/window.hpp"
 
-#include <stdexcept>
 
 namespace enrich {
 
 /// d_φ: the degree of the window's polynomial pieces (the Gaussian has none).
-inline int window_degree(const Window& w) {
-  switch (w.kind()) {
-    case WindowKind::cubic_spline: return 3;
-    case WindowKind::quartic_spline: return 4;
-    case WindowKind::gaussian: break;
-  }
-  throw std::logic_error("the " + w.name() + " window is not piecewise polynomial");
-}
+inline int window_degree(const Window& w) { return w.degree(); }
 
 /// D_M = (m + 1)(d_φ + m), the degree bound of det M(x) on a piece.
 inline int gram_det_degree(int m, const Window& w) { return (m + 1) * (window_degree(w) + m); }

@@ -1,13 +1,18 @@
-// Window functions φ(z) of (2.4): compact support, φ(z) = 0 for |z| > 1.
+// Window functions φ(z) of (2.4): compact support, φ(z) = 0 for |z| > 1
+// (and at |z| = 1 too when the support is open).
 //
-// The two splines are piecewise polynomials in r = |z| with rational
-// coefficients, so the exact engine evaluates them without rounding; the
-// Gaussian is not rational and is refused by the exact engine.
+// Every window but the Gaussian is a piecewise polynomial in r = |z| with
+// rational coefficients, so the exact engine evaluates it without rounding:
+// the two splines, Wendland's ψ_{3,1}, ψ_{3,2}, ψ_{3,3}, the power family
+// (1 − r^a)^b and a user's piecewise polynomial. Its smoothness on R and its
+// positivity on |z| < 1 (which Remark 2.3's regularity count relies on) are
+// decided exactly when it is built. The Gaussian exp(−(z/c)²), cut at |z| = 1
+// or shifted to vanish there, is evaluated in the floating engines only.
 #pragma once
 
 #include "arith/scalar.hpp"
 
-#include <array>
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -15,108 +20,182 @@
 
 namespace enrich {
 
-enum class WindowKind { cubic_spline, quartic_spline, gaussian };
+enum class WindowKind {
+  cubic_spline,
+  quartic_spline,
+  wendland_c2,
+  wendland_c4,
+  wendland_c6,
+  power,
+  piecewise,
+  gaussian
+};
+
+/// One polynomial piece of a window, on previous end < r ≤ end.
+struct WindowPiece {
+  Rational end;
+  /// The variable t of `c`: s = 1 − r for the last piece (where windows vanish
+  /// like a power of s: exactly 0 at r = 1 in every scalar and free of
+  /// cancellation near the edge), r for the others. A last piece that starts
+  /// below r = 1/2 is held as two, in r up to 1/2 and in s beyond (the same
+  /// polynomial), but for the quartic spline.
+  bool in_s = false;
+  std::vector<Rational> c;    ///< coefficients in t, lowest degree first
+  std::vector<Rational> in_r;  ///< the same polynomial in r
+};
 
 class Window {
  public:
-  explicit Window(WindowKind kind) : kind_(kind) {}
+  /// The windows without parameters (power, piecewise and gaussian take
+  /// theirs from the factories below; gaussian here is shifted, c = 2/5).
+  explicit Window(WindowKind kind);
 
-  /// "cubic-spline", "quartic-spline" or "gaussian"; nullopt otherwise.
+  /// (1 − r^a)^b, a, b ≥ 1 (ab ≤ max_degree).
+  static Window power(int a, int b);
+  /// Pieces on (end_(i−1), end_i], the last end 1, each given by its
+  /// coefficients in r, lowest degree first. Throws std::invalid_argument
+  /// naming what is wrong (ends not increasing to 1, degree above
+  /// max_degree, φ not > 0 on |z| < 1).
+  static Window piecewise(const std::vector<Rational>& ends, const std::vector<std::vector<Rational>>& in_r);
+  /// g(z) = exp(−a z²) for |z| ≤ 1, given by its shape c (a = 1/c², g
+  /// computed as exp(−(z/c)²)) or by its decay a: `shifted` subtracts g(1)
+  /// and divides by 1 − g(1), (g(z) − e^(−a)) / (1 − e^(−a)), the EFG
+  /// convention (C⁰); otherwise g is cut at |z| = 1 (discontinuous).
+  static Window gaussian_shape(const Rational& c, bool shifted);
+  static Window gaussian_decay(const Rational& a, bool shifted);
+
+  /// The names of the windows without parameters, and "power",
+  /// "piecewise" (which need their parameters: nullopt from parse).
   static std::optional<Window> parse(const std::string& name);
-  static std::vector<std::string> names() { return {"cubic-spline", "quartic-spline", "gaussian"}; }
+  static std::vector<std::string> names();
+  static std::vector<std::string> families();
+
+  static constexpr int max_degree = 24;
 
   WindowKind kind() const { return kind_; }
+  /// The scene's name; with the parameters for power and gaussian.
   std::string name() const;
-  /// φ ∈ C^s(R): 2 for both splines, 0 for the Gaussian (its derivative
-  /// jumps at |z| = 1).
-  int smoothness() const { return kind_ == WindowKind::gaussian ? 0 : 2; }
+  /// φ ∈ C^s(R), decided exactly for the polynomial windows (at r = 0, at
+  /// every join, at r = 1 against the zero outside); −1 when φ jumps.
+  int smoothness() const { return smoothness_; }
   /// True when φ is rational on rational points (the exact engine needs it).
   bool is_rational() const { return kind_ != WindowKind::gaussian; }
-  /// Breakpoints of φ in r = |z| inside (0, 1]: where a piece ends.
-  std::vector<std::string> breakpoints() const {
-    return kind_ == WindowKind::cubic_spline ? std::vector<std::string>{"1/2", "1"}
-                                             : std::vector<std::string>{"1"};
+  const std::vector<WindowPiece>& pieces() const { return pieces_; }
+  /// The highest degree of a piece (the Gaussian has none: logic_error).
+  int degree() const;
+  /// Breakpoints of φ in r = |z| inside (0, 1]: where a piece ends and
+  /// another polynomial begins, and 1.
+  std::vector<std::string> breakpoints() const;
+
+  /// The support's edge: closed (|z| ≤ 1, the default) or open (|z| < 1).
+  bool open() const { return open_; }
+  void set_open(bool open) { open_ = open; }
+  /// Derivatives of the pieces (one-sided at the joins and the edge) instead
+  /// of derivatives on R: lets K exceed smoothness().
+  bool one_sided() const { return one_sided_; }
+  void set_one_sided(bool one_sided) { one_sided_ = one_sided; }
+  /// The highest derivative that may be asked of φ: smoothness() (the value
+  /// of a window that jumps too), or unbounded with one_sided().
+  int derivative_limit() const { return one_sided_ ? 1 << 20 : std::max(smoothness_, 0); }
+
+  /// a of exp(−a z²), and whether the Gaussian is shifted to vanish at |z| = 1.
+  const Rational& gaussian_decay() const { return decay_; }
+  bool gaussian_shifted() const { return shifted_; }
+
+  /// The piece that holds r ∈ [0, 1]: the first with r ≤ end, compared as
+  /// r·den ≤ num in S (exact for dyadic ends in the floating engines).
+  template <class S>
+  int piece_of(const S& r) const;
+  /// True when r = |z| lies in the support.
+  template <class S>
+  bool inside(const S& r) const {
+    return open_ ? r < S(1) : r <= S(1);
   }
 
-  /// d^k φ / dz^k (z) for k = 0..K into out[0..K]; K ≤ smoothness().
+  /// d^k φ / dz^k (z) for k = 0..K into out[0..K]; K ≤ derivative_limit().
   template <class S>
   void derivatives(const S& z, int K, S* out) const;
 
+
  private:
-  WindowKind kind_;
+  Window() = default;
+  void set_pieces(const std::vector<Rational>& ends, const std::vector<std::vector<Rational>>& in_r);
+
+  WindowKind kind_ = WindowKind::piecewise;
+  std::vector<WindowPiece> pieces_;
+  int smoothness_ = 0;
+  int power_a_ = 0, power_b_ = 0;
+  std::optional<Rational> shape_ = Rational(2, 5);  ///< c when given by its shape
+  Rational decay_{25, 4};
+  bool shifted_ = true;
+  bool open_ = false, one_sided_ = false;
 };
 
-namespace detail {
-// φ on one piece as a polynomial, lowest degree first, in r = |z| or in
-// s = 1 − r. The outer pieces are written in s, where they factor as
-// multiples of s³: they are then exactly 0 at r = 1 in every scalar and free
-// of cancellation near the edge of the support.
-//   cubic spline   2/3 − 4r² + 4r³                      (r ≤ 1/2)
-//                  4/3 − 4r + 4r² − (4/3)r³ = (4/3)s³   (1/2 < r ≤ 1)
-//   quartic spline 1 − 6r² + 8r³ − 3r⁴ = 4s³ − 3s⁴       (r ≤ 1)
-// Coefficients are numerator/denominator pairs.
-struct Piece {
-  bool in_s;
-  std::array<std::array<int, 2>, 5> c;
-};
-inline constexpr Piece cubic_inner{false, {{{2, 3}, {0, 1}, {-4, 1}, {4, 1}, {0, 1}}}};
-inline constexpr Piece cubic_outer{true, {{{0, 1}, {0, 1}, {0, 1}, {4, 3}, {0, 1}}}};
-inline constexpr Piece quartic{true, {{{0, 1}, {0, 1}, {0, 1}, {4, 1}, {-3, 1}}}};
-}  // namespace detail
+template <class S>
+int Window::piece_of(const S& r) const {
+  const int last = static_cast<int>(pieces_.size()) - 1;
+  for (int p = 0; p < last; ++p) {
+    const Rational& e = pieces_[static_cast<std::size_t>(p)].end;
+    if (r * ScalarTraits<S>::from_rational(Rational(denominator(e))) <= ScalarTraits<S>::from_rational(Rational(numerator(e))))
+      return p;
+  }
+  return last;
+}
 
 template <class S>
 void Window::derivatives(const S& z, int K, S* out) const {
   using std::abs;
   using std::exp;
-  if (K > smoothness())
+  if (K > derivative_limit())
     throw std::logic_error("window " + name() + " is only C^" + std::to_string(smoothness()));
   for (int k = 0; k <= K; ++k) out[k] = S(0);
   const S r = abs(z);
-  if (r > S(1)) return;
+  if (!inside(r)) return;
+  const bool negative = z < S(0);
   if (kind_ == WindowKind::gaussian) {
     if constexpr (is_exact_v<S>) {
       throw std::logic_error("the Gaussian window is not rational");
     } else {
-      // (exp(−(z/c)²) − exp(−1/c²)) / (1 − exp(−1/c²)), c = 2/5 (value only: C⁰).
-      const S c = S(2) / S(5);
-      const S tail = exp(-S(1) / (c * c));
-      out[0] = (exp(-(z / c) * (z / c)) - tail) / (S(1) - tail);
+      // d^k/dz^k e^(−a z²) = q_k(z) e^(−a z²) with q_0 = 1, q_1 = −2az,
+      // q_(k+1) = −2a (z q_k + k q_(k−1))  ((−√a)^k H_k(√a z), H the
+      // physicists' Hermite polynomials).
+      const S a = ScalarTraits<S>::from_rational(decay_);
+      S e, tail;
+      if (shape_) {
+        const S c = ScalarTraits<S>::from_rational(*shape_);
+        const S u = z / c;
+        e = exp(-u * u);
+        tail = shifted_ ? S(exp(-S(1) / (c * c))) : S(0);
+      } else {
+        e = exp(-a * z * z);
+        tail = shifted_ ? S(exp(-a)) : S(0);
+      }
+      const S scale = S(1) - tail;
+      out[0] = shifted_ ? S((e - tail) / scale) : e;
+      S q_prev(1), q(-S(2) * a * z);
+      for (int k = 1; k <= K; ++k) {
+        out[k] = q * e / scale;
+        const S next = -S(2) * a * (z * q + S(k) * q_prev);
+        q_prev = q;
+        q = next;
+      }
     }
     return;
   }
-  const detail::Piece& piece = kind_ == WindowKind::quartic_spline ? detail::quartic
-                               : (r * S(2) <= S(1))                ? detail::cubic_inner
-                                                                   : detail::cubic_outer;
+  const WindowPiece& piece = pieces_[static_cast<std::size_t>(piece_of(r))];
   const S t = piece.in_s ? S(S(1) - r) : r;
-  // d^k/dz^k φ = sign(z)^k d^k/dr^k φ, and d/dr = −d/ds. At z = 0 the odd
-  // r-derivatives that are used (k = 1) vanish: no spline has a linear term there.
-  const bool negative = z < S(0);
+  // d^k/dz^k φ = sign(z)^k d^k/dr^k φ, and d/dr = −d/ds.
+  const int top = static_cast<int>(piece.c.size()) - 1;
   for (int k = 0; k <= K; ++k) {
     S value(0);
-    for (int n = static_cast<int>(piece.c.size()) - 1; n >= k; --n) {
-      long long falling = 1;  // n (n−1) ··· (n−k+1)
+    for (int n = top; n >= k; --n) {
+      Rational falling(1);  // n (n−1) ··· (n−k+1)
       for (int f = 0; f < k; ++f) falling *= n - f;
-      value = value * t + S(piece.c[n][0] * falling) / S(piece.c[n][1]);
+      value = value * t + ScalarTraits<S>::from_rational(Rational(piece.c[static_cast<std::size_t>(n)] * falling));
     }
     const bool flip = (negative && k % 2 == 1) != (piece.in_s && k % 2 == 1);
     out[k] = flip ? S(-value) : value;
   }
-}
-
-inline std::optional<Window> Window::parse(const std::string& name) {
-  if (name == "cubic-spline") return Window(WindowKind::cubic_spline);
-  if (name == "quartic-spline") return Window(WindowKind::quartic_spline);
-  if (name == "gaussian") return Window(WindowKind::gaussian);
-  return std::nullopt;
-}
-
-inline std::string Window::name() const {
-  switch (kind_) {
-    case WindowKind::cubic_spline: return "cubic-spline";
-    case WindowKind::quartic_spline: return "quartic-spline";
-    case WindowKind::gaussian: return "gaussian";
-  }
-  return "?";
 }
 
 }  // namespace enrich

@@ -49,6 +49,11 @@ EPS = F(1, 2 ** 52)
 # |double - exact| <= C eps s, per quantity: about twice the largest ratio
 # measured over every scene (printed per scene), see tests/README.md.
 BOUND_C = {"N": F(1, 100), "alpha": F(5, 100)}
+# The scale s is taken from the r-form of the window; the engine evaluates a
+# window's outer half in s = 1 - r, where (1 - r^2)^3 = 8s^3 - 12s^4 + 6s^5 - s^6
+# has a majorant up to 16 times larger: its scenes get that factor (measured
+# ratio 0.080 for N and 0.078 for alpha, golden/mls_m1_power_2_3, x = 5/32).
+WINDOW_FACTOR = {"power": 16}
 AUDIT_ULPS = F(1, 2 ** 52)
 # The audit computes three bases exactly with double errors at every point:
 # these two take 20 s and 31 s of audit alone on a 2-core machine, so their
@@ -137,6 +142,7 @@ def compare_double(scene, doc, out):
     """Returns (values compared, {quantity: (largest ratio, where)})."""
     n = 0
     worst = {"N": (F(0), ""), "alpha": (F(0), "")}
+    window_family = doc["problem"]["window"].split("(")[0]
     if len(out["points"]) != len(doc["eval_points"]):
         fail(scene, "-", "number of points (double)", len(out["points"]), len(doc["eval_points"]))
     def check(x, what, tool, ref_text, scale_text):
@@ -147,7 +153,7 @@ def compare_double(scene, doc, out):
         n += 1
         if err == 0:
             return
-        C = BOUND_C[q]
+        C = BOUND_C[q] * WINDOW_FACTOR.get(window_family, 1)
         if scale == 0 or err > C * EPS * scale:
             fail(scene, x, f"{what} (double, |err| = {float(err):.3e} > {float(C)} eps scale = {float(C * EPS * scale):.3e})",
                  tool, ref_text)

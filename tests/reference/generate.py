@@ -29,6 +29,44 @@ CUBIC = [(F(1, 2), [F(2, 3), 0, F(-4), F(4)]),
 QUARTIC = [(F(1), [F(1), 0, F(-6), F(8), F(-3)])]
 
 
+def poly_mul(a, b):
+    out = [F(0)] * (len(a) + len(b) - 1)
+    for i, x in enumerate(a):
+        for j, y in enumerate(b):
+            out[i + j] += F(x) * F(y)
+    return out
+
+
+def poly_pow(a, n):
+    out = [F(1)]
+    for _ in range(n):
+        out = poly_mul(out, a)
+    return out
+
+
+# Wendland's psi_{3,1}, psi_{3,2}, psi_{3,3} as (1 - r)^l times their
+# polynomial factor (Wendland 1995, unnormalised as ArborX writes them), the
+# power family (1 - r^a)^b by the binomial theorem, and Compadre's cardinal
+# cubic B-spline written as its two textbook pieces.
+ONE_MINUS_R = [F(1), F(-1)]
+WENDLAND = {"wendland-c2": [(F(1), poly_mul(poly_pow(ONE_MINUS_R, 4), [1, 4]))],
+            "wendland-c4": [(F(1), poly_mul(poly_pow(ONE_MINUS_R, 6), [3, 18, 35]))],
+            "wendland-c6": [(F(1), poly_mul(poly_pow(ONE_MINUS_R, 8), [1, 8, 25, 32]))]}
+
+
+def power_window(a, b):
+    c = [F(0)] * (a * b + 1)
+    for i in range(b + 1):
+        c[a * i] += F(comb(b, i) * (-1) ** i)
+    return [(F(1), c)]
+
+
+EXTRA = dict(WENDLAND)
+EXTRA["power-2-3"] = power_window(2, 3)
+EXTRA["power-1-4"] = power_window(1, 4)
+EXTRA["compadre-cardinal-bspline"] = [(F(1, 2), [F(1), 0, F(-6), F(6)]), (F(1), [F(2), F(-6), F(6), F(-2)])]
+
+
 def poly_derivative(c):
     return [i * c[i] for i in range(1, len(c))]
 
@@ -65,6 +103,47 @@ def gaussian(z):
     return ((-u).exp() - tail) / (1 - tail), ((-u).exp() * (1 + u) + tail) / (1 - tail)
 
 
+def ipow(x, n):
+    """x^n for an integer n >= 0, with 0^0 = 1 (Decimal refuses 0 ** 0)."""
+    out = Decimal(1)
+    for _ in range(n):
+        out *= x
+    return out
+
+
+def hermite(k, u):
+    """The physicists' Hermite polynomial H_k(u) from its explicit sum
+    k! sum_m (-1)^m (2u)^(k-2m) / (m! (k-2m)!)."""
+    return sum(Decimal((-1) ** m * factorial(k)) / Decimal(factorial(m) * factorial(k - 2 * m)) * ipow(2 * u, k - 2 * m)
+               for m in range(k // 2 + 1))
+
+
+def gaussian_derivative(a, shifted, z, k):
+    """d^k/dz^k of exp(-a z^2) (shifted: minus exp(-a), over 1 - exp(-a)) for
+    |z| <= 1: (-sqrt a)^k H_k(sqrt a z) exp(-a z^2); and a condition scale,
+    the sum of the absolute Hermite terms times exp(-a z^2) (1 + a z^2) times
+    (k + 1), plus the tail for the value."""
+    if abs(z) > 1:
+        return Decimal(0), Decimal(0)
+    ad = Decimal(a.numerator) / Decimal(a.denominator)
+    zd = Decimal(z.numerator) / Decimal(z.denominator)
+    root_a = ad.sqrt()
+    u = root_a * zd
+    e = (-(ad * zd * zd)).exp()
+    tail = (-ad).exp() if shifted else Decimal(0)
+    value = ipow(-root_a, k) * hermite(k, u) * e
+    if k == 0:
+        value -= tail
+    value /= 1 - tail
+    terms = sum(Decimal(factorial(k)) / Decimal(factorial(m) * factorial(k - 2 * m)) * ipow(2 * abs(u), k - 2 * m)
+                for m in range(k // 2 + 1))
+    scale = (ipow(root_a, k) * terms * e * (1 + ad * zd * zd) * (k + 1) + tail) / (1 - tail)
+    return value, scale
+
+
+GAUSSIANS = {"gaussian-decay-9/2-cut": (F(9, 2), False), "gaussian-shape-2/5-shifted": (F(25, 4), True)}
+
+
 def decimal_text(d):
     if d == 0:
         return "0"
@@ -92,6 +171,16 @@ def window_lines():
     for z in Z:
         value, scale = gaussian(z)
         out.append(f"gaussian {fraction_text(z)} 0 {decimal_text(value)} {format(scale, '.6e')}")
+    for name, pieces in EXTRA.items():
+        for z in Z:
+            for k in range(3):
+                value, scale = spline(pieces, z, k)
+                out.append(f"{name} {fraction_text(z)} {k} {fraction_text(value)} {fraction_text(scale)}")
+    for name, (a, shifted) in GAUSSIANS.items():
+        for z in Z:
+            for k in range(3):
+                value, scale = gaussian_derivative(a, shifted, z, k)
+                out.append(f"{name} {fraction_text(z)} {k} {decimal_text(value)} {format(scale, '.6e')}")
     return out
 
 

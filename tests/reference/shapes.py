@@ -25,7 +25,9 @@ piece chosen at a breakpoint does not matter) and through plain Gaussian
 elimination on jets (division of jets by the inverse power series). The
 windows are their textbook piecewise polynomials in r = |z| (as generate.py):
 cubic 2/3 - 4r^2 + 4r^3 (r <= 1/2), 4/3 - 4r + 4r^2 - (4/3)r^3 (1/2 < r <= 1);
-quartic 1 - 6r^2 + 8r^3 - 3r^4. The Gaussian window (only p2_m3_gaussian, K = 0)
+quartic 1 - 6r^2 + 8r^3 - 3r^4; Wendland's psi_{3,k} multiplied out from
+(1 - r)^l times their factor, (1 - r^a)^b by the binomial theorem, a
+piecewise window as the scene writes it. The Gaussian window (only p2_m3_gaussian, K = 0)
 is computed with decimal at 80 digits and used only for the floating
 comparison (the exact engine refuses it).
 
@@ -84,6 +86,63 @@ CUBIC = [(F(1, 2), [F(2, 3), F(0), F(-4), F(4)]),
 QUARTIC = [(F(1), [F(1), F(0), F(-6), F(8), F(-3)])]
 
 
+def poly_mul(a, b):
+    out = [F(0)] * (len(a) + len(b) - 1)
+    for i, x in enumerate(a):
+        for j, y in enumerate(b):
+            out[i + j] += F(x) * F(y)
+    return out
+
+
+def one_minus_r_times(power, factor):
+    """(1 - r)^power * factor(r), coefficients in r."""
+    out = [F(1)]
+    for _ in range(power):
+        out = poly_mul(out, [1, -1])
+    return poly_mul(out, factor)
+
+
+def window_name(parts, table):
+    """The name `enrich` reports: the parameters of power and piecewise
+    written out (rationals as n/d, pieces as end:coefficients joined by ;)."""
+    name = parts["window"]
+    if name == "power":
+        return "power({},{})".format(*(int(v) for v in table["exponents"]))
+    if name == "piecewise":
+        def text(q):
+            q = num(q)
+            return str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
+        return "piecewise(" + ";".join(text(e) + ":" + ",".join(text(v) for v in cs)
+                                       for e, cs in zip(table["ends"], table["pieces"])) + ")"
+    return name
+
+
+def window_pieces(parts, table):
+    """The scene's polynomial window as pieces (r_hi, coefficients in r):
+    Wendland's psi_{3,k} from their factored forms, (1 - r^a)^b by the binomial
+    theorem, a piecewise window as written; None for the Gaussian."""
+    name = parts["window"]
+    if name == "cubic-spline":
+        return CUBIC
+    if name == "quartic-spline":
+        return QUARTIC
+    if name == "wendland-c2":
+        return [(F(1), one_minus_r_times(4, [1, 4]))]
+    if name == "wendland-c4":
+        return [(F(1), one_minus_r_times(6, [3, 18, 35]))]
+    if name == "wendland-c6":
+        return [(F(1), one_minus_r_times(8, [1, 8, 25, 32]))]
+    if name == "power":
+        a, b = (int(v) for v in table["exponents"])
+        c = [F(0)] * (a * b + 1)
+        for i in range(b + 1):
+            c[a * i] += F(comb(b, i) * (-1) ** i)
+        return [(F(1), c)]
+    if name == "piecewise":
+        return [(num(e), [num(v) for v in cs]) for e, cs in zip(table["ends"], table["pieces"])]
+    return None
+
+
 # ----------------------------------------------------------------------------- scenes
 
 class Skip(Exception):
@@ -132,6 +191,8 @@ def read_scene(path):
         points.add(b)
     return {"raw": raw, "mode": mode, "p": p, "m": int(enr["consistency"]), "vertices": vertices,
             "a": a, "b": b, "rho": rho, "particles": particles, "window": parts["window"],
+            "pieces": window_pieces(parts, d.get("window", {})),
+            "window_name": window_name(parts, d.get("window", {})),
             "points": sorted(points), "K_scene": int(sample.get("derivatives", 0))}
 
 
@@ -202,13 +263,13 @@ def deriv(jet, k):
 
 # ----------------------------------------------------------------------------- windows
 
-def window_jet(name, z, K, zabs=None):
+def window_jet(sc, z, K, zabs=None):
     """phi(z(t)) for the jet z(t) = z0 + t/rho, and (floats) the jet of the
     majorant polynomial sum |c_i| r^i at the majorant jet zabs of |z| (the
     condition scale of its evaluation)."""
     z0 = z[0]
     zero = z0 * 0
-    if name == "gaussian":
+    if sc["pieces"] is None:  # the default Gaussian
         assert K == 0
         if abs(z0) > 1:
             return [zero], [0.0]
@@ -218,7 +279,7 @@ def window_jet(name, z, K, zabs=None):
         u = (z0 / c) ** 2
         tail = (-(1 / (c * c))).exp()
         return [((-u).exp() - tail) / (1 - tail)], [float(((-u).exp() * (1 + u) + tail) / (1 - tail))]
-    pieces = CUBIC if name == "cubic-spline" else QUARTIC
+    pieces = sc["pieces"]
     r0 = abs(z0)
     if r0 > 1:
         return jconst(zero, K), jconst(0.0, K)
@@ -227,7 +288,10 @@ def window_jet(name, z, K, zabs=None):
         if r0 <= hi:
             break
     scale = jpoly([float(abs(ci)) for ci in c], zabs)
-    if r0 == 1:  # the support edge: phi, phi', phi'' vanish (a triple zero of both splines)
+    if r0 == 1:  # the support edge: phi, phi', phi'' vanish (a triple zero of every shipped window)
+        assert all(sum(F(ci) * ipow(F(1), i) for i, ci in enumerate(dc)) == 0
+                   for dc in (c, [i * ci for i, ci in enumerate(c)][1:], [i * (i - 1) * ci for i, ci in enumerate(c)][2:])), \
+            "window without a triple zero at its edge"
         return jconst(zero, K), scale
     return jpoly(c, r), scale
 
@@ -383,7 +447,7 @@ def evaluate(sc, x0, K, conv=lambda q: q):
         xj = conv(sc["particles"][j])
         zs.append(lin(x, xj, K, 1 / rho))
         zabs.append(lin_abs(x, xj, K, 1 / rho, rx and representable(sc["particles"][j])))
-        ph, pa = window_jet(sc["window"], zs[-1], K, zabs[-1])
+        ph, pa = window_jet(sc, zs[-1], K, zabs[-1])
         phis.append(ph)
         phiabs.append(pa)
 
@@ -504,8 +568,8 @@ def evaluate(sc, x0, K, conv=lambda q: q):
 
 def audit_points(sc):
     """The audit's points at AUDIT_SAMPLES per element: domain ends, FE nodes,
-    samples x_e + i h_e/n, support edges x_j +- rho, window breaks x_j +- rho/2
-    (cubic spline), the scene's sample points; inside [a, b], deduplicated."""
+    samples x_e + i h_e/n, support edges x_j +- rho, window breaks x_j +- c rho
+    (the ends c of the window's pieces), the scene's sample points; inside [a, b], deduplicated."""
     a, b, rho = sc["a"], sc["b"], sc["rho"]
     pts = {a, b}
     v = sc["vertices"]
@@ -513,7 +577,7 @@ def audit_points(sc):
         h = v[e + 1] - v[e]
         pts.update(v[e] + h * F(l, sc["p"]) for l in range(sc["p"] + 1))
         pts.update(v[e] + h * F(i, AUDIT_SAMPLES) for i in range(1, AUDIT_SAMPLES))
-    breaks = [F(1)] + ([F(1, 2)] if sc["window"] == "cubic-spline" else [])
+    breaks = [hi for hi, _ in sc["pieces"]] if sc["pieces"] else [F(1)]
     for xj in sc["particles"]:
         for r in breaks:
             pts.update((xj - r * rho, xj + r * rho))
@@ -577,7 +641,7 @@ def scene_reference(rel):
     doc = {"format": FORMAT,
            "provenance": {"generator": "tests/reference/shapes.py", "scene": rel,
                           "scene_sha256": hashlib.sha256(sc["raw"]).hexdigest()},
-           "problem": {"mode": sc["mode"], "p": sc["p"], "m": sc["m"], "window": sc["window"],
+           "problem": {"mode": sc["mode"], "p": sc["p"], "m": sc["m"], "window": sc["window_name"],
                        "rho": qtext(sc["rho"]), "K": K, "exact": exact}}
     # Audit points: regularity, rank and the norms of M (exact, rational windows only).
     regular = True
@@ -609,7 +673,7 @@ def evaluate_gram(sc, x0):
     mu = [F(0)] * (2 * m + 1)
     for xj in act:
         z = (x0 - xj) / sc["rho"]
-        w = window_jet(sc["window"], [z], 0, [float(abs(z))])[0][0]
+        w = window_jet(sc, [z], 0, [float(abs(z))])[0][0]
         for n in range(2 * m + 1):
             mu[n] += w
             w *= z
