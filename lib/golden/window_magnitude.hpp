@@ -28,11 +28,8 @@ void window_magnitudes(const Window& window, const S& z, int K, S* out) {
   const S t = piece.in_s ? S(S(1) - r) : r;
   for (int k = 0; k <= K; ++k) {
     S value(0);
-    for (int n = static_cast<int>(piece.c.size()) - 1; n >= k; --n) {
-      Rational falling(1);
-      for (int f = 0; f < k; ++f) falling *= n - f;
-      value = value * t + ScalarTraits<S>::from_rational(Rational(abs(piece.c[static_cast<std::size_t>(n)]) * falling));
-    }
+    for (int n = static_cast<int>(piece.c.size()) - 1; n >= k; --n)
+      value = value * t + ScalarTraits<S>::from_rational(Rational(abs(piece.c[static_cast<std::size_t>(n)]) * falling(n, k)));
     out[k] = value;
   }
 }

@@ -10,6 +10,7 @@
 // or shifted to vanish there, is evaluated in the floating engines only.
 #pragma once
 
+#include "arith/integer_factors.hpp"
 #include "arith/scalar.hpp"
 
 #include <algorithm>
@@ -188,11 +189,8 @@ void Window::derivatives(const S& z, int K, S* out) const {
   const int top = static_cast<int>(piece.c.size()) - 1;
   for (int k = 0; k <= K; ++k) {
     S value(0);
-    for (int n = top; n >= k; --n) {
-      Rational falling(1);  // n (n−1) ··· (n−k+1)
-      for (int f = 0; f < k; ++f) falling *= n - f;
-      value = value * t + ScalarTraits<S>::from_rational(Rational(piece.c[static_cast<std::size_t>(n)] * falling));
-    }
+    for (int n = top; n >= k; --n)
+      value = value * t + ScalarTraits<S>::from_rational(Rational(piece.c[static_cast<std::size_t>(n)] * falling(n, k)));
     const bool flip = (negative && k % 2 == 1) != (piece.in_s && k % 2 == 1);
     out[k] = flip ? S(-value) : value;
   }
