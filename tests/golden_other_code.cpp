@@ -22,6 +22,8 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <sstream>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -71,17 +73,58 @@ double factorial(int k) {
 }
 double derivative(const Jet& j, int k) { return j[k] * factorial(k); }  // f^(k)(x) = k! c[k]
 
+// A rational "n" or "n/d" of a window's name, in double.
+double ratio(const std::string& t) {
+  const auto slash = t.find('/');
+  return slash == std::string::npos ? std::stod(t) : std::stod(t.substr(0, slash)) / std::stod(t.substr(slash + 1));
+}
+
+Jet power_of(const Jet& a, int n) {
+  Jet out = constant(static_cast<int>(a.size()) - 1, 1);
+  for (int i = 0; i < n; ++i) out = out * a;
+  return out;
+}
+
 // The windows as polynomials in r = |z|, composed with the jet of z. Near the
 // edge of the support the expanded polynomials cancel; like any careful code,
-// this one writes them in powers of s = 1 − r there: (1 − r)³(1 + 3r) and
-// (4/3)(1 − r)³.
+// this one writes them in powers of s = 1 − r there: (1 − r)³(1 + 3r),
+// (4/3)(1 − r)³, Wendland's (1 − r)^l times their factor, (1 − r^a)^b as
+// written. A piecewise window, named "piecewise(end:c0,c1,…;…)", is summed by
+// Horner in r on the piece that holds r.
 Jet window(const std::string& kind, const Jet& z) {
   const int K = static_cast<int>(z.size()) - 1;
   if (std::fabs(z[0]) > 1) return constant(K, 0);
   const Jet r = z[0] < 0 ? constant(K, 0) - z : z, s = constant(K, 1) - r;
-  if (kind == "quartic-spline") return s * s * s * (constant(K, 1) + constant(K, 3) * r);
-  if (r[0] <= 0.5) return constant(K, 2.0 / 3) - constant(K, 4) * r * r + constant(K, 4) * r * r * r;
-  return constant(K, 4.0 / 3) * s * s * s;
+  auto c = [K](double v) { return constant(K, v); };
+  if (kind == "quartic-spline") return s * s * s * (c(1) + c(3) * r);
+  if (kind == "wendland-c2") return power_of(s, 4) * (c(1) + c(4) * r);
+  if (kind == "wendland-c4") return power_of(s, 6) * (c(3) + c(18) * r + c(35) * r * r);
+  if (kind == "wendland-c6") return power_of(s, 8) * (c(1) + c(8) * r + c(25) * r * r + c(32) * r * r * r);
+  if (kind.rfind("power(", 0) == 0) {
+    const auto comma = kind.find(',');
+    const int a = std::stoi(kind.substr(6, comma - 6)), b = std::stoi(kind.substr(comma + 1));
+    return power_of(c(1) - power_of(r, a), b);
+  }
+  if (kind.rfind("piecewise(", 0) == 0) {
+    std::stringstream pieces(kind.substr(10, kind.size() - 11));
+    std::string piece;
+    while (std::getline(pieces, piece, ';')) {
+      const auto colon = piece.find(':');
+      if (r[0] > ratio(piece.substr(0, colon))) continue;
+      std::vector<double> coef;
+      std::stringstream cs(piece.substr(colon + 1));
+      for (std::string t; std::getline(cs, t, ',');) coef.push_back(ratio(t));
+      Jet v = c(coef.back());
+      for (std::size_t n = coef.size() - 1; n-- > 0;) v = v * r + c(coef[n]);
+      return v;
+    }
+  }
+  if (kind != "cubic-spline") {
+    std::fprintf(stderr, "golden_other_code: window %s is not implemented here\n", kind.c_str());
+    std::exit(2);
+  }
+  if (r[0] <= 0.5) return c(2.0 / 3) - c(4) * r * r + c(4) * r * r * r;
+  return c(4.0 / 3) * s * s * s;
 }
 
 // d^k/dx^k of prod_{n != l} (x - xi_n) for k = 0, 1, 2: sums of products with

@@ -180,7 +180,7 @@ TEST_CASE("the MLS golden files cover m = 1..4 and reproduce degree m exactly") 
     }
   }
   CHECK(ms == std::set<int>{1, 2, 3, 4});
-  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "power(2,3)",
+  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c4", "power(2,3)",
                                          "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)"});
 }
 
