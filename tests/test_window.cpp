@@ -183,6 +183,9 @@ TEST_CASE("every family's smoothness is its textbook order") {
   CHECK(Window::piecewise({Rational(1, 2), Rational(1)}, {{1, 0, -6, 6}, {2, -6, 6, -2}}).smoothness() == 2);
   // A join that matches in value only: 1 − r/2 and (3/2)(1 − r), both 3/4 at r = 1/2.
   CHECK(Window::piecewise({Rational(1, 2), Rational(1)}, {{1, Rational(-1, 2)}, {Rational(3, 2), Rational(-3, 2)}}).smoothness() == 0);
+  // Smooth at 0 (even) and C² at the edge (a triple zero), only C⁰ at the
+  // join: 1 − r² and 6(1 − r)³ meet at 3/4 with slopes −1 and −9/2.
+  CHECK(Window::piecewise({Rational(1, 2), Rational(1)}, {{1, 0, -1}, {6, -18, 18, -6}}).smoothness() == 0);
   CHECK(Window::gaussian_shape(Rational(2, 5), true).smoothness() == 0);
   CHECK(Window::gaussian_decay(Rational(9, 2), false).smoothness() == -1);
   CHECK(Window::piecewise({Rational(1)}, {{1}}).smoothness() == -1);  // the boxcar
@@ -213,6 +216,8 @@ TEST_CASE("a user's piecewise window is refused unless it is a window") {
   refused({Rational(1)}, {{1, -2}}, "must be > 0");                      // 1 − 2r vanishes at 1/2
   refused({Rational(1)}, {{Rational(1, 4), -1, 1}}, "must be > 0");      // (r − 1/2)², a double root inside
   refused({Rational(1)}, {{0, 1}}, "must be > 0");                       // 0 at the centre
+  // (r − 1/8)(r − 3/8): > 0 at 0 and at the midpoint 1/2, < 0 between its roots.
+  refused({Rational(1)}, {{Rational(3, 64), Rational(-1, 2), 1}}, "must be > 0");
   refused({Rational(1, 2)}, {{1, -1}}, "must end at r = 1");
   refused({Rational(1, 2), Rational(1, 4), Rational(1)}, {{1}, {1}, {1}}, "must increase");
   refused({Rational(1, 2), Rational(1)}, {{1}}, "one coefficient list per piece");
