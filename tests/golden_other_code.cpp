@@ -13,6 +13,11 @@
 // A problem with "mode": "mls" is plain MLS/EFG, the straightforward
 // implementation another MLS code would have: no FE part (no N_h, no S rows),
 // T = P(0) = (1, 0, ..., 0), the same M, α = M⁻¹ T and N_j = P(z_j)ᵀ α φ(z_j).
+// With "diffuse": D (MLS) it also writes the diffuse (GMLS) operator
+// coefficients c_j^(k), k ≤ D, as a GMLS code computes them (Compadre's
+// convention): the Taylor basis Q_a(y) = ((y − x)/ρ)^a / a!, the weighted
+// Gram matrix G = Σ_j φ_j Q(x_j) Q(x_j)ᵀ in that basis, and c_j^(k) =
+// φ_j Q(x_j)ᵀ G⁻¹ e_k / ρ^k, the k-th derivative at x of the local fit.
 // --perturb adds 1e-6 to N_rho of the second particle at the second point:
 // a bug that `golden compare` must name.
 #include <nlohmann/json.hpp>
@@ -279,6 +284,33 @@ int main(int argc, char** argv) {
       v = v * window(kind, z);  // (2.4)
       if (perturb && point == 1 && t == 1) v[0] += 1e-6;
       for (int k = 0; k <= K; ++k) row(scene, xs, "N_rho", std::to_string(near[t]) + ";" + std::to_string(k), derivative(v, k));
+    }
+    const int D = pr.value("diffuse", -1);
+    if (D >= 0) {  // values only: jets of order 0
+      std::vector<std::vector<double>> Q;
+      std::vector<double> w;
+      std::vector<std::vector<Jet>> G(m + 1, std::vector<Jet>(m + 1, constant(0, 0)));
+      for (int j : near) {
+        const double y = (particles[j] - x) / rho;
+        std::vector<double> q(m + 1, 1);
+        for (int a = 1; a <= m; ++a) q[a] = q[a - 1] * y / a;
+        w.push_back(window(kind, constant(0, -y))[0]);
+        for (int a = 0; a <= m; ++a)
+          for (int b = 0; b <= m; ++b) G[a][b][0] += w.back() * q[a] * q[b];
+        Q.push_back(q);
+      }
+      std::vector<std::vector<Jet>> sol;
+      for (int k = 0; k <= D; ++k) {
+        std::vector<Jet> e(m + 1, constant(0, 0));
+        e[k][0] = 1;
+        sol.push_back(solve(G, e));
+      }
+      for (std::size_t t = 0; t < near.size(); ++t)
+        for (int k = 0; k <= D; ++k) {
+          double c = 0;
+          for (int a = 0; a <= m; ++a) c += Q[t][a] * sol[k][a][0];
+          row(scene, xs, "diffuse", std::to_string(near[t]) + ";" + std::to_string(k), w[t] * c / std::pow(rho, k));
+        }
     }
     ++point;
   }

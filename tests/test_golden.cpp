@@ -63,7 +63,8 @@ std::string write_pair(const std::string& dir, const golden::GoldenFile& g) {
 const char* scenes[] = {"p1_cubic_uniform",          "p2_quartic_nonuniform",     "p3_cubic_nonuniform_mesh",
                         "p4_quartic_uniform_mesh",   "mls_m1_cubic_nonuniform",   "mls_m2_quartic_nonuniform",
                         "mls_m3_cubic_nonuniform",   "mls_m4_quartic_nonuniform", "mls_m1_power_2_3",
-                        "mls_m2_wendland_c4",        "mls_m3_cardinal_bspline",   "p2_wendland_c2_uniform"};
+                        "mls_m2_wendland_c4",        "mls_m3_cardinal_bspline",   "p2_wendland_c2_uniform",
+                        "mls_m3_diffuse_cubic",      "mls_m2_diffuse_power_1_2"};
 
 }  // namespace
 
@@ -124,28 +125,32 @@ TEST_CASE("the committed catalogue covers p = 1..4, six polynomial windows and o
   }
   CHECK(orders == std::set<int>{1, 2, 3, 4});
   CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "power(2,3)",
-                                         "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)"});
+                                         "power(1,2)", "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)"});
   CHECK(derivatives.count(2) == 1);
   CHECK(values > 2000);
 }
 
 // The MLS files (issue 15): plain MLS shape functions ([enrichment] mode =
-// "mls"), p-independent, m = 1..4, both splines, non-uniform particles, K = 2.
+// "mls"), p-independent, m = 1..4, both splines, non-uniform particles, K ≤ 2.
 // Read from the committed files alone, their exact values must reproduce every
 // degree ≤ m with its derivatives, Σ_j N_j^(k)(x) (x_j − x)^r = k! δ_rk, carry
-// T = P(0) (the T entries 1 at r = k = 0, else 0) and no FE part.
+// T = P(0) (the T entries 1 at r = k = 0, else 0) and no FE part; where the
+// file holds diffuse operator coefficients (issue 32), they reproduce the
+// derivatives too, Σ_j c_j^(k)(x) (x_j − x)^r = k! δ_rk, for every k ≤ D.
 TEST_CASE("the MLS golden files cover m = 1..4 and reproduce degree m exactly") {
   std::set<int> ms;
   std::set<std::string> windows;
+  int with_diffuse = 0;
   for (const char* name : scenes) {
     if (std::string(name).rfind("mls_", 0) != 0) continue;
     CAPTURE(name);
     const auto g = golden::read_golden("data/golden/" + std::string(name) + ".json");
     REQUIRE(g.problem["mode"] == "mls");
     const int m = g.problem["m"].get<int>(), K = g.problem["derivatives"].get<int>();
+    const int D = g.problem.value("diffuse", -1);
+    with_diffuse += D >= 0;
     ms.insert(m);
     windows.insert(g.problem["window"].get<std::string>());
-    CHECK(K == 2);
     std::vector<Rational> xj;
     for (const auto& v : g.problem["particles"]) xj.push_back(*parse_rational(v.get<std::string>()));
     std::set<Rational> gaps;
@@ -155,7 +160,9 @@ TEST_CASE("the MLS golden files cover m = 1..4 and reproduce degree m exactly") 
       CAPTURE(rational_string(pt.x));
       // sums[r][k] = Σ_j N_j^(k) (x_j − x)^r
       std::vector<std::vector<Rational>> sums(static_cast<std::size_t>(m + 1), std::vector<Rational>(K + 1, Rational(0)));
-      int t_entries = 0, n_entries = 0;
+      std::vector<std::vector<Rational>> diffuse(static_cast<std::size_t>(m + 1),
+                                                 std::vector<Rational>(static_cast<std::size_t>(D + 1), Rational(0)));
+      int t_entries = 0, n_entries = 0, c_entries = 0;
       for (const auto& v : pt.values) {
         CHECK(v.quantity != "N_h");
         CHECK(v.quantity != "S");
@@ -163,25 +170,34 @@ TEST_CASE("the MLS golden files cover m = 1..4 and reproduce degree m exactly") 
           ++t_entries;
           CHECK(v.exact == Rational(v.indices[0] == 0 && v.indices[1] == 0 ? 1 : 0));
         }
-        if (v.quantity != "N_rho") continue;
-        ++n_entries;
+        if (v.quantity != "N_rho" && v.quantity != "diffuse") continue;
+        auto& into = v.quantity == "N_rho" ? sums : diffuse;
+        ++(v.quantity == "N_rho" ? n_entries : c_entries);
         Rational w(1);
         for (int r = 0; r <= m; ++r, w *= xj[static_cast<std::size_t>(v.indices[0])] - pt.x)
-          sums[static_cast<std::size_t>(r)][static_cast<std::size_t>(v.indices[1])] += w * v.exact;
+          into[static_cast<std::size_t>(r)][static_cast<std::size_t>(v.indices[1])] += w * v.exact;
       }
       CHECK(t_entries == (m + 1) * (K + 1));
       CHECK(n_entries > 0);
-      for (int r = 0; r <= m; ++r)
+      CHECK((c_entries > 0) == (D >= 0));
+      const int factorial[] = {1, 1, 2, 6, 24};
+      for (int r = 0; r <= m; ++r) {
+        CAPTURE(r);
         for (int k = 0; k <= K; ++k) {
-          CAPTURE(r);
           CAPTURE(k);
-          CHECK(sums[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)] == Rational(r == k ? (k == 2 ? 2 : 1) : 0));
+          CHECK(sums[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)] == Rational(r == k ? factorial[k] : 0));
         }
+        for (int k = 0; k <= D; ++k) {
+          CAPTURE(k);
+          CHECK(diffuse[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)] == Rational(r == k ? factorial[k] : 0));
+        }
+      }
     }
   }
   CHECK(ms == std::set<int>{1, 2, 3, 4});
-  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c4", "power(2,3)",
+  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c4", "power(2,3)", "power(1,2)",
                                          "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)"});
+  CHECK(with_diffuse == 2);
 }
 
 TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbed value at its point") {

@@ -187,3 +187,47 @@ TEST_CASE("double T^(k) in product form is within rhs(p, m, K, basis)·ε·T_bou
   CHECK(direct_ratio[global] >= 1e6);
   CHECK(direct_ratio[legendre] >= 100);
 }
+
+// The diffuse operator's right-hand side T = D^k b(y; x) at y = x (EvalOptions::diffuse):
+// closed forms written here, d^k/dy^k of ((x − y)/ρ)^n, of y^n and of L_n((x − y)/ρ),
+// with L_n's coefficients from the explicit sum 2^(−n) Σ_j (−1)^j C(n,j) C(2n−2j, n) z^(n−2j).
+TEST_CASE("the diffuse right-hand side is D^k of the basis at the point, every basis, k ≤ m, exactly") {
+  const Rational rho(3, 8), x(5, 7);
+  auto factorial = [](int n) {
+    Rational f(1);
+    for (int t = 2; t <= n; ++t) f *= t;
+    return f;
+  };
+  for (int m = 1; m <= 6; ++m)
+    for (int k = 0; k <= m; ++k)
+      for (Basis basis : {Basis::scaled, Basis::global, Basis::legendre}) {
+        CAPTURE(m);
+        CAPTURE(k);
+        CAPTURE(static_cast<int>(basis));
+        RightHandSide<Rational> rhs(1, m, 0, basis, Mode::mls, k);
+        std::vector<Rational> T(static_cast<std::size_t>(m + 1)), bound(T.size());
+        const Rational nodes[2] = {Rational(0), Rational(1)};
+        rhs.operator()<true>(nodes, x, rho, T.data(), bound.data(), m + 1);
+        Rational rho_k(1);
+        for (int t = 0; t < k; ++t) rho_k *= rho;
+        const Rational sign = k % 2 == 0 ? Rational(1) : Rational(-1);
+        for (int n = 0; n <= m; ++n) {
+          CAPTURE(n);
+          Rational want(0);
+          if (basis == Basis::scaled && n == k) want = sign * factorial(k) / rho_k;
+          if (basis == Basis::global && n >= k) {
+            want = factorial(n) / factorial(n - k);
+            for (int t = 0; t < n - k; ++t) want *= x;
+          }
+          if (basis == Basis::legendre && n >= k && (n - k) % 2 == 0) {
+            const int j = (n - k) / 2;
+            Rational c = Rational(binom(n, j) * binom(2 * n - 2 * j, n)) / Rational(Integer(1) << n);
+            if (j % 2 == 1) c = -c;
+            want = sign * c * factorial(k) / rho_k;  // L_n^(k)(0) = k! × the coefficient of z^k
+          }
+          CHECK(T[static_cast<std::size_t>(n)] == want);
+          // The companion covers the value (the global basis's T_0 = 1 takes no rounding).
+          if (basis != Basis::global || n > 0) CHECK(bound[static_cast<std::size_t>(n)] >= abs(want));
+        }
+      }
+}

@@ -1,4 +1,4 @@
-// `enrich eval SCENE (--x X... | --grid A:B:N) [--engine E] [--derivatives K]`:
+// `enrich eval SCENE (--x X... | --grid A:B:N) [--engine E] [--derivatives K] [--diffuse D]`:
 // the engine's objects at the given points as JSON on stdout.
 #include "arith/errors.hpp"
 #include "commands.hpp"
@@ -13,7 +13,7 @@ Action add_eval(CLI::App& app) {
   struct Options {
     std::string scene, engine = "double";
     std::vector<std::string> xs, grids;
-    int K = -1;
+    int K = -1, diffuse = -2;
   };
   auto opt = std::make_shared<Options>();
   auto* sub = app.add_subcommand("eval", "print N_i^h, M, T, alpha, N_j^rho and S_{r,k} at points, as JSON");
@@ -22,6 +22,9 @@ Action add_eval(CLI::App& app) {
   sub->add_option("--grid", opt->grids, "A:B:N, N ≥ 2 equispaced points A + i(B − A)/(N − 1), exact");
   sub->add_option("--engine", opt->engine, "double (default), long-double, exact, mpfr:BITS");
   sub->add_option("--derivatives", opt->K, "highest derivative order K (default: the scene's)");
+  sub->add_option("--diffuse", opt->diffuse,
+                  "highest order D ≤ m of the diffuse (GMLS) operator coefficients, MLS mode "
+                  "(default: the scene's sample.diffuse; -1: none)");
   return [opt] {
     if (opt->xs.empty() && opt->grids.empty())
       throw BadInput("--x", "(none)", "give the points with --x X (repeatable) or --grid A:B:N");
@@ -30,6 +33,12 @@ Action add_eval(CLI::App& app) {
     check_engine_allowed(scene, engine);
     const int K = opt->K < 0 ? scene.K : opt->K;
     check_derivative_order(scene, K, "--derivatives");
+    const int diffuse = opt->diffuse == -2 ? scene.diffuse : opt->diffuse;
+    if (opt->diffuse != -2 && opt->diffuse >= 0 && scene.mode != Mode::mls)
+      throw BadInput("--diffuse", std::to_string(opt->diffuse),
+                     "diffuse operator coefficients are those of plain MLS (enrichment.mode = \"mls\")");
+    if (diffuse < -1 || diffuse > scene.m)
+      throw BadInput("--diffuse", std::to_string(diffuse), "outside -1..m = " + std::to_string(scene.m));
     std::vector<SamplePoint> points;
     for (const auto& x : opt->xs) points.push_back(parse_point(scene, x, "--x"));
     for (const auto& g : opt->grids) {
@@ -40,7 +49,7 @@ Action add_eval(CLI::App& app) {
       throw BadInput("--x/--grid", std::to_string(points.size()) + " points",
                      "more than the limit of " + std::to_string(SceneLimits{}.max_points));
     // Everything is computed before anything is printed.
-    const std::string out = evaluate_to_json(scene, points, engine, K).dump(2);
+    const std::string out = evaluate_to_json(scene, points, engine, K, diffuse).dump(2);
     std::cout << out << "\n";
     return exit_ok;
   };

@@ -2,6 +2,7 @@
 
 #include "arith/engine_dispatch.hpp"
 #include "checks/consistency.hpp"
+#include "checks/diffuse_consistency.hpp"
 #include "checks/hierarchy.hpp"
 #include "checks/identity39.hpp"
 #include "checks/lemma33.hpp"
@@ -54,6 +55,7 @@ std::vector<S> round_points(const SceneSpec& scene) {
 template <class S>
 CheckResult run_check(const std::string& name, const CheckContext<S>& ctx) {
   if (name == "consistency") return check_consistency(ctx);
+  if (name == "diffuse-consistency") return check_diffuse_consistency(ctx);
   if (name == "hierarchy") return check_hierarchy(ctx);
   if (name == "lemma-3.3") return check_lemma33(ctx);
   if (name == "lemma-3.4") return check_lemma34(ctx);

@@ -63,13 +63,15 @@ struct BatchOptions {
         details(has(update, update_gram | update_inverse)),
         basis(method.basis),
         factorisation(method.factorisation),
-        outer_products(method.outer_products) {}
+        outer_products(method.outer_products),
+        diffuse(method.diffuse) {}
   bool alpha = false;        ///< α^(k) of every point (BatchOf::alpha)
   bool error_bound = false;  ///< hardware floats: η of every point and needs_engine (BatchOf::eta)
   bool details = false;      ///< M^(k), T^(k), T_bound, N_bound, positive (BatchOf)
   Basis basis = Basis::scaled;
   Factorisation factorisation = Factorisation::ldlt;
   bool outer_products = false;
+  int diffuse = -1;  ///< EvalOptions::diffuse
 };
 
 /// The output of a batch: for point q, N_j^ρ(k) for j = first[q] + i,
@@ -155,8 +157,9 @@ class BatchEvaluatorOf {
   static void evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x, BatchOf<S>& out);
 
   /// BadInput when m is outside 2..30 (1..30 in MLS mode), K > min(2,
-  /// smoothness of φ) or p > 12: the core's limits (the scene limits).
-  static void check_limits(const Problem<S>& pb, int K);
+  /// smoothness of φ) or p > 12: the core's limits (the scene limits); with
+  /// a diffuse order, also when it is outside 0..m, K ≠ 0 or the mode is not MLS.
+  static void check_limits(const Problem<S>& pb, int K, int diffuse = -1);
 
  private:
   /// The points of `x` with needs_engine set, again in Wider<S> (hardware

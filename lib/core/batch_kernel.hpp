@@ -268,7 +268,7 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& 
   const int m1 = M1 > 0 ? M1 : pb.m + 1, n_moments = 2 * m1 - 1;
   const WindowTables<S> window(pb.window);
   Work<S, Cap> W;
-  RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, opt.basis, pb.mode);  // T^(k)
+  RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, opt.basis, pb.mode, opt.diffuse);  // T^(k)
   ExactMomentsOf<S, KK, Cap> exact_moments(pb.window, stride);
   init_coefficients<S, KK>(W, pb.particles.rho(), n_moments);
   PointLocator<S> locate(pb, stride);
@@ -356,7 +356,7 @@ struct WideTwin {
       : pb(convert(narrow)),
         batch(pb, K,
               BatchOptions((o.alpha ? update_alpha : update_shapes) | update_error_bound,
-                           EvalOptions{o.basis, o.factorisation, o.outer_products}),
+                           EvalOptions{o.basis, o.factorisation, o.outer_products, o.diffuse}),
               policy, W(allowed) * ratio()) {}
   Problem<W> pb;
   BatchEvaluatorOf<W> batch;
@@ -365,7 +365,7 @@ struct WideTwin {
 }  // namespace detail
 
 template <class S>
-void BatchEvaluatorOf<S>::check_limits(const Problem<S>& pb, int K) {
+void BatchEvaluatorOf<S>::check_limits(const Problem<S>& pb, int K, int diffuse) {
   const int m_min = pb.mls() ? 1 : 2;  // enriched: m > p ≥ 1
   if (pb.m < m_min || pb.m > max_consistency)
     throw BadInput("consistency", std::to_string(pb.m),
@@ -373,6 +373,13 @@ void BatchEvaluatorOf<S>::check_limits(const Problem<S>& pb, int K) {
   if (K < 0 || K > std::min(max_derivative, pb.window.derivative_limit()))
     throw BadInput("derivatives", std::to_string(K), "the evaluation core takes K ≤ min(2, smoothness of the window)");
   if (pb.p() > max_fe_order) throw BadInput("order", std::to_string(pb.p()), "the evaluation core takes p ≤ 12");
+  if (diffuse < 0) return;
+  if (!pb.mls())
+    throw BadInput("diffuse", std::to_string(diffuse),
+                   "diffuse operator coefficients are those of plain MLS (enrichment.mode = \"mls\")");
+  if (diffuse > pb.m)
+    throw BadInput("diffuse", std::to_string(diffuse), "exceeds the consistency m = " + std::to_string(pb.m));
+  if (K != 0) throw BadInput("derivatives", std::to_string(K), "a diffuse operator is evaluated with K = 0");
 }
 
 template <class S>
@@ -384,7 +391,7 @@ BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions 
                                       const S& allowed)
     : pb_(pb), K_(K), options_(options), allowed_(allowed) {
   if constexpr (!std::is_floating_point_v<S>) options_.error_bound = false;  // no wider engine to hand over to
-  check_limits(pb, K);
+  check_limits(pb, K, options.diffuse);
   // The widest I_x^ρ: particles in a closed interval of length 2ρ, widened by
   // 8ε relative for the rounding of the membership tests (checked per point;
   // exactly 2ρ in rationals).
@@ -485,7 +492,7 @@ template <class S>
 void BatchEvaluatorOf<S>::evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x,
                                        BatchOf<S>& out) {
   if constexpr (!std::is_floating_point_v<S>) options.error_bound = false;
-  check_limits(pb, K);
+  check_limits(pb, K, options.diffuse);
   const auto [lo, hi] = pb.particles.neighbours(x);
   const int stride = std::max(hi - lo, 1);
   detail::prepare(out, 1, K, stride, pb.m, options);

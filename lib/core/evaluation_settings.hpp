@@ -33,6 +33,11 @@ struct EvalOptions {
   /// M^(k) and (3.24) by outer products and dot products even in the scaled
   /// basis: the Hankel form's independent check (tests/test_fast_batch.cpp).
   bool outer_products = false;
+  /// k ≥ 0: N holds the diffuse (GMLS) operator coefficients of order k,
+  /// c_j^(k)(x) = φ_j b_jᵀ M⁻¹ D^k b(x; x), the k-th derivative at x of the
+  /// local weighted least-squares fit (right_hand_side.hpp), in place of N_j^ρ;
+  /// MLS mode, K = 0, k ≤ m. Unlike the fields above it changes the values.
+  int diffuse = -1;
 };
 
 /// What an evaluation keeps beside N_j^ρ(k), k = 0..K (always computed).

@@ -150,7 +150,7 @@ Evaluator<S>::Evaluator(const Problem<S>& pb, int K, core::UpdateFlags update, E
                         core::PrecisionPolicy policy, const S& allowed)
     : pb_(pb), K_(K), update_(update), options_(options), policy_(policy), allowed_(allowed) {
   if (has(update_, core::update_inverse)) update_ = update_ | core::update_gram;
-  core::BatchEvaluatorOf<S>::check_limits(pb, K);
+  core::BatchEvaluatorOf<S>::check_limits(pb, K, options.diffuse);
 }
 
 template <class S>

@@ -45,6 +45,17 @@
 // correctly rounded operations), so their companion is 0; x^(n−k) takes
 // n − k roundings, so the global one is (n − k) |T_n^(k)|.
 //
+// Diffuse (GMLS) operator coefficients of order k (EvalOptions::diffuse, MLS
+// mode, K = 0): the local fit at x is the polynomial q(y) = b(y; x)ᵀ a with a =
+// α for the data, so its k-th derivative at y = x is Σ_j c_j^(k) u_j with
+// c_j^(k) = φ_j b_jᵀ M⁻¹ d^k b(y; x)/dy^k |_(y=x): the same N_j with T =
+// D^k b(x; x). Scaled basis, b(y; x) = P((x − y)/ρ): T = (−1)^k k!/ρ^k e_k.
+// Global, b(y) = P(y): T_n = (n)_k x^(n−k) (the rows the true derivative of
+// P(x) has). Legendre, b = L((x − y)/ρ): T_n = (−1)^k L_n^(k)(0)/ρ^k. ρ^k
+// takes k − 1 roundings and the division one, k! (exact in double up to
+// k = 22) at most k − 1 more: the companion is |T| (global: (n − k + k) |T|)
+// and roundoff::rhs's count (≥ 3m + 9) covers the 3k.
+//
 // Every piece is a sum of products of nonnegative-coefficient recursions, so
 // the running-error companion T_bound (Σ|terms|, roundoff.hpp) is the same
 // recursion on |u_i|, |y_i|, |x_i|, |x| and |A|; it vanishes with ω at a node.
@@ -70,8 +81,9 @@ namespace enrich {
 template <class S, int KK = -1>
 class RightHandSide {
  public:
-  RightHandSide(int p, int m, int K, Basis basis, Mode mode = Mode::enriched)
-      : p_(p), m_(m), K_(K), d_max_(m - p - 1), basis_(basis), mode_(mode), omega_(2 * (K + 1)),
+  /// `diffuse` ≥ 0 (MLS mode, K = 0): T for the diffuse operator coefficients of that order (above).
+  RightHandSide(int p, int m, int K, Basis basis, Mode mode = Mode::enriched, int diffuse = -1)
+      : p_(p), m_(m), K_(K), d_max_(m - p - 1), diffuse_(diffuse), basis_(basis), mode_(mode), omega_(2 * (K + 1)),
         h_(static_cast<std::size_t>(2 * (K + 2) * std::max(d_max_ + 1, 1))),
         scaled_(static_cast<std::size_t>(2 * (K + 1) * (m + 1))),
         factor_(static_cast<std::size_t>((K + 1) * (K + 1) * std::max(d_max_ + 1, 1))) {
@@ -83,6 +95,20 @@ class RightHandSide {
           const long c = basis == Basis::global ? binom(k, t) * falling(t, t) : binom(k, t) * falling(p_ + d, t);
           factor(k, t, d) = t % 2 == 0 || basis == Basis::global ? S(c) : S(-c);
         }
+    if (diffuse >= 0) {  // (−1)^k times the column k of D^k b(y; x)·ρ^k (scaled, Legendre bases)
+      diffuse_column_.assign(static_cast<std::size_t>(m + 1), S(0));
+      if (basis == Basis::legendre) {
+        const Matrix<S> D = legendre_derivatives(S(0), m, diffuse);
+        for (int n = diffuse; n <= m; ++n) diffuse_column_[static_cast<std::size_t>(n)] = D(n, diffuse);
+      } else {
+        S& c = diffuse_column_[static_cast<std::size_t>(diffuse)];
+        c = 1;
+        for (int t = 2; t <= diffuse; ++t) c *= S(t);  // k! in S: 30! exceeds a long
+      }
+      if (diffuse % 2 == 1)
+        for (auto& c : diffuse_column_)
+          if (c != 0) c = -c;  // no −0 in the output
+    }
     if (basis == Basis::legendre) {
       const Matrix<S> D = legendre_derivatives(S(0), m, m);
       legendre_.assign(static_cast<std::size_t>((m + 1) * (m + 1)), S(0));
@@ -105,6 +131,7 @@ class RightHandSide {
         T[k * stride + r] = 0;
         if constexpr (Bound) T_bound[k * stride + r] = 0;
       }
+    if (diffuse_ >= 0) return diffuse_basis<Bound>(x, rho, T, T_bound);
     if (mode_ == Mode::mls) return point_basis<Bound>(x, T, T_bound, stride);
     if (d_max_ < 0) return;  // m ≤ p: T = 0 (Lemma 3.4)
     omega_derivatives<Bound>(nodes, x);
@@ -208,6 +235,28 @@ class RightHandSide {
       }
   }
 
+  /// Diffuse operator of order k = diffuse_: T = D^k b(x; x) (see the top of the file).
+  template <bool Bound>
+  void diffuse_basis(const S& x, const S& rho, S* T, S* T_bound) {
+    using std::abs;
+    const int k = diffuse_;
+    if (basis_ == Basis::global) {
+      for (int n = k; n <= m_; ++n) {
+        T[n] = 1;
+        for (int t = n - k + 1; t <= n; ++t) T[n] *= S(t);  // (n)_k in S
+        for (int t = 0; t < n - k; ++t) T[n] *= x;
+        if constexpr (Bound) T_bound[n] = S(n) * abs(T[n]);
+      }
+      return;
+    }
+    rho_r_ = 1;
+    for (int t = 0; t < k; ++t) InPlace<S>::mul(rho_r_, rho_r_, rho);
+    for (int n = k; n <= m_; ++n) {
+      InPlace<S>::div(T[n], diffuse_column_[static_cast<std::size_t>(n)], rho_r_);
+      if constexpr (Bound) T_bound[n] = abs(T[n]);
+    }
+  }
+
   template <bool Bound>
   [[gnu::always_inline]] void scaled(const S* nodes, const S& x, const S& rho, S* T, S* T_bound, int stride) {
     using std::abs;
@@ -257,10 +306,10 @@ class RightHandSide {
     }
   }
 
-  int p_, m_, K_, d_max_;
+  int p_, m_, K_, d_max_, diffuse_;
   Basis basis_;
   Mode mode_;
-  std::vector<S> omega_, h_, scaled_, factor_, legendre_;
+  std::vector<S> omega_, h_, scaled_, factor_, legendre_, diffuse_column_;
   S u_, ua_, v_, w_, y_, ya_, rho_r_;
   InPlace<S> ops_;
 };

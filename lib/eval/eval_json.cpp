@@ -4,12 +4,16 @@
 #include "core/evaluation_convert.hpp"
 #include "core/lemmas.hpp"
 
+#include <stdexcept>
+
 namespace enrich {
 
 namespace {
 
+/// `diffuse[k]`: the evaluation of the diffuse operator of order k at the same point.
 template <class S>
-nlohmann::json point_json(const Problem<S>& pb, const PointEvaluation<S>& ev) {
+nlohmann::json point_json(const Problem<S>& pb, const PointEvaluation<S>& ev,
+                          const std::vector<PointEvaluation<S>>& diffuse) {
   using T = ScalarTraits<S>;
   const int K = ev.K, m = pb.m;
   nlohmann::json fe = nlohmann::json::array();
@@ -40,6 +44,16 @@ nlohmann::json point_json(const Problem<S>& pb, const PointEvaluation<S>& ev) {
     particles.push_back({{"index", ev.first_particle + j},
                          {"x", T::to_json(pb.particles.position(ev.first_particle + j))},
                          {"d", d}});
+    if (diffuse.empty()) continue;
+    nlohmann::json c = nlohmann::json::array();
+    for (const auto& op : diffuse) {
+      // The same I_x^ρ: the same point, the same membership tests (a widened
+      // point keeps the plain numbering, evaluator.hpp).
+      if (op.first_particle != ev.first_particle || op.N.rows() != ev.N.rows())
+        throw std::logic_error("eval: the diffuse operator's particle set differs at x = " + T::to_json(ev.x).dump());
+      c.push_back(T::to_json(op.N(j, 0)));
+    }
+    particles.back()["diffuse"] = c;
   }
   nlohmann::json out = {{"x", T::to_json(ev.x)}, {"element", ev.fe.element}, {"gram", gram},
                         {"T", vectors(ev.T)},    {"alpha", vectors(ev.alpha)}, {"particles", particles}};
@@ -56,23 +70,37 @@ nlohmann::json point_json(const Problem<S>& pb, const PointEvaluation<S>& ev) {
 }  // namespace
 
 nlohmann::json evaluate_to_json(const SceneSpec& scene, const std::vector<SamplePoint>& points,
-                                const EngineSpec& engine, int K) {
+                                const EngineSpec& engine, int K, int diffuse) {
   return with_engine(engine, [&](auto tag) {
     using S = typename decltype(tag)::type;
     const Problem<S> pb = instantiate<S>(scene);
+    std::vector<Evaluator<S>> operators;  // one per diffuse order
+    for (int k = 0; k <= diffuse; ++k) {
+      EvalOptions options;
+      options.diffuse = k;
+      operators.emplace_back(pb, 0, core::update_alpha, options);
+    }
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& pt : points) {
-      const auto ev = evaluate(pb, ScalarTraits<S>::from_rational(pt.x), K, pt.text);
+      const S x = ScalarTraits<S>::from_rational(pt.x);
+      const auto ev = evaluate(pb, x, K, pt.text);
       require_finite(ev, ScalarTraits<S>::name(), pt.text);
-      pts.push_back(point_json(pb, ev));
+      std::vector<PointEvaluation<S>> ops;
+      for (auto& op : operators) {
+        ops.push_back(op.reinit(x, pt.text));
+        require_finite(ops.back(), ScalarTraits<S>::name(), pt.text);
+      }
+      pts.push_back(point_json(pb, ev, ops));
     }
-    return nlohmann::json{{"engine", ScalarTraits<S>::name()},
-                          {"mode", mode_name(scene.mode)},
-                          {"p", scene.order},
-                          {"m", scene.m},
-                          {"rho", ScalarTraits<S>::to_json(pb.particles.rho())},
-                          {"window", scene.window.name()},
-                          {"points", pts}};
+    nlohmann::json out{{"engine", ScalarTraits<S>::name()},
+                       {"mode", mode_name(scene.mode)},
+                       {"p", scene.order},
+                       {"m", scene.m},
+                       {"rho", ScalarTraits<S>::to_json(pb.particles.rho())},
+                       {"window", scene.window.name()}};
+    if (diffuse >= 0) out["diffuse"] = diffuse;
+    out["points"] = pts;
+    return out;
   });
 }
 

@@ -161,7 +161,10 @@ std::vector<Vector<S>> rhs_allowances(const Problem<S>& pb, const PointEvaluatio
   for (int k = 0; k <= K; ++k) {
     Vector<S> definition = Vector<S>::Zero(m + 1);
     definition(0) = k == 0 ? S(1) : S(0);  // |P(0)|
-    for (int i = 0; i <= p; ++i) {
+    // MLS: T is the basis at the point (or D^k of it, a diffuse operator)
+    // and has no FE sum: the definition is T itself.
+    if (pb.mls()) definition = ev.T[k].cwiseAbs();
+    for (int i = 0; !pb.mls() && i <= p; ++i) {
       const S z = (ev.x - pb.mesh.node(ev.fe.first_node + i)) / rho;
       const Matrix<S> Pi = monomial_derivatives(z, m, k).cwiseAbs();
       S rho_t(1);

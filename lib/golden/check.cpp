@@ -115,17 +115,29 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
                         ": each allowance includes the exact effect of rounding them");
   }
   std::vector<Recomputed> result;
-  Evaluator<S> point(pb, scene.K, is_exact_v<S> ? core::update_default : core::update_default | core::update_inverse);
+  const auto flags = is_exact_v<S> ? core::update_default : core::update_default | core::update_inverse;
+  Evaluator<S> point(pb, scene.K, flags);
+  std::vector<Evaluator<S>> operators;  // the diffuse orders 0..D
+  for (int k = 0; k <= scene.diffuse; ++k) operators.emplace_back(pb, 0, flags, EvalOptions{.diffuse = k});
   for (const auto& sp : scene.points) {
     const S x = ScalarTraits<S>::from_rational(sp.x);
     const auto& ev = point.reinit(x, sp.text);
     require_finite(ev, ScalarTraits<S>::name(), sp.text);
     std::vector<Entry<S>> entries;
+    std::vector<PointEvaluation<S>> ops;
+    std::vector<PointAllowances<S>> ops_al;
+    for (auto& op : operators) {
+      ops.push_back(op.reinit(x, sp.text));
+      require_finite(ops.back(), ScalarTraits<S>::name(), sp.text);
+      if constexpr (!is_exact_v<S>) ops_al.push_back(point_allowances(pb, op));
+    }
     if constexpr (is_exact_v<S>) {
       entries = point_entries<S>(pb, ev, nullptr);
+      for (auto& e : diffuse_entries<S>(ops, nullptr)) entries.push_back(std::move(e));
     } else {
       const auto al = point_allowances(pb, point);
       entries = point_entries<S>(pb, ev, &al);
+      for (auto& e : diffuse_entries<S>(ops, &ops_al)) entries.push_back(std::move(e));
     }
     Recomputed rc;
     for (const auto& e : entries)
@@ -133,9 +145,13 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
                                              ScalarTraits<S>::to_rational(e.allowance),
                                              ScalarTraits<S>::to_rational(e.scale)};
     if (rounded_pb) {
-      const auto rev = evaluate(*rounded_pb, ScalarTraits<S>::to_rational(x), scene.K, sp.text);
+      const Rational xr = ScalarTraits<S>::to_rational(x);
+      const auto rev = evaluate(*rounded_pb, xr, scene.K, sp.text);
       rc.shifted.emplace();
       for (const auto& e : point_entries<Rational>(*rounded_pb, rev, nullptr)) (*rc.shifted)[{e.quantity, e.indices}] = e.value;
+      std::vector<PointEvaluation<Rational>> rops;
+      for (int k = 0; k <= scene.diffuse; ++k) rops.push_back(evaluate(*rounded_pb, xr, 0, sp.text, EvalOptions{.diffuse = k}));
+      for (const auto& e : diffuse_entries<Rational>(rops, nullptr)) (*rc.shifted)[{e.quantity, e.indices}] = e.value;
     }
     result.push_back(std::move(rc));
   }

@@ -9,6 +9,8 @@
 //   T         r;k       d^k T_r/dx^k, the right-hand side of (2.7) (P(0) in MLS mode)
 //   alpha     r;k       d^k α_r/dx^k, α = M⁻¹ T                                      (2.7)
 //   N_rho     j;k       d^k N_j^ρ/dx^k, j a global particle index in I_x^ρ            (2.4), (3.24)
+//   diffuse   j;k       c_j^(k)(x), the diffuse (GMLS) operator coefficient of order
+//                       k = 0..sample.diffuse (MLS mode; core/right_hand_side.hpp)
 //
 // An MLS scene ([enrichment] mode = "mls") has no N_h and no S entries.
 // Indices a, b, r count from 0 (a is the power of z in P(z) = (1, z, ..., z^m)).
@@ -56,9 +58,25 @@ std::vector<Entry<S>> point_entries(const Problem<S>& pb, const PointEvaluation<
   return out;
 }
 
+/// The diffuse entries of one point, particle by particle and order by order,
+/// from the evaluations of the orders k = 0..D at it (EvalOptions::diffuse,
+/// K = 0) and, in a floating engine, their allowances (the N_j^ρ allowance of
+/// each order's evaluation: the same chain with T = D^k P).
+template <class S>
+std::vector<Entry<S>> diffuse_entries(const std::vector<PointEvaluation<S>>& ops,
+                                      const std::vector<PointAllowances<S>>* al) {
+  std::vector<Entry<S>> out;
+  if (ops.empty()) return out;
+  for (int j = 0; j < ops.front().N.rows(); ++j)
+    for (std::size_t k = 0; k < ops.size(); ++k)
+      out.push_back({"diffuse", {ops[k].first_particle + j, static_cast<int>(k)}, ops[k].N(j, 0),
+                     al ? (*al)[k].N.allowance(j, 0) : S(0), al ? (*al)[k].N.scale(j, 0) : S(0)});
+  return out;
+}
+
 /// The quantities in file order (for tables).
 inline const std::vector<std::string>& quantity_names() {
-  static const std::vector<std::string> names{"N_h", "S", "M", "T", "alpha", "N_rho"};
+  static const std::vector<std::string> names{"N_h", "S", "M", "T", "alpha", "N_rho", "diffuse"};
   return names;
 }
 

@@ -38,6 +38,7 @@ GoldenFile generate_golden(const std::string& scene_path, const std::string& ver
   g.problem["window"] = scene.window.name();
   g.problem["rho"] = rational_string(scene.rho);
   g.problem["derivatives"] = scene.K;
+  if (scene.diffuse >= 0) g.problem["diffuse"] = scene.diffuse;
   g.problem["vertices"] = rationals(scene.vertices);
   g.problem["particles"] = rationals(scene.particles);
 
@@ -45,7 +46,11 @@ GoldenFile generate_golden(const std::string& scene_path, const std::string& ver
   for (const auto& sp : scene.points) {
     const auto ev = evaluate(pb, sp.x, scene.K, sp.text);
     GoldenPoint pt{sp.x, ev.fe.element, {}};
-    for (auto& e : point_entries<Rational>(pb, ev, nullptr))
+    auto entries = point_entries<Rational>(pb, ev, nullptr);
+    std::vector<PointEvaluation<Rational>> ops;
+    for (int k = 0; k <= scene.diffuse; ++k) ops.push_back(evaluate(pb, sp.x, 0, sp.text, EvalOptions{.diffuse = k}));
+    for (auto& e : diffuse_entries<Rational>(ops, nullptr)) entries.push_back(std::move(e));
+    for (auto& e : entries)
       pt.values.push_back({e.quantity, e.indices, e.value, ScalarTraits<double>::from_rational(e.value)});
     g.points.push_back(std::move(pt));
   }

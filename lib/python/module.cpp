@@ -204,21 +204,38 @@ py::dict point_dict(const Problem<S>& pb, const PointEvaluation<S>& ev) {
   return d;
 }
 
-py::object evaluate_point(const Scene& scene, const py::handle& x, const std::string& engine_name, int K) {
+/// With diffuse = D ≥ 0 (MLS) the dict also holds "diffuse" (n, D + 1): the
+/// diffuse (GMLS) operator coefficients c_j^(k) of the same particles.
+py::object evaluate_point(const Scene& scene, const py::handle& x, const std::string& engine_name, int K, int diffuse) {
   const EngineSpec engine = EngineSpec::parse_or_throw("engine", engine_name);
   check_engine_allowed(scene.spec, engine);
   check_derivative_order(scene.spec, K, "derivatives");
+  if (diffuse >= 0 && scene.spec.mode != Mode::mls)
+    throw BadInput("diffuse", std::to_string(diffuse),
+                   "diffuse operator coefficients are those of plain MLS (enrichment.mode = \"mls\")");
+  if (diffuse < -1 || diffuse > scene.spec.m)
+    throw BadInput("diffuse", std::to_string(diffuse), "outside -1..m = " + std::to_string(scene.spec.m));
   const SamplePoint pt = point_of(scene.spec, x);
   return with_engine(engine, [&](auto tag) -> py::object {
     using S = typename decltype(tag)::type;
     const Problem<S> pb = instantiate<S>(scene.spec);
     PointEvaluation<S> ev;
+    std::vector<PointEvaluation<S>> ops;
     {
       py::gil_scoped_release release;
-      ev = evaluate(pb, ScalarTraits<S>::from_rational(pt.x), K, pt.text);
+      const S xs = ScalarTraits<S>::from_rational(pt.x);
+      ev = evaluate(pb, xs, K, pt.text);
       require_finite(ev, ScalarTraits<S>::name(), pt.text);
+      for (int k = 0; k <= diffuse; ++k) {
+        ops.push_back(evaluate(pb, xs, 0, pt.text, EvalOptions{.diffuse = k}));
+        require_finite(ops.back(), ScalarTraits<S>::name(), pt.text);
+      }
     }
-    return point_dict(pb, ev);
+    py::dict d = point_dict(pb, ev);
+    if (diffuse >= 0)
+      d["diffuse"] = ToPython<S>::table(static_cast<int>(ev.N.rows()), diffuse + 1,
+                                        [&](int j, int k) { return ops[static_cast<std::size_t>(k)].N(j, 0); });
+    return d;
   });
 }
 
@@ -448,6 +465,8 @@ PYBIND11_MODULE(_enrich, m) {
       .def_property_readonly("p", [](const Scene& s) { return s.spec.order; })
       .def_property_readonly("m", [](const Scene& s) { return s.spec.m; })
       .def_property_readonly("derivatives", [](const Scene& s) { return s.spec.K; })
+      .def_property_readonly("diffuse", [](const Scene& s) { return s.spec.diffuse; },
+                             "sample.diffuse: the highest diffuse operator order (-1: none)")
       .def_property_readonly("window", [](const Scene& s) { return s.spec.window.name(); })
       .def_property_readonly("rho", [](const Scene& s) { return fraction_type()(rational_string(s.spec.rho)); })
       .def_property_readonly("domain", [](const Scene& s) { return rationals({s.spec.a(), s.spec.b()}); })
@@ -486,7 +505,8 @@ PYBIND11_MODULE(_enrich, m) {
   m.def("scene_from_dict", &scene_from_dict, py::arg("scene"), py::arg("origin") = "<dict>",
         py::arg("singular_ok") = false,
         "read and validate a scene given as a dict of tables ({'mesh': {...}, 'particles': {...}, ...})");
-  m.def("_evaluate_point", &evaluate_point, py::arg("scene"), py::arg("x"), py::arg("engine"), py::arg("derivatives"));
+  m.def("_evaluate_point", &evaluate_point, py::arg("scene"), py::arg("x"), py::arg("engine"), py::arg("derivatives"),
+        py::arg("diffuse") = -1);
   m.def("_evaluate_many", &evaluate_many, py::arg("scene"), py::arg("x"), py::arg("engine"), py::arg("derivatives"),
         py::arg("threads"), py::arg("alpha"));
   m.def("_time_sweep", &time_sweep, py::arg("scene"), py::arg("x"), py::arg("derivatives"));

@@ -17,7 +17,7 @@ namespace enrich {
 
 const std::vector<std::string>& known_checks() {
   static const std::vector<std::string> checks{"consistency", "hierarchy",  "lemma-3.3",
-                                               "identity-3.9", "lemma-3.4", "lemma-3.5"};
+                                               "identity-3.9", "lemma-3.4", "lemma-3.5", "diffuse-consistency"};
   return checks;
 }
 
@@ -288,6 +288,13 @@ void read_sample(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
     s.K = static_cast<int>(in.integer(*in.find("sample", "derivatives"), "sample.derivatives", 0, limits.max_order));
     check_derivative_order(s, s.K, in.origin() + ": sample.derivatives");
   }
+  if (in.has("sample", "diffuse")) {
+    const auto& node = *in.find("sample", "diffuse");
+    if (s.mode != Mode::mls)
+      in.fail("sample.diffuse", in.literal(node),
+              "diffuse operator coefficients are those of plain MLS (enrichment.mode = \"mls\")");
+    s.diffuse = static_cast<int>(in.integer(node, "sample.diffuse", 0, s.m));
+  }
   if (in.has("sample", "points")) {
     const auto& pn = *in.find("sample", "points");
     auto xs = in.numbers(pn, "sample.points", limits.max_points);
@@ -335,14 +342,21 @@ void read_checks(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
     for (std::size_t i = 0; i < s.checks.size(); ++i)
       if (std::find(known_checks().begin(), known_checks().end(), s.checks[i]) == known_checks().end())
         in.fail("checks.run[" + std::to_string(i) + "]", "\"" + s.checks[i] + "\"",
-                "unknown check (consistency, hierarchy, lemma-3.3, identity-3.9, lemma-3.4, lemma-3.5)");
-      else if (mls && s.checks[i] != "consistency")
+                "unknown check (consistency, hierarchy, lemma-3.3, identity-3.9, lemma-3.4, lemma-3.5, "
+                "diffuse-consistency)");
+      else if (mls && s.checks[i] != "consistency" && s.checks[i] != "diffuse-consistency")
         in.fail("checks.run[" + std::to_string(i) + "]", "\"" + s.checks[i] + "\"",
-                "is a statement about the FE part, which enrichment.mode = \"mls\" has not (MLS runs consistency)");
+                "is a statement about the FE part, which enrichment.mode = \"mls\" has not (MLS runs consistency "
+                "and diffuse-consistency)");
+      else if (s.checks[i] == "diffuse-consistency" && s.diffuse < 0)
+        in.fail("checks.run[" + std::to_string(i) + "]", "\"" + s.checks[i] + "\"",
+                "needs the diffuse operator coefficients: set sample.diffuse (MLS mode)");
   } else {
     s.checks_by_default = true;
     for (const auto& c : known_checks())
-      if (mls ? c == "consistency" && !s.points.empty() : !s.points.empty() || c == "identity-3.9" || c == "hierarchy")
+      if (c == "diffuse-consistency" ? s.diffuse >= 0 && !s.points.empty()
+          : mls ? c == "consistency" && !s.points.empty()
+                : !s.points.empty() || c == "identity-3.9" || c == "hierarchy")
         s.checks.push_back(c);
   }
   const bool needs_points = std::any_of(s.checks.begin(), s.checks.end(), [](const auto& c) {
@@ -392,7 +406,7 @@ SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
             {"particles", {"spacing", "positions", "dilation", "window"}},
             {"window", {"support", "one_sided", "exponents", "ends", "pieces", "shape", "decay", "shifted"}},
             {"enrichment", {"consistency", "mode"}},
-            {"sample", {"points", "per_element", "derivatives"}},
+            {"sample", {"points", "per_element", "derivatives", "diffuse"}},
             {"checks", {"run", "engines", "R"}},
             {"converge", {}}},  // read by converge/settings.cpp, which checks its keys
            options.foreign_tables);

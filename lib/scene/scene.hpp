@@ -5,7 +5,7 @@
 //   [mesh]        domain = [a, b], elements = N | nodes = [x_0, ..., x_N], order = p
 //   [particles]   spacing = d | positions = [...], dilation = ρ, window = "cubic-spline"
 //   [enrichment]  consistency = m, mode = "enriched" | "mls"
-//   [sample]      points = [...], per_element = n, derivatives = K
+//   [sample]      points = [...], per_element = n, derivatives = K, diffuse = k (MLS)
 //   [checks]      run = [...], engines = [...], R = 40
 //
 // Numbers may be TOML integers, TOML floats or strings ("1/3", "0.1",
@@ -44,6 +44,9 @@ struct SceneSpec {
   Mode mode = Mode::enriched;       ///< [enrichment] mode
   std::vector<SamplePoint> points;  ///< ascending, no repeats
   int K = 0;                        ///< highest derivative order asked for
+  /// [sample] diffuse: the highest order of the diffuse (GMLS) operator
+  /// coefficients c_j^(k), k = 0..diffuse ≤ m (MLS mode); −1: none.
+  int diffuse = -1;
   std::vector<std::string> checks;
   bool checks_by_default = false;   ///< no `checks.run`: every check the sample allows
   std::vector<EngineSpec> engines;

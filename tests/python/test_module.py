@@ -143,6 +143,28 @@ def test_mls_scene_reproduces_degree_m_exactly():
             assert total == ([1, 1, 2][k] if r == k else 0)
 
 
+def test_diffuse_coefficients_reproduce_derivatives_and_match_the_eval_command():
+    sc = enrich.read_scene("data/scenes/golden/mls_m3_diffuse_cubic.toml")
+    assert sc.diffuse == 3
+    x = Fraction(3, 4)
+    point = enrich.evaluate(sc, x, "exact")  # the scene's sample.diffuse
+    c = point["diffuse"]
+    assert len(c) == len(point["particles"]) and all(len(row) == 4 for row in c)
+    assert [row[0] for row in c] == [row[0] for row in point["N_rho"]]  # c^(0) = N_j
+    xj = [sc.particles[j] for j in point["particles"]]
+    for r in range(sc.m + 1):
+        for k in range(4):
+            total = sum(row[k] * (x_j - x) ** r for row, x_j in zip(c, xj))
+            assert total == ([1, 1, 2, 6][k] if r == k else 0)
+    out = subprocess.run([ENRICH, "eval", sc.path, "--x", "3/4", "--engine", "exact"],
+                         capture_output=True, text=True, check=True)
+    cli = json.loads(out.stdout)["points"][0]["particles"]
+    assert [[Fraction(v) for v in q["diffuse"]] for q in cli] == c
+    assert enrich.evaluate(sc, x, "exact", diffuse=-1).get("diffuse") is None
+    with pytest.raises(ValueError, match="diffuse = 4"):
+        enrich.evaluate(sc, x, "exact", diffuse=4)
+
+
 def test_run_gives_the_report_of_the_run_command(tmp_path):
     report = tmp_path / "run.json"
     out = command("run", FIRST, "--report", str(report))

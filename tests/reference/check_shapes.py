@@ -9,10 +9,11 @@ For every reference file tests/reference/shapes/*.json:
  1. the scene's SHA-256 must be the one recorded (a changed scene is noticed);
  2. `enrich eval SCENE --x ... --engine exact --derivatives K`: every value it
     prints (x, element, FE nodes and d^k N_i^h, the whole Gram matrix M, T^(k),
-    alpha^(k), the particle set I_x^rho with x_j and d^k N_j^rho, and the Lemma
-    3.3 sums S_{r,k}) must equal the reference string for string;
+    alpha^(k), the particle set I_x^rho with x_j and d^k N_j^rho, the Lemma
+    3.3 sums S_{r,k}, and in MLS scenes (`--diffuse m`) the diffuse operator
+    coefficients c_j^(k), k <= m) must equal the reference string for string;
  3. `enrich eval ... --engine double`: for every N_j^rho(k) and alpha_r^(k),
-    |double - exact| <= C eps s, eps = 2^-52, s the reference's first-order
+    (and every diffuse c_j^(k)) |double - exact| <= C eps s, eps = 2^-52, s the reference's first-order
     componentwise error scale of that value (shapes.py, error_scale comment in
     evaluate()); C = BOUND_C. The largest measured |double - exact| / (eps s) is
     printed per scene. A particle the two engines disagree about (at a support
@@ -48,7 +49,7 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 EPS = F(1, 2 ** 52)
 # |double - exact| <= C eps s, per quantity: about twice the largest ratio
 # measured over every scene (printed per scene), see tests/README.md.
-BOUND_C = {"N": F(1, 100), "alpha": F(5, 100)}
+BOUND_C = {"N": F(1, 100), "alpha": F(5, 100), "diffuse": F(2, 100)}
 # The scale s is taken from the r-form of the window; the engine evaluates a
 # window's outer half in s = 1 - r, where (1 - r^2)^3 = 8s^3 - 12s^4 + 6s^5 - s^6
 # has a majorant up to 16 times larger: its scenes get that factor (measured
@@ -77,8 +78,14 @@ def run(args):
     return r.stdout
 
 
+def has_diffuse(doc):
+    return any("diffuse" in q for p in doc["eval_points"] for q in p["particles"])
+
+
 def tool_eval(enrich, scene, doc, engine):
     args = [enrich, "eval", scene, "--engine", engine, "--derivatives", str(doc["problem"]["K"])]
+    if has_diffuse(doc):  # every order 0..m
+        args += ["--diffuse", str(doc["problem"]["m"])]
     for p in doc["eval_points"]:
         args += ["--x", p["x"]]
     return json.loads(run(args))
@@ -119,6 +126,10 @@ def compare_exact(scene, doc, out):
             for k, (tv, rv) in enumerate(zip(tq["d"], rq["d"])):
                 eq(x, f"N_{rq['index']}^rho({k})", tv, rv)
             eq(x, f"N_{rq['index']}^rho orders", len(tq["d"]), len(rq["d"]))
+            if "diffuse" in rq:
+                eq(x, f"c_{rq['index']} orders", len(tq["diffuse"]), len(rq["diffuse"]))
+                for k, (tv, rv) in enumerate(zip(tq["diffuse"], rq["diffuse"])):
+                    eq(x, f"c_{rq['index']}^({k}) (diffuse)", tv, rv)
         if prob["mode"] == "mls":
             eq(x, "fe/lemma33 absent (MLS)", "fe" in tp or "lemma33" in tp, False)
             continue
@@ -141,13 +152,13 @@ def exact_value(text):
 def compare_double(scene, doc, out):
     """Returns (values compared, {quantity: (largest ratio, where)})."""
     n = 0
-    worst = {"N": (F(0), ""), "alpha": (F(0), "")}
+    worst = {"N": (F(0), ""), "alpha": (F(0), ""), "diffuse": (F(0), "")}
     window_family = doc["problem"]["window"].split("(")[0]
     if len(out["points"]) != len(doc["eval_points"]):
         fail(scene, "-", "number of points (double)", len(out["points"]), len(doc["eval_points"]))
     def check(x, what, tool, ref_text, scale_text):
         nonlocal n
-        q = "N" if what.startswith("N") else "alpha"
+        q = "N" if what.startswith("N") else "diffuse" if what.startswith("c_") else "alpha"
         err = abs(F(tool) - exact_value(ref_text))
         scale = F(scale_text)
         n += 1
@@ -166,6 +177,7 @@ def compare_double(scene, doc, out):
             fail(scene, x, "x (double)", tp["x"], x)
         K = doc["problem"]["K"]
         tq = {q["index"]: q["d"] for q in tp["particles"]}
+        tc = {q["index"]: q["diffuse"] for q in tp["particles"] if "diffuse" in q}
         rq = {q["index"]: q for q in rp["particles"]}
         for j in sorted(set(tq) | set(rq)):
             tool_d = tq.get(j, [0.0] * (K + 1))
@@ -175,6 +187,10 @@ def compare_double(scene, doc, out):
                 ref_d, sc = ["0"] * (K + 1), ["0"] * (K + 1)
             for k in range(K + 1):
                 check(x, f"N_{j}^rho({k})", tool_d[k], ref_d[k], sc[k])
+            if j in rq and "diffuse" in rq[j]:
+                tool_c = tc.get(j, [0.0] * len(rq[j]["diffuse"]))
+                for k, (rv, rs) in enumerate(zip(rq[j]["diffuse"], rq[j]["diffuse_err_scale"])):
+                    check(x, f"c_{j}^({k}) (diffuse)", tool_c[k], rv, rs)
         for k in range(K + 1):
             for r in range(doc["problem"]["m"] + 1):
                 check(x, f"alpha_{r}^({k})", tp["alpha"][k][r], rp["alpha"][k][r], rp["alpha_err_scale"][k][r])
@@ -247,7 +263,7 @@ def check_scene(enrich, refdir, name):
     if digest != doc["provenance"]["scene_sha256"]:
         fail(rel, "-", "scene SHA-256 (regenerate: python3 tests/reference/shapes.py tests/reference/shapes)",
              digest, doc["provenance"]["scene_sha256"])
-    res = {"scene": rel, "exact": 0, "double": 0, "worst": {"N": (F(0), ""), "alpha": (F(0), "")}, "audit": 0,
+    res = {"scene": rel, "exact": 0, "double": 0, "worst": {q: (F(0), "") for q in BOUND_C}, "audit": 0,
            "audit_ulps": F(0), "notes": []}
     if doc["eval_points"]:
         if doc["problem"]["exact"]:
@@ -313,20 +329,22 @@ def main(argv):
         return 1
     results.sort(key=lambda r: r["scene"])
     for r in results:
-        wN, wa = r["worst"]["N"], r["worst"]["alpha"]
+        wN, wa, wc = r["worst"]["N"], r["worst"]["alpha"], r["worst"]["diffuse"]
         line = (f"  {r['scene']:<50} exact {r['exact']:>5}  double {r['double']:>5} ratio N {float(wN[0]):.2e}"
-                f" alpha {float(wa[0]):.2e}  audit {r['audit']:>4} (max {float(r['audit_ulps']):.2f} ulp)")
+                f" alpha {float(wa[0]):.2e}" + (f" diffuse {float(wc[0]):.2e}" if wc[1] else "") +
+                f"  audit {r['audit']:>4} (max {float(r['audit_ulps']):.2f} ulp)")
         print(line + ("  [" + "; ".join(r["notes"]) + "]" if r["notes"] else ""))
     for s in index["skipped"]:
         print(f"  {s['scene']:<52} skipped: {s['reason']}")
-    worst = {q: max(results, key=lambda r: r["worst"][q][0]) for q in ("N", "alpha")}
-    for q in ("N", "alpha"):
+    worst = {q: max(results, key=lambda r: r["worst"][q][0]) for q in BOUND_C}
+    for q in BOUND_C:
         print(f"  largest double ratio |err| / (eps scale) for {q}: {float(worst[q]['worst'][q][0]):.4f} "
               f"({worst[q]['scene']}, {worst[q]['worst'][q][1]}); bound C = {float(BOUND_C[q])}")
     total = sum(r["exact"] + r["double"] + r["audit"] for r in results)
     print(f"check_shapes: ok: {len(results)} scenes, {total} values "
           f"({sum(r['exact'] for r in results)} exact strings equal, {sum(r['double'] for r in results)} double "
-          f"values within C eps scale (C = {float(BOUND_C['N'])} for N_j^rho, {float(BOUND_C['alpha'])} for alpha), "
+          f"values within C eps scale (C = {float(BOUND_C['N'])} for N_j^rho, {float(BOUND_C['alpha'])} for alpha, "
+          f"{float(BOUND_C['diffuse'])} for the diffuse c_j^(k)), "
           f"{sum(r['audit'] for r in results)} audit values), {len(index['skipped'])} skipped"
           + (", reference files current" if regenerate else ", regeneration not checked"))
     return 0

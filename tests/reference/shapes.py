@@ -14,6 +14,9 @@ rationals (fractions.Fraction), at the scene's points:
   * alpha(x) from M alpha = T (2.7), N_j^rho = P(z_j)^T alpha phi(z_j) (2.4)
     for every j with |x - x_j| <= rho;
   * the Lemma 3.3 sums S_{r,k} = sum_i (x - x_i)^r d^k N_i^h/dx^k, r = 0..m+1;
+  * in MLS mode, the diffuse (GMLS) operator coefficients c_j^(k), k = 0..m: the
+    k-th derivative at x of the weighted least-squares fit of the data e_j, in
+    the unscaled monomials y^a (G b = V^T Phi e_j, c_j^(k) = sum_a b_a (a)_k x^(a-k));
   * ||M||_inf, ||M^-1||_inf (M^-1 by Gauss-Jordan) and kappa_inf = ||M|| ||M^-1||,
     and the exact rank of M where it is singular.
 
@@ -50,8 +53,9 @@ x_e + i h_e/4, support edges x_j +- rho and window breaks x_j +- rho/2, inside
 16 for m <= 7, 10 beyond: the values' digits grow with m, and each file stays
 under 300 KB and the whole generation under ~20 s), every s-th point is kept
 (s the smallest stride that fits) and b. Eval points
-use the largest derivative order the scene allows: min(p, 2) for the splines
-(2 in MLS mode), 0 for the Gaussian. The audit points (same rule, all of them,
+use the largest derivative order the scene allows: min(p, 2) (2 in MLS mode)
+and at most the window's smoothness C^s (computed from its pieces), 0 for the
+Gaussian. The audit points (same rule, all of them,
 plus the scene's sample points) get M's norms, rank and kappa only.
 
 Python standard library only. Regenerate with
@@ -263,6 +267,30 @@ def deriv(jet, k):
 
 # ----------------------------------------------------------------------------- windows
 
+def poly_derivative_at(c, d, r):
+    """The d-th derivative at r of sum_i c_i r^i."""
+    return sum(F(factorial(i), factorial(i - d)) * F(ci) * r ** (i - d) for i, ci in enumerate(c) if i >= d)
+
+
+def smoothness(pieces, top=2):
+    """The largest s <= top with the window C^s on R, from its pieces in r = |z|:
+    the odd terms at r = 0, the derivatives' jumps at every join, and the zero
+    function past r = 1."""
+    s = top
+    c0 = pieces[0][1]
+    odd = [i for i, ci in enumerate(c0) if i % 2 == 1 and F(ci) != 0]
+    if odd:
+        s = min(s, odd[0] - 1)
+    for (end, c), (_, nxt) in zip(pieces, pieces[1:]):
+        jump = [d for d in range(top + 1) if poly_derivative_at(c, d, end) != poly_derivative_at(nxt, d, end)]
+        if jump:
+            s = min(s, jump[0] - 1)
+    edge = [d for d in range(top + 1) if poly_derivative_at(pieces[-1][1], d, F(1)) != 0]
+    if edge:
+        s = min(s, edge[0] - 1)
+    return s
+
+
 def window_jet(sc, z, K, zabs=None):
     """phi(z(t)) for the jet z(t) = z0 + t/rho, and (floats) the jet of the
     majorant polynomial sum |c_i| r^i at the majorant jet zabs of |z| (the
@@ -288,10 +316,8 @@ def window_jet(sc, z, K, zabs=None):
         if r0 <= hi:
             break
     scale = jpoly([float(abs(ci)) for ci in c], zabs)
-    if r0 == 1:  # the support edge: phi, phi', phi'' vanish (a triple zero of every shipped window)
-        assert all(sum(F(ci) * ipow(F(1), i) for i, ci in enumerate(dc)) == 0
-                   for dc in (c, [i * ci for i, ci in enumerate(c)][1:], [i * (i - 1) * ci for i, ci in enumerate(c)][2:])), \
-            "window without a triple zero at its edge"
+    if r0 == 1:  # the support edge: phi and its derivatives to K vanish (K <= the window's smoothness)
+        assert all(poly_derivative_at(c, d, F(1)) == 0 for d in range(K + 1)), "window without a zero of order K + 1 at its edge"
         return jconst(zero, K), scale
     return jpoly(c, r), scale
 
@@ -550,6 +576,44 @@ def evaluate(sc, x0, K, conv=lambda q: q):
     out["N_scale"] = Nscale
     out["alpha_scale"] = [[deriv(dalpha[r], k) for r in range(n1)] for k in range(K + 1)]
 
+    # Diffuse (GMLS) operator coefficients c_j^(k), k = 0..m, MLS mode, exact
+    # windows: the k-th derivative at x0 of the weighted least-squares fit of
+    # the data e_j, computed in the unshifted, unscaled monomials y^a (not the
+    # tool's basis): G b = V^T Phi e_j with V_ja = x_j^a, G = V^T Phi V, and
+    # c_j^(k) = sum_a b_a (a)_k x0^(a-k). Its error scale is that of the
+    # scaled-basis solve M alpha = T with T = (-1)^k k!/rho^k e_k (the tool's
+    # right-hand side): |d alpha| <= |M^-1| (|T| + |M| |alpha|), then as N_scale.
+    if not enriched and isinstance(zero, F):
+        xs = [sc["particles"][j] for j in act]
+        ph0 = [phis[q][0] for q in range(len(act))]
+        G = [[sum((ph0[q] * xs[q] ** (a + b) for q in range(len(act))), zero) for b in range(n1)] for a in range(n1)]
+        _, Ginv = rank_and_inverse(G)
+        diffuse = [[zero] * n1 for _ in act]
+        for q in range(len(act)):
+            rhs = [ph0[q] * xs[q] ** a for a in range(n1)]
+            b = [sum((Ginv[a][c] * rhs[c] for c in range(n1)), zero) for a in range(n1)]
+            for k in range(n1):
+                diffuse[q][k] = sum((b[a] * F(factorial(a), factorial(a - k)) * x0 ** (a - k) for a in range(k, n1)), zero)
+        out["diffuse"] = diffuse
+        Minv_abs = [[abs(float(v)) for v in row] for row in Minv]
+        M0abs = [[float(Mabs[a][b][0]) for b in range(n1)] for a in range(n1)]
+        scale = [[0.0] * n1 for _ in act]
+        for k in range(n1):
+            Tk = [F((-1) ** k * factorial(k)) / sc["rho"] ** k if r == k else zero for r in range(n1)]
+            al = [sum((Minv[r][c] * Tk[c] for c in range(n1)), zero) for r in range(n1)]
+            aa = [abs(float(v)) for v in al]
+            dT = [abs(float(Tk[a])) + sum(M0abs[a][b] * aa[b] for b in range(n1)) for a in range(n1)]
+            da = [sum(Minv_abs[r][c] * dT[c] for c in range(n1)) for r in range(n1)]
+            for q in range(len(act)):
+                scale[q][k] = sum(float(zphia[q][r][0]) * (da[r] + aa[r]) for r in range(n1))
+        out["diffuse_scale"] = scale
+        # Self-check: the coefficients reproduce the derivatives of y^r, r <= m.
+        for r in range(n1):
+            for k in range(n1):
+                s = sum((xs[q] ** r * diffuse[q][k] for q in range(len(act))), zero)
+                want = F(factorial(r), factorial(r - k)) * x0 ** (r - k) if k <= r else zero
+                assert s == want, (sc["path"], x0, "diffuse", r, k, s, want)
+
     # Self-checks of this reference (exact): reproduction of the shifted monomials
     # u(y) = ((x0 - y)/rho)^r, r <= m, and its derivatives: sum_i u(x_i) N_i^h(k)
     # + sum_j u(x_j) N_j(k) = (-1)^k k!/rho^k delta_rk.
@@ -622,7 +686,9 @@ def point_json(ev, K):
          "T": [[qtext(v) for v in row] for row in ev["T"]],
          "alpha": [[qtext(v) for v in row] for row in ev["alpha"]],
          "particles": [{"index": j, "x": qtext(xj), "d": [qtext(v) for v in ev["N"][q]],
-                        "err_scale": [ftext(v) for v in ev["N_scale"][q]]}
+                        "err_scale": [ftext(v) for v in ev["N_scale"][q]],
+                        **({"diffuse": [qtext(v) for v in ev["diffuse"][q]],
+                            "diffuse_err_scale": [ftext(v) for v in ev["diffuse_scale"][q]]} if "diffuse" in ev else {})}
                        for q, (j, xj) in enumerate(ev["active"])],
          "alpha_err_scale": [[ftext(v) for v in row] for row in ev["alpha_scale"]]}
     if "fe" in ev:
@@ -637,7 +703,7 @@ def scene_reference(rel):
     if sc["window"] == "gaussian" and sc["K_scene"] > 0:
         raise Skip("the Gaussian window is C^0 and the scene asks for derivatives: the tool refuses the scene (exit 2)")
     exact = sc["window"] != "gaussian"
-    K = 0 if not exact else (2 if sc["mode"] == "mls" else min(sc["p"], 2))
+    K = 0 if not exact else min(2 if sc["mode"] == "mls" else min(sc["p"], 2), smoothness(sc["pieces"]))
     doc = {"format": FORMAT,
            "provenance": {"generator": "tests/reference/shapes.py", "scene": rel,
                           "scene_sha256": hashlib.sha256(sc["raw"]).hexdigest()},

@@ -67,21 +67,24 @@ def _mpf(values, bits):
         return convert(values)
 
 
-def evaluate(source, x, engine="double", derivatives=None, mpmath=False):
+def evaluate(source, x, engine="double", derivatives=None, mpmath=False, diffuse=None):
     """Every object of Section 2 at x (float, int, str such as "1/3", or Fraction; a 1-D
     sequence gives a list, one dict per point), as ``enrich eval`` computes it:
 
     N_rho (n, K+1): d^k N_j^rho/dx^k for the particles j in ``particles`` (I_x^rho);
     M (K+1 tables (m+1, m+1)), T and alpha (K+1, m+1): M^(k), T^(k), alpha^(k) (2.7)-(2.8);
     N_h (p+1, K+1) on the nodes ``fe_nodes`` and S (m+2, K+1) the Lemma 3.3 sums S_{r,k}
-    (enriched scenes only); ``extended``: the engine redid the point in wider precision.
+    (enriched scenes only); ``extended``: the engine redid the point in wider precision;
+    with ``diffuse`` = D (MLS scenes; default the scene's sample.diffuse), diffuse (n, D+1):
+    the diffuse (GMLS) operator coefficients c_j^(k), k <= D, of the same particles.
     Strings and floats are read exactly ("0.1" is 1/10, 0.1 the double nearest to it).
     """
     sc = scene(source)
     K = sc.derivatives if derivatives is None else derivatives
+    D = sc.diffuse if diffuse is None else diffuse
     if _is_many(x):
-        return [evaluate(sc, xi, engine, K, mpmath) for xi in x]
-    point = _enrich._evaluate_point(sc, x, engine, K)
+        return [evaluate(sc, xi, engine, K, mpmath, D) for xi in x]
+    point = _enrich._evaluate_point(sc, x, engine, K, D)
     if mpmath and engine.startswith("mpfr:"):
         point = _mpf(point, int(engine.split(":", 1)[1]))
     return point
