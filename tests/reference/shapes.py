@@ -178,7 +178,6 @@ def read_scene(path):
         n = int(mesh["elements"])
         vertices = [a + (b - a) * F(i, n) for i in range(n + 1)]
     a, b = vertices[0], vertices[-1]
-    rho = num(parts["dilation"])
     if "positions" in parts:
         particles = [num(v) for v in parts["positions"]]
     else:
@@ -186,6 +185,18 @@ def read_scene(path):
         count = (b - a) / dsp
         assert count.denominator == 1
         particles = [a + i * dsp for i in range(int(count) + 1)]
+    # Per-particle dilations: a list, or rho_j = factor x the distance from x_j
+    # to its k-th nearest other particle (all distances sorted: O(n^2), plain).
+    if "dilations" in parts:
+        rhos = [num(v) for v in parts["dilations"]]
+    elif "dilation_rule" in parts:
+        rule = parts["dilation_rule"]
+        c, k = num(rule["factor"]), int(rule["neighbour"])
+        rhos = [c * sorted(abs(xi - xj) for i, xi in enumerate(particles) if i != j)[k - 1]
+                for j, xj in enumerate(particles)]
+    else:
+        rhos = None
+    rho = max(rhos) if rhos else num(parts["dilation"])  # the basis scale and the widest support
     points = set(num(v) for v in sample.get("points", []))
     n = int(sample.get("per_element", 0))
     if n > 0:
@@ -195,6 +206,7 @@ def read_scene(path):
         points.add(b)
     return {"raw": raw, "mode": mode, "p": p, "m": int(enr["consistency"]), "vertices": vertices,
             "a": a, "b": b, "rho": rho, "particles": particles, "window": parts["window"],
+            "rhos": rhos or [rho] * len(particles), "per_particle": rhos is not None,
             "pieces": window_pieces(parts, d.get("window", {})),
             "window_name": window_name(parts, d.get("window", {})),
             "points": sorted(points), "K_scene": int(sample.get("derivatives", 0))}
@@ -466,14 +478,19 @@ def evaluate(sc, x0, K, conv=lambda q: q):
         out["lemma33"] = [(r, k, sum((ipow(x - nodes[l], r) * deriv(fe[l], k) for l in range(p + 1)), zero))
                           for r in range(m + 2) for k in range(K + 1)]
 
-    # Particles in I_x^rho, z_j jets, window jets.
+    # Particles within the widest support (with per-particle dilations rho_j,
+    # those outside their own support have phi = 0), z_j jets in the basis scale
+    # rho (the largest rho_j), window jets in their own u_j = (x - x_j)/rho_j.
     act = [j for j, xj in enumerate(sc["particles"]) if abs(x0 - xj) <= sc["rho"]]
     zs, zabs, phis, phiabs = [], [], [], []
     for j in act:
         xj = conv(sc["particles"][j])
+        rj = conv(sc["rhos"][j])
         zs.append(lin(x, xj, K, 1 / rho))
         zabs.append(lin_abs(x, xj, K, 1 / rho, rx and representable(sc["particles"][j])))
-        ph, pa = window_jet(sc, zs[-1], K, zabs[-1])
+        u = lin(x, xj, K, 1 / rj)
+        uabs = lin_abs(x, xj, K, 1 / rj, rx and representable(sc["particles"][j]))
+        ph, pa = window_jet(sc, u, K, uabs)
         phis.append(ph)
         phiabs.append(pa)
 
@@ -508,7 +525,7 @@ def evaluate(sc, x0, K, conv=lambda q: q):
                 Tabs[r] = jadd(Tabs[r], jmul(pwa[r], fe_abs[l]))
 
     out["card"] = len(act)
-    out["positive"] = sum(1 for j in act if abs(x0 - sc["particles"][j]) < sc["rho"])
+    out["positive"] = sum(1 for j in act if abs(x0 - sc["particles"][j]) < sc["rhos"][j])
     M0 = [[Mj[a][b][0] for b in range(m + 1)] for a in range(m + 1)]
     out["gram"] = M0
     out["active"] = [(j, sc["particles"][j]) for j in act]
@@ -634,7 +651,7 @@ def audit_points(sc):
     """The audit's points at AUDIT_SAMPLES per element: domain ends, FE nodes,
     samples x_e + i h_e/n, support edges x_j +- rho, window breaks x_j +- c rho
     (the ends c of the window's pieces), the scene's sample points; inside [a, b], deduplicated."""
-    a, b, rho = sc["a"], sc["b"], sc["rho"]
+    a, b = sc["a"], sc["b"]
     pts = {a, b}
     v = sc["vertices"]
     for e in range(len(v) - 1):
@@ -642,7 +659,7 @@ def audit_points(sc):
         pts.update(v[e] + h * F(l, sc["p"]) for l in range(sc["p"] + 1))
         pts.update(v[e] + h * F(i, AUDIT_SAMPLES) for i in range(1, AUDIT_SAMPLES))
     breaks = [hi for hi, _ in sc["pieces"]] if sc["pieces"] else [F(1)]
-    for xj in sc["particles"]:
+    for xj, rho in zip(sc["particles"], sc["rhos"]):
         for r in breaks:
             pts.update((xj - r * rho, xj + r * rho))
     pts.update(sc["points"])
@@ -735,17 +752,18 @@ def scene_reference(rel):
 
 def evaluate_gram(sc, x0):
     m = sc["m"]
-    act = [xj for xj in sc["particles"] if abs(x0 - xj) <= sc["rho"]]
+    act = [(xj, rj) for xj, rj in zip(sc["particles"], sc["rhos"]) if abs(x0 - xj) <= sc["rho"]]
     mu = [F(0)] * (2 * m + 1)
-    for xj in act:
+    for xj, rj in act:
         z = (x0 - xj) / sc["rho"]
-        w = window_jet(sc, [z], 0, [float(abs(z))])[0][0]
+        u = (x0 - xj) / rj
+        w = window_jet(sc, [u], 0, [float(abs(u))])[0][0]
         for n in range(2 * m + 1):
             mu[n] += w
             w *= z
     M = [[mu[a + b] for b in range(m + 1)] for a in range(m + 1)]
     rank, Minv = rank_and_inverse(M)
-    d = {"x": qtext(x0), "card": len(act), "positive": sum(1 for xj in act if abs(x0 - xj) < sc["rho"]),
+    d = {"x": qtext(x0), "card": len(act), "positive": sum(1 for xj, rj in act if abs(x0 - xj) < rj),
          "rank": rank}
     if Minv is not None:
         mn, mi = norm_inf(M), norm_inf(Minv)
