@@ -208,9 +208,14 @@ int main(int argc, char** argv) {
   const bool mls = pr.value("mode", std::string("enriched")) == "mls";
   const std::string kind = pr["window"];
   const double rho = number(pr["rho"]);
-  std::vector<double> vertices, particles;
+  std::vector<double> vertices, particles, dilations;
   for (const auto& v : pr["vertices"]) vertices.push_back(number(v));
   for (const auto& v : pr["particles"]) particles.push_back(number(v));
+  // Per-particle dilations (an EFG/RKPM code's ρ_j): particle j's window is
+  // φ((x − x_j)/ρ_j); the basis stays scaled by ρ, the largest.
+  if (pr.contains("dilations"))
+    for (const auto& v : pr["dilations"]) dilations.push_back(number(v));
+  auto dilation = [&](int j) { return dilations.empty() ? rho : dilations[static_cast<std::size_t>(j)]; };
   const int elements = static_cast<int>(vertices.size()) - 1;
 
   std::puts("scene,x,quantity,indices,exact,double");
@@ -253,8 +258,14 @@ int main(int argc, char** argv) {
     std::vector<int> near;
     for (int j = 0; j < static_cast<int>(particles.size()); ++j)
       if (std::fabs(x - particles[j]) <= rho) near.push_back(j);
+    // The window of particle j as a jet: (x + d − x_j)/ρ_j.
+    auto window_of = [&](int j) {
+      Jet u = constant(K, (x - particles[j]) / dilation(j));
+      if (K >= 1) u[1] = 1 / dilation(j);
+      return window(kind, u);
+    };
     for (int j : near) {
-      const Jet z = z_of(particles[j]), f = window(kind, z);
+      const Jet z = z_of(particles[j]), f = window_of(j);
       std::vector<Jet> P(m + 1, constant(K, 1));
       for (int a = 1; a <= m; ++a) P[a] = P[a - 1] * z;
       for (int a = 0; a <= m; ++a)
@@ -281,7 +292,7 @@ int main(int argc, char** argv) {
       const Jet z = z_of(particles[near[t]]);
       Jet v = constant(K, 0), power = constant(K, 1);
       for (int a = 0; a <= m; ++a, power = power * z) v = v + power * alpha[a];
-      v = v * window(kind, z);  // (2.4)
+      v = v * window_of(near[t]);  // (2.4)
       if (perturb && point == 1 && t == 1) v[0] += 1e-6;
       for (int k = 0; k <= K; ++k) row(scene, xs, "N_rho", std::to_string(near[t]) + ";" + std::to_string(k), derivative(v, k));
     }
@@ -294,7 +305,7 @@ int main(int argc, char** argv) {
         const double y = (particles[j] - x) / rho;
         std::vector<double> q(m + 1, 1);
         for (int a = 1; a <= m; ++a) q[a] = q[a - 1] * y / a;
-        w.push_back(window(kind, constant(0, -y))[0]);
+        w.push_back(window(kind, constant(0, (x - particles[j]) / dilation(j)))[0]);
         for (int a = 0; a <= m; ++a)
           for (int b = 0; b <= m; ++b) G[a][b][0] += w.back() * q[a] * q[b];
         Q.push_back(q);

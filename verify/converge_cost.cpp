@@ -36,6 +36,7 @@ Action add_converge_cost(CLI::App& app) {
     if (opt->repeats < 1 || opt->repeats > 1000) throw BadInput("--repeats", std::to_string(opt->repeats), "must be 1..1000");
     const SceneSpec scene = read_scene(opt->scene);
     require_enriched(scene, "converge-cost");
+    require_one_dilation(scene, "converge-cost");
     const auto rows = converge::discretisation_costs(scene, opt->levels, opt->per_element, opt->repeats,
                                                      opt->quiet ? nullptr : &std::cerr);
     if (!opt->csv.empty()) write_file_atomically(opt->csv, converge::discretisation_costs_csv(rows));

@@ -53,6 +53,7 @@ Action add_prove(CLI::App& app) {
     for (const auto& s : opt->scenes) {
       scenes.push_back(read_scene(s, read_options));
       require_enriched(scenes.back(), "prove");
+      require_one_dilation(scenes.back(), "prove");
     }
     nlohmann::json docs = nlohmann::json::array();
     std::map<std::string, int> counts;

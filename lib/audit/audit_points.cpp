@@ -27,12 +27,14 @@ std::vector<AuditPoint> audit_points(const SceneSpec& s, int samples) {
   std::vector<Rational> window_breaks;
   for (const auto& r : s.window.breakpoints())
     if (r != "1") window_breaks.push_back(*parse_rational(r));
-  for (const auto& xj : s.particles) {
-    add(xj - s.rho, "support-edge");
-    add(xj + s.rho, "support-edge");
+  for (std::size_t j = 0; j < s.particles.size(); ++j) {
+    const Rational& xj = s.particles[j];
+    const Rational& rho = s.per_particle() ? s.dilations[j] : s.rho;
+    add(xj - rho, "support-edge");
+    add(xj + rho, "support-edge");
     for (const auto& r : window_breaks) {
-      add(xj - r * s.rho, "window-break");
-      add(xj + r * s.rho, "window-break");
+      add(xj - r * rho, "window-break");
+      add(xj + r * rho, "window-break");
     }
   }
   for (const auto& p : s.points) pts.push_back({p, "scene"});

@@ -35,7 +35,7 @@ Matrix<R> gram_matrix(const Problem<R>& pb, const R& x, Basis basis, int* card, 
   for (int j = first; j < last; ++j) {
     const R& xj = pb.particles.position(j);
     R phi;
-    pb.window.derivatives(R((x - xj) / pb.particles.rho()), 0, &phi);
+    pb.window.derivatives(R((x - xj) / pb.particles.dilation(j)), 0, &phi);
     if (!(phi > R(0))) continue;
     ++*positive;
     const Vector<R> b = basis_at(basis, xj, x, pb.particles.rho(), pb.m, 0).col(0);

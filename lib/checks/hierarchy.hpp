@@ -33,9 +33,9 @@ CheckResult check_hierarchy(const CheckContext<S>& ctx) {
     for (int j = 0; j < ev.N.rows(); ++j) {
       S allowance(0);
       if (!is_exact_v<S>) {
-        const S z = (x - pb.particles.position(ev.first_particle + j)) / pb.particles.rho();
+        const S d = x - pb.particles.position(ev.first_particle + j), z = d / pb.particles.rho();
         S phi;
-        pb.window.derivatives(z, 0, &phi);
+        pb.window.derivatives(S(d / pb.particles.dilation(ev.first_particle + j)), 0, &phi);  // φ((x − x_j)/ρ_j)
         const Matrix<S> P = monomial_derivatives(z, pb.m, 0);
         allowance = S(roundoff::hierarchy(pb.p(), pb.m)) * ctx.epsilon() * abs(phi) * P.col(0).cwiseAbs().dot(propagated);
       }

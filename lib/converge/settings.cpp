@@ -14,6 +14,7 @@ ConvergeScene parse_converge_scene(const std::string& text, const std::string& o
   const TomlReader in(root, text, origin);
   ConvergeScene out{parse_scene(in), {}};
   require_enriched(out.scene, "converge");
+  require_one_dilation(out.scene, "converge");
   in.allow_table("converge", {"regime", "levels", "fit_levels", "per_element", "targets", "engine", "expected",
                               "expected_targets", "expected_note"});
   Settings& s = out.settings;

@@ -186,10 +186,17 @@ void prepare_slot(Slot<S, KK, Cap>& sl, const S& x, int n, int e, const Problem<
   const int n_moments = M1 > 0 ? 2 * M1 - 1 : 2 * pb.m + 1;  // a compile-time size where M1 is
   const S& rho = pb.particles.rho();
   const S* near = &pb.particles.positions()[static_cast<std::size_t>(sl.lo)];
-  if constexpr (is_exact_v<S> && !General) {
-    sl.positive = exact_moments(x, near, rho, n, n_moments, sl.V.z.data(), sl.V.phi.data(), sl.V.padded, sl.hankel);
-  } else {
-    sl.positive = window_values<S, KK>(window, x, near, rho, n, sl.V, W);
+  // Per-particle dilations: the neighbours' ρ_j, and the exact engine's
+  // integer moments (one common ρ) give way to the generic phases.
+  const S* dil = pb.particles.per_particle() ? &pb.particles.dilations()[static_cast<std::size_t>(sl.lo)] : nullptr;
+  bool done = false;
+  if constexpr (is_exact_v<S> && !General)
+    if (!dil) {
+      sl.positive = exact_moments(x, near, rho, n, n_moments, sl.V.z.data(), sl.V.phi.data(), sl.V.padded, sl.hankel);
+      done = true;
+    }
+  if (!done) {
+    sl.positive = window_values<S, KK>(window, x, near, rho, dil, n, sl.V, W);
     if constexpr (!General) moments<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.V, W, sl.hankel);
   }
   sl.singular = sl.positive < pb.m + 1;
@@ -210,8 +217,8 @@ void prepare_slot(Slot<S, KK, Cap>& sl, const S& x, int n, int e, const Problem<
 /// needs_engine where η > `allowed`.
 template <class S, int M1, int KK, int Cap, bool General>
 void finish_point(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl, bool pivoted, int stride, int m_run,
-                  const S& rho, const BatchOptions& opt, const S& allowed, ExactMomentsOf<S, KK, Cap>& exact_moments,
-                  Work<S, Cap>& W) {
+                  const S& rho, [[maybe_unused]] bool per_particle, const BatchOptions& opt, const S& allowed,
+                  ExactMomentsOf<S, KK, Cap>& exact_moments, Work<S, Cap>& W) {
   const int m1 = M1 > 0 ? M1 : m_run + 1, m = m1 - 1;  // compile-time sizes where M1 is
   out.first[q] = sl.lo;
   out.singular[q] = sl.singular;
@@ -231,10 +238,14 @@ void finish_point(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl, bo
   if constexpr (!General) derivative_coefficients(sl, W, m1);
   if constexpr (General)
     shapes_general(sl, W, Nq);
-  else if constexpr (is_exact_v<S>)
-    exact_moments.shapes([&](int s, int t) { return t == 0 ? sl.alpha[s] : W.beta[s][t]; }, m, rho, sl.n, Nq);
-  else
+  else if constexpr (is_exact_v<S>) {
+    if (per_particle)
+      shapes<S, KK, M1>(sl, m, W, Nq);
+    else
+      exact_moments.shapes([&](int s, int t) { return t == 0 ? sl.alpha[s] : W.beta[s][t]; }, m, rho, sl.n, Nq);
+  } else {
     shapes<S, KK, M1>(sl, m, W, Nq);
+  }
   if (opt.alpha) keep_alpha(out, q, m1, sl.alpha);
   if (opt.details) {
     keep_details<General>(out, q, sl);
@@ -289,8 +300,8 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& 
     solve_slots<S, M1, KK, Cap, General>(pivoted, slots, count, m1, W, opt.error_bound, opt.factorisation);
     for (int l = 0; l < count; ++l)
       finish_point<S, M1, KK, Cap, General>(out, qb + static_cast<std::size_t>(l), slots[static_cast<std::size_t>(l)],
-                                            pivoted[l], stride, m1 - 1, pb.particles.rho(), opt, allowed,
-                                            exact_moments, W);
+                                            pivoted[l], stride, m1 - 1, pb.particles.rho(),
+                                            pb.particles.per_particle(), opt, allowed, exact_moments, W);
   }
 }
 
@@ -348,7 +359,8 @@ struct WideTwin {
       return w;
     };
     return Problem<W>{FeMesh<W>(wide(pb.mesh.vertices()), pb.p(), wide(pb.mesh.nodes())),
-                      Particles<W>(wide(pb.particles.positions()), W(pb.particles.rho())), pb.window, pb.m, pb.mode};
+                      Particles<W>(wide(pb.particles.positions()), W(pb.particles.rho()), wide(pb.particles.dilations())),
+                      pb.window, pb.m, pb.mode};
   }
   /// S's ε in W's ε (a power of 2: exact).
   static W ratio() { return W(ScalarTraits<S>::epsilon()) / ScalarTraits<W>::epsilon(); }

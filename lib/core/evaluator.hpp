@@ -233,14 +233,17 @@ template <class W>
 void Evaluator<S>::widen(const std::string& x_text) {
   const PointEvaluation<S>& p = point_;
   const int e = p.fe.element, n = static_cast<int>(p.N.rows());
-  std::vector<W> positions;
-  for (int j = 0; j < n; ++j) positions.push_back(W(pb_.particles.position(p.first_particle + j)));
+  std::vector<W> positions, dilations;
+  for (int j = 0; j < n; ++j) {
+    positions.push_back(W(pb_.particles.position(p.first_particle + j)));
+    if (pb_.particles.per_particle()) dilations.push_back(W(pb_.particles.dilation(p.first_particle + j)));
+  }
   // The element with S's own node coordinates (not recomputed in W): the
   // wider evaluation is of the same rounded problem.
   std::vector<W> nodes;
   for (int l = 0; l <= pb_.p(); ++l) nodes.push_back(W(pb_.mesh.node(pb_.mesh.first_node(e) + l)));
   const Problem<W> local{FeMesh<W>({W(pb_.mesh.vertices()[e]), W(pb_.mesh.vertices()[e + 1])}, pb_.p(), nodes),
-                         Particles<W>(positions, W(pb_.particles.rho())), pb_.window, pb_.m, pb_.mode};
+                         Particles<W>(positions, W(pb_.particles.rho()), dilations), pb_.window, pb_.m, pb_.mode};
   // The same absolute allowance in W's ε (a power of 2: exact).
   const W allowed = W(allowed_) * (W(ScalarTraits<S>::epsilon()) / ScalarTraits<W>::epsilon());
   Evaluator<W> wider(local, K_, static_cast<core::UpdateFlags>(update_ & ~core::update_inverse), options_, policy_,

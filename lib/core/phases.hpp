@@ -40,16 +40,19 @@ inline constexpr int lanes_of = std::is_floating_point_v<S> ? 4 : 1;
 
 /// z_j and φ^(i)(z_j) of one point's neighbours, φ^(i)(z_j) at
 /// phi[i · padded + j], padded to whole blocks of lanes_of<S> (padding lanes
-/// get z = 2, outside the support, so φ = 0 and they add nothing).
+/// get z = 2, outside the support, so φ = 0 and they add nothing). With
+/// per-particle dilations ρ_j the window of particle j is w_j(z) =
+/// φ(z ρ/ρ_j) in the basis variable z = (x − x_j)/ρ: u holds its argument
+/// u_j = (x − x_j)/ρ_j, and phi[i] the z-derivatives (ρ/ρ_j)^i φ^(i)(u_j).
 template <class S, int KK>
 struct NeighbourValues {
   static constexpr int L = lanes_of<S>;
   explicit NeighbourValues(int stride)
-      : padded((stride + L - 1) / L * L), z(static_cast<std::size_t>(padded)),
+      : padded((stride + L - 1) / L * L), z(static_cast<std::size_t>(padded)), u(z.size()),
         phi(static_cast<std::size_t>(padded) * (KK + 1)) {}
   const S& phi_at(int j, int i) const { return phi[static_cast<std::size_t>(i * padded + j)]; }
   int padded;
-  std::vector<S> z, phi;
+  std::vector<S> z, u, phi;
 };
 
 /// One point of a block: its neighbours, M^(k), T^(k), α^(k), and for
@@ -91,10 +94,11 @@ struct Slot {
 /// φ > 0. Hardware floats evaluate both pieces of a window of at most two
 /// pieces of degree ≤ 4 (WindowTables::branch_free) and select one,
 /// branch-free, a block of lanes at a time; the other windows and scalars go
-/// through WindowTables (the same Horner tables).
+/// through WindowTables (the same Horner tables). `dil` (null with one ρ):
+/// the neighbours' ρ_j, each window taken at u_j and scaled to z-derivatives.
 template <class S, int KK, int Cap>
-int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rho, int n, NeighbourValues<S, KK>& V,
-                  Work<S, Cap>& W) {
+int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rho, const S* dil, int n,
+                  NeighbourValues<S, KK>& V, Work<S, Cap>& W) {
   using std::abs;
   constexpr int L = lanes_of<S>;
   const int nb = (n + L - 1) / L * L;
@@ -102,9 +106,14 @@ int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rh
   S* phi = V.phi.data();
   for (int j = 0; j < n; ++j) {
     InPlace<S>::sub(z[j], x, xp[j]);
+    if (dil) InPlace<S>::div(V.u[static_cast<std::size_t>(j)], z[j], dil[j]);
     InPlace<S>::div(z[j], z[j], rho);
   }
   for (int j = n; j < nb; ++j) z[j] = 2;
+  if (dil) {
+    for (int j = n; j < nb; ++j) V.u[static_cast<std::size_t>(j)] = 2;
+    z = V.u.data();  // the windows' argument
+  }
   if (!w.branch_free) {
     for (int j = 0; j < nb; ++j) w.template operator()<KK>(z[j], &phi[j], W.r, W.t, V.padded);
   } else if constexpr (std::is_floating_point_v<S>) {
@@ -140,6 +149,15 @@ int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rh
       }
     }
   }
+  if (dil)  // d^i/dz^i φ(z ρ/ρ_j) = (ρ/ρ_j)^i φ^(i)(u_j)
+    for (int j = 0; j < n; ++j) {
+      InPlace<S>::div(W.u, rho, dil[j]);
+      W.w = W.u;
+      for (int i = 1; i <= KK; ++i) {
+        InPlace<S>::mul(phi[i * V.padded + j], phi[i * V.padded + j], W.w);
+        if (i < KK) InPlace<S>::mul(W.w, W.w, W.u);
+      }
+    }
   int positive = 0;
   for (int j = 0; j < n; ++j) positive += phi[j] > 0;
   return positive;

@@ -99,6 +99,11 @@ nlohmann::json evaluate_to_json(const SceneSpec& scene, const std::vector<Sample
                        {"rho", ScalarTraits<S>::to_json(pb.particles.rho())},
                        {"window", scene.window.name()}};
     if (diffuse >= 0) out["diffuse"] = diffuse;
+    if (pb.particles.per_particle()) {  // ρ is then the largest ρ_j (the basis scale)
+      nlohmann::json d = nlohmann::json::array();
+      for (const auto& r : pb.particles.dilations()) d.push_back(ScalarTraits<S>::to_json(r));
+      out["dilations"] = d;
+    }
     out["points"] = pts;
     return out;
   });

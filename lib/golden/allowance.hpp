@@ -78,6 +78,9 @@ constexpr int basis(int m) { return 3 * m; }
 /// difference and the quotient, as a degree-4 Horner sum would cost) and 4 per
 /// step of the recursion q_(k+1) = −2a (z q_k + k q_(k−1)).
 inline int window(const Window& w, int K) { return w.kind() == WindowKind::gaussian ? 17 + 4 * K : 4 * std::max(w.degree(), 4) + 1; }
+/// With per-particle dilations: u_j = (x − x_j)/ρ_j (one more rounding) and
+/// the factor (ρ/ρ_j)^k of the z-derivatives (k + 1 more).
+inline int window(const Window& w, int K, bool per_particle) { return window(w, K) + (per_particle ? K + 2 : 0); }
 /// G_j^(s) = Σ_t C(s,t) φ^(s−t) P^(t): two products and a sum of K + 1 terms;
 /// wc = window(w, K).
 constexpr int leibniz(int m, int K, int wc) { return basis(m) + wc + 2 + (K + 1); }
@@ -133,9 +136,21 @@ Magnitudes<S> magnitudes(const Problem<S>& pb, const PointEvaluation<S>& ev) {
   Magnitudes<S> g{std::vector<Matrix<S>>(n), std::vector<Matrix<S>>(n), std::vector<Matrix<S>>(n), std::vector<S>(K + 1, S(1))};
   std::vector<S> phi_abs(K + 1), phi(K + 1);
   for (int j = 0; j < n; ++j) {
-    const S z = (ev.x - pb.particles.position(ev.first_particle + j)) / rho;
-    window_magnitudes(pb.window, z, K, phi_abs.data());
-    pb.window.derivatives(z, K, phi.data());
+    const S d = ev.x - pb.particles.position(ev.first_particle + j), z = d / rho;
+    // Per-particle dilations: the window at u = (x − x_j)/ρ_j, its
+    // z-derivatives (ρ/ρ_j)^k φ^(k)(u) (phases.hpp, window_values).
+    const S& rho_j = pb.particles.dilation(ev.first_particle + j);
+    window_magnitudes(pb.window, S(d / rho_j), K, phi_abs.data());
+    pb.window.derivatives(S(d / rho_j), K, phi.data());
+    if (pb.particles.per_particle()) {
+      const S ratio = rho / rho_j;
+      S f(1);
+      for (int k = 1; k <= K; ++k) {
+        f *= ratio;
+        phi_abs[k] *= f;
+        phi[k] *= f;
+      }
+    }
     const Matrix<S> P = monomial_derivatives(z, m, K);
     g.Pabs[j] = P.cwiseAbs();
     g.Gabs[j] = Matrix<S>::Zero(m + 1, K + 1);
@@ -192,7 +207,8 @@ std::vector<Matrix<S>> gram_allowances(const Problem<S>& pb, const PointEvaluati
     for (int j = 0; j < n; ++j)
       for (int t = 0; t <= k; ++t) Mabs[k] += binomial<S>(k, t) * g.Pabs[j].col(t) * g.Gabs[j].col(k - t).transpose();
     Mabs[k] /= g.rho_pow[k];
-    out.gram.push_back({S(count::gram(m, K, n, count::window(pb.window, K))) * eps * Mabs[k], Mabs[k]});
+    out.gram.push_back(
+        {S(count::gram(m, K, n, count::window(pb.window, K, pb.particles.per_particle()))) * eps * Mabs[k], Mabs[k]});
   }
   return Mabs;
 }
@@ -259,7 +275,7 @@ void shape_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev, const 
   const int m = pb.m, K = ev.K, n = static_cast<int>(ev.N.rows());
   out.N = {Matrix<S>::Zero(n, K + 1), Matrix<S>::Zero(n, K + 1)};
   for (int j = 0; j < n; ++j) {
-    const Matrix<S> dG = S(count::leibniz(m, K, count::window(pb.window, K))) * eps * g.Gabs[j];
+    const Matrix<S> dG = S(count::leibniz(m, K, count::window(pb.window, K, pb.particles.per_particle()))) * eps * g.Gabs[j];
     for (int k = 0; k <= K; ++k) {
       for (int t = 0; t <= k; ++t) {
         Matrix<S> row = Matrix<S>::Zero(1, m + 1);

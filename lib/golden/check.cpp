@@ -101,6 +101,8 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
   for (int j = 0; j < pb.particles.count(); ++j)
     exact_inputs = exact_inputs && ScalarTraits<S>::to_rational(pb.particles.position(j)) == exact_pb.particles.position(j);
   exact_inputs = exact_inputs && ScalarTraits<S>::to_rational(pb.particles.rho()) == scene.rho;
+  for (std::size_t j = 0; j < scene.dilations.size(); ++j)
+    exact_inputs = exact_inputs && ScalarTraits<S>::to_rational(pb.particles.dilation(static_cast<int>(j))) == scene.dilations[j];
 
   std::optional<Problem<Rational>> rounded_pb;
   if (!exact_inputs) {

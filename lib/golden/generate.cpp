@@ -37,6 +37,7 @@ GoldenFile generate_golden(const std::string& scene_path, const std::string& ver
   g.problem["m"] = scene.m;
   g.problem["window"] = scene.window.name();
   g.problem["rho"] = rational_string(scene.rho);
+  if (scene.per_particle()) g.problem["dilations"] = rationals(scene.dilations);  // ρ is the largest
   g.problem["derivatives"] = scene.K;
   if (scene.diffuse >= 0) g.problem["diffuse"] = scene.diffuse;
   g.problem["vertices"] = rationals(scene.vertices);

@@ -1,5 +1,8 @@
 // Particles x_j (numbered 0.. in ascending order) with a constant dilation ρ,
-// and the neighbour set I_x^ρ = { j : |x − x_j| ≤ ρ } of Hypothesis 2.1.
+// and the neighbour set I_x^ρ = { j : |x − x_j| ≤ ρ } of Hypothesis 2.1; or
+// with per-particle dilations ρ_j (EFG/RKPM codes), where particle j's window
+// is φ((x − x_j)/ρ_j) and ρ is the largest ρ_j: I_x^ρ is then the range of
+// particles within the widest support, and those outside their own have φ = 0.
 #pragma once
 
 #include <algorithm>
@@ -11,12 +14,19 @@ namespace enrich {
 template <class S>
 class Particles {
  public:
-  Particles(std::vector<S> positions, S rho) : x_(std::move(positions)), rho_(std::move(rho)) {}
+  Particles(std::vector<S> positions, S rho, std::vector<S> dilations = {})
+      : x_(std::move(positions)), rho_(std::move(rho)), dilations_(std::move(dilations)) {}
 
   int count() const { return static_cast<int>(x_.size()); }
+  /// ρ, or the largest ρ_j: the basis scale and the widest support.
   const S& rho() const { return rho_; }
   const S& position(int j) const { return x_[static_cast<std::size_t>(j)]; }
   const std::vector<S>& positions() const { return x_; }
+  bool per_particle() const { return !dilations_.empty(); }
+  /// ρ_j (ρ without per-particle dilations).
+  const S& dilation(int j) const { return per_particle() ? dilations_[static_cast<std::size_t>(j)] : rho_; }
+  /// Every ρ_j; empty without per-particle dilations.
+  const std::vector<S>& dilations() const { return dilations_; }
 
   /// I_x^ρ as the index range [first, last). Two binary searches, O(log n).
   /// The predicates are the membership test itself, x − x_j ≤ ρ and
@@ -33,6 +43,7 @@ class Particles {
  private:
   std::vector<S> x_;
   S rho_;
+  std::vector<S> dilations_;
 };
 
 }  // namespace enrich

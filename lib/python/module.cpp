@@ -469,6 +469,8 @@ PYBIND11_MODULE(_enrich, m) {
                              "sample.diffuse: the highest diffuse operator order (-1: none)")
       .def_property_readonly("window", [](const Scene& s) { return s.spec.window.name(); })
       .def_property_readonly("rho", [](const Scene& s) { return fraction_type()(rational_string(s.spec.rho)); })
+      .def_property_readonly("dilations", [](const Scene& s) { return rationals(s.spec.dilations); },
+                             "the per-particle dilations rho_j (empty: every particle has rho)")
       .def_property_readonly("domain", [](const Scene& s) { return rationals({s.spec.a(), s.spec.b()}); })
       .def_property_readonly("vertices", [](const Scene& s) { return rationals(s.spec.vertices); })
       .def_property_readonly("particles", [](const Scene& s) { return rationals(s.spec.particles); })

@@ -76,9 +76,59 @@ std::optional<Rational> first_singular_point(const std::vector<Rational>& xs, in
   return std::nullopt;
 }
 
+// Per-particle dilations: the open supports (x_j − ρ_j, x_j + ρ_j), counted
+// at x as #{starts < x} − #{ends ≤ x}. The count is constant between
+// consecutive ends of supports and at an end no larger than on either side
+// (the supports are open), so the first deficient x of [lo, hi] is lo or an
+// end of a support inside it. Exact and O(n log n).
+std::optional<Rational> first_singular_point(const std::vector<Rational>& xs, const std::vector<Rational>& radii, int m,
+                                             const std::vector<std::pair<Rational, Rational>>& where) {
+  std::vector<Rational> starts, ends;
+  for (std::size_t j = 0; j < xs.size(); ++j) {
+    starts.push_back(xs[j] - radii[j]);
+    ends.push_back(xs[j] + radii[j]);
+  }
+  std::sort(starts.begin(), starts.end());
+  std::sort(ends.begin(), ends.end());
+  std::vector<Rational> events = starts;
+  events.insert(events.end(), ends.begin(), ends.end());
+  std::sort(events.begin(), events.end());
+  auto count = [&](const Rational& x) {
+    return (std::lower_bound(starts.begin(), starts.end(), x) - starts.begin()) -
+           (std::upper_bound(ends.begin(), ends.end(), x) - ends.begin());
+  };
+  for (const auto& [lo, hi] : where) {
+    if (count(lo) <= m) return lo;
+    for (auto it = std::upper_bound(events.begin(), events.end(), lo); it != events.end() && *it <= hi; ++it)
+      if (count(*it) <= m) return *it;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+long active_count(const SceneSpec& s, const Rational& x) {
+  if (!s.per_particle()) return active_count(s.particles, s.rho, x);
+  long n = 0;
+  for (std::size_t j = 0; j < s.particles.size(); ++j) n += abs(Rational(x - s.particles[j])) < s.dilations[j];
+  return n;
+}
+
+std::optional<Rational> first_singular_of(const SceneSpec& s, const std::vector<std::pair<Rational, Rational>>& where) {
+  return s.per_particle() ? first_singular_point(s.particles, s.dilations, s.m, where)
+                          : first_singular_point(s.particles, s.m, s.rho, where);
+}
+
+}  // namespace
+
 void require_regular_gram(const SceneSpec& s, const std::string& origin) {
-  const auto x = first_singular_point(s.particles, s.m, s.rho, {{s.a(), s.b()}});
+  const auto x = first_singular_of(s, {{s.a(), s.b()}});
   if (!x) return;
+  if (s.per_particle())
+    throw BadInput(origin + ": particles", "(at x = " + rational_string(*x) + ")",
+                   "M(x) is singular: " + std::to_string(active_count(s, *x)) +
+                       " particle(s) with |x − x_j| < ρ_j, m + 1 = " + std::to_string(s.m + 1) +
+                       " needed (Remark 2.3 (i)); enlarge the dilations there or add particles");
   throw BadInput(origin + ": particles", "(at x = " + rational_string(*x) + ")",
                  "M(x) is singular: " + std::to_string(active_count(s.particles, s.rho, *x)) +
                      " particle(s) with |x − x_j| < ρ, m + 1 = " + std::to_string(s.m + 1) +
@@ -87,7 +137,7 @@ void require_regular_gram(const SceneSpec& s, const std::string& origin) {
 
 void require_regular_gram_on(const SceneSpec& s, const std::vector<char>& on_elements, const std::string& where) {
   const auto runs = marked_runs(s.vertices, on_elements);
-  const auto x = first_singular_point(s.particles, s.m, s.rho, runs);
+  const auto x = first_singular_of(s, runs);
   if (!x) return;
   // The cure names the dilation that every marked run of elements needs.
   std::string advice;

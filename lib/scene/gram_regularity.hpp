@@ -22,6 +22,11 @@ namespace enrich {
 std::optional<Rational> first_singular_point(const std::vector<Rational>& xs, int m, const Rational& rho,
                                              const std::vector<std::pair<Rational, Rational>>& where);
 
+/// The same with per-particle dilations ρ_j = radii[j]: the first x of
+/// `where` with at most m particles having |x − x_j| < ρ_j. Exact, O(n log n).
+std::optional<Rational> first_singular_point(const std::vector<Rational>& xs, const std::vector<Rational>& radii, int m,
+                                             const std::vector<std::pair<Rational, Rational>>& where);
+
 /// Throws BadInput (field `origin: particles`, naming the first such x)
 /// unless M(x) is regular at every x of [a, b].
 void require_regular_gram(const SceneSpec& s, const std::string& origin);

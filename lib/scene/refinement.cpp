@@ -17,6 +17,7 @@ std::vector<Rational> subdivide(const std::vector<Rational>& ascending, long n) 
 }
 
 SceneSpec subdivide(const SceneSpec& base, long mesh, long particles) {
+  require_one_dilation(base, "a refinement by subdivision");
   SceneSpec out = base;
   if (mesh != 1) out.vertices = subdivide(base.vertices, mesh);
   if (particles != 1) {
@@ -48,6 +49,7 @@ std::vector<Rational> tile(const std::vector<Rational>& v, const Rational& a, co
 SceneSpec tile(const SceneSpec& scene, int r) {
   SceneSpec out = scene;
   if (r == 1) return out;
+  require_one_dilation(scene, "a refinement by tiling (level " + std::to_string(r) + ")");
   out.vertices = tile(scene.vertices, scene.a(), scene.b(), r);
   out.particles = tile(scene.particles, scene.a(), scene.b(), r);
   out.rho = scene.rho / r;

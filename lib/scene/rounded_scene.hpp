@@ -17,6 +17,7 @@ SceneSpec rounded_scene(const SceneSpec& scene, const Problem<S>& pb) {
   for (const S& x : pb.mesh.nodes()) out.fe_nodes.push_back(exact(x));
   for (std::size_t j = 0; j < out.particles.size(); ++j) out.particles[j] = exact(pb.particles.position(static_cast<int>(j)));
   out.rho = exact(pb.particles.rho());
+  for (std::size_t j = 0; j < out.dilations.size(); ++j) out.dilations[j] = exact(pb.particles.dilation(static_cast<int>(j)));
   for (auto& pt : out.points) pt.x = exact(ScalarTraits<S>::from_rational(pt.x));
   return out;
 }

@@ -104,6 +104,13 @@ void require_enriched(const SceneSpec& scene, const std::string& command) {
                              "an MLS scene runs with run, eval, plot, audit, golden and converge-engines");
 }
 
+void require_one_dilation(const SceneSpec& scene, const std::string& command) {
+  if (scene.per_particle())
+    throw BadInput(scene.path + ": particles.dilations", "(one per particle)",
+                   command + " needs one dilation ρ for every particle (its refinement and breakpoints scale one ρ); "
+                             "a scene with per-particle dilations runs with run, eval, plot, audit and golden");
+}
+
 SamplePoint parse_point(const SceneSpec& scene, const std::string& text, const std::string& field) {
   auto q = parse_rational(text);
   if (!q) throw BadInput(field, text, "not an exact number (write n, n/d or d.ddd[e±x])");
@@ -242,11 +249,67 @@ Window read_window(const Reader& in) {
   return *w;
 }
 
+// ρ_j = c · (distance from x_j to its k-th nearest other particle), exactly:
+// the k nearest others lie among the k on either side (particles ascending).
+std::vector<Rational> dilations_by_rule(const std::vector<Rational>& xs, const Rational& c, long k) {
+  std::vector<Rational> out;
+  out.reserve(xs.size());
+  const long n = static_cast<long>(xs.size());
+  for (long j = 0; j < n; ++j) {
+    long left = j - 1, right = j + 1;
+    Rational d = 0;
+    for (long taken = 0; taken < k; ++taken) {
+      const bool take_left = right >= n || (left >= 0 && xs[j] - xs[left] <= xs[right] - xs[j]);
+      d = take_left ? Rational(xs[j] - xs[left--]) : Rational(xs[right++] - xs[j]);
+    }
+    out.push_back(c * d);
+  }
+  return out;
+}
+
+// One of particles.dilation (one ρ), particles.dilations (a list, one per
+// particle) and particles.dilation_factor with dilation_neighbour (a rule).
+void read_dilations(const Reader& in, SceneSpec& s) {
+  const bool one = in.has("particles", "dilation"), list = in.has("particles", "dilations"),
+             rule = in.has("particles", "dilation_factor") || in.has("particles", "dilation_neighbour");
+  if (one + list + rule != 1)
+    in.fail("particles", one + list + rule == 0 ? "(no dilation)" : "(more than one dilation)",
+            "give exactly one of particles.dilation, particles.dilations or particles.dilation_factor with "
+            "particles.dilation_neighbour");
+  if (one) {
+    const auto& dil = *in.find("particles", "dilation");
+    s.rho = in.number(dil, "particles.dilation");
+    if (s.rho <= 0) in.fail("particles.dilation", in.literal(dil), "the dilation ρ must be > 0");
+    return;
+  }
+  const std::size_t n = s.particles.size();
+  if (list) {
+    const auto& node = *in.find("particles", "dilations");
+    s.dilations = in.numbers(node, "particles.dilations", static_cast<long>(n) + 1);
+    if (s.dilations.size() != n)
+      in.fail("particles.dilations", std::to_string(s.dilations.size()) + " values",
+              "needs one dilation per particle (" + std::to_string(n) + ")");
+    for (std::size_t j = 0; j < n; ++j)
+      if (s.dilations[j] <= 0)
+        in.fail("particles.dilations[" + std::to_string(j) + "]", show(s.dilations[j]), "the dilation ρ_j must be > 0");
+  } else {
+    if (!in.has("particles", "dilation_factor") || !in.has("particles", "dilation_neighbour"))
+      in.fail(in.has("particles", "dilation_factor") ? "particles.dilation_neighbour" : "particles.dilation_factor",
+              "(missing)", "the rule ρ_j = dilation_factor × (distance to the dilation_neighbour-th nearest other "
+              "particle) needs both fields");
+    const auto& fn = *in.find("particles", "dilation_factor");
+    const Rational c = in.number(fn, "particles.dilation_factor");
+    if (c <= 0) in.fail("particles.dilation_factor", in.literal(fn), "must be > 0");
+    const auto& kn = *in.find("particles", "dilation_neighbour");
+    if (n < 2) in.fail("particles.dilation_neighbour", in.literal(kn), "needs at least two particles");
+    const long k = in.integer(kn, "particles.dilation_neighbour", 1, static_cast<long>(n) - 1);
+    s.dilations = dilations_by_rule(s.particles, c, k);
+  }
+  s.rho = *std::max_element(s.dilations.begin(), s.dilations.end());
+}
+
 void read_particles(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
   // [particles]
-  const auto& dil = in.require("particles", "dilation");
-  s.rho = in.number(dil, "particles.dilation");
-  if (s.rho <= 0) in.fail("particles.dilation", in.literal(dil), "the dilation ρ must be > 0");
   s.window = read_window(in);
   if (in.has("particles", "spacing") == in.has("particles", "positions"))
     in.fail("particles", in.has("particles", "spacing") ? "(spacing and positions)" : "(neither)",
@@ -270,6 +333,7 @@ void read_particles(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
     if (s.particles.empty()) in.fail("particles.positions", "[]", "needs at least one particle");
     require_ascending(in, s.particles, "particles.positions");
   }
+  read_dilations(in, s);
 }
 
 void read_enrichment(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
@@ -403,7 +467,8 @@ SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
   const SceneLimits& limits = options.limits;
   in.allow({{"description", {}},
             {"mesh", {"domain", "elements", "nodes", "order"}},
-            {"particles", {"spacing", "positions", "dilation", "window"}},
+            {"particles", {"spacing", "positions", "dilation", "dilations", "dilation_factor", "dilation_neighbour",
+                           "window"}},
             {"window", {"support", "one_sided", "exponents", "ends", "pieces", "shape", "decay", "shifted"}},
             {"enrichment", {"consistency", "mode"}},
             {"sample", {"points", "per_element", "derivatives", "diffuse"}},

@@ -3,7 +3,8 @@
 // rounds it once into its scalar (instantiate<S>).
 //
 //   [mesh]        domain = [a, b], elements = N | nodes = [x_0, ..., x_N], order = p
-//   [particles]   spacing = d | positions = [...], dilation = ρ, window = "cubic-spline"
+//   [particles]   spacing = d | positions = [...], dilation = ρ | dilations = [ρ_j...] |
+//                 dilation_factor = c with dilation_neighbour = k, window = "cubic-spline"
 //   [enrichment]  consistency = m, mode = "enriched" | "mls"
 //   [sample]      points = [...], per_element = n, derivatives = K, diffuse = k (MLS)
 //   [checks]      run = [...], engines = [...], R = 40
@@ -38,7 +39,13 @@ struct SceneSpec {
   /// engine's rounded nodes. Empty for scenes read from files.
   std::vector<Rational> fe_nodes;
   std::vector<Rational> particles;  ///< ascending
+  /// One ρ, or with per-particle dilations the largest ρ_j: the basis scale
+  /// (z = (x − x_j)/ρ in P(z)) and the widest support.
   Rational rho;
+  /// ρ_j per particle (`dilations`, or `dilation_factor` × the distance from
+  /// x_j to its `dilation_neighbour`-th nearest other particle); empty: every
+  /// particle has ρ. The window of particle j is φ((x − x_j)/ρ_j).
+  std::vector<Rational> dilations;
   Window window{WindowKind::cubic_spline};
   int m = 2;
   Mode mode = Mode::enriched;       ///< [enrichment] mode
@@ -52,6 +59,7 @@ struct SceneSpec {
   std::vector<EngineSpec> engines;
   int R = 40;                       ///< identity-3.9 range
 
+  bool per_particle() const { return !dilations.empty(); }
   Rational a() const { return vertices.front(); }
   Rational b() const { return vertices.back(); }
 };
@@ -99,6 +107,9 @@ std::string read_scene_text(const std::string& path);
 /// Throws BadInput (field enrichment.mode) when `command` needs the FE part
 /// that an MLS scene has not (convergence studies, the solve, the proofs).
 void require_enriched(const SceneSpec& scene, const std::string& command);
+/// Throws BadInput (field particles.dilations) when `command` needs one ρ for
+/// every particle (convergence studies, the solve, the proofs).
+void require_one_dilation(const SceneSpec& scene, const std::string& command);
 /// Throws BadInput when the engine cannot run this scene (exact + Gaussian).
 void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine);
 /// Throws BadInput when K exceeds p or the window's smoothness.
@@ -131,7 +142,8 @@ Problem<S> instantiate(const SceneSpec& scene) {
       scene.fe_nodes.empty() ? FeMesh<Rational>(scene.vertices, scene.order).nodes() : scene.fe_nodes;
   FeMesh<S> mesh(convert(scene.vertices), scene.order, convert(nodes));
   return Problem<S>{std::move(mesh),
-                    Particles<S>(convert(scene.particles), ScalarTraits<S>::from_rational(scene.rho)),
+                    Particles<S>(convert(scene.particles), ScalarTraits<S>::from_rational(scene.rho),
+                                 convert(scene.dilations)),
                     scene.window, scene.m, scene.mode};
 }
 

@@ -153,6 +153,7 @@ SolveSpec parse_solve_scene(const std::string& text, const std::string& origin) 
   const TomlReader in(root, text, origin);
   s.scene = parse_scene(in, SceneOptions{.foreign_tables = {"problem", "solve"}, .gram_everywhere = false, .limits = {}});
   require_enriched(s.scene, "solve");
+  require_one_dilation(s.scene, "solve");
   in.allow_table("problem", {"kappa", "c", "solution", "coefficients", "wave_number", "rate", "steepness",
                        "centre", "left", "right"});
   in.allow_table("solve", {"quadrature", "error_quadrature", "enriched", "enriched_intervals", "levels", "twin",

@@ -189,9 +189,8 @@ def read_scene(path):
     # to its k-th nearest other particle (all distances sorted: O(n^2), plain).
     if "dilations" in parts:
         rhos = [num(v) for v in parts["dilations"]]
-    elif "dilation_rule" in parts:
-        rule = parts["dilation_rule"]
-        c, k = num(rule["factor"]), int(rule["neighbour"])
+    elif "dilation_factor" in parts:
+        c, k = num(parts["dilation_factor"]), int(parts["dilation_neighbour"])
         rhos = [c * sorted(abs(xi - xj) for i, xi in enumerate(particles) if i != j)[k - 1]
                 for j, xj in enumerate(particles)]
     else:
