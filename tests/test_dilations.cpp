@@ -1,7 +1,7 @@
 // Per-particle dilations ρ_j (scene fields `dilations`, `dilation_factor` with
-// `dilation_neighbour`): the core against a direct MLS computation written
-// here, M = Σ_j φ((x − x_j)/ρ_j) p p ᵀ in the unscaled monomials p = (1, x_j −
-// x, …) and N_j, N_j′ by the product rule in rationals; the same values as
+// `dilation_neighbour`): the core against a direct MLS computation
+// (direct_mls.hpp), M = Σ_j φ((x − x_j)/ρ_j) p pᵀ and N_j, N_j′ by the
+// product rule in rationals; the same values as
 // the one-ρ path when every ρ_j = ρ (bit for bit in double, exactly in
 // rationals, where the two take different phases); the reader's exact
 // regularity and the rule against brute force; and the refusals.
@@ -10,10 +10,9 @@
 
 #include "core/batch_evaluator.hpp"
 #include "core/evaluator.hpp"
+#include "direct_mls.hpp"
 #include "scene/gram_regularity.hpp"
 #include "scene/scene.hpp"
-
-#include <Eigen/LU>
 
 #include <string>
 #include <vector>
@@ -22,9 +21,6 @@ using namespace enrich;
 
 namespace {
 
-using MatrixQ = Eigen::Matrix<Rational, Eigen::Dynamic, Eigen::Dynamic>;
-using VectorQ = Eigen::Matrix<Rational, Eigen::Dynamic, 1>;
-
 const char* positions = R"(["0", "1/16", "3/16", "5/16", "3/8", "1/2", "5/8", "3/4", "13/16", "15/16", "1"])";
 const char* dilations = R"(["5/16", "1/4", "5/16", "3/8", "1/4", "5/16", "3/8", "1/4", "5/16", "1/4", "5/16"])";
 
@@ -32,52 +28,6 @@ std::string scene_text(const std::string& dilation_lines, const std::string& win
   return std::string("[mesh]\ndomain = [0, 1]\nelements = 4\n[particles]\npositions = ") + positions + "\n" +
          dilation_lines + "\nwindow = \"" + window + "\"\n[enrichment]\nmode = \"mls\"\nconsistency = " +
          std::to_string(m) + "\n[sample]\npoints = [\"0\"]\n";
-}
-
-struct Direct {
-  std::vector<int> index;
-  std::vector<Rational> N, dN;
-};
-
-/// N_j and N_j′ at x with the windows φ((x − x_j)/ρ_j), in the basis
-/// p_j = (1, x_j − x, …, (x_j − x)^m): M α = e_0, N_j = φ_j p_jᵀ α,
-/// N_j′ = φ_j′ p_jᵀ α + φ_j p_j′ᵀ α + φ_j p_jᵀ α′ with M α′ = −M′ α.
-Direct direct(const SceneSpec& s, const Rational& x) {
-  const int m1 = s.m + 1;
-  MatrixQ M = MatrixQ::Zero(m1, m1), dM = MatrixQ::Zero(m1, m1);
-  std::vector<Rational> phi, dphi;
-  std::vector<VectorQ> p, dp;
-  Direct out;
-  for (int j = 0; j < static_cast<int>(s.particles.size()); ++j) {
-    const Rational& rj = s.dilations[static_cast<std::size_t>(j)];
-    const Rational d = s.particles[static_cast<std::size_t>(j)] - x;
-    if (abs(d) > rj) continue;
-    Rational v[2];
-    s.window.derivatives(Rational(-d / rj), 1, v);
-    VectorQ pj(m1), dpj(m1);
-    for (int n = 0; n < m1; ++n) {
-      pj(n) = n == 0 ? Rational(1) : Rational(pj(n - 1) * d);
-      dpj(n) = n == 0 ? Rational(0) : Rational(-n * (n == 1 ? Rational(1) : Rational(pj(n - 2) * d)));
-    }
-    const Rational dv = v[1] / rj;
-    M += v[0] * pj * pj.transpose();
-    dM += dv * pj * pj.transpose() + v[0] * (dpj * pj.transpose() + pj * dpj.transpose());
-    out.index.push_back(j);
-    phi.push_back(v[0]);
-    dphi.push_back(dv);
-    p.push_back(pj);
-    dp.push_back(dpj);
-  }
-  const Eigen::FullPivLU<MatrixQ> lu(M);
-  REQUIRE(lu.isInvertible());
-  VectorQ e0 = VectorQ::Zero(m1);
-  e0(0) = 1;
-  const VectorQ a = lu.solve(e0), da = lu.solve(VectorQ(-(dM * a)));
-  for (std::size_t i = 0; i < out.index.size(); ++i) {
-    out.N.push_back(phi[i] * p[i].dot(a));
-    out.dN.push_back(dphi[i] * p[i].dot(a) + phi[i] * (dp[i].dot(a) + p[i].dot(da)));
-  }
-  return out;
 }
 
 /// Every support end x_j ± ρ_j and window break x_j ± ρ_j/2 lies on the 1/64 grid here.
@@ -96,7 +46,7 @@ long against_direct(const SceneSpec& scene, double tolerance) {
   for (const auto& x : points()) {
     CAPTURE(x);
     const auto& got = ev.reinit(ScalarTraits<S>::from_rational(x), rational_string(x));
-    const Direct d = direct(scene, x);
+    const auto d = test::direct_mls(scene.window, scene.particles, scene.dilations, scene.rho, scene.m, x, 1);
     for (int i = 0; i < got.N.rows(); ++i) {  // a particle outside its own support has N_j = 0 exactly
       const int j = got.first_particle + i;
       const auto it = std::find(d.index.begin(), d.index.end(), j);
@@ -157,7 +107,7 @@ TEST_CASE("per-particle dilations all equal to ρ give the one-ρ values: bit fo
 TEST_CASE("per-particle dilations: the reader's regularity is exact, and the rule is the k-th nearest distance") {
   // The per-particle regularity agrees with the one-ρ sweep when every ρ_j = ρ, at and around the limit.
   const std::vector<Rational> xs{0, Rational(1, 8), Rational(3, 8), Rational(1, 2), 1};
-  for (const Rational rho : {Rational(1, 4), Rational(3, 8), Rational(1, 2), Rational(5, 8)})
+  for (const Rational& rho : {Rational(1, 4), Rational(3, 8), Rational(1, 2), Rational(5, 8)})
     for (int m = 1; m <= 3; ++m) {
       CAPTURE(rho);
       CAPTURE(m);

@@ -2,7 +2,7 @@
 // exact engine's integer moments, the float branch-free path, the generic
 // Horner tables) against a direct MLS computation written here: M, α and
 // N_j = φ_j p(z_j)ᵀ M⁻¹ p(0) and their first derivatives by the product
-// rule, in rationals with Eigen's LU, from Window::derivatives (which
+// rule, in rationals with Eigen's LU (direct_mls.hpp), from Window::derivatives (which
 // test_window holds against tests/reference/window_values.txt). Points sit on
 // the joins and edges of the windows (x_j ± ρ/2, x_j ± ρ), where a wrong piece
 // or a wrong edge is seen.
@@ -10,9 +10,9 @@
 #include <doctest/doctest.h>
 
 #include "core/batch_evaluator.hpp"
+#include "direct_mls.hpp"
 #include "scene/scene.hpp"
 
-#include <Eigen/LU>
 
 #include <string>
 #include <vector>
@@ -20,55 +20,6 @@
 using namespace enrich;
 
 namespace {
-
-using MatrixQ = Eigen::Matrix<Rational, Eigen::Dynamic, Eigen::Dynamic>;
-using VectorQ = Eigen::Matrix<Rational, Eigen::Dynamic, 1>;
-
-struct Direct {
-  std::vector<int> index;                 // particles with φ_j ≠ 0 or in the support
-  std::vector<Rational> N, dN;
-};
-
-/// N_j and N_j′ at x for the particles xs, dilation ρ, degree m, in the
-/// scaled basis p(z) = (1, z, …, z^m), z = (x − x_j)/ρ (N_j is the same in
-/// every basis).
-Direct direct(const Window& w, const std::vector<Rational>& xs, const Rational& rho, int m, const Rational& x, int K) {
-  const int m1 = m + 1;
-  MatrixQ M = MatrixQ::Zero(m1, m1), dM = MatrixQ::Zero(m1, m1);
-  std::vector<Rational> phi, dphi;
-  std::vector<VectorQ> p, dp;
-  Direct out;
-  for (int j = 0; j < static_cast<int>(xs.size()); ++j) {
-    const Rational z = (x - xs[static_cast<std::size_t>(j)]) / rho;
-    if (abs(z) > 1) continue;
-    Rational v[2];
-    w.derivatives(z, K, v);
-    VectorQ pj(m1), dpj(m1);
-    for (int n = 0; n < m1; ++n) {
-      pj(n) = n == 0 ? Rational(1) : Rational(pj(n - 1) * z);
-      dpj(n) = n == 0 ? Rational(0) : Rational(n * (n == 1 ? Rational(1) : Rational(pj(n - 2) * z)) / rho);
-    }
-    const Rational dv = K > 0 ? Rational(v[1] / rho) : Rational(0);
-    M += v[0] * pj * pj.transpose();
-    dM += dv * pj * pj.transpose() + v[0] * (dpj * pj.transpose() + pj * dpj.transpose());
-    out.index.push_back(j);
-    phi.push_back(v[0]);
-    dphi.push_back(dv);
-    p.push_back(pj);
-    dp.push_back(dpj);
-  }
-  const Eigen::FullPivLU<MatrixQ> lu(M);
-  REQUIRE(lu.isInvertible());
-  VectorQ e0 = VectorQ::Zero(m1);
-  e0(0) = 1;
-  const VectorQ a = lu.solve(e0);
-  const VectorQ da = lu.solve(VectorQ(-(dM * a)));
-  for (std::size_t i = 0; i < out.index.size(); ++i) {
-    out.N.push_back(phi[i] * p[i].dot(a));
-    out.dN.push_back(dphi[i] * p[i].dot(a) + phi[i] * (dp[i].dot(a) + p[i].dot(da)));
-  }
-  return out;
-}
 
 std::string scene_with(const std::string& window_lines) {
   return "[mesh]\ndomain = [0, 1]\nelements = 2\n"
@@ -109,7 +60,9 @@ void check_against_direct(const Case& c, double tolerance) {
   long compared = 0;
   for (std::size_t q = 0; q < xs.size(); ++q) {
     CAPTURE(xq[q]);
-    const Direct d = direct(scene.window, scene.particles, scene.rho, scene.m, xq[q], c.K);
+    const auto d = test::direct_mls(scene.window, scene.particles,
+                                    std::vector<Rational>(scene.particles.size(), scene.rho), scene.rho, scene.m,
+                                    xq[q], c.K);
     REQUIRE_FALSE(out.singular[q]);
     for (std::size_t i = 0; i < d.index.size(); ++i) {
       const int j = d.index[i] - out.first[q];
