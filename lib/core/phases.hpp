@@ -104,9 +104,14 @@ int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rh
   const int nb = (n + L - 1) / L * L;
   S* z = V.z.data();
   S* phi = V.phi.data();
+  if (dil)  // a loop of its own: the one-ρ loop below stays as it was
+    for (int j = 0; j < n; ++j) {
+      S& u = V.u[static_cast<std::size_t>(j)];
+      InPlace<S>::sub(u, x, xp[j]);
+      InPlace<S>::div(u, u, dil[j]);
+    }
   for (int j = 0; j < n; ++j) {
     InPlace<S>::sub(z[j], x, xp[j]);
-    if (dil) InPlace<S>::div(V.u[static_cast<std::size_t>(j)], z[j], dil[j]);
     InPlace<S>::div(z[j], z[j], rho);
   }
   for (int j = n; j < nb; ++j) z[j] = 2;
