@@ -22,6 +22,7 @@
 // a bug that `golden compare` must name.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -207,7 +208,12 @@ int main(int argc, char** argv) {
   const int p = pr["p"], m = pr["m"], K = pr["derivatives"];
   const bool mls = pr.value("mode", std::string("enriched")) == "mls";
   const std::string kind = pr["window"];
-  const double rho = number(pr["rho"]);
+  // A per-target support (a GMLS code's): at each point ρ = ε(x) = factor ×
+  // the distance from x to its neighbour-th nearest particle.
+  const bool per_target = pr.contains("target_factor");
+  const double rho_all = per_target ? 0 : number(pr["rho"]);
+  const double target_factor = per_target ? number(pr["target_factor"]) : 0;
+  const int target_neighbour = per_target ? pr["target_neighbour"].get<int>() : 0;
   std::vector<double> vertices, particles, dilations;
   for (const auto& v : pr["vertices"]) vertices.push_back(number(v));
   for (const auto& v : pr["particles"]) particles.push_back(number(v));
@@ -215,6 +221,7 @@ int main(int argc, char** argv) {
   // φ((x − x_j)/ρ_j); the basis stays scaled by ρ, the largest.
   if (pr.contains("dilations"))
     for (const auto& v : pr["dilations"]) dilations.push_back(number(v));
+  double rho = rho_all;  // the point's (per-target: set at each point)
   auto dilation = [&](int j) { return dilations.empty() ? rho : dilations[static_cast<std::size_t>(j)]; };
   const int elements = static_cast<int>(vertices.size()) - 1;
 
@@ -223,6 +230,12 @@ int main(int argc, char** argv) {
   for (const auto& pt : doc["points"]) {
     const std::string xs = pt["x"];
     const double x = number(xs);
+    if (per_target) {
+      std::vector<double> d;
+      for (double xj : particles) d.push_back(std::fabs(x - xj));
+      std::sort(d.begin(), d.end());
+      rho = target_factor * d[static_cast<std::size_t>(target_neighbour - 1)];
+    }
     int e = 0;  // the element to the right of an interface; b belongs to the last
     while (e + 1 < elements && x >= vertices[e + 1]) ++e;
     std::vector<double> xi(p + 1);

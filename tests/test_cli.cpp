@@ -34,7 +34,7 @@ TEST_CASE("every bad input exits 2 with one line naming field and value, and wri
   // writes only stdout), so "writes nothing" is asserted of real requests.
   const std::map<std::string, std::string> outputs{
       {"run", " --report {r}"}, {"prove", " --report {r}"}, {"solve", " --report {r} --csv {c} --plot {p}"},
-      {"converge", " --report {r} --csv {c} --plot {p}"}, {"eval", ""}};
+      {"converge", " --report {r} --csv {c} --plot {p}"}, {"eval", ""}, {"audit", " --report {r} --plot {p}"}};
   int cases = 0;
   for (const auto& entry : fs::directory_iterator("tests/bad_inputs")) {
     if (entry.path().extension() != ".toml") continue;

@@ -65,7 +65,8 @@ const char* scenes[] = {"p1_cubic_uniform",          "p2_quartic_nonuniform",   
                         "mls_m3_cubic_nonuniform",   "mls_m4_quartic_nonuniform", "mls_m1_power_2_3",
                         "mls_m2_wendland_c4",        "mls_m3_cardinal_bspline",   "p2_wendland_c2_uniform",
                         "mls_m3_diffuse_cubic",      "mls_m2_diffuse_power_1_2",  "mls_m2_dilations_cubic",
-                        "mls_m1_dilation_rule_wendland_c2", "p1_dilations_cubic"};
+                        "mls_m1_dilation_rule_wendland_c2", "p1_dilations_cubic", "mls_m2_target_wendland_c2",
+                        "mls_m2_target_power_1_2"};
 
 }  // namespace
 
@@ -198,7 +199,7 @@ TEST_CASE("the MLS golden files cover m = 1..4 and reproduce degree m exactly") 
   CHECK(ms == std::set<int>{1, 2, 3, 4});
   CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "power(2,3)",
                                          "power(1,2)", "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)"});
-  CHECK(with_diffuse == 3);
+  CHECK(with_diffuse == 5);
 }
 
 TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbed value at its point") {

@@ -51,7 +51,10 @@ Action add_audit(CLI::App& app) {
     options.basis = *basis;
     std::vector<SceneSpec> scenes;
     const SceneOptions singular_allowed{.foreign_tables = {}, .gram_everywhere = false, .limits = {}};
-    for (const auto& path : opt->scenes) scenes.push_back(read_scene(path, singular_allowed));
+    for (const auto& path : opt->scenes) {
+      scenes.push_back(read_scene(path, singular_allowed));
+      if (scenes.back().per_target()) require_one_dilation(scenes.back(), "audit");
+    }
     std::vector<audit::SceneAudit> audits;
     bool goal = true;
     for (const auto& scene : scenes) {

@@ -121,7 +121,7 @@ nlohmann::json SceneReport::to_json(const SceneSpec& spec) const {
   return {{"scene", scene},
           {"p", spec.order},
           {"m", spec.m},
-          {"rho", rational_string(spec.rho)},
+          {"rho", spec.per_target() ? nlohmann::json() : nlohmann::json(rational_string(spec.rho))},
           {"window", spec.window.name()},
           {"elements", spec.vertices.size() - 1},
           {"particles", spec.particles.size()},

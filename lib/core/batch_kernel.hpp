@@ -385,6 +385,8 @@ void BatchEvaluatorOf<S>::check_limits(const Problem<S>& pb, int K, int diffuse)
   if (K < 0 || K > std::min(max_derivative, pb.window.derivative_limit()))
     throw BadInput("derivatives", std::to_string(K), "the evaluation core takes K ≤ min(2, smoothness of the window)");
   if (pb.p() > max_fe_order) throw BadInput("order", std::to_string(pb.p()), "the evaluation core takes p ≤ 12");
+  if (pb.particles.per_target() && K != 0)
+    throw BadInput("derivatives", std::to_string(K), "a per-target support ε(x) is evaluated at K = 0");
   if (diffuse < 0) return;
   if (!pb.mls())
     throw BadInput("diffuse", std::to_string(diffuse),
@@ -404,6 +406,10 @@ BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions 
     : pb_(pb), K_(K), options_(options), allowed_(allowed) {
   if constexpr (!std::is_floating_point_v<S>) options_.error_bound = false;  // no wider engine to hand over to
   check_limits(pb, K, options.diffuse);
+  if (pb.particles.per_target())
+    throw BadInput("particles.target_factor", "(per-target support)",
+                   "a support chosen per target is evaluated point by point (enrich eval, run, golden; Python's "
+                   "evaluate); this command sweeps many points with one support");
   // The widest I_x^ρ: particles in a closed interval of length 2ρ, widened by
   // 8ε relative for the rounding of the membership tests (checked per point;
   // exactly 2ρ in rationals).

@@ -108,6 +108,9 @@ class Evaluator {
   bool extended() const { return point_.extended; }
   /// M^(0) of the last point factorised (update_inverse).
   const GramSolver<S>& gram_solver() const;
+  /// The problem the last point was evaluated in: the evaluator's own, or
+  /// with a per-target support the one-ρ problem ρ = ε(x) at that point.
+  const Problem<S>& problem() const { return local_ ? *local_ : pb_; }
 
  private:
   template <class>
@@ -129,6 +132,7 @@ class Evaluator {
   void widen(const std::string& x_text);
 
   const Problem<S>& pb_;
+  std::optional<Problem<S>> local_;  ///< per-target: the problem at the last point
   int K_;
   core::UpdateFlags update_;
   EvalOptions options_;
@@ -185,22 +189,22 @@ void Evaluator<S>::plain(const S& x, const std::string& x_text, bool bound) {
   // count of positive windows. They are copied out with update_gram.
   core::BatchOptions options(core::update_alpha | core::update_gram, options_);
   options.error_bound = bound;
-  core::BatchEvaluatorOf<S>::evaluate_one(pb_, K_, options, x, out);
-  const int m1 = pb_.m + 1;
+  core::BatchEvaluatorOf<S>::evaluate_one(problem(), K_, options, x, out);
+  const int m1 = problem().m + 1;
   const bool details = has(update_, core::update_gram);
   singular_ = out.singular[0] != 0;
   if (singular_) {
-    const auto [lo, hi] = pb_.particles.neighbours(x);
+    const auto [lo, hi] = problem().particles.neighbours(x);
     if (policy_.singular == core::PrecisionPolicy::Singular::raise) throw SingularGram(x_text, hi - lo, out.positive[0], m1);
     point_ = PointEvaluation<S>{};
     point_.x = x;
     point_.K = K_;
-    point_.fe = lagrange(pb_.mesh, pb_.mesh.element_of(x), x, K_);
+    point_.fe = lagrange(problem().mesh, problem().mesh.element_of(x), x, K_);
     point_.first_particle = lo;
     point_.positive_window = out.positive[0];
     return;
   }
-  PointEvaluation<S> ev{x, K_, lagrange(pb_.mesh, pb_.mesh.element_of(x), x, K_), {}, {}, {}, {}, out.first[0],
+  PointEvaluation<S> ev{x, K_, lagrange(problem().mesh, problem().mesh.element_of(x), x, K_), {}, {}, {}, {}, out.first[0],
                         {}, {}, out.positive[0]};
   const int n = out.count[0];
   ev.alpha.assign(K_ + 1, Vector<S>(m1));
@@ -235,15 +239,15 @@ void Evaluator<S>::widen(const std::string& x_text) {
   const int e = p.fe.element, n = static_cast<int>(p.N.rows());
   std::vector<W> positions, dilations;
   for (int j = 0; j < n; ++j) {
-    positions.push_back(W(pb_.particles.position(p.first_particle + j)));
-    if (pb_.particles.per_particle()) dilations.push_back(W(pb_.particles.dilation(p.first_particle + j)));
+    positions.push_back(W(problem().particles.position(p.first_particle + j)));
+    if (problem().particles.per_particle()) dilations.push_back(W(problem().particles.dilation(p.first_particle + j)));
   }
   // The element with S's own node coordinates (not recomputed in W): the
   // wider evaluation is of the same rounded problem.
   std::vector<W> nodes;
-  for (int l = 0; l <= pb_.p(); ++l) nodes.push_back(W(pb_.mesh.node(pb_.mesh.first_node(e) + l)));
-  const Problem<W> local{FeMesh<W>({W(pb_.mesh.vertices()[e]), W(pb_.mesh.vertices()[e + 1])}, pb_.p(), nodes),
-                         Particles<W>(positions, W(pb_.particles.rho()), dilations), pb_.window, pb_.m, pb_.mode};
+  for (int l = 0; l <= problem().p(); ++l) nodes.push_back(W(problem().mesh.node(problem().mesh.first_node(e) + l)));
+  const Problem<W> local{FeMesh<W>({W(problem().mesh.vertices()[e]), W(problem().mesh.vertices()[e + 1])}, problem().p(), nodes),
+                         Particles<W>(positions, W(problem().particles.rho()), dilations), problem().window, problem().m, problem().mode};
   // The same absolute allowance in W's ε (a power of 2: exact).
   const W allowed = W(allowed_) * (W(ScalarTraits<S>::epsilon()) / ScalarTraits<W>::epsilon());
   Evaluator<W> wider(local, K_, static_cast<core::UpdateFlags>(update_ & ~core::update_inverse), options_, policy_,
@@ -279,6 +283,9 @@ const PointEvaluation<S>& Evaluator<S>::reinit(const S& x, const std::string& x_
   using W = typename Wider<S>::type;
   eta_.reset();
   solver_.reset();
+  // A per-target support: at x, the problem of the one dilation ε(x).
+  if (pb_.particles.per_target())
+    local_.emplace(Problem<S>{pb_.mesh, pb_.particles.at_target(x), pb_.window, pb_.m, pb_.mode});
   const bool hardware = !is_exact_v<S> && std::is_floating_point_v<S>;
   const bool widening =
       !std::is_void_v<W> && policy_.widens() && options_.factorisation == core::Factorisation::ldlt;

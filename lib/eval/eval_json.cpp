@@ -57,6 +57,7 @@ nlohmann::json point_json(const Problem<S>& pb, const PointEvaluation<S>& ev,
   }
   nlohmann::json out = {{"x", T::to_json(ev.x)}, {"element", ev.fe.element}, {"gram", gram},
                         {"T", vectors(ev.T)},    {"alpha", vectors(ev.alpha)}, {"particles", particles}};
+  if (pb.particles.per_target()) out["support"] = T::to_json(pb.particles.support_at(ev.x));  // ε(x), the point's ρ
   if (pb.mls()) return out;  // no FE part: no N_i^h, no Lemma 3.3 sums
   const auto sums = fe_moment_sums(pb.mesh, ev.fe, ev.x, m + 1);
   nlohmann::json lemma33 = nlohmann::json::array();
@@ -96,9 +97,12 @@ nlohmann::json evaluate_to_json(const SceneSpec& scene, const std::vector<Sample
                        {"mode", mode_name(scene.mode)},
                        {"p", scene.order},
                        {"m", scene.m},
-                       {"rho", ScalarTraits<S>::to_json(pb.particles.rho())},
+                       {"rho", pb.particles.per_target() ? nlohmann::json() : ScalarTraits<S>::to_json(pb.particles.rho())},
                        {"window", scene.window.name()}};
     if (diffuse >= 0) out["diffuse"] = diffuse;
+    if (pb.particles.per_target())
+      out["target_support"] = {{"factor", ScalarTraits<S>::to_json(pb.particles.target()->factor)},
+                               {"neighbour", pb.particles.target()->neighbour}};
     if (pb.particles.per_particle()) {  // ρ is then the largest ρ_j (the basis scale)
       nlohmann::json d = nlohmann::json::array();
       for (const auto& r : pb.particles.dilations()) d.push_back(ScalarTraits<S>::to_json(r));

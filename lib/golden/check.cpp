@@ -103,6 +103,8 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
   exact_inputs = exact_inputs && ScalarTraits<S>::to_rational(pb.particles.rho()) == scene.rho;
   for (std::size_t j = 0; j < scene.dilations.size(); ++j)
     exact_inputs = exact_inputs && ScalarTraits<S>::to_rational(pb.particles.dilation(static_cast<int>(j))) == scene.dilations[j];
+  if (scene.per_target())
+    exact_inputs = exact_inputs && ScalarTraits<S>::to_rational(pb.particles.target()->factor) == scene.target_factor;
 
   std::optional<Problem<Rational>> rounded_pb;
   if (!exact_inputs) {
@@ -131,13 +133,13 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
     for (auto& op : operators) {
       ops.push_back(op.reinit(x, sp.text));
       require_finite(ops.back(), ScalarTraits<S>::name(), sp.text);
-      if constexpr (!is_exact_v<S>) ops_al.push_back(point_allowances(pb, op));
+      if constexpr (!is_exact_v<S>) ops_al.push_back(point_allowances(op.problem(), op));
     }
     if constexpr (is_exact_v<S>) {
       entries = point_entries<S>(pb, ev, nullptr);
       for (auto& e : diffuse_entries<S>(ops, nullptr)) entries.push_back(std::move(e));
     } else {
-      const auto al = point_allowances(pb, point);
+      const auto al = point_allowances(point.problem(), point);
       entries = point_entries<S>(pb, ev, &al);
       for (auto& e : diffuse_entries<S>(ops, &ops_al)) entries.push_back(std::move(e));
     }

@@ -36,7 +36,12 @@ GoldenFile generate_golden(const std::string& scene_path, const std::string& ver
   g.problem["p"] = scene.order;
   g.problem["m"] = scene.m;
   g.problem["window"] = scene.window.name();
-  g.problem["rho"] = rational_string(scene.rho);
+  if (scene.per_target()) {  // at each point ρ = ε(x) = factor · d_k(x)
+    g.problem["target_factor"] = rational_string(scene.target_factor);
+    g.problem["target_neighbour"] = scene.target_neighbour;
+  } else {
+    g.problem["rho"] = rational_string(scene.rho);
+  }
   if (scene.per_particle()) g.problem["dilations"] = rationals(scene.dilations);  // ρ is the largest
   g.problem["derivatives"] = scene.K;
   if (scene.diffuse >= 0) g.problem["diffuse"] = scene.diffuse;

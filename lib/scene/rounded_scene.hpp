@@ -18,6 +18,7 @@ SceneSpec rounded_scene(const SceneSpec& scene, const Problem<S>& pb) {
   for (std::size_t j = 0; j < out.particles.size(); ++j) out.particles[j] = exact(pb.particles.position(static_cast<int>(j)));
   out.rho = exact(pb.particles.rho());
   for (std::size_t j = 0; j < out.dilations.size(); ++j) out.dilations[j] = exact(pb.particles.dilation(static_cast<int>(j)));
+  if (pb.particles.per_target()) out.target_factor = exact(pb.particles.target()->factor);
   for (auto& pt : out.points) pt.x = exact(ScalarTraits<S>::from_rational(pt.x));
   return out;
 }

@@ -75,16 +75,27 @@ void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine) {
       if (!ScalarTraits<S>::is_finite(ScalarTraits<S>::from_rational(q)))
         throw BadInput(scene.path + ": " + field, show(q), "does not fit the " + engine.name() + " engine's range");
     };
-    check(scene.rho, "particles.dilation");
-    if (ScalarTraits<S>::from_rational(scene.rho) == S(0))
-      throw BadInput(scene.path + ": particles.dilation", show(scene.rho),
-                     "rounds to 0 in the " + engine.name() + " engine");
+    auto check_positive = [&](const Rational& q, const std::string& field) {
+      check(q, field);
+      if (ScalarTraits<S>::from_rational(q) == S(0))
+        throw BadInput(scene.path + ": " + field, show(q), "rounds to 0 in the " + engine.name() + " engine");
+    };
+    if (scene.per_target())
+      check_positive(scene.target_factor, "particles.target_factor");
+    else
+      check_positive(scene.rho, "particles.dilation");
+    for (std::size_t j = 0; j < scene.dilations.size(); ++j)
+      check_positive(scene.dilations[j], "particles.dilations[" + std::to_string(j) + "]");
     for (const auto& v : scene.vertices) check(v, "mesh");
     for (const auto& x : scene.particles) check(x, "particles");
   });
 }
 
 void check_derivative_order(const SceneSpec& scene, int K, const std::string& field) {
+  if (scene.per_target() && K > 0)
+    throw BadInput(field, std::to_string(K),
+                   "a per-target support ε(x) is only piecewise linear in x, so N_j is evaluated at K = 0; the "
+                   "derivatives GMLS codes take are those of the fit (sample.diffuse)");
   if (K > scene.window.derivative_limit())
     throw BadInput(field, std::to_string(K),
                    "the " + scene.window.name() + " window is only C^" +
@@ -105,6 +116,10 @@ void require_enriched(const SceneSpec& scene, const std::string& command) {
 }
 
 void require_one_dilation(const SceneSpec& scene, const std::string& command) {
+  if (scene.per_target())
+    throw BadInput(scene.path + ": particles.target_factor", "(per-target support)",
+                   command + " needs one dilation ρ for every particle and every point; a per-target support runs "
+                             "with eval, run and golden");
   if (scene.per_particle())
     throw BadInput(scene.path + ": particles.dilations", "(one per particle)",
                    command + " needs one dilation ρ for every particle (its refinement and breakpoints scale one ρ); "
@@ -271,11 +286,32 @@ std::vector<Rational> dilations_by_rule(const std::vector<Rational>& xs, const R
 // particle) and particles.dilation_factor with dilation_neighbour (a rule).
 void read_dilations(const Reader& in, SceneSpec& s) {
   const bool one = in.has("particles", "dilation"), list = in.has("particles", "dilations"),
-             rule = in.has("particles", "dilation_factor") || in.has("particles", "dilation_neighbour");
-  if (one + list + rule != 1)
-    in.fail("particles", one + list + rule == 0 ? "(no dilation)" : "(more than one dilation)",
-            "give exactly one of particles.dilation, particles.dilations or particles.dilation_factor with "
-            "particles.dilation_neighbour");
+             rule = in.has("particles", "dilation_factor") || in.has("particles", "dilation_neighbour"),
+             target = in.has("particles", "target_factor") || in.has("particles", "target_neighbour");
+  if (one + list + rule + target != 1)
+    in.fail("particles", one + list + rule + target == 0 ? "(no dilation)" : "(more than one dilation)",
+            "give exactly one of particles.dilation, particles.dilations, particles.dilation_factor with "
+            "particles.dilation_neighbour, or particles.target_factor with particles.target_neighbour");
+  if (target) {
+    if (s.mode != Mode::mls)
+      in.fail("particles.target_factor", "(per-target support)",
+              "a support chosen per target is plain MLS's (GMLS codes): set enrichment.mode = \"mls\"");
+    if (!in.has("particles", "target_factor") || !in.has("particles", "target_neighbour"))
+      in.fail(in.has("particles", "target_factor") ? "particles.target_neighbour" : "particles.target_factor",
+              "(missing)", "the support ε(x) = target_factor × (distance from x to its target_neighbour-th nearest "
+              "particle) needs both fields");
+    const auto& fn = *in.find("particles", "target_factor");
+    s.target_factor = in.number(fn, "particles.target_factor");
+    // c > 1 keeps the k nearest particles strictly inside ε(x), where φ > 0.
+    if (s.target_factor <= 1)
+      in.fail("particles.target_factor", in.literal(fn),
+              "must be > 1 (with c ≤ 1 the k-th nearest particle sits on or outside the support's edge)");
+    const auto& kn = *in.find("particles", "target_neighbour");
+    s.target_neighbour =
+        static_cast<int>(in.integer(kn, "particles.target_neighbour", 1, static_cast<long>(s.particles.size())));
+    s.rho = 0;
+    return;
+  }
   if (one) {
     const auto& dil = *in.find("particles", "dilation");
     s.rho = in.number(dil, "particles.dilation");
@@ -344,6 +380,11 @@ void read_enrichment(const Reader& in, const SceneLimits& limits, SceneSpec& s) 
   if (!mls && s.m <= s.order)
     in.fail("enrichment.consistency", in.literal(mc),
             "the consistency m must exceed the FE order p = " + std::to_string(s.order) + " (q = m − p > 0, (3.1))");
+  // Remark 2.3 (i) for a per-target support: the k nearest particles have φ > 0, so M(x) is regular iff k > m.
+  if (s.per_target() && s.target_neighbour <= s.m)
+    in.fail("particles.target_neighbour", std::to_string(s.target_neighbour),
+            "must exceed m = " + std::to_string(s.m) + ": the k nearest particles carry the m + 1 positive windows "
+            "M(x) needs (Remark 2.3 (i))");
 }
 
 void read_sample(const Reader& in, const SceneLimits& limits, SceneSpec& s) {
@@ -468,7 +509,7 @@ SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
   in.allow({{"description", {}},
             {"mesh", {"domain", "elements", "nodes", "order"}},
             {"particles", {"spacing", "positions", "dilation", "dilations", "dilation_factor", "dilation_neighbour",
-                           "window"}},
+                           "target_factor", "target_neighbour", "window"}},
             {"window", {"support", "one_sided", "exponents", "ends", "pieces", "shape", "decay", "shifted"}},
             {"enrichment", {"consistency", "mode"}},
             {"sample", {"points", "per_element", "derivatives", "diffuse"}},
@@ -484,7 +525,7 @@ SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
   read_enrichment(in, limits, s);
   read_sample(in, limits, s);
   read_checks(in, limits, s);
-  if (options.gram_everywhere) require_regular_gram(s, in.origin());
+  if (options.gram_everywhere && !s.per_target()) require_regular_gram(s, in.origin());  // per-target: regular by read_enrichment's k > m
   return s;
 }
 

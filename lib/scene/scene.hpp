@@ -4,7 +4,8 @@
 //
 //   [mesh]        domain = [a, b], elements = N | nodes = [x_0, ..., x_N], order = p
 //   [particles]   spacing = d | positions = [...], dilation = ρ | dilations = [ρ_j...] |
-//                 dilation_factor = c with dilation_neighbour = k, window = "cubic-spline"
+//                 dilation_factor = c with dilation_neighbour = k |
+//                 target_factor = c with target_neighbour = k (MLS), window = "cubic-spline"
 //   [enrichment]  consistency = m, mode = "enriched" | "mls"
 //   [sample]      points = [...], per_element = n, derivatives = K, diffuse = k (MLS)
 //   [checks]      run = [...], engines = [...], R = 40
@@ -46,6 +47,11 @@ struct SceneSpec {
   /// x_j to its `dilation_neighbour`-th nearest other particle); empty: every
   /// particle has ρ. The window of particle j is φ((x − x_j)/ρ_j).
   std::vector<Rational> dilations;
+  /// A per-target support (GMLS codes; MLS mode, K = 0): at x the one
+  /// dilation ε(x) = target_factor · (distance from x to its
+  /// target_neighbour-th nearest particle); rho is then 0 (unused).
+  Rational target_factor;
+  int target_neighbour = 0;
   Window window{WindowKind::cubic_spline};
   int m = 2;
   Mode mode = Mode::enriched;       ///< [enrichment] mode
@@ -60,6 +66,7 @@ struct SceneSpec {
   int R = 40;                       ///< identity-3.9 range
 
   bool per_particle() const { return !dilations.empty(); }
+  bool per_target() const { return target_neighbour > 0; }
   Rational a() const { return vertices.front(); }
   Rational b() const { return vertices.back(); }
 };
@@ -141,9 +148,11 @@ Problem<S> instantiate(const SceneSpec& scene) {
   const std::vector<Rational> nodes =
       scene.fe_nodes.empty() ? FeMesh<Rational>(scene.vertices, scene.order).nodes() : scene.fe_nodes;
   FeMesh<S> mesh(convert(scene.vertices), scene.order, convert(nodes));
+  std::optional<TargetSupport<S>> target;
+  if (scene.per_target()) target = TargetSupport<S>{ScalarTraits<S>::from_rational(scene.target_factor), scene.target_neighbour};
   return Problem<S>{std::move(mesh),
                     Particles<S>(convert(scene.particles), ScalarTraits<S>::from_rational(scene.rho),
-                                 convert(scene.dilations)),
+                                 convert(scene.dilations), target),
                     scene.window, scene.m, scene.mode};
 }
 

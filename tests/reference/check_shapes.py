@@ -110,6 +110,7 @@ def compare_exact(scene, doc, out):
         x = rp["x"]
         eq(x, "x", tp["x"], x)
         eq(x, "element", tp["element"], rp["element"])
+        eq(x, "support eps(x) (per-target)", tp.get("support"), rp.get("support"))
         m1 = prob["m"] + 1
         mom = rp["gram_moments"]
         for a in range(m1):
@@ -279,7 +280,7 @@ def check_scene(enrich, refdir, name):
     elif "audit_points" in doc:
         res["audit"], res["audit_ulps"] = compare_audit(rel, doc, tool_audit(enrich, scene))
     else:
-        res["notes"].append("audit not compared (no exact reference for the Gaussian)")
+        res["notes"].append("audit not compared (" + doc.get("audit_skipped", "no exact reference for the Gaussian") + ")")
     return res
 
 

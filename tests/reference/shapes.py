@@ -14,6 +14,8 @@ rationals (fractions.Fraction), at the scene's points:
   * alpha(x) from M alpha = T (2.7), N_j^rho = P(z_j)^T alpha phi(z_j) (2.4)
     for every j with |x - x_j| <= rho;
   * the Lemma 3.3 sums S_{r,k} = sum_i (x - x_i)^r d^k N_i^h/dx^k, r = 0..m+1;
+  * a per-target support (GMLS codes): at each x the one dilation
+    eps(x) = c d_k(x), the k-th smallest distance from x to a particle times c, K = 0;
   * in MLS mode, the diffuse (GMLS) operator coefficients c_j^(k), k = 0..m: the
     k-th derivative at x of the weighted least-squares fit of the data e_j, in
     the unscaled monomials y^a (G b = V^T Phi e_j, c_j^(k) = sum_a b_a (a)_k x^(a-k));
@@ -195,7 +197,12 @@ def read_scene(path):
                 for j, xj in enumerate(particles)]
     else:
         rhos = None
-    rho = max(rhos) if rhos else num(parts["dilation"])  # the basis scale and the widest support
+    # A per-target support: at x0 the one dilation eps(x0) = c d_k(x0) (evaluate()).
+    target = (num(parts["target_factor"]), int(parts["target_neighbour"])) if "target_factor" in parts else None
+    if target:
+        rho = None
+    else:
+        rho = max(rhos) if rhos else num(parts["dilation"])  # the basis scale and the widest support
     points = set(num(v) for v in sample.get("points", []))
     n = int(sample.get("per_element", 0))
     if n > 0:
@@ -205,7 +212,7 @@ def read_scene(path):
         points.add(b)
     return {"raw": raw, "mode": mode, "p": p, "m": int(enr["consistency"]), "vertices": vertices,
             "a": a, "b": b, "rho": rho, "particles": particles, "window": parts["window"],
-            "rhos": rhos or [rho] * len(particles), "per_particle": rhos is not None,
+            "rhos": rhos or [rho] * len(particles), "per_particle": rhos is not None, "target": target,
             "pieces": window_pieces(parts, d.get("window", {})),
             "window_name": window_name(parts, d.get("window", {})),
             "points": sorted(points), "K_scene": int(sample.get("derivatives", 0))}
@@ -449,6 +456,12 @@ def lin_abs(x0, c, K, scale, rep):
 def evaluate(sc, x0, K, conv=lambda q: q):
     """Every object at x0 with derivatives to K. conv maps the scene's rationals
     into the number type (identity for exact, Decimal for the Gaussian)."""
+    if sc["target"]:  # at x0: the one dilation eps(x0) = c x (the k-th smallest distance), K = 0
+        c, k = sc["target"]
+        eps = c * sorted(abs(x0 - xj) for xj in sc["particles"])[k - 1]
+        out = evaluate(dict(sc, rho=eps, rhos=[eps] * len(sc["particles"]), target=None), x0, K, conv)
+        out["support"] = eps
+        return out
     m, p, rho = sc["m"], sc["p"], conv(sc["rho"])
     x = conv(x0)
     zero = x * 0
@@ -707,6 +720,8 @@ def point_json(ev, K):
                             "diffuse_err_scale": [ftext(v) for v in ev["diffuse_scale"][q]]} if "diffuse" in ev else {})}
                        for q, (j, xj) in enumerate(ev["active"])],
          "alpha_err_scale": [[ftext(v) for v in row] for row in ev["alpha_scale"]]}
+    if "support" in ev:
+        d["support"] = qtext(ev["support"])
     if "fe" in ev:
         d["fe"] = [{"node": i, "x": qtext(xi), "d": [qtext(v) for v in dv]} for i, xi, dv in ev["fe"]]
         d["lemma33"] = [{"r": r, "k": k, "value": qtext(v)} for r, k, v in ev["lemma33"]]
@@ -719,15 +734,17 @@ def scene_reference(rel):
     if sc["window"] == "gaussian" and sc["K_scene"] > 0:
         raise Skip("the Gaussian window is C^0 and the scene asks for derivatives: the tool refuses the scene (exit 2)")
     exact = sc["window"] != "gaussian"
-    K = 0 if not exact else min(2 if sc["mode"] == "mls" else min(sc["p"], 2), smoothness(sc["pieces"]))
+    K = 0 if not exact or sc["target"] else min(2 if sc["mode"] == "mls" else min(sc["p"], 2), smoothness(sc["pieces"]))
     doc = {"format": FORMAT,
            "provenance": {"generator": "tests/reference/shapes.py", "scene": rel,
                           "scene_sha256": hashlib.sha256(sc["raw"]).hexdigest()},
            "problem": {"mode": sc["mode"], "p": sc["p"], "m": sc["m"], "window": sc["window_name"],
-                       "rho": qtext(sc["rho"]), "K": K, "exact": exact}}
+                       "rho": qtext(sc["rho"]) if sc["rho"] is not None else None, "K": K, "exact": exact}}
     # Audit points: regularity, rank and the norms of M (exact, rational windows only).
     regular = True
-    if exact:
+    if sc["target"]:
+        doc["audit_skipped"] = "a per-target support: the audit refuses the scene (one support for every point)"
+    if exact and not sc["target"]:
         apts = []
         for x0 in audit_points(sc):
             ev = evaluate_gram(sc, x0)
