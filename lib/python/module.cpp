@@ -468,7 +468,13 @@ PYBIND11_MODULE(_enrich, m) {
       .def_property_readonly("diffuse", [](const Scene& s) { return s.spec.diffuse; },
                              "sample.diffuse: the highest diffuse operator order (-1: none)")
       .def_property_readonly("window", [](const Scene& s) { return s.spec.window.name(); })
-      .def_property_readonly("rho", [](const Scene& s) { return fraction_type()(rational_string(s.spec.rho)); })
+      .def_property_readonly(
+          "rho",
+          [](const Scene& s) -> py::object {
+            if (s.spec.per_target()) return py::none();  // ρ = ε(x) is chosen at each point
+            return fraction_type()(rational_string(s.spec.rho));
+          },
+          "the dilation rho (the largest rho_j with per-particle dilations; None with a per-target support)")
       .def_property_readonly("dilations", [](const Scene& s) { return rationals(s.spec.dilations); },
                              "the per-particle dilations rho_j (empty: every particle has rho)")
       .def_property_readonly("domain", [](const Scene& s) { return rationals({s.spec.a(), s.spec.b()}); })

@@ -165,6 +165,18 @@ def test_diffuse_coefficients_reproduce_derivatives_and_match_the_eval_command()
         enrich.evaluate(sc, x, "exact", diffuse=4)
 
 
+def test_per_particle_and_per_target_supports_are_read_and_evaluated():
+    sc = enrich.read_scene("data/scenes/golden/mls_m2_dilations_cubic.toml")
+    assert sc.rho == max(sc.dilations) == Fraction(3, 8) and len(sc.dilations) == len(sc.particles)
+    target = enrich.read_scene("data/scenes/golden/mls_m2_target_power_1_2.toml")
+    assert target.rho is None and target.dilations == []
+    point = enrich.evaluate(target, "1/4", "exact")
+    total = sum(row[0] for row in point["N_rho"])
+    assert total == 1  # the partition of unity, exactly
+    with pytest.raises(ValueError, match="particles.target_factor"):
+        enrich.shape_functions(target, [0.25, 0.5])
+
+
 def test_run_gives_the_report_of_the_run_command(tmp_path):
     report = tmp_path / "run.json"
     out = command("run", FIRST, "--report", str(report))
