@@ -16,6 +16,22 @@
 
 namespace enrich {
 
+/// The distance from x to its k-th nearest point of the ascending xs (1 ≤ k ≤
+/// size), in S: the points taken outward from x, the distances compared as S
+/// computes them. The one implementation of d_k: per-target supports,
+/// the dilation rule and the regularity advice.
+template <class S>
+S kth_nearest_distance(const std::vector<S>& xs, const S& x, int k) {
+  auto right = std::lower_bound(xs.begin(), xs.end(), x);
+  auto left = right;
+  S d(0);
+  for (int taken = 0; taken < k; ++taken) {
+    const bool take_left = right == xs.end() || (left != xs.begin() && x - *std::prev(left) <= *right - x);
+    d = take_left ? S(x - *--left) : S(*right++ - x);
+  }
+  return d;
+}
+
 /// ε(x) = factor · d_k(x), k = neighbour.
 template <class S>
 struct TargetSupport {
@@ -43,18 +59,8 @@ class Particles {
   bool per_target() const { return target_.has_value(); }
   const std::optional<TargetSupport<S>>& target() const { return target_; }
 
-  /// ε(x) = c · d_k(x) in S: the k nearest particles taken outward from x
-  /// (the distances compared as S computes them), the k-th distance times c.
-  S support_at(const S& x) const {
-    auto right = std::lower_bound(x_.begin(), x_.end(), x);
-    auto left = right;
-    S d(0);
-    for (int taken = 0; taken < target_->neighbour; ++taken) {
-      const bool take_left = right == x_.end() || (left != x_.begin() && x - *std::prev(left) <= *right - x);
-      d = take_left ? S(x - *--left) : S(*right++ - x);
-    }
-    return S(target_->factor * d);
-  }
+  /// ε(x) = c · d_k(x) in S.
+  S support_at(const S& x) const { return S(target_->factor * kth_nearest_distance(x_, x, target_->neighbour)); }
   /// At the target x: the same particles with the one dilation ε(x).
   Particles at_target(const S& x) const { return Particles(x_, support_at(x)); }
 

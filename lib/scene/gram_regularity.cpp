@@ -8,19 +8,6 @@ namespace enrich {
 
 namespace {
 
-// Distance from x to its k-th nearest particle (k ≥ 1, xs ascending, k ≤ size).
-Rational kth_nearest_distance(const std::vector<Rational>& xs, const Rational& x, std::size_t k) {
-  auto right = std::lower_bound(xs.begin(), xs.end(), x);
-  auto left = right;  // candidates: [.., left) and [right, ..)
-  Rational d = 0;
-  for (std::size_t taken = 0; taken < k; ++taken) {
-    const bool take_left =
-        right == xs.end() || (left != xs.begin() && x - *std::prev(left) <= *right - x);
-    d = take_left ? Rational(x - *--left) : Rational(*right++ - x);
-  }
-  return d;
-}
-
 // How many particles have |x − x_j| < ρ.
 long active_count(const std::vector<Rational>& xs, const Rational& rho, const Rational& x) {
   auto first = std::upper_bound(xs.begin(), xs.end(), Rational(x - rho));

@@ -265,20 +265,11 @@ Window read_window(const Reader& in) {
 }
 
 // ρ_j = c · (distance from x_j to its k-th nearest other particle), exactly:
-// the k nearest others lie among the k on either side (particles ascending).
+// x_j itself is its own nearest (distance 0), so the (k+1)-th of all.
 std::vector<Rational> dilations_by_rule(const std::vector<Rational>& xs, const Rational& c, long k) {
   std::vector<Rational> out;
   out.reserve(xs.size());
-  const long n = static_cast<long>(xs.size());
-  for (long j = 0; j < n; ++j) {
-    long left = j - 1, right = j + 1;
-    Rational d = 0;
-    for (long taken = 0; taken < k; ++taken) {
-      const bool take_left = right >= n || (left >= 0 && xs[j] - xs[left] <= xs[right] - xs[j]);
-      d = take_left ? Rational(xs[j] - xs[left--]) : Rational(xs[right++] - xs[j]);
-    }
-    out.push_back(c * d);
-  }
+  for (const auto& xj : xs) out.push_back(c * kth_nearest_distance(xs, xj, static_cast<int>(k) + 1));
   return out;
 }
 
