@@ -154,8 +154,13 @@ add_test(NAME downstream_package
 
 # Plain MLS scenes (issue 15, [enrichment] mode = "mls"): the consistency
 # check (reproduction of degree ≤ m with its derivatives) in every engine.
+# A Gaussian's scenes run without the exact engine, which cannot evaluate it.
 file(GLOB mls_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/scenes/golden/mls_*.toml)
+set(mls_gaussian_scenes ${mls_scenes})
+list(FILTER mls_scenes EXCLUDE REGEX "gaussian")
+list(FILTER mls_gaussian_scenes INCLUDE REGEX "gaussian")
 add_test(NAME mls_scene_suite COMMAND enrich run ${mls_scenes} --engines double,long-double,exact,mpfr:128)
+add_test(NAME mls_gaussian_scene_suite COMMAND enrich run ${mls_gaussian_scenes} --engines double,long-double,mpfr:128)
 
 # The Python module (issue 15): tests/python/ under pytest, and the two
 # example scripts of lib/python/examples/ run as a user would.

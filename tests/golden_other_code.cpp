@@ -111,6 +111,23 @@ Jet window(const std::string& kind, const Jet& z) {
     const int a = std::stoi(kind.substr(6, comma - 6)), b = std::stoi(kind.substr(comma + 1));
     return power_of(c(1) - power_of(r, a), b);
   }
+  // The Gaussian exp(−a z²), values only (it is C⁰ or cut): "gaussian" is
+  // shape c = 2/5 (a = 1/c²) shifted to 0 at the edge, (g − g(1))/(1 − g(1));
+  // "gaussian(decay=a,cut)" or "(shape=c,shifted)" give their parameters.
+  if (kind.rfind("gaussian", 0) == 0) {
+    double a = 1 / (0.4 * 0.4);
+    bool shifted = true;
+    if (kind != "gaussian") {
+      const auto eq = kind.find('='), comma = kind.find(',');
+      const double v = ratio(kind.substr(eq + 1, comma - eq - 1));
+      a = kind.compare(9, 5, "decay") == 0 ? v : 1 / (v * v);
+      shifted = kind.compare(comma + 1, 7, "shifted") == 0;
+    }
+    const double g = std::exp(-a * r[0] * r[0]);
+    if (!shifted) return c(g);
+    const double tail = std::exp(-a);
+    return c((g - tail) / (1 - tail));
+  }
   if (kind.rfind("piecewise(", 0) == 0) {
     std::stringstream pieces(kind.substr(10, kind.size() - 11));
     std::string piece;
@@ -222,6 +239,7 @@ int main(int argc, char** argv) {
   if (pr.contains("dilations"))
     for (const auto& v : pr["dilations"]) dilations.push_back(number(v));
   double rho = rho_all;  // the point's (per-target: set at each point)
+  double slope = 0;       // per-target: dε/dx just right of the point
   auto dilation = [&](int j) { return dilations.empty() ? rho : dilations[static_cast<std::size_t>(j)]; };
   const int elements = static_cast<int>(vertices.size()) - 1;
 
@@ -231,10 +249,14 @@ int main(int argc, char** argv) {
     const std::string xs = pt["x"];
     const double x = number(xs);
     if (per_target) {
-      std::vector<double> d;
-      for (double xj : particles) d.push_back(std::fabs(x - xj));
+      // (distance, its slope just right of x): a particle at or left of x
+      // moves away (+1), one right of it comes nearer (−1) and, at equal
+      // distance, is the nearer just right of x, so it sorts first.
+      std::vector<std::pair<double, int>> d;
+      for (double xj : particles) d.emplace_back(std::fabs(x - xj), xj <= x ? 1 : -1);
       std::sort(d.begin(), d.end());
-      rho = target_factor * d[static_cast<std::size_t>(target_neighbour - 1)];
+      rho = target_factor * d[static_cast<std::size_t>(target_neighbour - 1)].first;
+      slope = target_factor * d[static_cast<std::size_t>(target_neighbour - 1)].second;
     }
     int e = 0;  // the element to the right of an interface; b belongs to the last
     while (e + 1 < elements && x >= vertices[e + 1]) ++e;
@@ -271,10 +293,18 @@ int main(int argc, char** argv) {
     std::vector<int> near;
     for (int j = 0; j < static_cast<int>(particles.size()); ++j)
       if (std::fabs(x - particles[j]) <= rho) near.push_back(j);
-    // The window of particle j as a jet: (x + d − x_j)/ρ_j.
+    // The window of particle j as a jet: (x + d − x_j)/ρ_j; per-target,
+    // (x + d − x_j)/ε(x + d) with ε(x + d) = ε + slope·d to the right of x.
     auto window_of = [&](int j) {
       Jet u = constant(K, (x - particles[j]) / dilation(j));
       if (K >= 1) u[1] = 1 / dilation(j);
+      if (per_target && K >= 1) {
+        Jet inverse = constant(K, 1 / rho);  // 1/(ε + slope·d) = Σ (−slope)^i d^i / ε^(i+1)
+        for (int i = 1; i <= K; ++i) inverse[i] = inverse[i - 1] * (-slope / rho);
+        Jet offset = constant(K, x - particles[j]);
+        offset[1] = 1;
+        u = offset * inverse;
+      }
       return window(kind, u);
     };
     for (int j : near) {

@@ -74,7 +74,7 @@ TEST_CASE_TEMPLATE("the checks are not vacuous: a perturbed N_j^ρ or N_i^h fail
   CHECK(r.worst_x == "5/9");
   evs = evaluate_all(pb, s);
   evs[0].fe.d(1, 0) *= tweak;
-  const auto r33 = check_lemma33(CheckContext<S>{s, pb, evs, ScalarTraits<S>::name(), nullptr, nullptr, {}});
+  const auto r33 = check_lemma33(CheckContext<S>{s, pb, evs, ScalarTraits<S>::name(), nullptr, nullptr, {}, nullptr});
   CHECK(r33.status == CheckStatus::fail);
   CHECK(r33.worst_x == "3/7");
 }

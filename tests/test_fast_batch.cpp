@@ -380,6 +380,7 @@ TEST_CASE("fast batch passes the golden values (data/golden) within the double a
     CAPTURE(path);
     const SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/" + g.scene);
     if (scene.per_target()) continue;  // evaluated point by point: the batch refuses it (test_target_support)
+    if (!scene.window.is_rational()) continue;  // MPFR reference values, no rational twin: golden_check_double
     const Problem<double> pb = instantiate<double>(scene);
     const Problem<Rational> rounded = instantiate<Rational>(rounded_scene(scene, pb));
     const int K = fast_K(scene);

@@ -6,6 +6,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
+#include "arith/errors.hpp"
 #include "golden/check.hpp"
 #include "golden/generate.hpp"
 #include "golden/golden_file.hpp"
@@ -66,7 +67,8 @@ const char* scenes[] = {"p1_cubic_uniform",          "p2_quartic_nonuniform",   
                         "mls_m2_wendland_c4",        "mls_m3_cardinal_bspline",   "p2_wendland_c2_uniform",
                         "mls_m3_diffuse_cubic",      "mls_m2_diffuse_power_1_2",  "mls_m2_dilations_cubic",
                         "mls_m1_dilation_rule_wendland_c2", "p1_dilations_cubic", "mls_m2_target_wendland_c2",
-                        "mls_m2_target_power_1_2"};
+                        "mls_m2_target_power_1_2", "mls_m2_target_derivatives_wendland_c4",
+                        "mls_m2_medusa_gaussian",    "p1_gaussian_uniform"};
 
 }  // namespace
 
@@ -127,7 +129,8 @@ TEST_CASE("the committed catalogue covers p = 1..4, six polynomial windows and o
   }
   CHECK(orders == std::set<int>{1, 2, 3, 4});
   CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "power(2,3)",
-                                         "power(1,2)", "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)"});
+                                         "power(1,2)", "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)", "gaussian",
+                                         "gaussian(decay=2,cut)"});
   CHECK(derivatives.count(2) == 1);
   CHECK(values > 2000);
 }
@@ -151,6 +154,11 @@ TEST_CASE("the MLS golden files cover m = 1..4 and reproduce degree m exactly") 
     const int m = g.problem["m"].get<int>(), K = g.problem["derivatives"].get<int>();
     const int D = g.problem.value("diffuse", -1);
     with_diffuse += D >= 0;
+    // A file of MPFR reference values (the Gaussian) reproduces within its
+    // stated error, summed over the terms (|x_j − x| ≤ 1, at most 11 of them).
+    const Rational tolerance = g.problem.contains("reference")
+                                   ? Rational(40) * *parse_rational(g.problem["reference"]["error"].get<std::string>())
+                                   : Rational(0);
     ms.insert(m);
     windows.insert(g.problem["window"].get<std::string>());
     std::vector<Rational> xj;
@@ -187,19 +195,56 @@ TEST_CASE("the MLS golden files cover m = 1..4 and reproduce degree m exactly") 
         CAPTURE(r);
         for (int k = 0; k <= K; ++k) {
           CAPTURE(k);
-          CHECK(sums[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)] == Rational(r == k ? factorial[k] : 0));
+          CHECK(abs(Rational(sums[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)] - (r == k ? factorial[k] : 0))) <=
+                tolerance);
         }
         for (int k = 0; k <= D; ++k) {
           CAPTURE(k);
-          CHECK(diffuse[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)] == Rational(r == k ? factorial[k] : 0));
+          CHECK(abs(Rational(diffuse[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)] - (r == k ? factorial[k] : 0))) <=
+                tolerance);
         }
       }
     }
   }
   CHECK(ms == std::set<int>{1, 2, 3, 4});
   CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "power(2,3)",
-                                         "power(1,2)", "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)"});
-  CHECK(with_diffuse == 5);
+                                         "power(1,2)", "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)", "gaussian(decay=2,cut)"});
+  CHECK(with_diffuse == 6);
+}
+
+// A file of MPFR reference values (a Gaussian window): each value is within
+// its stated error 10^-48 (1 + |v|) of the true one, and check and compare
+// add that error to every allowance. In MPFR-256 (allowances near 10^-70) a
+// value moved by 5·10^-50 therefore still passes and one moved by 10^-45
+// fails; the exact engine cannot evaluate the window and refuses the file.
+TEST_CASE("a golden file of MPFR reference values is checked within its stated error") {
+  const std::string golden = "data/golden/mls_m2_medusa_gaussian.json";
+  const auto g = golden::read_golden(golden);
+  REQUIRE(g.problem.contains("reference"));
+  CHECK(g.problem["reference"]["error"] == "1/1000000000000000000000000000000000000000000000000");
+  CHECK_FALSE(golden::holds_exact_values(golden));
+  CHECK(golden::holds_exact_values("data/golden/p2_quartic_nonuniform.json"));
+  for (const char* engine : {"double", "mpfr:256"}) {
+    CAPTURE(engine);
+    CHECK_FALSE(golden::check_golden(golden, *EngineSpec::parse(engine)).failed());
+  }
+  CHECK_THROWS_AS(golden::check_golden(golden, *EngineSpec::parse("exact")), BadInput);
+  auto moved = [&](const Rational& by) {
+    auto h = g;
+    for (auto& v : h.points[2].values)
+      if (v.quantity == "diffuse" && v.indices == std::vector<int>{4, 1}) {
+        v.exact += by * (1 + abs(v.exact));
+        v.rounded = round_to_double(v.exact);
+      }
+    return golden::check_golden(write_pair("moved", h), *EngineSpec::parse("mpfr:256"));
+  };
+  Rational tiny(5), large(1);
+  for (int i = 0; i < 50; ++i) tiny /= 10;
+  for (int i = 0; i < 45; ++i) large /= 10;
+  CHECK_FALSE(moved(tiny).failed());
+  const auto out = moved(large);
+  CHECK(out.failed());
+  CHECK(out.exceeded() == 1);
 }
 
 TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbed value at its point") {

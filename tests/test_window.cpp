@@ -86,8 +86,21 @@ TEST_CASE("Gaussian: 1 at the centre, 0 at |z| = 1, only C⁰, not rational") {
   double v;
   g.derivatives(0.0, 0, &v);
   CHECK(v == 1.0);
-  g.derivatives(1.0, 0, &v);
-  CHECK(std::abs(v) <= 4 * DBL_EPSILON);
+  // Exactly 0 on the edge, in every floating engine and by either
+  // parameter: a particle at distance ρ weighs nothing (Remark 2.4's N_j = 0).
+  for (double z : {1.0, -1.0}) {
+    g.derivatives(z, 0, &v);
+    CHECK(v == 0.0);
+    long double lv;
+    g.derivatives(static_cast<long double>(z), 0, &lv);
+    CHECK(lv == 0.0L);
+    const MpfrPrecisionScope scope(100);
+    Mpfr mv;
+    g.derivatives(Mpfr(z), 0, &mv);
+    CHECK(mv == 0);
+    Window::gaussian_decay(Rational(9, 2), true).derivatives(z, 0, &v);
+    CHECK(v == 0.0);
+  }
   CHECK(g.smoothness() == 0);
   CHECK_FALSE(g.is_rational());
   double d[2];

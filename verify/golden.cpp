@@ -63,7 +63,16 @@ Action add_golden(CLI::App& app) {
       }
       bool failed = false;
       nlohmann::json files = nlohmann::json::array();
+      std::vector<std::string> skipped;
       for (const auto& path : goldens) {
+        // The catalogue in the exact engine: its MPFR reference files (the
+        // Gaussian) are listed as not checked; named on the command line, refused.
+        if (opt->goldens.empty() && engine.kind == EngineSpec::Kind::exact && !golden::holds_exact_values(path)) {
+          std::cout << "golden " << path << ": NOT CHECKED in exact (MPFR reference values of a window that is not "
+                                            "rational; check it in double or mpfr)\n";
+          skipped.push_back(path);
+          continue;
+        }
         const auto out = golden::check_golden(path, engine);
         golden::print_outcome(std::cout, out);
         files.push_back(golden::outcome_json(out));
@@ -72,9 +81,11 @@ Action add_golden(CLI::App& app) {
       if (!opt->report.empty())
         write_file_atomically(opt->report, nlohmann::json{{"tool", "enrich"}, {"version", version},
                                                           {"command", "golden check"}, {"engine", engine.name()},
-                                                          {"files", files}, {"result", failed ? "fail" : "pass"}}
+                                                          {"files", files}, {"not_checked", skipped},
+                                                          {"result", failed ? "fail" : "pass"}}
                                                    .dump(2) + "\n");
-      std::cout << "summary: " << goldens.size() << " golden file(s) checked in " << engine.name() << ": "
+      std::cout << "summary: " << goldens.size() - skipped.size() << " golden file(s) checked in " << engine.name()
+                << (skipped.empty() ? "" : ", " + std::to_string(skipped.size()) + " not checked") << ": "
                 << (failed ? "FAIL" : "all values within their allowances") << "\n";
       return failed ? exit_check_failed : exit_ok;
     }

@@ -2,6 +2,7 @@
 
 #include <mpfr.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 
@@ -34,8 +35,17 @@ Integer pow10(unsigned e) {
 // convention: values in [2^(e-1), 2^e)), subnormals included. One rounding:
 // mpfr_set_q rounds correctly and mpfr_subnormalize re-rounds with the
 // ternary value, which is MPFR's documented way to emulate IEEE formats.
-template <class Get>
-auto round_ieee(const Rational& q, mpfr_prec_t bits, mpfr_exp_t emin, mpfr_exp_t emax, Get get) {
+//
+// A numerator and a denominator of at most `bits` bits (scene inputs, window
+// coefficients) are both exact in the format, and IEEE division rounds their
+// quotient correctly (to nearest, ties to even, as MPFR's path does; no
+// overflow or underflow for such operands): one division, no MPFR.
+template <class F, class Get>
+F round_ieee(const Rational& q, mpfr_prec_t bits, mpfr_exp_t emin, mpfr_exp_t emax, Get get) {
+  mpz_srcptr num = mpq_numref(q.backend().data()), den = mpq_denref(q.backend().data());
+  const std::size_t fits = static_cast<std::size_t>(std::min<mpfr_prec_t>(bits, 63));  // and mpz_get_si's range
+  if (mpz_sizeinbase(num, 2) <= fits && mpz_sizeinbase(den, 2) <= fits)
+    return static_cast<F>(mpz_get_si(num)) / static_cast<F>(mpz_get_si(den));
   const mpfr_exp_t old_emin = mpfr_get_emin(), old_emax = mpfr_get_emax();
   mpfr_set_emin(emin);
   mpfr_set_emax(emax);
@@ -44,7 +54,7 @@ auto round_ieee(const Rational& q, mpfr_prec_t bits, mpfr_exp_t emin, mpfr_exp_t
   int inex = mpfr_set_q(t, q.backend().data(), MPFR_RNDN);
   inex = mpfr_check_range(t, inex, MPFR_RNDN);
   mpfr_subnormalize(t, inex, MPFR_RNDN);
-  auto v = get(t);
+  const F v = get(t);
   mpfr_clear(t);
   mpfr_set_emin(old_emin);
   mpfr_set_emax(old_emax);
@@ -107,12 +117,12 @@ std::string rational_string(const Rational& q) { return q.str(); }
 
 double round_to_double(const Rational& q) {
   // IEEE binary64: 53 bits, exponents (MPFR convention) in [-1073, 1024].
-  return round_ieee(q, 53, -1073, 1024, [](mpfr_t t) { return mpfr_get_d(t, MPFR_RNDN); });
+  return round_ieee<double>(q, 53, -1073, 1024, [](mpfr_t t) { return mpfr_get_d(t, MPFR_RNDN); });
 }
 
 long double round_to_long_double(const Rational& q) {
   // x87 extended: 64 bits, exponents in [-16444, 16384].
-  return round_ieee(q, 64, -16444, 16384, [](mpfr_t t) { return mpfr_get_ld(t, MPFR_RNDN); });
+  return round_ieee<long double>(q, 64, -16444, 16384, [](mpfr_t t) { return mpfr_get_ld(t, MPFR_RNDN); });
 }
 
 Mpfr round_to_mpfr(const Rational& q) {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "checks/context.hpp"
+#include "checks/shifted_moment.hpp"
 #include "core/roundoff.hpp"
 
 namespace enrich {
@@ -30,13 +31,7 @@ CheckResult check_consistency(const CheckContext<S>& ctx) {
           sum += w * ev.fe.d(i, k);
           terms += abs(w) * ev.fe.bound(i, k);
         }
-        for (int j = 0; j < n; ++j) {
-          const S d = pb.particles.position(ev.first_particle + j) - ev.x;
-          S w(1);
-          for (int t = 0; t < r; ++t) w *= d;
-          sum += w * ev.N(j, k);
-          terms += abs(w) * ev.N_bound(j, k);
-        }
+        add_particle_moment(pb, ev, r, k, sum, terms);
         long long fact = 1;
         for (int t = 2; t <= r; ++t) fact *= t;
         const S expected = r == k ? S(fact) : S(0);

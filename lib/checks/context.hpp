@@ -23,6 +23,9 @@ struct CheckContext {
   const Problem<Rational>* ref_problem = nullptr;
   const std::vector<PointEvaluation<Rational>>* reference = nullptr;
   std::string reference_engine;
+  /// The twin's diffuse operator coefficients (sample.diffuse ≥ 0), per
+  /// point the orders 0..D, in the same way; null without a twin.
+  const std::vector<std::vector<PointEvaluation<Rational>>>* diffuse_reference = nullptr;
 
   const std::string& x_text(std::size_t i) const { return scene.points[i].text; }
   S epsilon() const { return ScalarTraits<S>::epsilon(); }

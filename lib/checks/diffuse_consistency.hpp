@@ -7,15 +7,16 @@
 // the sum into (−ρ)^r (M α)_r = (−ρ)^r T_r with T = (−1)^k k!/ρ^k e_k. Exact
 // in rationals; in floating point the allowance is that of `consistency`
 // (roundoff.hpp) on the terms' magnitudes |x_j − x|^r times the coefficients'
-// running-error companions; with a twin, also the forward error of c_j^(k)
-// against it.
+// running-error companions; with a twin (exact, or MPFR for a window that is
+// not rational), also the forward error of c_j^(k) against it.
 #pragma once
 
 #include "checks/context.hpp"
+#include "checks/shifted_moment.hpp"
+#include "core/diffuse_operators.hpp"
 #include "core/forward_error.hpp"
 #include "core/roundoff.hpp"
 
-#include <optional>
 
 namespace enrich {
 
@@ -26,25 +27,17 @@ CheckResult check_diffuse_consistency(const CheckContext<S>& ctx) {
   const auto& pb = ctx.problem;
   const int m = pb.m;
   IdentityTally<S> tally;
-  for (int k = 0; k <= ctx.scene.diffuse; ++k) {
-    EvalOptions options;
-    options.diffuse = k;
-    Evaluator<S> engine(pb, 0, core::update_default, options);
-    std::optional<Evaluator<Rational>> twin;
-    if (ctx.reference) twin.emplace(*ctx.ref_problem, 0, core::update_default, options);
-    for (std::size_t pt = 0; pt < ctx.evaluations.size(); ++pt) {
-      const S& x = ctx.evaluations[pt].x;
-      const auto& ev = engine.reinit(x, ctx.x_text(pt));
+  core::DiffuseOperators<S> engine(pb, ctx.scene.diffuse);
+  for (std::size_t pt = 0; pt < ctx.evaluations.size(); ++pt) {
+    const S& x = ctx.evaluations[pt].x;
+    const auto& ops = engine.reinit(x, ctx.x_text(pt));
+    const auto* exact = ctx.diffuse_reference ? &(*ctx.diffuse_reference)[pt] : nullptr;
+    for (int k = 0; k < engine.orders(); ++k) {
+      const auto& ev = ops[static_cast<std::size_t>(k)];
       const int n = static_cast<int>(ev.N.rows());
       for (int r = 0; r <= m; ++r) {
         S sum(0), terms(0);
-        for (int j = 0; j < n; ++j) {
-          const S d = pb.particles.position(ev.first_particle + j) - x;
-          S w(1);
-          for (int t = 0; t < r; ++t) w *= d;
-          sum += w * ev.N(j, 0);
-          terms += abs(w) * ev.N_bound(j, 0);
-        }
+        add_particle_moment(pb, ev, r, 0, sum, terms);
         S expected(0);
         if (r == k) {
           expected = 1;
@@ -53,14 +46,12 @@ CheckResult check_diffuse_consistency(const CheckContext<S>& ctx) {
         const S allowance = S(roundoff::consistency(pb.p(), m, 0, n, r)) * ctx.epsilon() * (terms + abs(expected));
         tally.add(sum, expected, allowance, ctx.x_text(pt), at_rk(r, k));
       }
-      if (twin)
-        keep_forward_error(out, particle_error_eps(ev, twin->reinit(ScalarTraits<S>::to_rational(x), ctx.x_text(pt)), 0),
-                           ctx.x_text(pt));
-      if (k == 0) ++out.points;
+      if (exact) keep_forward_error(out, particle_error_eps(ev, (*exact)[static_cast<std::size_t>(k)], 0), ctx.x_text(pt));
     }
+    ++out.points;
   }
   tally.fill(out);
-  if (ctx.reference) out.details["forward_error_quantity"] = "c_j^(k), normwise per point and k";
+  if (ctx.diffuse_reference) out.details["forward_error_quantity"] = "c_j^(k), normwise per point and k";
   return out;
 }
 

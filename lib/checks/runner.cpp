@@ -8,6 +8,7 @@
 #include "checks/lemma33.hpp"
 #include "checks/lemma34.hpp"
 #include "checks/lemma35.hpp"
+#include "core/diffuse_operators.hpp"
 #include "core/evaluation_convert.hpp"
 #include "scene/rounded_scene.hpp"
 
@@ -74,7 +75,9 @@ void run_engine(const SceneSpec& scene, const EngineSpec& engine, std::vector<Ch
   // The twin evaluates the problem exactly as this engine rounded it.
   std::optional<Problem<Rational>> ref_pb;
   std::vector<PointEvaluation<Rational>> ref;
+  std::vector<std::vector<PointEvaluation<Rational>>> diffuse_ref;
   const auto ref_engine = points ? reference_for(scene, engine) : std::nullopt;
+  const bool diffuse = std::find(scene.checks.begin(), scene.checks.end(), "diffuse-consistency") != scene.checks.end();
   if (ref_engine) {
     const SceneSpec rounded = rounded_scene(scene, pb);
     ref_pb = instantiate<Rational>(rounded);
@@ -84,10 +87,17 @@ void run_engine(const SceneSpec& scene, const EngineSpec& engine, std::vector<Ch
       std::vector<R> rxs;
       for (const auto& x : xs) rxs.push_back(ScalarTraits<R>::from_rational(ScalarTraits<S>::to_rational(x)));
       for (const auto& ev : evaluate_points(rpb, scene, rxs)) ref.push_back(to_rational_evaluation(ev));
+      if (!diffuse) return;
+      core::DiffuseOperators<R> operators(rpb, scene.diffuse);
+      for (std::size_t i = 0; i < rxs.size(); ++i) {
+        diffuse_ref.emplace_back();
+        for (const auto& ev : operators.reinit(rxs[i], scene.points[i].text)) diffuse_ref.back().push_back(to_rational_evaluation(ev));
+      }
     });
   }
   CheckContext<S> ctx{scene, pb, evs, engine.name(), ref_pb ? &*ref_pb : nullptr,
-                      ref_engine ? &ref : nullptr, ref_engine ? ref_engine->name() : ""};
+                      ref_engine ? &ref : nullptr, ref_engine ? ref_engine->name() : "",
+                      ref_engine && diffuse ? &diffuse_ref : nullptr};
   for (const auto& name : scene.checks) out.push_back(run_check(name, ctx));
 }
 

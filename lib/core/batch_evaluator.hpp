@@ -46,6 +46,8 @@ namespace enrich::core {
 namespace detail {
 template <class S>
 struct WideTwin;  // batch_kernel.hpp
+template <class S>
+struct WindowTables;  // window_tables.hpp
 }  // namespace detail
 
 inline constexpr int max_consistency = 30;  ///< m ≤ 30 (SceneLimits::max_consistency)
@@ -154,7 +156,12 @@ class BatchEvaluatorOf {
   /// of x's own neighbours: no set-up that grows with the particles. No
   /// widening (options.error_bound gives η; the point evaluator decides).
   /// This is Evaluator::reinit's call. Throws BadInput as the constructor does.
-  static void evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x, BatchOf<S>& out);
+  /// `tables`: the window's tables in S, made once by window_tables and kept
+  /// by the caller across points (null: made here for this point).
+  static void evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x, BatchOf<S>& out,
+                           const detail::WindowTables<S>* tables = nullptr);
+  /// The window's coefficients converted into S, once (window_tables.hpp).
+  static std::shared_ptr<const detail::WindowTables<S>> window_tables(const Window& window);
 
   /// BadInput when m is outside 2..30 (1..30 in MLS mode), K > min(2,
   /// smoothness of φ) or p > 12: the core's limits (the scene limits); with
@@ -171,6 +178,7 @@ class BatchEvaluatorOf {
   BatchOptions options_;
   S allowed_;
   std::shared_ptr<const detail::WideTwin<S>> wide_;
+  std::shared_ptr<const detail::WindowTables<S>> tables_;
 };
 
 // Instantiated in batch_evaluator.cpp (double, long double, float128) and batch_twins.cpp.

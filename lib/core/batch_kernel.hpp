@@ -173,6 +173,14 @@ struct NoExactMoments {
 template <class S, int KK, int Cap>
 using ExactMomentsOf = std::conditional_t<is_exact_v<S>, ExactMoments<KK, Cap>, NoExactMoments>;
 
+/// The windows are not φ((x − x_j)/ρ) of one fixed ρ: per-particle
+/// dilations, or a support that moves with x (at K ≥ 1). The exact engine's
+/// integer moments (one common fixed ρ) then give way to the generic phases.
+template <class S>
+bool windows_vary(const Problem<S>& pb, int K) {
+  return pb.particles.per_particle() || (K > 0 && pb.particles.support_slope() != 0);
+}
+
 /// A point's first phase into its slot (its n = card I_x^ρ neighbours from
 /// sl.lo): z_j, φ^(i)(z_j) and the window
 /// moments ν_(i,n) = Σ_j φ^(i)(z_j) z_j^n, then, where M(x) is regular,
@@ -186,17 +194,18 @@ void prepare_slot(Slot<S, KK, Cap>& sl, const S& x, int n, int e, const Problem<
   const int n_moments = M1 > 0 ? 2 * M1 - 1 : 2 * pb.m + 1;  // a compile-time size where M1 is
   const S& rho = pb.particles.rho();
   const S* near = &pb.particles.positions()[static_cast<std::size_t>(sl.lo)];
-  // Per-particle dilations: the neighbours' ρ_j, and the exact engine's
-  // integer moments (one common ρ) give way to the generic phases.
+  // Per-particle dilations: the neighbours' ρ_j; a per-target support
+  // moving with x: its slope, which enters the windows' derivatives.
   const S* dil = pb.particles.per_particle() ? &pb.particles.dilations()[static_cast<std::size_t>(sl.lo)] : nullptr;
+  const S* slope = KK > 0 && pb.particles.support_slope() != 0 ? &pb.particles.support_slope() : nullptr;
   bool done = false;
   if constexpr (is_exact_v<S> && !General)
-    if (!dil) {
+    if (!windows_vary(pb, KK)) {
       sl.positive = exact_moments(x, near, rho, n, n_moments, sl.V.z.data(), sl.V.phi.data(), sl.V.padded, sl.hankel);
       done = true;
     }
   if (!done) {
-    sl.positive = window_values<S, KK>(window, x, near, rho, dil, n, sl.V, W);
+    sl.positive = window_values<S, KK>(window, x, near, rho, dil, slope, n, sl.V, W);
     if constexpr (!General) moments<S, KK, (M1 > 0 ? 2 * M1 - 1 : 0)>(n, n_moments, sl.V, W, sl.hankel);
   }
   sl.singular = sl.positive < pb.m + 1;
@@ -217,7 +226,7 @@ void prepare_slot(Slot<S, KK, Cap>& sl, const S& x, int n, int e, const Problem<
 /// needs_engine where η > `allowed`.
 template <class S, int M1, int KK, int Cap, bool General>
 void finish_point(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl, bool pivoted, int stride, int m_run,
-                  const S& rho, [[maybe_unused]] bool per_particle, const BatchOptions& opt, const S& allowed,
+                  const S& rho, [[maybe_unused]] bool generic_windows, const BatchOptions& opt, const S& allowed,
                   ExactMomentsOf<S, KK, Cap>& exact_moments, Work<S, Cap>& W) {
   const int m1 = M1 > 0 ? M1 : m_run + 1, m = m1 - 1;  // compile-time sizes where M1 is
   out.first[q] = sl.lo;
@@ -239,7 +248,7 @@ void finish_point(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl, bo
   if constexpr (General)
     shapes_general(sl, W, Nq);
   else if constexpr (is_exact_v<S>) {
-    if (per_particle)
+    if (generic_windows)
       shapes<S, KK, M1>(sl, m, W, Nq);
     else
       exact_moments.shapes([&](int s, int t) { return t == 0 ? sl.alpha[s] : W.beta[s][t]; }, m, rho, sl.n, Nq);
@@ -273,18 +282,18 @@ void finish_point(BatchOf<S>& out, std::size_t q, const Slot<S, KK, Cap>& sl, bo
 /// phase once (phases.hpp). General: a basis other than the scaled one.
 /// With opt.error_bound, needs_engine is set where η > `allowed` (in ε).
 template <class S, int M1, int KK, int Cap, bool General>
-void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& allowed, const S* xs,
-            std::size_t begin, std::size_t end, BatchOf<S>& out) {
+void kernel(const Problem<S>& pb, const WindowTables<S>& window, int stride, const BatchOptions& opt, const S& allowed,
+            const S* xs, std::size_t begin, std::size_t end, BatchOf<S>& out) {
   constexpr int L = lanes_of<S>;
   const int m1 = M1 > 0 ? M1 : pb.m + 1, n_moments = 2 * m1 - 1;
-  const WindowTables<S> window(pb.window);
   Work<S, Cap> W;
   RightHandSide<S, KK> rhs(pb.p(), pb.m, KK, opt.basis, pb.mode, opt.diffuse);  // T^(k)
   ExactMomentsOf<S, KK, Cap> exact_moments(pb.window, stride);
   init_coefficients<S, KK>(W, pb.particles.rho(), n_moments);
   PointLocator<S> locate(pb, stride);
   std::vector<Slot<S, KK, Cap>> slots;
-  for (int l = 0; l < L; ++l) slots.emplace_back(stride, m1, General);
+  const auto lanes_used = std::min<std::size_t>(L, end - begin);  // one point: one slot (evaluate_one)
+  for (std::size_t l = 0; l < lanes_used; ++l) slots.emplace_back(stride, m1, General);
   for (std::size_t qb = begin; qb < end; qb += L) {
     const int count = static_cast<int>(std::min<std::size_t>(L, end - qb));
     for (int l = 0; l < count; ++l) {
@@ -301,17 +310,17 @@ void kernel(const Problem<S>& pb, int stride, const BatchOptions& opt, const S& 
     for (int l = 0; l < count; ++l)
       finish_point<S, M1, KK, Cap, General>(out, qb + static_cast<std::size_t>(l), slots[static_cast<std::size_t>(l)],
                                             pivoted[l], stride, m1 - 1, pb.particles.rho(),
-                                            pb.particles.per_particle(), opt, allowed, exact_moments, W);
+                                            windows_vary(pb, KK), opt, allowed, exact_moments, W);
   }
 }
 
 template <class S, int M1, int Cap, bool General = false>
-void run_K(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S& allowed, const S* xs,
-           std::size_t b, std::size_t e, BatchOf<S>& out) {
+void run_K(int K, const Problem<S>& pb, const WindowTables<S>& w, int stride, const BatchOptions& opt, const S& allowed,
+           const S* xs, std::size_t b, std::size_t e, BatchOf<S>& out) {
   switch (K) {
-    case 0: return kernel<S, M1, 0, Cap, General>(pb, stride, opt, allowed, xs, b, e, out);
-    case 1: return kernel<S, M1, 1, Cap, General>(pb, stride, opt, allowed, xs, b, e, out);
-    default: return kernel<S, M1, 2, Cap, General>(pb, stride, opt, allowed, xs, b, e, out);
+    case 0: return kernel<S, M1, 0, Cap, General>(pb, w, stride, opt, allowed, xs, b, e, out);
+    case 1: return kernel<S, M1, 1, Cap, General>(pb, w, stride, opt, allowed, xs, b, e, out);
+    default: return kernel<S, M1, 2, Cap, General>(pb, w, stride, opt, allowed, xs, b, e, out);
   }
 }
 
@@ -319,22 +328,22 @@ void run_K(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, con
 /// types, m = 2, 3, 4, the scaled basis); one run-time-size kernel
 /// otherwise, with the small work space for m ≤ 12 and the large one above.
 template <class S>
-void run(int K, const Problem<S>& pb, int stride, const BatchOptions& opt, const S& allowed, const S* xs,
-         std::size_t b, std::size_t e, BatchOf<S>& out) {
+void run(int K, const Problem<S>& pb, const WindowTables<S>& w, int stride, const BatchOptions& opt, const S& allowed,
+         const S* xs, std::size_t b, std::size_t e, BatchOf<S>& out) {
   if (opt.basis != Basis::scaled || opt.outer_products) {
-    if (pb.m + 1 <= capacity) return run_K<S, 0, capacity, true>(K, pb, stride, opt, allowed, xs, b, e, out);
-    return run_K<S, 0, large_capacity, true>(K, pb, stride, opt, allowed, xs, b, e, out);
+    if (pb.m + 1 <= capacity) return run_K<S, 0, capacity, true>(K, pb, w, stride, opt, allowed, xs, b, e, out);
+    return run_K<S, 0, large_capacity, true>(K, pb, w, stride, opt, allowed, xs, b, e, out);
   }
   if constexpr (std::is_floating_point_v<S>) {
     switch (pb.m + 1) {
-      case 3: return run_K<S, 3, capacity>(K, pb, stride, opt, allowed, xs, b, e, out);
-      case 4: return run_K<S, 4, capacity>(K, pb, stride, opt, allowed, xs, b, e, out);
-      case 5: return run_K<S, 5, capacity>(K, pb, stride, opt, allowed, xs, b, e, out);
+      case 3: return run_K<S, 3, capacity>(K, pb, w, stride, opt, allowed, xs, b, e, out);
+      case 4: return run_K<S, 4, capacity>(K, pb, w, stride, opt, allowed, xs, b, e, out);
+      case 5: return run_K<S, 5, capacity>(K, pb, w, stride, opt, allowed, xs, b, e, out);
       default: break;
     }
   }
-  if (pb.m + 1 <= capacity) return run_K<S, 0, capacity>(K, pb, stride, opt, allowed, xs, b, e, out);
-  run_K<S, 0, large_capacity>(K, pb, stride, opt, allowed, xs, b, e, out);
+  if (pb.m + 1 <= capacity) return run_K<S, 0, capacity>(K, pb, w, stride, opt, allowed, xs, b, e, out);
+  run_K<S, 0, large_capacity>(K, pb, w, stride, opt, allowed, xs, b, e, out);
 }
 
 /// Whether a batch in S has a wider batch to redo its uncertified points
@@ -359,7 +368,8 @@ struct WideTwin {
       return w;
     };
     return Problem<W>{FeMesh<W>(wide(pb.mesh.vertices()), pb.p(), wide(pb.mesh.nodes())),
-                      Particles<W>(wide(pb.particles.positions()), W(pb.particles.rho()), wide(pb.particles.dilations())),
+                      Particles<W>(wide(pb.particles.positions()), W(pb.particles.rho()), wide(pb.particles.dilations()),
+                                   std::nullopt, W(pb.particles.support_slope())),
                       pb.window, pb.m, pb.mode};
   }
   /// S's ε in W's ε (a power of 2: exact).
@@ -385,8 +395,6 @@ void BatchEvaluatorOf<S>::check_limits(const Problem<S>& pb, int K, int diffuse)
   if (K < 0 || K > std::min(max_derivative, pb.window.derivative_limit()))
     throw BadInput("derivatives", std::to_string(K), "the evaluation core takes K ≤ min(2, smoothness of the window)");
   if (pb.p() > max_fe_order) throw BadInput("order", std::to_string(pb.p()), "the evaluation core takes p ≤ 12");
-  if (pb.particles.per_target() && K != 0)
-    throw BadInput("derivatives", std::to_string(K), "a per-target support ε(x) is evaluated at K = 0");
   if (diffuse < 0) return;
   if (!pb.mls())
     throw BadInput("diffuse", std::to_string(diffuse),
@@ -403,7 +411,7 @@ BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions 
 template <class S>
 BatchEvaluatorOf<S>::BatchEvaluatorOf(const Problem<S>& pb, int K, BatchOptions options, PrecisionPolicy policy,
                                       const S& allowed)
-    : pb_(pb), K_(K), options_(options), allowed_(allowed) {
+    : pb_(pb), K_(K), options_(options), allowed_(allowed), tables_(window_tables(pb.window)) {
   if constexpr (!std::is_floating_point_v<S>) options_.error_bound = false;  // no wider engine to hand over to
   check_limits(pb, K, options.diffuse);
   if (pb.particles.per_target())
@@ -468,7 +476,7 @@ void BatchEvaluatorOf<S>::widen(std::span<const S> x, BatchOf<S>& out) const {
 
 template <class S>
 void BatchEvaluatorOf<S>::evaluate_range(const S* x, std::size_t begin, std::size_t end, BatchOf<S>& out) const {
-  detail::run<S>(K_, pb_, stride_, options_, allowed_, x, begin, end, out);
+  detail::run<S>(K_, pb_, *tables_, stride_, options_, allowed_, x, begin, end, out);
 }
 
 namespace detail {
@@ -507,14 +515,21 @@ void prepare(BatchOf<S>& out, std::size_t n, int K, int stride, int m, const Bat
 }  // namespace detail
 
 template <class S>
+std::shared_ptr<const detail::WindowTables<S>> BatchEvaluatorOf<S>::window_tables(const Window& window) {
+  return std::make_shared<const detail::WindowTables<S>>(window);
+}
+
+template <class S>
 void BatchEvaluatorOf<S>::evaluate_one(const Problem<S>& pb, int K, BatchOptions options, const S& x,
-                                       BatchOf<S>& out) {
+                                       BatchOf<S>& out, const detail::WindowTables<S>* tables) {
   if constexpr (!std::is_floating_point_v<S>) options.error_bound = false;
   check_limits(pb, K, options.diffuse);
   const auto [lo, hi] = pb.particles.neighbours(x);
   const int stride = std::max(hi - lo, 1);
   detail::prepare(out, 1, K, stride, pb.m, options);
-  detail::run<S>(K, pb, stride, options, S(PrecisionPolicy{}.threshold), &x, 0, 1, out);
+  std::optional<detail::WindowTables<S>> own;
+  if (!tables) tables = &own.emplace(pb.window);
+  detail::run<S>(K, pb, *tables, stride, options, S(PrecisionPolicy{}.threshold), &x, 0, 1, out);
 }
 
 template <class S>

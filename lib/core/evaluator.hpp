@@ -133,6 +133,7 @@ class Evaluator {
 
   const Problem<S>& pb_;
   std::optional<Problem<S>> local_;  ///< per-target: the problem at the last point
+  std::shared_ptr<const core::detail::WindowTables<S>> tables_;  ///< the window in S, made once
   int K_;
   core::UpdateFlags update_;
   EvalOptions options_;
@@ -155,6 +156,7 @@ Evaluator<S>::Evaluator(const Problem<S>& pb, int K, core::UpdateFlags update, E
     : pb_(pb), K_(K), update_(update), options_(options), policy_(policy), allowed_(allowed) {
   if (has(update_, core::update_inverse)) update_ = update_ | core::update_gram;
   core::BatchEvaluatorOf<S>::check_limits(pb, K, options.diffuse);
+  tables_ = core::BatchEvaluatorOf<S>::window_tables(pb.window);
 }
 
 template <class S>
@@ -189,7 +191,7 @@ void Evaluator<S>::plain(const S& x, const std::string& x_text, bool bound) {
   // count of positive windows. They are copied out with update_gram.
   core::BatchOptions options(core::update_alpha | core::update_gram, options_);
   options.error_bound = bound;
-  core::BatchEvaluatorOf<S>::evaluate_one(problem(), K_, options, x, out);
+  core::BatchEvaluatorOf<S>::evaluate_one(problem(), K_, options, x, out, tables_.get());
   const int m1 = problem().m + 1;
   const bool details = has(update_, core::update_gram);
   singular_ = out.singular[0] != 0;
@@ -247,7 +249,9 @@ void Evaluator<S>::widen(const std::string& x_text) {
   std::vector<W> nodes;
   for (int l = 0; l <= problem().p(); ++l) nodes.push_back(W(problem().mesh.node(problem().mesh.first_node(e) + l)));
   const Problem<W> local{FeMesh<W>({W(problem().mesh.vertices()[e]), W(problem().mesh.vertices()[e + 1])}, problem().p(), nodes),
-                         Particles<W>(positions, W(problem().particles.rho()), dilations), problem().window, problem().m, problem().mode};
+                         Particles<W>(positions, W(problem().particles.rho()), dilations, std::nullopt,
+                                      W(problem().particles.support_slope())),
+                         problem().window, problem().m, problem().mode};
   // The same absolute allowance in W's ε (a power of 2: exact).
   const W allowed = W(allowed_) * (W(ScalarTraits<S>::epsilon()) / ScalarTraits<W>::epsilon());
   Evaluator<W> wider(local, K_, static_cast<core::UpdateFlags>(update_ & ~core::update_inverse), options_, policy_,
@@ -284,8 +288,12 @@ const PointEvaluation<S>& Evaluator<S>::reinit(const S& x, const std::string& x_
   eta_.reset();
   solver_.reset();
   // A per-target support: at x, the problem of the one dilation ε(x).
-  if (pb_.particles.per_target())
-    local_.emplace(Problem<S>{pb_.mesh, pb_.particles.at_target(x), pb_.window, pb_.m, pb_.mode});
+  if (pb_.particles.per_target()) {
+    if (local_)
+      local_->particles.move_to_target(pb_.particles, x);
+    else
+      local_.emplace(Problem<S>{pb_.mesh, pb_.particles.at_target(x), pb_.window, pb_.m, pb_.mode});
+  }
   const bool hardware = !is_exact_v<S> && std::is_floating_point_v<S>;
   const bool widening =
       !std::is_void_v<W> && policy_.widens() && options_.factorisation == core::Factorisation::ldlt;

@@ -96,9 +96,12 @@ struct Slot {
 /// branch-free, a block of lanes at a time; the other windows and scalars go
 /// through WindowTables (the same Horner tables). `dil` (null with one ρ):
 /// the neighbours' ρ_j, each window taken at u_j and scaled to z-derivatives.
+/// `slope` (null unless the support moves with x): b = dε/dx of a
+/// per-target support ε(x) with ρ = ε(x₀), where w_j(x) = φ((x − x_j)/ε(x))
+/// has the z-derivatives φ′ g and φ″ g² − 2b φ′ g, g = 1 − b z_j.
 template <class S, int KK, int Cap>
-int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rho, const S* dil, int n,
-                  NeighbourValues<S, KK>& V, Work<S, Cap>& W) {
+int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rho, const S* dil, const S* slope,
+                  int n, NeighbourValues<S, KK>& V, Work<S, Cap>& W) {
   using std::abs;
   constexpr int L = lanes_of<S>;
   const int nb = (n + L - 1) / L * L;
@@ -163,6 +166,22 @@ int window_values(const WindowTables<S>& w, const S& x, const S* xp, const S& rh
         if (i < KK) InPlace<S>::mul(W.w, W.w, W.u);
       }
     }
+  if constexpr (KK > 0)
+    if (slope)
+      for (int j = 0; j < n; ++j) {
+        S& d1 = phi[V.padded + j];
+        InPlace<S>::mul(W.u, *slope, z[j]);
+        InPlace<S>::sub(W.u, S(1), W.u);  // g
+        if constexpr (KK > 1) {
+          S& d2 = phi[2 * V.padded + j];
+          InPlace<S>::mul(d2, d2, W.u);
+          InPlace<S>::mul(W.w, *slope, d1);
+          InPlace<S>::add(W.w, W.w, W.w);  // 2b φ′
+          InPlace<S>::sub(d2, d2, W.w);
+          InPlace<S>::mul(d2, d2, W.u);    // (φ″ g − 2b φ′) g
+        }
+        InPlace<S>::mul(d1, d1, W.u);
+      }
   int positive = 0;
   for (int j = 0; j < n; ++j) positive += phi[j] > 0;
   return positive;

@@ -6,7 +6,9 @@
 // → float128); a point it still hands over (needs_engine: I_x^ρ moved in the
 // wider scalar) goes to the point evaluator (evaluator.hpp), so every point
 // meets the engine's accuracy. The batch takes every scene the reader accepts
-// (K ≤ 2, m ≤ 30, p ≤ 12); a problem beyond them is refused with BadInput.
+// (K ≤ 2, m ≤ 30, p ≤ 12) but a per-target support, which the point
+// evaluator takes point by point; a problem beyond them is refused with
+// BadInput.
 #pragma once
 
 #include "arith/parallel.hpp"
@@ -16,6 +18,7 @@
 
 #include <algorithm>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -43,6 +46,20 @@ class PointValues {
   const PointEvaluation<S>* engine_ = nullptr;
 };
 
+/// The most particles a point of x has in I_x^ρ (at least the batch's
+/// bound with one ρ, which holds for every x): the row stride of arrays of
+/// the sweep's N values.
+template <class S>
+int sweep_stride(const Problem<S>& pb, int K, std::span<const S> x) {
+  if (!pb.particles.per_target()) return BatchEvaluatorOf<S>(pb, K).max_neighbours();
+  int most = 0;
+  for (const S& xi : x) {
+    const auto [first, last] = pb.particles.neighbours(xi, pb.particles.support_at(xi));
+    most = std::max(most, last - first);
+  }
+  return most;
+}
+
 /// Points per batch call: the batch's set-up is negligible, a chunk's values stay in cache.
 inline constexpr std::size_t sweep_chunk = 4096;
 
@@ -62,17 +79,25 @@ inline int sweep_parts(int threads, std::size_t n) {
 /// the batch runs without its error bound, so nothing is widened: S's
 /// arithmetic as it comes (converge-engines' plain row); a singular point
 /// still goes to the point evaluator, which names it.
+///
+/// A per-target support (a dilation of its own at every point) goes point
+/// by point through the point evaluator, which sets it up at each x.
 template <class S, class Visit>
 void sweep_points(const Problem<S>& pb, int K, std::span<const S> x, const std::function<std::string(std::size_t)>& text,
                   Visit&& visit, int threads = 1, PrecisionPolicy policy = {}) {
-  const BatchEvaluatorOf<S> batch(
-      pb, K, BatchOptions(policy.widens() ? update_alpha | update_error_bound : update_alpha), policy);
+  std::optional<BatchEvaluatorOf<S>> batch;
+  if (!pb.particles.per_target())
+    batch.emplace(pb, K, BatchOptions(policy.widens() ? update_alpha | update_error_bound : update_alpha), policy);
   auto run_part = [&](int part, std::size_t begin, std::size_t end) {
     BatchOf<S> values;
     Evaluator<S> point(pb, K, update_alpha, {}, policy);
+    if (!batch) {
+      for (std::size_t i = begin; i < end; ++i) visit(part, i, PointValues<S>(point.reinit(x[i], text(i))));
+      return;
+    }
     for (std::size_t c0 = begin; c0 < end; c0 += sweep_chunk) {
       const std::size_t c1 = std::min(end, c0 + sweep_chunk);
-      batch.evaluate(x.subspan(c0, c1 - c0), values, 1);
+      batch->evaluate(x.subspan(c0, c1 - c0), values, 1);
       for (std::size_t q = 0; q < c1 - c0; ++q) {
         if (values.needs_engine[q] || values.singular[q]) {  // widened, or the singular point named
           visit(part, c0 + q, PointValues<S>(point.reinit(x[c0 + q], text(c0 + q))));
@@ -82,7 +107,7 @@ void sweep_points(const Problem<S>& pb, int K, std::span<const S> x, const std::
       }
     }
   };
-  const int parts = sweep_parts(threads, x.size());
+  const int parts = sweep_parts(threads, x.size());  // per-target: the same parts, each point its own support
   if (parts == 1) return run_part(0, 0, x.size());
   for_each_part(x.size(), static_cast<std::size_t>(parts),
                 [&](std::size_t part, std::size_t begin, std::size_t end) { run_part(static_cast<int>(part), begin, end); });

@@ -5,6 +5,7 @@
 #include "core/kernel_common.hpp"
 #include "model/window.hpp"
 
+#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -26,19 +27,32 @@ struct WindowTables {
     std::conditional_t<std::is_floating_point_v<S>, S[max_derivative + 1][5], None> small;
   };
 
+  /// (n)_k c_n rounded once into S. In hardware floats, where the integer
+  /// product f · num(c) and den(c) are exact in S, by one IEEE division (the
+  /// same correctly rounded value, without GMP: an evaluator sets these up
+  /// for every point it is made for).
+  static S coefficient(const Rational& c, long long f) {
+    if constexpr (std::is_floating_point_v<S>) {
+      constexpr std::size_t bits = std::numeric_limits<S>::digits < 63 ? std::numeric_limits<S>::digits : 63;
+      mpz_srcptr num = mpq_numref(c.backend().data()), den = mpq_denref(c.backend().data());
+      if (f > 0 && f < 1024 && mpz_sizeinbase(num, 2) + 10 <= bits && mpz_sizeinbase(den, 2) <= bits)
+        return static_cast<S>(mpz_get_si(num) * f) / static_cast<S>(mpz_get_si(den));
+    }
+    return ScalarTraits<S>::from_rational(Rational(c * f));
+  }
+
   explicit WindowTables(const Window& w) : window(w) {
     if (w.kind() == WindowKind::gaussian) return;
     for (const auto& wp : w.pieces()) {
       Piece& t = pieces.emplace_back();
       t.in_s = wp.in_s;
       t.top = static_cast<int>(wp.c.size()) - 1;
-      t.end_num = ScalarTraits<S>::from_rational(Rational(numerator(wp.end)));
-      t.end_den = ScalarTraits<S>::from_rational(Rational(denominator(wp.end)));
+      t.end_num = coefficient(Rational(numerator(wp.end)), 1);
+      t.end_den = coefficient(Rational(denominator(wp.end)), 1);
       t.c.assign(static_cast<std::size_t>((max_derivative + 1) * (t.top + 1)), S(0));
       for (int k = 0; k <= max_derivative; ++k)
         for (int n = k; n <= t.top; ++n)
-          t.c[static_cast<std::size_t>(k * (t.top + 1) + n)] =
-              ScalarTraits<S>::from_rational(Rational(wp.c[static_cast<std::size_t>(n)] * falling(n, k)));
+          t.c[static_cast<std::size_t>(k * (t.top + 1) + n)] = coefficient(wp.c[static_cast<std::size_t>(n)], falling(n, k));
       if constexpr (std::is_floating_point_v<S>)
         for (int k = 0; k <= max_derivative; ++k)
           for (int n = 0; n < 5; ++n) t.small[k][n] = n <= t.top ? t.at(k, n) : S(0);

@@ -1,6 +1,7 @@
 #include "eval/eval_json.hpp"
 
 #include "arith/engine_dispatch.hpp"
+#include "core/diffuse_operators.hpp"
 #include "core/evaluation_convert.hpp"
 #include "core/lemmas.hpp"
 
@@ -57,7 +58,12 @@ nlohmann::json point_json(const Problem<S>& pb, const PointEvaluation<S>& ev,
   }
   nlohmann::json out = {{"x", T::to_json(ev.x)}, {"element", ev.fe.element}, {"gram", gram},
                         {"T", vectors(ev.T)},    {"alpha", vectors(ev.alpha)}, {"particles", particles}};
-  if (pb.particles.per_target()) out["support"] = T::to_json(pb.particles.support_at(ev.x));  // ε(x), the point's ρ
+  if (pb.particles.per_target()) {  // ε(x), the point's ρ, and its slopes: the derivatives take the right one
+    const auto at = pb.particles.support_near(ev.x);
+    out["support"] = T::to_json(at.distance);
+    out["support_slope"] = T::to_json(S(pb.particles.target()->factor * at.slope_right));
+    out["support_kink"] = at.kink();
+  }
   if (pb.mls()) return out;  // no FE part: no N_i^h, no Lemma 3.3 sums
   const auto sums = fe_moment_sums(pb.mesh, ev.fe, ev.x, m + 1);
   nlohmann::json lemma33 = nlohmann::json::array();
@@ -75,23 +81,13 @@ nlohmann::json evaluate_to_json(const SceneSpec& scene, const std::vector<Sample
   return with_engine(engine, [&](auto tag) {
     using S = typename decltype(tag)::type;
     const Problem<S> pb = instantiate<S>(scene);
-    std::vector<Evaluator<S>> operators;  // one per diffuse order
-    for (int k = 0; k <= diffuse; ++k) {
-      EvalOptions options;
-      options.diffuse = k;
-      operators.emplace_back(pb, 0, core::update_alpha, options);
-    }
+    core::DiffuseOperators<S> operators(pb, diffuse, core::update_alpha);
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& pt : points) {
       const S x = ScalarTraits<S>::from_rational(pt.x);
       const auto ev = evaluate(pb, x, K, pt.text);
       require_finite(ev, ScalarTraits<S>::name(), pt.text);
-      std::vector<PointEvaluation<S>> ops;
-      for (auto& op : operators) {
-        ops.push_back(op.reinit(x, pt.text));
-        require_finite(ops.back(), ScalarTraits<S>::name(), pt.text);
-      }
-      pts.push_back(point_json(pb, ev, ops));
+      pts.push_back(point_json(pb, ev, operators.reinit(x, pt.text)));
     }
     nlohmann::json out{{"engine", ScalarTraits<S>::name()},
                        {"mode", mode_name(scene.mode)},

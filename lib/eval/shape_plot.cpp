@@ -90,7 +90,11 @@ std::string shape_figure(const SceneSpec& scene, const std::string& stem, int k,
   const bool mls = scene.mode == Mode::mls;
   fig << "set multiplot layout " << (mls ? "1" : "2") << ",1 title "
       << gnuplot_quoted(stem + (mls ? ": MLS" : ": p = " + std::to_string(scene.order)) + ", m = " +
-                        std::to_string(scene.m) + ", ρ = " + rational_string(scene.rho) + ", " + scene.window.name())
+                        std::to_string(scene.m) +
+                        (scene.per_target() ? ", ε(x) = " + rational_string(scene.target_factor) + " d_" +
+                                                  std::to_string(scene.target_neighbour) + "(x)"
+                                            : ", ρ = " + rational_string(scene.rho)) +
+                        ", " + scene.window.name())
       << " noenhanced\nset grid\nset xlabel 'x'\nunset key\nset offsets 0, 0, graph 0.05, graph 0.05\n";
   if (!mls)
     fig << "set title " << gnuplot_quoted("FE functions N_i^h" + d + " (" + std::to_string(nodes) + ")") << " noenhanced\n"

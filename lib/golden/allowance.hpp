@@ -79,8 +79,12 @@ constexpr int basis(int m) { return 3 * m; }
 /// step of the recursion q_(k+1) = −2a (z q_k + k q_(k−1)).
 inline int window(const Window& w, int K) { return w.kind() == WindowKind::gaussian ? 17 + 4 * K : 4 * std::max(w.degree(), 4) + 1; }
 /// With per-particle dilations: u_j = (x − x_j)/ρ_j (one more rounding) and
-/// the factor (ρ/ρ_j)^k of the z-derivatives (k + 1 more).
-inline int window(const Window& w, int K, bool per_particle) { return window(w, K) + (per_particle ? K + 2 : 0); }
+/// the factor (ρ/ρ_j)^k of the z-derivatives (k + 1 more). With a support
+/// moving with x (slope b): g = 1 − b z (2), φ′ g (1) and
+/// (φ″ g − 2b φ′) g (4): 3K + 1 covers K = 1, 2.
+inline int window(const Window& w, int K, bool per_particle, bool moving) {
+  return window(w, K) + (per_particle ? K + 2 : 0) + (moving && K > 0 ? 3 * K + 1 : 0);
+}
 /// G_j^(s) = Σ_t C(s,t) φ^(s−t) P^(t): two products and a sum of K + 1 terms;
 /// wc = window(w, K).
 constexpr int leibniz(int m, int K, int wc) { return basis(m) + wc + 2 + (K + 1); }
@@ -131,6 +135,7 @@ struct Magnitudes {
 
 template <class S>
 Magnitudes<S> magnitudes(const Problem<S>& pb, const PointEvaluation<S>& ev) {
+  using std::abs;
   const int m = pb.m, K = ev.K, n = static_cast<int>(ev.N.rows());
   const S& rho = pb.particles.rho();
   Magnitudes<S> g{std::vector<Matrix<S>>(n), std::vector<Matrix<S>>(n), std::vector<Matrix<S>>(n), std::vector<S>(K + 1, S(1))};
@@ -150,6 +155,18 @@ Magnitudes<S> magnitudes(const Problem<S>& pb, const PointEvaluation<S>& ev) {
         phi_abs[k] *= f;
         phi[k] *= f;
       }
+    }
+    // A support moving with x at slope b (phases.hpp, window_values): φ′ g
+    // and (φ″ g − 2b φ′) g with g = 1 − b z; the magnitudes take 1 + |b z|.
+    const S& b = pb.particles.support_slope();
+    if (K > 0 && b != 0) {
+      const S g = 1 - b * z, gabs = 1 + abs(b * z);
+      if (K > 1) {
+        phi[2] = (phi[2] * g - 2 * b * phi[1]) * g;
+        phi_abs[2] = (phi_abs[2] * gabs + 2 * abs(b) * phi_abs[1]) * gabs;
+      }
+      phi[1] *= g;
+      phi_abs[1] *= gabs;
     }
     const Matrix<S> P = monomial_derivatives(z, m, K);
     g.Pabs[j] = P.cwiseAbs();
@@ -208,7 +225,7 @@ std::vector<Matrix<S>> gram_allowances(const Problem<S>& pb, const PointEvaluati
       for (int t = 0; t <= k; ++t) Mabs[k] += binomial<S>(k, t) * g.Pabs[j].col(t) * g.Gabs[j].col(k - t).transpose();
     Mabs[k] /= g.rho_pow[k];
     out.gram.push_back(
-        {S(count::gram(m, K, n, count::window(pb.window, K, pb.particles.per_particle()))) * eps * Mabs[k], Mabs[k]});
+        {S(count::gram(m, K, n, count::window(pb.window, K, pb.particles.per_particle(), pb.particles.support_slope() != 0))) * eps * Mabs[k], Mabs[k]});
   }
   return Mabs;
 }
@@ -275,7 +292,7 @@ void shape_allowances(const Problem<S>& pb, const PointEvaluation<S>& ev, const 
   const int m = pb.m, K = ev.K, n = static_cast<int>(ev.N.rows());
   out.N = {Matrix<S>::Zero(n, K + 1), Matrix<S>::Zero(n, K + 1)};
   for (int j = 0; j < n; ++j) {
-    const Matrix<S> dG = S(count::leibniz(m, K, count::window(pb.window, K, pb.particles.per_particle()))) * eps * g.Gabs[j];
+    const Matrix<S> dG = S(count::leibniz(m, K, count::window(pb.window, K, pb.particles.per_particle(), pb.particles.support_slope() != 0))) * eps * g.Gabs[j];
     for (int k = 0; k <= K; ++k) {
       for (int t = 0; t <= k; ++t) {
         Matrix<S> row = Matrix<S>::Zero(1, m + 1);

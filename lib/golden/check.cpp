@@ -1,6 +1,7 @@
 #include "golden/check.hpp"
 
 #include "arith/engine_dispatch.hpp"
+#include "core/diffuse_operators.hpp"
 #include "core/evaluation_convert.hpp"
 #include "golden/entries.hpp"
 #include "golden/sha256.hpp"
@@ -107,6 +108,10 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
     exact_inputs = exact_inputs && ScalarTraits<S>::to_rational(pb.particles.target()->factor) == scene.target_factor;
 
   std::optional<Problem<Rational>> rounded_pb;
+  if (!exact_inputs && !scene.window.is_rational())
+    throw BadInput(scene.path + ": particles", "(inputs not representable in " + ScalarTraits<S>::name() + ")",
+                   "a golden file of the " + scene.window.name() + " window is checked where the engine holds its "
+                   "inputs exactly (the input shift is computed in rationals, which that window is not)");
   if (!exact_inputs) {
     rounded_pb = instantiate<Rational>(rounded_scene(scene, pb));
     for (int i = 0; i < pb.mesh.node_count(); ++i)
@@ -121,20 +126,18 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
   std::vector<Recomputed> result;
   const auto flags = is_exact_v<S> ? core::update_default : core::update_default | core::update_inverse;
   Evaluator<S> point(pb, scene.K, flags);
-  std::vector<Evaluator<S>> operators;  // the diffuse orders 0..D
-  for (int k = 0; k <= scene.diffuse; ++k) operators.emplace_back(pb, 0, flags, EvalOptions{.diffuse = k});
+  core::DiffuseOperators<S> operators(pb, scene.diffuse, flags);
+  std::optional<core::DiffuseOperators<Rational>> rounded_operators;
+  if (rounded_pb) rounded_operators.emplace(*rounded_pb, scene.diffuse);
   for (const auto& sp : scene.points) {
     const S x = ScalarTraits<S>::from_rational(sp.x);
     const auto& ev = point.reinit(x, sp.text);
     require_finite(ev, ScalarTraits<S>::name(), sp.text);
     std::vector<Entry<S>> entries;
-    std::vector<PointEvaluation<S>> ops;
+    const auto& ops = operators.reinit(x, sp.text);
     std::vector<PointAllowances<S>> ops_al;
-    for (auto& op : operators) {
-      ops.push_back(op.reinit(x, sp.text));
-      require_finite(ops.back(), ScalarTraits<S>::name(), sp.text);
-      if constexpr (!is_exact_v<S>) ops_al.push_back(point_allowances(op.problem(), op));
-    }
+    if constexpr (!is_exact_v<S>)
+      for (int k = 0; k < operators.orders(); ++k) ops_al.push_back(point_allowances(operators.order(k).problem(), operators.order(k)));
     if constexpr (is_exact_v<S>) {
       entries = point_entries<S>(pb, ev, nullptr);
       for (auto& e : diffuse_entries<S>(ops, nullptr)) entries.push_back(std::move(e));
@@ -153,9 +156,8 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
       const auto rev = evaluate(*rounded_pb, xr, scene.K, sp.text);
       rc.shifted.emplace();
       for (const auto& e : point_entries<Rational>(*rounded_pb, rev, nullptr)) (*rc.shifted)[{e.quantity, e.indices}] = e.value;
-      std::vector<PointEvaluation<Rational>> rops;
-      for (int k = 0; k <= scene.diffuse; ++k) rops.push_back(evaluate(*rounded_pb, xr, 0, sp.text, EvalOptions{.diffuse = k}));
-      for (const auto& e : diffuse_entries<Rational>(rops, nullptr)) (*rc.shifted)[{e.quantity, e.indices}] = e.value;
+      for (const auto& e : diffuse_entries<Rational>(rounded_operators->reinit(xr, sp.text), nullptr))
+        (*rc.shifted)[{e.quantity, e.indices}] = e.value;
     }
     result.push_back(std::move(rc));
   }
@@ -166,7 +168,8 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
 // (plus the exact input shift) and the computed value. A value the engine
 // does not produce (a particle outside its I_x^ρ) is computed as 0 with the
 // allowance 0: then only an exact 0 passes.
-Comparison compare_value(const GoldenPoint& pt, const GoldenValue& v, const Recomputed& rc, Outcome& out) {
+Comparison compare_value(const GoldenPoint& pt, const GoldenValue& v, const Recomputed& rc, const Rational& reference_error,
+                         Outcome& out) {
   Comparison c{rational_string(pt.x), v.quantity, indices_text(v.indices), v.exact, Rational(0), Rational(0), Rational(0)};
   const Key key{v.quantity, v.indices};
   auto it = rc.entries.find(key);
@@ -183,15 +186,25 @@ Comparison compare_value(const GoldenPoint& pt, const GoldenValue& v, const Reco
     const Rational shifted = s == rc.shifted->end() ? Rational(0) : s->second;
     c.allowance += abs(Rational(shifted - v.exact));
   }
+  c.allowance += reference_error * (1 + abs(v.exact));  // an MPFR reference value's own error (0 when exact)
   return c;
 }
 
+// The bound on |file value − true value| relative to 1 + |value| of a file
+// of MPFR reference values (problem.reference.error); 0 for exact values.
+Rational reference_error(const GoldenFile& g) {
+  return g.problem.contains("reference") ? *parse_rational(g.problem["reference"]["error"].get<std::string>()) : Rational(0);
+}
+
 }  // namespace
+
+bool holds_exact_values(const std::string& golden_path) { return !read_golden(golden_path).problem.contains("reference"); }
 
 Outcome check_golden(const std::string& golden_path, const EngineSpec& engine) {
   const GoldenFile g = read_golden(golden_path);
   const SceneSpec scene = load_scene(g, golden_path);
   check_engine_allowed(scene, engine);
+  const Rational ref_error = reference_error(g);
   Outcome out;
   out.golden = golden_path;
   out.engine = engine.name();
@@ -206,7 +219,7 @@ Outcome check_golden(const std::string& golden_path, const EngineSpec& engine) {
   for (std::size_t p = 0; p < g.points.size(); ++p) {
     std::size_t matched = 0;
     for (const auto& v : g.points[p].values) {
-      out.values.push_back(compare_value(g.points[p], v, rc[p], out));
+      out.values.push_back(compare_value(g.points[p], v, rc[p], ref_error, out));
       ++matched;
     }
     if (matched != rc[p].entries.size())
@@ -227,6 +240,7 @@ Outcome compare_golden(const std::string& golden_path, const std::string& csv_pa
   out.points = static_cast<long>(g.points.size());
   check_doubles(g, out);
   const auto rc = recompute<double>(scene, out);
+  const Rational ref_error = reference_error(g);
 
   // Their x matches a golden x when it is the same rational or reads back as
   // the same double (a code that prints x with 17 digits).
@@ -260,7 +274,7 @@ Outcome compare_golden(const std::string& golden_path, const std::string& csv_pa
   long provided = 0;
   for (std::size_t p = 0; p < g.points.size(); ++p)
     for (const auto& v : g.points[p].values) {
-      Comparison c = compare_value(g.points[p], v, rc[p], out);
+      Comparison c = compare_value(g.points[p], v, rc[p], ref_error, out);
       auto it = theirs.find({p, {v.quantity, v.indices}});
       c.provided = it != theirs.end();
       if (c.provided) {

@@ -40,6 +40,9 @@ struct Outcome {
 /// recorded path (from the working directory, else from the golden file's
 /// directory or one above it) and must still have the recorded SHA-256.
 Outcome check_golden(const std::string& golden_path, const EngineSpec& engine);
+/// False for a file of MPFR reference values (a window that is not rational
+/// at rational points, problem.reference), which the exact engine cannot check.
+bool holds_exact_values(const std::string& golden_path);
 
 /// Reads another code's values (CSV, the golden layout; its `double` column is
 /// the value compared, its `exact` column may be empty) and compares them

@@ -1,5 +1,7 @@
 #include "golden/generate.hpp"
 
+#include "arith/errors.hpp"
+#include "core/diffuse_operators.hpp"
 #include "golden/entries.hpp"
 #include "golden/sha256.hpp"
 #include "scene/scene.hpp"
@@ -16,12 +18,43 @@ nlohmann::ordered_json rationals(const std::vector<Rational>& v) {
   return out;
 }
 
+/// Every value of the golden file at each sample point, in scalar S.
+template <class S>
+std::vector<std::vector<Entry<S>>> point_values(const SceneSpec& scene) {
+  const Problem<S> pb = instantiate<S>(scene);
+  core::DiffuseOperators<S> operators(pb, scene.diffuse);
+  std::vector<std::vector<Entry<S>>> out;
+  for (const auto& sp : scene.points) {
+    const S x = ScalarTraits<S>::from_rational(sp.x);
+    const auto ev = evaluate(pb, x, scene.K, sp.text);
+    require_finite(ev, ScalarTraits<S>::name(), sp.text);
+    auto entries = point_entries<S>(pb, ev, nullptr);
+    for (auto& e : diffuse_entries<S>(operators.reinit(x, sp.text), nullptr)) entries.push_back(std::move(e));
+    out.push_back(std::move(entries));
+  }
+  return out;
+}
+
+/// v rounded to the nearest multiple of 10^(max(e, 0) − digits + 1), 10^e ≤
+/// |v| < 10^(e+1): `digits` significant digits, and none below 10^(1 − digits).
+Rational round_to_digits(const Rational& v, int digits) {
+  const Rational mag = abs(v);
+  int e = 0;
+  for (Rational ten(10); mag >= ten; ten *= 10) ++e;
+  Rational unit(1);
+  for (int i = 0; i < digits - 1 - e; ++i) unit /= 10;
+  for (int i = 0; i < e - digits + 1; ++i) unit *= 10;
+  const Rational q = mag / unit;
+  const Integer n = (2 * numerator(q) + denominator(q)) / (2 * denominator(q));  // ⌊q + 1/2⌋
+  return v < 0 ? Rational(-Rational(n) * unit) : Rational(Rational(n) * unit);
+}
+
 }  // namespace
 
 GoldenFile generate_golden(const std::string& scene_path, const std::string& version) {
   const std::string bytes = read_bytes(scene_path);
   const SceneSpec scene = parse_scene(bytes, scene_path);
-  check_engine_allowed(scene, EngineSpec{EngineSpec::Kind::exact, 0});
+  if (scene.window.is_rational()) check_engine_allowed(scene, EngineSpec{EngineSpec::Kind::exact, 0});
   if (scene.points.empty())
     throw BadInput(scene_path + ": sample", "(no points)", "a golden scene needs sample.points or sample.per_element");
 
@@ -48,15 +81,51 @@ GoldenFile generate_golden(const std::string& scene_path, const std::string& ver
   g.problem["vertices"] = rationals(scene.vertices);
   g.problem["particles"] = rationals(scene.particles);
 
-  const Problem<Rational> pb = instantiate<Rational>(scene);
-  for (const auto& sp : scene.points) {
-    const auto ev = evaluate(pb, sp.x, scene.K, sp.text);
-    GoldenPoint pt{sp.x, ev.fe.element, {}};
-    auto entries = point_entries<Rational>(pb, ev, nullptr);
-    std::vector<PointEvaluation<Rational>> ops;
-    for (int k = 0; k <= scene.diffuse; ++k) ops.push_back(evaluate(pb, sp.x, 0, sp.text, EvalOptions{.diffuse = k}));
-    for (auto& e : diffuse_entries<Rational>(ops, nullptr)) entries.push_back(std::move(e));
-    for (auto& e : entries)
+  std::vector<std::vector<Entry<Rational>>> values;
+  if (scene.window.is_rational()) {
+    values = point_values<Rational>(scene);
+  } else {
+    // A window that is not rational at rational points (the Gaussian): MPFR
+    // at reference_bits, each value checked against MPFR at check_bits and
+    // rounded to reference_digits. Where they agree to 10^(−digits − 10) the
+    // wider one is taken to be that close to the true value, so the file's
+    // value is within 10^(2 − digits) (1 + |v|) of it: golden check and
+    // compare add that to every allowance.
+    constexpr int reference_bits = 384, check_bits = 320, reference_digits = 50;
+    auto in_rationals = [&](int bits) {
+      const MpfrPrecisionScope scope(bits);
+      std::vector<std::vector<Entry<Rational>>> out;
+      for (const auto& pt : point_values<Mpfr>(scene)) {
+        out.emplace_back();
+        for (const auto& e : pt) out.back().push_back({e.quantity, e.indices, ScalarTraits<Mpfr>::to_rational(e.value), {}, {}});
+      }
+      return out;
+    };
+    values = in_rationals(reference_bits);
+    const auto check = in_rationals(check_bits);
+    Rational agreement(1);
+    for (int i = 0; i < reference_digits + 10; ++i) agreement /= 10;
+    for (std::size_t p = 0; p < values.size(); ++p)
+      for (std::size_t i = 0; i < values[p].size(); ++i) {
+        auto& v = values[p][i].value;
+        if (abs(Rational(v - check[p][i].value)) > agreement * (1 + abs(v)))
+          throw NumericalBreakdown("golden generate " + scene_path + ": x = " + scene.points[p].text + " " +
+                                   values[p][i].quantity + ": MPFR at " + std::to_string(reference_bits) + " and " +
+                                   std::to_string(check_bits) + " bits disagree beyond 10^-" +
+                                   std::to_string(reference_digits + 10));
+        v = round_to_digits(v, reference_digits);
+      }
+    Rational error(1);
+    for (int i = 0; i < reference_digits - 2; ++i) error /= 10;
+    g.problem["reference"] = {{"engine", "mpfr:" + std::to_string(reference_bits)},
+                              {"checked_against", "mpfr:" + std::to_string(check_bits)},
+                              {"digits", reference_digits},
+                              {"error", rational_string(error)}};
+  }
+  const FeMesh<Rational> mesh(scene.vertices, scene.order);
+  for (std::size_t p = 0; p < scene.points.size(); ++p) {
+    GoldenPoint pt{scene.points[p].x, mesh.element_of(scene.points[p].x), {}};
+    for (auto& e : values[p])
       pt.values.push_back({e.quantity, e.indices, e.value, ScalarTraits<double>::from_rational(e.value)});
     g.points.push_back(std::move(pt));
   }

@@ -52,7 +52,8 @@ std::string to_json_text(const GoldenFile& g) {
   provenance["scene_sha256"] = g.scene_sha256;
   provenance["generator"] = g.generator;
   provenance["version"] = g.version;
-  provenance["engine"] = "exact";
+  // An MPFR reference file (a window that is not rational) names its MPFR engine.
+  provenance["engine"] = g.problem.contains("reference") ? g.problem["reference"]["engine"] : ojson("exact");
   std::ostringstream os;
   os << "{\n"
      << "  \"format\": " << ojson(format_name).dump() << ",\n"

@@ -6,7 +6,8 @@
 // that holds r. Horner's rule in floating point satisfies
 // |fl(φ^(k)) − φ^(k)| ≤ γ_{2d} |φ|^(k) (Higham §5.1), so near the edge of the
 // support, where φ itself vanishes like a power of 1 − r, the error is set by
-// this magnitude, not by |φ|. The Gaussian's magnitude is |φ^(k)| itself.
+// this magnitude, not by |φ|. The Gaussian's magnitude is |φ^(k)| itself, and
+// for the shifted one's value (e + g(1))/(1 − g(1)).
 #pragma once
 
 #include "model/window.hpp"
@@ -22,6 +23,14 @@ void window_magnitudes(const Window& window, const S& z, int K, S* out) {
   if (window.kind() == WindowKind::gaussian) {
     window.derivatives(z, K, out);
     for (int k = 0; k <= K; ++k) out[k] = abs(out[k]);
+    // Shifted, φ = (e − g(1))/(1 − g(1)) cancels towards the edge: its
+    // rounding is relative to (e + g(1))/(1 − g(1)).
+    if constexpr (!is_exact_v<S>)  // (the exact engine refuses the Gaussian)
+      if (window.gaussian_shifted()) {
+        using std::exp;
+        const S tail = exp(-ScalarTraits<S>::from_rational(window.gaussian_decay()));
+        out[0] += 2 * tail / (1 - tail);
+      }
     return;
   }
   const WindowPiece& piece = window.pieces()[static_cast<std::size_t>(window.piece_of(r))];

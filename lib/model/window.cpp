@@ -253,6 +253,14 @@ int Window::degree() const {
   return d;
 }
 
+bool Window::weighs_edge() const {
+  if (open_) return false;
+  if (kind_ == WindowKind::gaussian) return !shifted_;
+  Rational sum(0);  // the last piece, Σ c_n r^n in r = |z|, at r = 1
+  for (const auto& c : pieces_.back().in_r) sum += c;
+  return sum > 0;
+}
+
 std::vector<std::string> Window::breakpoints() const {
   std::vector<std::string> out;
   for (std::size_t p = 0; p < pieces_.size(); ++p)  // not where the same polynomial goes on

@@ -90,6 +90,9 @@ class Window {
 
   /// The support's edge: closed (|z| ≤ 1, the default) or open (|z| < 1).
   bool open() const { return open_; }
+  /// φ(1) > 0 on a closed support: a particle on the support's edge carries
+  /// weight (a Gaussian that is not shifted, a boxcar), exactly decided.
+  bool weighs_edge() const;
   void set_open(bool open) { open_ = open; }
   /// Derivatives of the pieces (one-sided at the joins and the edge) instead
   /// of derivatives on R: lets K exceed smoothness().
@@ -163,10 +166,12 @@ void Window::derivatives(const S& z, int K, S* out) const {
       const S a = ScalarTraits<S>::from_rational(decay_);
       S e, tail;
       if (shape_) {
+        // The tail by the same operations as e at z = 1, so that φ(±1) = 0
+        // exactly in every engine (the particles on the edge weigh nothing).
         const S c = ScalarTraits<S>::from_rational(*shape_);
-        const S u = z / c;
+        const S u = z / c, edge = S(1) / c;
         e = exp(-u * u);
-        tail = shifted_ ? S(exp(-S(1) / (c * c))) : S(0);
+        tail = shifted_ ? S(exp(-edge * edge)) : S(0);
       } else {
         e = exp(-a * z * z);
         tail = shifted_ ? S(exp(-a)) : S(0);

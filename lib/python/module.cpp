@@ -20,6 +20,7 @@
 #include "core/evaluator.hpp"
 #include "core/evaluation_convert.hpp"
 #include "core/lemmas.hpp"
+#include "core/diffuse_operators.hpp"
 #include "core/sweep_points.hpp"
 #include "golden/check.hpp"
 #include "golden/generate.hpp"
@@ -195,6 +196,12 @@ py::dict point_dict(const Problem<S>& pb, const PointEvaluation<S>& ev) {
     M.append(P::table(m + 1, m + 1, [&](int a, int b) { return ev.gram[static_cast<std::size_t>(k)](a, b); }));
   d["M"] = M;
   d["extended"] = ev.extended;
+  if (pb.particles.per_target()) {  // ε(x) and its slopes, as eval's JSON gives them
+    const auto at = pb.particles.support_near(ev.x);
+    d["support"] = P::scalar(at.distance);
+    d["support_slope"] = P::scalar(S(pb.particles.target()->factor * at.slope_right));
+    d["support_kink"] = at.kink();
+  }
   if (pb.mls()) return d;  // no FE part
   const int nf = static_cast<int>(ev.fe.d.rows());
   d["fe_nodes"] = index_range(ev.fe.first_node, nf);
@@ -226,10 +233,7 @@ py::object evaluate_point(const Scene& scene, const py::handle& x, const std::st
       const S xs = ScalarTraits<S>::from_rational(pt.x);
       ev = evaluate(pb, xs, K, pt.text);
       require_finite(ev, ScalarTraits<S>::name(), pt.text);
-      for (int k = 0; k <= diffuse; ++k) {
-        ops.push_back(evaluate(pb, xs, 0, pt.text, EvalOptions{.diffuse = k}));
-        require_finite(ops.back(), ScalarTraits<S>::name(), pt.text);
-      }
+      ops = core::DiffuseOperators<S>(pb, diffuse).reinit(xs, pt.text);
     }
     py::dict d = point_dict(pb, ev);
     if (diffuse >= 0)
@@ -264,7 +268,7 @@ py::dict sweep_arrays(const Scene& scene, py::array_t<double, py::array::c_style
                      "outside the domain [" + rational_string(a) + ", " + rational_string(b) + "]");
     x[i] = static_cast<S>(v);
   }
-  const int stride = core::BatchEvaluatorOf<S>(pb, K).max_neighbours(), m1 = pb.m + 1;
+  const int stride = core::sweep_stride<S>(pb, K, x), m1 = pb.m + 1;
   py::array_t<int> first(static_cast<py::ssize_t>(n)), count(static_cast<py::ssize_t>(n));
   py::array_t<S> N({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(stride), static_cast<py::ssize_t>(K + 1)});
   py::array_t<S> alpha(with_alpha ? std::vector<py::ssize_t>{static_cast<py::ssize_t>(n), K + 1, m1}

@@ -92,10 +92,6 @@ void check_engine_allowed(const SceneSpec& scene, const EngineSpec& engine) {
 }
 
 void check_derivative_order(const SceneSpec& scene, int K, const std::string& field) {
-  if (scene.per_target() && K > 0)
-    throw BadInput(field, std::to_string(K),
-                   "a per-target support ε(x) is only piecewise linear in x, so N_j is evaluated at K = 0; the "
-                   "derivatives GMLS codes take are those of the fit (sample.diffuse)");
   if (K > scene.window.derivative_limit())
     throw BadInput(field, std::to_string(K),
                    "the " + scene.window.name() + " window is only C^" +
@@ -293,10 +289,17 @@ void read_dilations(const Reader& in, SceneSpec& s) {
               "particle) needs both fields");
     const auto& fn = *in.find("particles", "target_factor");
     s.target_factor = in.number(fn, "particles.target_factor");
-    // c > 1 keeps the k nearest particles strictly inside ε(x), where φ > 0.
-    if (s.target_factor <= 1)
+    // c > 1 keeps the k nearest particles strictly inside ε(x), where φ > 0;
+    // c = 1 puts the k-th on the edge, which only a window that weighs its
+    // closed edge counts (Medusa's convention: the k nearest, scaled to the
+    // farthest of them, a Gaussian).
+    if (s.target_factor < 1 || (s.target_factor == 1 && !s.window.weighs_edge()))
       in.fail("particles.target_factor", in.literal(fn),
-              "must be > 1 (with c ≤ 1 the k-th nearest particle sits on or outside the support's edge)");
+              s.target_factor < 1 ? "must be ≥ 1 (with c < 1 the k-th nearest particle lies outside the support)"
+                                  : "c = 1 puts the k-th nearest particle on the support's edge, where the " +
+                                        s.window.name() +
+                                        " window is 0 (or the support is open): give c > 1, or a window "
+                                        "positive on its closed edge (a Gaussian with shifted = false)");
     const auto& kn = *in.find("particles", "target_neighbour");
     s.target_neighbour =
         static_cast<int>(in.integer(kn, "particles.target_neighbour", 1, static_cast<long>(s.particles.size())));

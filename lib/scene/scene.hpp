@@ -47,9 +47,11 @@ struct SceneSpec {
   /// x_j to its `dilation_neighbour`-th nearest other particle); empty: every
   /// particle has ρ. The window of particle j is φ((x − x_j)/ρ_j).
   std::vector<Rational> dilations;
-  /// A per-target support (GMLS codes; MLS mode, K = 0): at x the one
-  /// dilation ε(x) = target_factor · (distance from x to its
-  /// target_neighbour-th nearest particle); rho is then 0 (unused).
+  /// A per-target support (GMLS codes; MLS mode): at x the one dilation
+  /// ε(x) = target_factor · (distance from x to its target_neighbour-th
+  /// nearest particle), piecewise linear in x; derivatives d^k N_j/dx^k
+  /// see it move and are taken from the right where it has a kink; rho is
+  /// then 0 (unused).
   Rational target_factor;
   int target_neighbour = 0;
   Window window{WindowKind::cubic_spline};

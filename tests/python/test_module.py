@@ -173,8 +173,20 @@ def test_per_particle_and_per_target_supports_are_read_and_evaluated():
     point = enrich.evaluate(target, "1/4", "exact")
     total = sum(row[0] for row in point["N_rho"])
     assert total == 1  # the partition of unity, exactly
-    with pytest.raises(ValueError, match="particles.target_factor"):
-        enrich.shape_functions(target, [0.25, 0.5])
+    # d_5(1/4) = 1/4, from the particles 0 and 1/2 alike: a kink; just right of 1/4 the 5th is 1/2 (eps falls).
+    assert point["support"] == Fraction(3, 8) and point["support_kink"]
+    assert point["support_slope"] == -Fraction(3, 2)
+    # The array call goes point by point through the same evaluator: the same doubles.
+    xs = [0.0, 0.25, 0.34375, 0.5, 1.0]
+    arrays = enrich.shape_functions(target, xs)
+    for q, x in enumerate(xs):
+        single = enrich.evaluate(target, x, "double")
+        assert arrays["first"][q] == single["particles"][0] and arrays["count"][q] == len(single["particles"])
+        assert [arrays["N"][q][i][0] for i in range(arrays["count"][q])] == [row[0] for row in single["N_rho"]]
+    # True derivatives see eps(x) move; at the kink 11/32 they are those from the right.
+    moving = enrich.read_scene("data/scenes/golden/mls_m2_target_derivatives_wendland_c4.toml")
+    kink = enrich.evaluate(moving, "11/32", "exact", 2)
+    assert kink["support_kink"] and sum(row[1] for row in kink["N_rho"]) == 0 and sum(row[2] for row in kink["N_rho"]) == 0
 
 
 def test_run_gives_the_report_of_the_run_command(tmp_path):

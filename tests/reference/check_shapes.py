@@ -54,7 +54,11 @@ BOUND_C = {"N": F(1, 100), "alpha": F(5, 100), "diffuse": F(2, 100)}
 # window's outer half in s = 1 - r, where (1 - r^2)^3 = 8s^3 - 12s^4 + 6s^5 - s^6
 # has a majorant up to 16 times larger: its scenes get that factor (measured
 # ratio 0.080 for N and 0.078 for alpha, golden/mls_m1_power_2_3, x = 5/32).
-WINDOW_FACTOR = {"power": 16}
+# A Gaussian's scale is about its value (its evaluation has no cancellation
+# to majorise), so the solve's own rounding weighs more against it: factor 32
+# (measured ratios 0.18 for N and 0.32 for alpha, golden/p1_gaussian_uniform,
+# x = 5/8; 0.13 and 0.16 on golden/mls_m2_medusa_gaussian).
+WINDOW_FACTOR = {"power": 16, "gaussian": 32}
 AUDIT_ULPS = F(1, 2 ** 52)
 # The audit computes three bases exactly with double errors at every point:
 # these two take 20 s and 31 s of audit alone on a 2-core machine, so their
@@ -111,6 +115,7 @@ def compare_exact(scene, doc, out):
         eq(x, "x", tp["x"], x)
         eq(x, "element", tp["element"], rp["element"])
         eq(x, "support eps(x) (per-target)", tp.get("support"), rp.get("support"))
+        eq(x, "support slope from the right (per-target)", tp.get("support_slope"), rp.get("support_slope"))
         m1 = prob["m"] + 1
         mom = rp["gram_moments"]
         for a in range(m1):

@@ -15,7 +15,9 @@ rationals (fractions.Fraction), at the scene's points:
     for every j with |x - x_j| <= rho;
   * the Lemma 3.3 sums S_{r,k} = sum_i (x - x_i)^r d^k N_i^h/dx^k, r = 0..m+1;
   * a per-target support (GMLS codes): at each x the one dilation
-    eps(x) = c d_k(x), the k-th smallest distance from x to a particle times c, K = 0;
+    eps(x) = c d_k(x), the k-th smallest distance from x to a particle times c;
+    the windows phi((x - x_j)/eps(x)) carry its slope from the right into the
+    derivatives (the basis stays scaled by eps(x0));
   * in MLS mode, the diffuse (GMLS) operator coefficients c_j^(k), k = 0..m: the
     k-th derivative at x of the weighted least-squares fit of the data e_j, in
     the unscaled monomials y^a (G b = V^T Phi e_j, c_j^(k) = sum_a b_a (a)_k x^(a-k));
@@ -32,9 +34,9 @@ windows are their textbook piecewise polynomials in r = |z| (as generate.py):
 cubic 2/3 - 4r^2 + 4r^3 (r <= 1/2), 4/3 - 4r + 4r^2 - (4/3)r^3 (1/2 < r <= 1);
 quartic 1 - 6r^2 + 8r^3 - 3r^4; Wendland's psi_{3,k} multiplied out from
 (1 - r)^l times their factor, (1 - r^a)^b by the binomial theorem, a
-piecewise window as the scene writes it. The Gaussian window (only p2_m3_gaussian, K = 0)
-is computed with decimal at 80 digits and used only for the floating
-comparison (the exact engine refuses it).
+piecewise window as the scene writes it. The Gaussian windows (exp(-a z^2),
+shifted or cut, K = 0) are computed with decimal at 80 digits and used only
+for the floating comparison (the exact engine refuses them).
 
 Each point also gets a first-order forward-error scale s for double (the
 "Error scale" block of evaluate()): a componentwise (Skeel-type) bound of the
@@ -120,7 +122,22 @@ def window_name(parts, table):
             return str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
         return "piecewise(" + ";".join(text(e) + ":" + ",".join(text(v) for v in cs)
                                        for e, cs in zip(table["ends"], table["pieces"])) + ")"
+    if name == "gaussian" and any(k in table for k in ("shape", "decay", "shifted")):
+        def text(q):
+            q = num(q)
+            return str(q.numerator) if q.denominator == 1 else f"{q.numerator}/{q.denominator}"
+        given = "decay=" + text(table["decay"]) if "decay" in table else "shape=" + text(table.get("shape", "2/5"))
+        if given == "shape=2/5" and table.get("shifted", True):
+            return "gaussian"
+        return f"gaussian({given},{'shifted' if table.get('shifted', True) else 'cut'})"
     return name
+
+
+def gaussian_parameters(table):
+    """(a, shifted, open edge) of exp(-a z^2): a = 1/c^2 from the shape c
+    (default 2/5) or the decay a as given."""
+    a = num(table["decay"]) if "decay" in table else 1 / num(table.get("shape", "2/5")) ** 2
+    return a, bool(table.get("shifted", True)), table.get("support", "closed") == "open"
 
 
 def window_pieces(parts, table):
@@ -214,6 +231,7 @@ def read_scene(path):
             "a": a, "b": b, "rho": rho, "particles": particles, "window": parts["window"],
             "rhos": rhos or [rho] * len(particles), "per_particle": rhos is not None, "target": target,
             "pieces": window_pieces(parts, d.get("window", {})),
+            "gaussian": gaussian_parameters(d.get("window", {})),
             "window_name": window_name(parts, d.get("window", {})),
             "points": sorted(points), "K_scene": int(sample.get("derivatives", 0))}
 
@@ -315,15 +333,18 @@ def window_jet(sc, z, K, zabs=None):
     condition scale of its evaluation)."""
     z0 = z[0]
     zero = z0 * 0
-    if sc["pieces"] is None:  # the default Gaussian
+    if sc["pieces"] is None:  # a Gaussian exp(-a z^2), shifted to 0 at |z| = 1 or cut there
         assert K == 0
-        if abs(z0) > 1:
+        a, shifted, open_edge = sc["gaussian"]
+        if abs(z0) > 1 or (abs(z0) == 1 and open_edge):
             return [zero], [0.0]
-        if abs(z0) == 1:  # phi = 0 exactly; the scale of its evaluation is not
+        if abs(z0) == 1 and shifted:  # phi = 0 exactly; the scale of its evaluation is not
             z0 = zero + 1
-        c = Decimal(2) / Decimal(5)
-        u = (z0 / c) ** 2
-        tail = (-(1 / (c * c))).exp()
+        a = Decimal(a.numerator) / Decimal(a.denominator)
+        u = a * z0 ** 2
+        if not shifted:
+            return [(-u).exp()], [float((-u).exp() * (1 + u))]
+        tail = (-a).exp()
         return [((-u).exp() - tail) / (1 - tail)], [float(((-u).exp() * (1 + u) + tail) / (1 - tail))]
     pieces = sc["pieces"]
     r0 = abs(z0)
@@ -456,11 +477,18 @@ def lin_abs(x0, c, K, scale, rep):
 def evaluate(sc, x0, K, conv=lambda q: q):
     """Every object at x0 with derivatives to K. conv maps the scene's rationals
     into the number type (identity for exact, Decimal for the Gaussian)."""
-    if sc["target"]:  # at x0: the one dilation eps(x0) = c x (the k-th smallest distance), K = 0
+    if sc["target"]:
+        # At x0 the one dilation eps(x0) = c d_k(x0), d_k the k-th smallest
+        # distance. Near x0 (from the right) d_k follows one particle's
+        # distance: |x - x_j| grows with x for x_j <= x0 (slope +1), falls for
+        # x_j > x0 (-1); ordering (distance, slope) puts the one that stays
+        # k-th just right of x0 in place k. The windows see eps(x) = eps0 + b t.
         c, k = sc["target"]
-        eps = c * sorted(abs(x0 - xj) for xj in sc["particles"])[k - 1]
-        out = evaluate(dict(sc, rho=eps, rhos=[eps] * len(sc["particles"]), target=None), x0, K, conv)
+        d, s = sorted((abs(x0 - xj), 1 if xj <= x0 else -1) for xj in sc["particles"])[k - 1]
+        eps = c * d
+        out = evaluate(dict(sc, rho=eps, rhos=[eps] * len(sc["particles"]), target=None, eps_slope=c * s), x0, K, conv)
         out["support"] = eps
+        out["support_slope"] = c * s
         return out
     m, p, rho = sc["m"], sc["p"], conv(sc["rho"])
     x = conv(x0)
@@ -502,6 +530,11 @@ def evaluate(sc, x0, K, conv=lambda q: q):
         zabs.append(lin_abs(x, xj, K, 1 / rho, rx and representable(sc["particles"][j])))
         u = lin(x, xj, K, 1 / rj)
         uabs = lin_abs(x, xj, K, 1 / rj, rx and representable(sc["particles"][j]))
+        b = sc.get("eps_slope", 0)
+        if K >= 1 and b != 0:  # u_j = (x - x_j)/(eps0 + b t); majorant 1/(eps0 - |b| t)
+            u = jmul(lin(x, xj, K, 1), jinv(jadd(jconst(rj, K), [zero, conv(b)] + [zero] * (K - 1))))
+            uabs = jmul(lin_abs(x, xj, K, 1, rx and representable(sc["particles"][j])),
+                        [float(abs(F(b)) ** i / F(rj) ** (i + 1)) for i in range(K + 1)])
         ph, pa = window_jet(sc, u, K, uabs)
         phis.append(ph)
         phiabs.append(pa)
@@ -537,7 +570,7 @@ def evaluate(sc, x0, K, conv=lambda q: q):
                 Tabs[r] = jadd(Tabs[r], jmul(pwa[r], fe_abs[l]))
 
     out["card"] = len(act)
-    out["positive"] = sum(1 for j in act if abs(x0 - sc["particles"][j]) < sc["rhos"][j])
+    out["positive"] = sum(1 for ph in phis if ph[0] > 0)  # a cut Gaussian weighs its closed edge too
     M0 = [[Mj[a][b][0] for b in range(m + 1)] for a in range(m + 1)]
     out["gram"] = M0
     out["active"] = [(j, sc["particles"][j]) for j in act]
@@ -722,6 +755,7 @@ def point_json(ev, K):
          "alpha_err_scale": [[ftext(v) for v in row] for row in ev["alpha_scale"]]}
     if "support" in ev:
         d["support"] = qtext(ev["support"])
+        d["support_slope"] = qtext(ev["support_slope"])
     if "fe" in ev:
         d["fe"] = [{"node": i, "x": qtext(xi), "d": [qtext(v) for v in dv]} for i, xi, dv in ev["fe"]]
         d["lemma33"] = [{"r": r, "k": k, "value": qtext(v)} for r, k, v in ev["lemma33"]]
@@ -734,7 +768,7 @@ def scene_reference(rel):
     if sc["window"] == "gaussian" and sc["K_scene"] > 0:
         raise Skip("the Gaussian window is C^0 and the scene asks for derivatives: the tool refuses the scene (exit 2)")
     exact = sc["window"] != "gaussian"
-    K = 0 if not exact or sc["target"] else min(2 if sc["mode"] == "mls" else min(sc["p"], 2), smoothness(sc["pieces"]))
+    K = 0 if not exact else min(2 if sc["mode"] == "mls" else min(sc["p"], 2), smoothness(sc["pieces"]))
     doc = {"format": FORMAT,
            "provenance": {"generator": "tests/reference/shapes.py", "scene": rel,
                           "scene_sha256": hashlib.sha256(sc["raw"]).hexdigest()},

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <stdexcept>
+#include <vector>
 
 namespace enrich::bench {
 
@@ -27,6 +28,16 @@ class Baseline {
 
   Baseline(const Problem<S>& pb, int K) : pb_(pb), K_(K) {
     if (pb.m + 1 != M1) throw std::logic_error("baseline: m + 1 differs from the compile-time size");
+    if (pb.window.kind() == WindowKind::gaussian) throw std::logic_error("baseline: a polynomial window");
+    // The window as a user's code holds it: each piece's end and the
+    // coefficients of its derivatives in S, rounded once here.
+    for (const auto& piece : pb.window.pieces()) {
+      Piece q{ScalarTraits<S>::from_rational(piece.end), piece.in_s, {}};
+      for (int k = 0; k <= 2; ++k)
+        for (int n = k; n < static_cast<int>(piece.c.size()); ++n)
+          q.c[k].push_back(ScalarTraits<S>::from_rational(Rational(piece.c[static_cast<std::size_t>(n)] * falling(n, k))));
+      pieces_.push_back(std::move(q));
+    }
   }
 
   /// N_j^ρ(k) of the particles j = first.. of I_x^ρ into N[j][k]; returns card I_x^ρ.
@@ -44,7 +55,7 @@ class Baseline {
     for (int j = 0; j < n; ++j) {
       const S z = (x - pb_.particles.position(lo + j)) / rho;
       S phi[3];
-      pb_.window.derivatives(z, K_, phi);
+      window(z, phi);
       Vec P, dP, ddP;
       S power(1);
       for (int r = 0; r < M1; ++r) {
@@ -114,8 +125,33 @@ class Baseline {
   }
 
  private:
+  struct Piece {
+    S end;
+    bool in_s;                        ///< a polynomial in s = 1 − r, else in r
+    std::array<std::vector<S>, 3> c;  ///< d^k: the coefficients of t^(n−k), n = k..degree
+  };
+
+  /// φ^(k)(z), k ≤ K, by Horner on the piece that holds r = |z|.
+  void window(const S& z, S* phi) const {
+    using std::abs;
+    const S r = abs(z);
+    for (int k = 0; k <= K_; ++k) phi[k] = S(0);
+    if (r > S(1) || (pb_.window.open() && r == S(1))) return;
+    std::size_t p = 0;
+    while (p + 1 < pieces_.size() && r > pieces_[p].end) ++p;
+    const Piece& q = pieces_[p];
+    const S t = q.in_s ? S(S(1) - r) : r;
+    for (int k = 0; k <= K_; ++k) {
+      S v(0);
+      for (auto c = q.c[k].rbegin(); c != q.c[k].rend(); ++c) v = v * t + *c;
+      const bool flip = (z < S(0) && k % 2 == 1) != (q.in_s && k % 2 == 1);
+      phi[k] = flip ? S(-v) : v;
+    }
+  }
+
   const Problem<S>& pb_;
   int K_;
+  std::vector<Piece> pieces_;
 };
 
 }  // namespace enrich::bench

@@ -75,7 +75,8 @@ def evaluate(source, x, engine="double", derivatives=None, mpmath=False, diffuse
     M (K+1 tables (m+1, m+1)), T and alpha (K+1, m+1): M^(k), T^(k), alpha^(k) (2.7)-(2.8);
     N_h (p+1, K+1) on the nodes ``fe_nodes`` and S (m+2, K+1) the Lemma 3.3 sums S_{r,k}
     (enriched scenes only); ``extended``: the engine redid the point in wider precision;
-    with ``diffuse`` = D (MLS scenes; default the scene's sample.diffuse), diffuse (n, D+1):
+    with a per-target support, ``support`` eps(x), ``support_slope`` (d eps/dx from the
+    right, which the derivatives take) and ``support_kink``; with ``diffuse`` = D (MLS scenes; default the scene's sample.diffuse), diffuse (n, D+1):
     the diffuse (GMLS) operator coefficients c_j^(k), k <= D, of the same particles.
     Strings and floats are read exactly ("0.1" is 1/10, 0.1 the double nearest to it).
     """
@@ -96,7 +97,8 @@ def shape_functions(source, x, engine="double", derivatives=None, threads=1, alp
     Returns a dict of first (n,), count (n,), N (n, stride, K+1) and, with alpha=True,
     alpha (n, K+1, m+1):
     N[q, i, k] = d^k N_(first[q]+i)^rho/dx^k (x[q]) for i < count[q], 0 beyond. In double
-    and long double the arrays are numpy's, from the batch call (core/sweep_points.hpp);
+    and long double the arrays are numpy's, from the batch call (core/sweep_points.hpp;
+    a per-target support goes point by point through the point evaluator);
     in exact and MPFR engines N and alpha are lists of per-point tables.
     """
     sc = scene(source)
