@@ -68,7 +68,7 @@ const char* scenes[] = {"p1_cubic_uniform",          "p2_quartic_nonuniform",   
                         "mls_m3_diffuse_cubic",      "mls_m2_diffuse_power_1_2",  "mls_m2_dilations_cubic",
                         "mls_m1_dilation_rule_wendland_c2", "p1_dilations_cubic", "mls_m2_target_wendland_c2",
                         "mls_m2_target_power_1_2", "mls_m2_target_derivatives_wendland_c4",
-                        "mls_m2_medusa_gaussian",    "p1_gaussian_uniform"};
+                        "mls_m2_medusa_gaussian",    "p1_gaussian_uniform",       "mls_m3_wendland_c6"};
 
 }  // namespace
 
@@ -113,7 +113,7 @@ TEST_CASE("each committed golden JSON records the SHA-256 of the CSV beside it")
   }
 }
 
-TEST_CASE("the committed catalogue covers p = 1..4, six polynomial windows and orders up to 2") {
+TEST_CASE("the committed catalogue covers p = 1..4, every window family and orders up to 2") {
   std::set<int> orders, derivatives;
   std::set<std::string> windows;
   long values = 0;
@@ -128,8 +128,8 @@ TEST_CASE("the committed catalogue covers p = 1..4, six polynomial windows and o
     for (const auto& p : g.points) values += static_cast<long>(p.values.size());
   }
   CHECK(orders == std::set<int>{1, 2, 3, 4});
-  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "power(2,3)",
-                                         "power(1,2)", "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)", "gaussian",
+  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "wendland-c6",
+                                         "power(2,3)", "power(1,2)", "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)", "gaussian",
                                          "gaussian(decay=2,cut)"});
   CHECK(derivatives.count(2) == 1);
   CHECK(values > 2000);
@@ -207,8 +207,9 @@ TEST_CASE("the MLS golden files cover m = 1..4 and reproduce degree m exactly") 
     }
   }
   CHECK(ms == std::set<int>{1, 2, 3, 4});
-  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "power(2,3)",
-                                         "power(1,2)", "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)", "gaussian(decay=2,cut)"});
+  CHECK(windows == std::set<std::string>{"cubic-spline", "quartic-spline", "wendland-c2", "wendland-c4", "wendland-c6",
+                                         "power(2,3)", "power(1,2)", "piecewise(1/2:1,0,-6,6;1:2,-6,6,-2)",
+                                         "gaussian(decay=2,cut)"});
   CHECK(with_diffuse == 6);
 }
 
