@@ -41,14 +41,24 @@ struct WindowTables {
     return ScalarTraits<S>::from_rational(Rational(c * f));
   }
 
+  /// An integer in S: exactly where it fits, else rounded once.
+  static S integer(mpz_srcptr z) {
+    if constexpr (std::is_floating_point_v<S>)
+      if (mpz_sizeinbase(z, 2) < 63) return static_cast<S>(mpz_get_si(z));
+    Rational q;
+    mpq_set_z(q.backend().data(), z);
+    return ScalarTraits<S>::from_rational(q);
+  }
+
   explicit WindowTables(const Window& w) : window(w) {
+    pieces.reserve(w.pieces().size());
     if (w.kind() == WindowKind::gaussian) return;
     for (const auto& wp : w.pieces()) {
       Piece& t = pieces.emplace_back();
       t.in_s = wp.in_s;
       t.top = static_cast<int>(wp.c.size()) - 1;
-      t.end_num = coefficient(Rational(numerator(wp.end)), 1);
-      t.end_den = coefficient(Rational(denominator(wp.end)), 1);
+      t.end_num = integer(mpq_numref(wp.end.backend().data()));
+      t.end_den = integer(mpq_denref(wp.end.backend().data()));
       t.c.assign(static_cast<std::size_t>((max_derivative + 1) * (t.top + 1)), S(0));
       for (int k = 0; k <= max_derivative; ++k)
         for (int n = k; n <= t.top; ++n)
