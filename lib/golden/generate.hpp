@@ -1,6 +1,9 @@
 // `enrich golden generate`: a scene's sample points evaluated in the exact
 // engine (GMP rationals), every value kept as a reduced rational and as its
-// correctly rounded double (ScalarTraits<double>::from_rational).
+// correctly rounded double (ScalarTraits<double>::from_rational). A window
+// that is not rational (the Gaussian) is evaluated in MPFR at 384 bits,
+// checked against 320 bits and kept to 50 digits, with the bound on its
+// error in problem.reference (data/README.md, "MPFR reference files").
 #pragma once
 
 #include "golden/golden_file.hpp"
