@@ -230,6 +230,12 @@ TEST_CASE("a golden file of MPFR reference values is checked within its stated e
     CHECK_FALSE(golden::check_golden(golden, *EngineSpec::parse(engine)).failed());
   }
   CHECK_THROWS_AS(golden::check_golden(golden, *EngineSpec::parse("exact")), BadInput);
+  // Over the catalogue the exact engine lists the two reference files as not checked, never as passed.
+  const auto catalogue = run(enrich_tool() + " golden check --engine exact");
+  CHECK(catalogue.code == 0);
+  CHECK(catalogue.out.find("golden data/golden/mls_m2_medusa_gaussian.json: NOT CHECKED in exact") != std::string::npos);
+  CHECK(catalogue.out.find("golden data/golden/p1_gaussian_uniform.json: NOT CHECKED in exact") != std::string::npos);
+  CHECK(catalogue.out.find(", 2 not checked: all values within their allowances") != std::string::npos);
   auto moved = [&](const Rational& by) {
     auto h = g;
     for (auto& v : h.points[2].values)
