@@ -22,11 +22,12 @@ nlohmann::ordered_json rationals(const std::vector<Rational>& v) {
 template <class S>
 std::vector<std::vector<Entry<S>>> point_values(const SceneSpec& scene) {
   const Problem<S> pb = instantiate<S>(scene);
+  Evaluator<S> point(pb, scene.K, core::update_default);
   core::DiffuseOperators<S> operators(pb, scene.diffuse);
   std::vector<std::vector<Entry<S>>> out;
   for (const auto& sp : scene.points) {
     const S x = ScalarTraits<S>::from_rational(sp.x);
-    const auto ev = evaluate(pb, x, scene.K, sp.text);
+    const auto& ev = point.reinit(x, sp.text);
     require_finite(ev, ScalarTraits<S>::name(), sp.text);
     auto entries = point_entries<S>(pb, ev, nullptr);
     for (auto& e : diffuse_entries<S>(operators.reinit(x, sp.text), nullptr)) entries.push_back(std::move(e));
@@ -35,15 +36,21 @@ std::vector<std::vector<Entry<S>>> point_values(const SceneSpec& scene) {
   return out;
 }
 
+/// 10^e, exactly.
+Rational power_of_ten(int e) {
+  Rational p(1);
+  for (int i = 0; i < e; ++i) p *= 10;
+  for (int i = 0; i > e; --i) p /= 10;
+  return p;
+}
+
 /// v rounded to the nearest multiple of 10^(max(e, 0) − digits + 1), 10^e ≤
 /// |v| < 10^(e+1): `digits` significant digits, and none below 10^(1 − digits).
 Rational round_to_digits(const Rational& v, int digits) {
   const Rational mag = abs(v);
   int e = 0;
   for (Rational ten(10); mag >= ten; ten *= 10) ++e;
-  Rational unit(1);
-  for (int i = 0; i < digits - 1 - e; ++i) unit /= 10;
-  for (int i = 0; i < e - digits + 1; ++i) unit *= 10;
+  const Rational unit = power_of_ten(e - digits + 1);
   const Rational q = mag / unit;
   const Integer n = (2 * numerator(q) + denominator(q)) / (2 * denominator(q));  // ⌊q + 1/2⌋
   return v < 0 ? Rational(-Rational(n) * unit) : Rational(Rational(n) * unit);
@@ -103,8 +110,7 @@ GoldenFile generate_golden(const std::string& scene_path, const std::string& ver
     };
     values = in_rationals(reference_bits);
     const auto check = in_rationals(check_bits);
-    Rational agreement(1);
-    for (int i = 0; i < reference_digits + 10; ++i) agreement /= 10;
+    const Rational agreement = power_of_ten(-(reference_digits + 10));
     for (std::size_t p = 0; p < values.size(); ++p)
       for (std::size_t i = 0; i < values[p].size(); ++i) {
         auto& v = values[p][i].value;
@@ -115,8 +121,7 @@ GoldenFile generate_golden(const std::string& scene_path, const std::string& ver
                                    std::to_string(reference_digits + 10));
         v = round_to_digits(v, reference_digits);
       }
-    Rational error(1);
-    for (int i = 0; i < reference_digits - 2; ++i) error /= 10;
+    const Rational error = power_of_ten(2 - reference_digits);
     g.problem["reference"] = {{"engine", "mpfr:" + std::to_string(reference_bits)},
                               {"checked_against", "mpfr:" + std::to_string(check_bits)},
                               {"digits", reference_digits},
