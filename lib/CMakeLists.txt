@@ -8,13 +8,16 @@ add_library(enrich_lib STATIC
   scene/refinement.cpp scene/gram_regularity.cpp
   scene/scene.cpp
   scene/toml_reader.cpp
+  scene/window_reader.cpp scene/cloud_scene.cpp
   core/lemmas.cpp
+  core/cloud_degeneracy.cpp
   checks/runner.cpp
   output/atomic_write.cpp
   checks/run_table.cpp
   output/gnuplot_runner.cpp
   eval/eval_json.cpp
   eval/shape_plot.cpp
+  eval/cloud_json.cpp
   checks/check_result.cpp)
 # Headers include each other from lib/'s root ("core/phases.hpp"); installed,
 # they sit under include/enrich/, which is on an installed user's path too.
@@ -44,7 +47,7 @@ target_link_libraries(enrich_lib PUBLIC OpenSSL::Crypto)
 find_library(ENRICH_MUPARSER muparser)
 enrich_require(ENRICH_MUPARSER libmuparser-dev "muparser (user-given target expressions)")
 target_sources(enrich_lib PRIVATE
-  model/window.cpp model/target.cpp converge/target.cpp converge/regime.cpp converge/refine.cpp converge/settings.cpp
+  model/window.cpp model/cloud_window.cpp model/target.cpp converge/target.cpp converge/regime.cpp converge/refine.cpp converge/settings.cpp
   converge/fit.cpp converge/sweep.cpp converge/sweep_report.cpp converge/gnuplot.cpp converge/plot.cpp
   converge/engine_cost.cpp converge/discretisation_cost.cpp)
 target_link_libraries(enrich_lib PUBLIC ${ENRICH_MUPARSER})
@@ -64,7 +67,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 # Conditioning audit of M(x) (`enrich audit`).
 target_sources(enrich_lib PRIVATE audit/audit_points.cpp audit/gram_figures.cpp
-  audit/scene_audit.cpp audit/audit_report.cpp audit/audit_plots.cpp)
+  audit/scene_audit.cpp audit/audit_report.cpp audit/audit_plots.cpp audit/cloud_audit.cpp)
 
 
 # The enriched Galerkin solve (lib/solve/): SuiteSparse 5.12 on Debian ships

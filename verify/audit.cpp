@@ -1,11 +1,13 @@
 // `enrich audit SCENE... [--samples N] [--refine 1,2,4] [--basis B] [--report FILE] [--plot DIR] [--table] [--quiet]`:
 // the conditioning audit of M(x) (lib/audit/scene_audit.hpp). Scenes whose
 // M(x) is singular somewhere are read too: the audit finds and explains
-// those points (Remark 2.3). Exit 0 when every scene meets the engine's
-// accuracy goal, 1 otherwise, 2 on bad input.
+// those points (Remark 2.3); so are point clouds ([cloud], audit/cloud_audit.hpp).
+// Exit 0 when every scene meets the engine's accuracy goal, 1 otherwise, 2 on
+// bad input.
 #include "arith/errors.hpp"
 #include "audit/audit_plots.hpp"
 #include "audit/audit_report.hpp"
+#include "audit/cloud_audit.hpp"
 #include "commands.hpp"
 #include "output/atomic_write.hpp"
 #include "output/version.hpp"
@@ -50,12 +52,18 @@ Action add_audit(CLI::App& app) {
     if (!basis) throw BadInput("--basis", opt->basis, "unknown basis (scaled, global, legendre)");
     options.basis = *basis;
     std::vector<SceneSpec> scenes;
+    std::vector<CloudSpec> clouds;
     const SceneOptions singular_allowed{.foreign_tables = {}, .gram_everywhere = false, .limits = {}};
     for (const auto& path : opt->scenes) {
+      if (is_cloud_scene(read_scene_text(path), path)) {
+        clouds.push_back(read_cloud_scene(path));
+        continue;
+      }
       scenes.push_back(read_scene(path, singular_allowed));
       if (scenes.back().per_target()) require_one_dilation(scenes.back(), "audit");
     }
     std::vector<audit::SceneAudit> audits;
+    std::vector<audit::CloudAudit> cloud_audits;
     bool goal = true;
     for (const auto& scene : scenes) {
       const auto start = std::chrono::steady_clock::now();
@@ -69,14 +77,22 @@ Action add_audit(CLI::App& app) {
       goal = goal && audit::summarize(audits.back(), options.basis).goal_met;
       if (!opt->plot.empty()) audit::write_plots(opt->plot, audits.back());
     }
+    // Point clouds: the exact rank and its reason at every sample point
+    // (--samples, --refine, --basis and --plot are the 1D audit's).
+    for (const auto& cloud : clouds) {
+      cloud_audits.push_back(audit::audit_cloud(cloud));
+      audit::print_cloud_audit(std::cout, cloud_audits.back());
+      goal = goal && cloud_audits.back().goal_met();
+    }
     if (opt->table) audit::print_error_table(std::cout, audits);
     if (!opt->report.empty()) {
       nlohmann::json doc;
-      if (audits.size() == 1) {
-        doc = audit::to_json(audits.front());
+      if (audits.size() + cloud_audits.size() == 1) {
+        doc = audits.empty() ? audit::to_json(cloud_audits.front()) : audit::to_json(audits.front());
       } else {
         doc["scenes"] = nlohmann::json::array();
         for (const auto& a : audits) doc["scenes"].push_back(audit::to_json(a));
+        for (const auto& a : cloud_audits) doc["scenes"].push_back(audit::to_json(a));
       }
       doc["tool"] = "enrich";
       doc["version"] = version;

@@ -1,7 +1,9 @@
 // `enrich eval SCENE (--x X... | --grid A:B:N) [--engine E] [--derivatives K] [--diffuse D]`:
-// the engine's objects at the given points as JSON on stdout.
+// the engine's objects at the given points as JSON on stdout. A point-cloud
+// scene ([cloud]) takes --x "x,y[,z]" or its own sample points.
 #include "arith/errors.hpp"
 #include "commands.hpp"
+#include "eval/cloud_json.hpp"
 #include "eval/eval_json.hpp"
 
 #include <iostream>
@@ -9,16 +11,47 @@
 
 namespace enrich::cli {
 
+namespace {
+
+struct Options {
+  std::string scene, engine = "double";
+  std::vector<std::string> xs, grids;
+  int K = -1, diffuse = -2;
+};
+
+/// A point-cloud scene: the scene's sample points or --x "x,y[,z]"; the GMLS
+/// coefficients (--diffuse D ≥ 0, or sample.diffuse) of the orders K asks for.
+ExitCode eval_cloud(const Options& opt) {
+  const CloudSpec cloud = read_cloud_scene(opt.scene);
+  if (!opt.grids.empty())
+    throw BadInput("--grid", opt.grids.front(), "a point cloud takes its grid from sample.grid, or points --x \"x,y\"");
+  const auto engine = EngineSpec::parse_or_throw("--engine", opt.engine);
+  if (engine.exact() && !cloud.window.is_rational())
+    throw BadInput("--engine", opt.engine, "the " + cloud.window.name() + " window is not rational, so the exact engine cannot evaluate it");
+  const int K = opt.K < 0 ? cloud.K : opt.K;
+  if (K > 2 || K > cloud.window.derivative_limit())
+    throw BadInput("--derivatives", std::to_string(K),
+                   "a point cloud gives orders 0..2 (gradient, Hessian), at most the window's smoothness " +
+                       std::to_string(cloud.window.window().smoothness()));
+  if (opt.diffuse < -2 || opt.diffuse > 2)
+    throw BadInput("--diffuse", std::to_string(opt.diffuse), "outside -1..2");
+  const bool diffuse = opt.diffuse == -2 ? cloud.diffuse : opt.diffuse >= 0;
+  std::vector<CloudSamplePoint> points;
+  for (const auto& x : opt.xs) points.push_back(parse_cloud_point(cloud, x, "--x"));
+  if (points.empty()) points = cloud.points;
+  if (points.empty()) throw BadInput("--x", "(none)", "the scene has no sample points: give --x \"x,y\"");
+  const std::string out = cloud_to_json(cloud, points, engine, K, diffuse).dump(2);
+  std::cout << out << "\n";
+  return exit_ok;
+}
+
+}  // namespace
+
 Action add_eval(CLI::App& app) {
-  struct Options {
-    std::string scene, engine = "double";
-    std::vector<std::string> xs, grids;
-    int K = -1, diffuse = -2;
-  };
   auto opt = std::make_shared<Options>();
   auto* sub = app.add_subcommand("eval", "print N_i^h, M, T, alpha, N_j^rho and S_{r,k} at points, as JSON");
   sub->add_option("scene", opt->scene, "scene file (TOML)")->required();
-  sub->add_option("--x", opt->xs, "a point in [a, b], exact: 1/3, 0.1, 2.5e-3");
+  sub->add_option("--x", opt->xs, "a point in [a, b], exact: 1/3, 0.1, 2.5e-3 (a cloud: \"x,y[,z]\")");
   sub->add_option("--grid", opt->grids, "A:B:N, N ≥ 2 equispaced points A + i(B − A)/(N − 1), exact");
   sub->add_option("--engine", opt->engine, "double (default), long-double, exact, mpfr:BITS");
   sub->add_option("--derivatives", opt->K, "highest derivative order K (default: the scene's)");
@@ -26,6 +59,7 @@ Action add_eval(CLI::App& app) {
                   "highest order D ≤ m of the diffuse (GMLS) operator coefficients, MLS mode "
                   "(default: the scene's sample.diffuse; -1: none)");
   return [opt] {
+    if (is_cloud_scene(read_scene_text(opt->scene), opt->scene)) return eval_cloud(*opt);
     if (opt->xs.empty() && opt->grids.empty())
       throw BadInput("--x", "(none)", "give the points with --x X (repeatable) or --grid A:B:N");
     const SceneSpec scene = read_scene(opt->scene);

@@ -33,6 +33,7 @@ class TomlReader {
   /// The same for one table, if present.
   void allow_table(const std::string& table, const std::set<std::string>& keys) const;
 
+  bool has_table(const std::string& table) const { return root_.contains(table); }
   const toml::node* find(const std::string& table, const std::string& key) const;
   bool has(const std::string& table, const std::string& key) const { return find(table, key) != nullptr; }
   const toml::node& require(const std::string& table, const std::string& key) const;

@@ -1,0 +1,104 @@
+#!/usr/bin/env python3
+"""Writes the point-cloud scenes of this folder (run from anywhere; exact rationals).
+
+  lattice_2d_m1_wendland.toml     a Cartesian lattice at the minimum neighbour count
+  circle_2d_m2_power.toml         particles on the unit circle: M(x) singular everywhere
+  circle_2d_m2_power_jitter.toml  one particle moved off the circle by 1/1000
+  scattered_3d_m2_tensor.toml     60 scattered particles in 3D from scattered_3d_60.csv
+"""
+import os
+import random
+from fractions import Fraction as F
+
+here = os.path.dirname(os.path.abspath(__file__))
+
+
+def fmt(p):
+    return "[" + ", ".join('"%s"' % q for q in p) + "]"
+
+
+def write(name, text):
+    with open(os.path.join(here, name), "w") as f:
+        f.write(text)
+
+
+lattice = [[F(i, 4), F(j, 4)] for i in range(5) for j in range(5)]
+write("lattice_2d_m1_wendland.toml", '''description = "A Cartesian lattice at the minimum neighbour count: 5 x 5 particles of spacing 1/4 on [0, 1]^2, linear MLS (m = 1, 3 monomials), the radial Wendland C2 window with rho = 1/4, the spacing. At a cell centre the four corners weigh (distance 0.177); on an edge midpoint only the edge's two ends (the diagonal ones lie at 0.280 > rho): M is singular, the particles lie on a line; at a particle only itself weighs (its four neighbours sit on the support's edge, where w = 0)"
+
+[cloud]
+dimension = 2
+positions = [%s]
+dilation = "1/4"
+window = "wendland-c2"
+form = "radial"
+
+[enrichment]
+consistency = 1
+
+[sample]
+grid = { lower = ["1/8", "1/8"], upper = ["7/8", "7/8"], counts = [4, 4] }
+points = [["1/4", "1/8"], ["1/2", "1/2"]]
+derivatives = 2
+diffuse = true
+''' % ", ".join(fmt(p) for p in lattice))
+
+# The rational points of the unit circle from three Pythagorean triples, and the axes.
+circle = {(F(1), F(0)), (F(0), F(1)), (F(-1), F(0)), (F(0), F(-1))}
+for a, b, c in [(3, 4, 5), (5, 12, 13), (8, 15, 17)]:
+    for x, y in [(a, b), (b, a)]:
+        for sx in (1, -1):
+            for sy in (1, -1):
+                circle.add((F(sx * x, c), F(sy * y, c)))
+circle = sorted(circle)
+for name, jitter, desc in [
+    ("circle_2d_m2_power", False,
+     "Remark 2.3 (ii) in 2D: 28 rational points of the unit circle x^2 + y^2 = 1 (Pythagorean triples), quadratic MLS (m = 2, 6 monomials), the radial window (1 - r^2)^3 with rho = 5/2, which holds every particle at every point of the disc: M(x) is singular everywhere, its kernel the circle itself, the conic x^2 + y^2 - 1 = 0"),
+    ("circle_2d_m2_power_jitter", True,
+     "The circle of circle_2d_m2_power with one particle moved off it by 1/1000 (from (1, 0) to (1001/1000, 0)): M(x) is regular but near-singular, the audit gives its exact condition number")]:
+    pts = [list(p) for p in circle]
+    if jitter:
+        pts[pts.index([F(1), F(0)])] = [F(1001, 1000), F(0)]
+    write(name + ".toml", '''description = "%s"
+
+[cloud]
+dimension = 2
+positions = [%s]
+dilation = "5/2"
+window = "power"
+form = "radial"
+
+[window]
+exponents = [2, 3]
+
+[enrichment]
+consistency = 2
+
+[sample]
+points = [["0", "0"], ["1/3", "1/5"], ["-1/2", "1/4"]]
+derivatives = 2
+''' % (desc, ", ".join(fmt(p) for p in pts)))
+
+random.seed(3)
+scattered = set()
+while len(scattered) < 60:
+    scattered.add(tuple(F(random.randint(0, 256), 256) for _ in range(3)))
+write("scattered_3d_60.csv",
+      "# 60 particles in [0, 1]^3, multiples of 1/256 (generate.py, random.seed(3))\n" +
+      "".join(",".join(str(q) for q in p) + "\n" for p in sorted(scattered)))
+write("scattered_3d_m2_tensor.toml", '''description = "60 scattered particles in [0, 1]^3 read from a CSV file (multiples of 1/256), quadratic MLS (m = 2, 10 monomials), the tensor-product cubic spline with rho = 1/2 (a box), values, gradients, Hessians and the GMLS coefficients"
+
+[cloud]
+dimension = 3
+positions_csv = "scattered_3d_60.csv"
+dilation = "1/2"
+window = "cubic-spline"
+form = "tensor"
+
+[enrichment]
+consistency = 2
+
+[sample]
+points = [["1/2", "1/2", "1/2"], ["1/3", "2/3", "1/4"], ["0.3", "0.45", "0.6"]]
+derivatives = 2
+diffuse = true
+''')

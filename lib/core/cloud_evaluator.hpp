@@ -1,0 +1,269 @@
+// MLS on a d-dimensional point cloud at one point x, generic in the scalar:
+// the d-dimensional form of (2.4)–(2.8) in plain MLS, with the gradient and
+// the Hessian of N_j (true derivatives) and the diffuse (GMLS) operator
+// coefficients for them.
+//
+// The centre of the basis is frozen at x̄ = x: P_j = P((x̄ − x_j)/ρ) and, for
+// y near x̄, M(y) = Σ_j w((y − x_j)/ρ) P_j P_jᵀ and T(y) = P((x̄ − y)/ρ), so
+// that M(y) α(y) = T(y) is the reproduction Σ_j q(x_j) N_j(y) = q(y) (2.6)
+// of q(ξ) = P((x̄ − ξ)/ρ), and N_j(y) = w_j(y) P_jᵀ α(y) (2.4). N_j does not
+// depend on the centre, so the y-derivatives at y = x̄ are the true ones:
+//   M ∂_i α = ∂_i T − ∂_i M α,
+//   M ∂_ik α = ∂_ik T − ∂_i M ∂_k α − ∂_k M ∂_i α − ∂_ik M α,
+//   ∂_i N_j = ∂_i w_j P_jᵀ α + w_j P_jᵀ ∂_i α, and so on (Leibniz).
+// Everything is computed in z-units (ρ^|s| ∂^s) and scaled by ρ^−|s| at the
+// end: ρ ∂_i T = −e_(z_i), ρ² ∂_ik T = (1 + δ_ik) e_(z_i z_k). The diffuse
+// coefficients take only the right-hand side: c_j^(s) = w_j P_jᵀ M⁻¹ ∂^s T.
+// M is solved by GramSolver's partial-pivoting LU: exact in rationals, and
+// its backward error Pᵀ|L̂||Û| enters the round-off allowance of (2.5).
+#pragma once
+
+#include "core/gram_solver.hpp"
+#include "model/cloud.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace enrich {
+
+/// The particles whose support holds x (the support test decided in S's
+/// arithmetic, as in 1D), ascending. Every particle is tested.
+template <class S>
+std::vector<int> cloud_neighbours(const Cloud<S>& cloud, const S* x) {
+  std::vector<int> out;
+  const int d = cloud.d;
+  S z[max_dimension];
+  for (int j = 0; j < cloud.size(); ++j) {
+    const S* p = cloud.point(j);
+    for (int i = 0; i < d; ++i) z[i] = (x[i] - p[i]) / cloud.rho;
+    bool inside;
+    if (cloud.window.form() == WindowForm::tensor) {
+      inside = true;
+      for (int i = 0; i < d && inside; ++i) {
+        using std::abs;
+        inside = cloud.window.window().inside(S(abs(z[i])));
+      }
+    } else {
+      S s(0);
+      for (int i = 0; i < d; ++i) s += z[i] * z[i];
+      inside = cloud.window.window().inside(s);
+    }
+    if (inside) out.push_back(j);
+  }
+  return out;
+}
+
+template <class S>
+class CloudEvaluator {
+ public:
+  /// K ≤ 2 derivative orders of N_j; `diffuse` also keeps the GMLS
+  /// coefficients of the same slots, for the orders ≤ m (a polynomial of
+  /// degree m has no higher derivatives to reproduce).
+  CloudEvaluator(const Cloud<S>& cloud, int K, bool diffuse = false)
+      : cloud_(cloud), basis_(cloud.basis()), K_(K), diffuse_(diffuse) {
+    if (K < 0 || K > 2) throw std::invalid_argument("derivative order " + std::to_string(K) + " is not 0, 1 or 2");
+    if (K > cloud.window.derivative_limit())
+      throw std::invalid_argument("the " + cloud.window.name() + " window is only C^" +
+                                  std::to_string(cloud.window.window().smoothness()));
+    slots_ = derivative_slots(cloud.d, K);
+  }
+
+  /// Evaluates at x (d entries). Returns false where M(x) is singular in S's
+  /// arithmetic, or in floating point numerically singular (rcond ≤ L ε);
+  /// then only neighbours(), gram() and the windows are set.
+  bool reinit(const S* x) {
+    const int d = cloud_.d, L = basis_.size();
+    std::copy(x, x + d, x_);
+    neighbours_ = cloud_neighbours(cloud_, x);
+    const int n = static_cast<int>(neighbours_.size());
+    P_ = Matrix<S>::Zero(n, L);
+    W_ = Matrix<S>::Zero(n, slots_);
+    std::vector<S> pv(static_cast<std::size_t>(L)), wv(static_cast<std::size_t>(slots_));
+    S z[max_dimension];
+    for (int q = 0; q < n; ++q) {
+      const S* p = cloud_.point(neighbours_[static_cast<std::size_t>(q)]);
+      for (int i = 0; i < d; ++i) z[i] = (x[i] - p[i]) / cloud_.rho;
+      cloud_.window.values(z, d, K_, wv.data());
+      basis_.values(z, pv.data());
+      for (int a = 0; a < L; ++a) P_(q, a) = pv[static_cast<std::size_t>(a)];
+      for (int s = 0; s < slots_; ++s) W_(q, s) = wv[static_cast<std::size_t>(s)];
+    }
+    // M^(s) = Σ_j ∂^s w_j P_j P_jᵀ (z-units), and A^(s) = Σ_j |∂^s w_j| |P_j||P_j|ᵀ.
+    gram_.assign(static_cast<std::size_t>(slots_), Matrix<S>::Zero(L, L));
+    abs_gram_.assign(static_cast<std::size_t>(slots_), Matrix<S>::Zero(L, L));
+    for (int q = 0; q < n; ++q)
+      for (int s = 0; s < slots_; ++s) {
+        using std::abs;
+        const S w = W_(q, s);
+        if (w == S(0)) continue;
+        for (int a = 0; a < L; ++a) {
+          const S wa = w * P_(q, a);
+          for (int b = a; b < L; ++b) gram_[static_cast<std::size_t>(s)](a, b) += wa * P_(q, b);
+        }
+        if constexpr (!is_exact_v<S>) {  // A^(s) enters only the floating allowance
+          const S aw = abs(w);
+          for (int a = 0; a < L; ++a) {
+            const S awa = aw * S(abs(P_(q, a)));
+            for (int b = a; b < L; ++b) abs_gram_[static_cast<std::size_t>(s)](a, b) += awa * S(abs(P_(q, b)));
+          }
+        }
+      }
+    for (int s = 0; s < slots_; ++s)  // the lower triangles, by symmetry
+      for (int a = 0; a < L; ++a)
+        for (int b = 0; b < a; ++b) {
+          gram_[static_cast<std::size_t>(s)](a, b) = gram_[static_cast<std::size_t>(s)](b, a);
+          abs_gram_[static_cast<std::size_t>(s)](a, b) = abs_gram_[static_cast<std::size_t>(s)](b, a);
+        }
+    solver_.compute(gram_[0]);
+    singular_ = solver_.info() != Eigen::Success;
+    // A floating M(x) whose reciprocal condition (Eigen's estimate from the
+    // LU) is below L ε is singular as far as S can tell: its α would carry
+    // no correct digit, so the point is refused, not evaluated.
+    if constexpr (!is_exact_v<S>)
+      if (!singular_) singular_ = !(solver_.rcond() > S(L) * ScalarTraits<S>::epsilon());
+    if (singular_) return false;
+    // T^(s) in z-units.
+    rhs_.assign(static_cast<std::size_t>(slots_), Vector<S>::Zero(L));
+    rhs_[0](0) = S(1);
+    if (K_ >= 1)
+      for (int i = 0; i < d; ++i)
+        if (const int a = basis_.linear(i); a >= 0) rhs_[static_cast<std::size_t>(gradient_slot(i))](a) = S(-1);
+    if (K_ >= 2)
+      for (int i = 0; i < d; ++i)
+        for (int k = i; k < d; ++k)
+          if (const int a = basis_.quadratic(i, k); a >= 0)
+            rhs_[static_cast<std::size_t>(hessian_slot(d, i, k))](a) = S(i == k ? 2 : 1);
+    // α^(s): the recursion above, each right-hand side once.
+    alpha_.assign(static_cast<std::size_t>(slots_), Vector<S>::Zero(L));
+    for (int s = 0; s < slots_; ++s) {
+      Vector<S> r = rhs_[static_cast<std::size_t>(s)];
+      for (const auto& [u, t] : recursion_terms(s)) r -= gram_[static_cast<std::size_t>(u)] * alpha_[static_cast<std::size_t>(t)];
+      alpha_[static_cast<std::size_t>(s)] = solver_.solve(r);
+    }
+    // ∂^s N_j = Σ over the terms (u, t) of s and (0, s): ∂^u w_j P_jᵀ α^(t).
+    shapes_z_ = Matrix<S>::Zero(n, slots_);
+    for (int s = 0; s < slots_; ++s) {
+      const Vector<S> pa = P_ * alpha_[static_cast<std::size_t>(s)];
+      for (int q = 0; q < n; ++q) shapes_z_(q, s) += W_(q, 0) * pa(q);
+      for (const auto& [u, t] : recursion_terms(s)) {
+        const Vector<S> pt = P_ * alpha_[static_cast<std::size_t>(t)];
+        for (int q = 0; q < n; ++q) shapes_z_(q, s) += W_(q, u) * pt(q);
+      }
+    }
+    if (diffuse_) {
+      diffuse_z_ = Matrix<S>::Zero(n, slots_);
+      for (int s = 0; s < slots_; ++s) {
+        const Vector<S> pb = P_ * solver_.solve(rhs_[static_cast<std::size_t>(s)]);
+        for (int q = 0; q < n; ++q) diffuse_z_(q, s) = W_(q, 0) * pb(q);
+      }
+    }
+    return true;
+  }
+
+  const Cloud<S>& cloud() const { return cloud_; }
+  const MultiIndices& basis() const { return basis_; }
+  int slots() const { return slots_; }
+  bool singular() const { return singular_; }
+  const std::vector<int>& neighbours() const { return neighbours_; }
+  /// M^(s) (z-units), the LU of M^(0), α^(s) and T^(s) (z-units).
+  const Matrix<S>& gram(int s = 0) const { return gram_[static_cast<std::size_t>(s)]; }
+  const GramSolver<S>& gram_solver() const { return solver_; }
+  const Vector<S>& alpha(int s) const { return alpha_[static_cast<std::size_t>(s)]; }
+  const Vector<S>& rhs(int s) const { return rhs_[static_cast<std::size_t>(s)]; }
+  /// The neighbours' P(z_j) (rows) and window derivatives (z-units).
+  const Matrix<S>& basis_values() const { return P_; }
+  const Matrix<S>& windows() const { return W_; }
+
+  /// ∂^s N_j (x-units) of neighbour q, and the diffuse coefficient c_q^(s).
+  S shape(int q, int s) const { return shapes_z_(q, s) / rho_power(s); }
+  S diffuse(int q, int s) const {
+    if (!diffuse_) throw std::logic_error("CloudEvaluator was set up without diffuse coefficients");
+    if (slot_order(cloud_.d, s) > cloud_.m)
+      throw std::logic_error("no diffuse coefficients of order " + std::to_string(slot_order(cloud_.d, s)) + " for m = " + std::to_string(cloud_.m));
+    return diffuse_z_(q, s) / rho_power(s);
+  }
+
+  /// The consistency (2.5) in z-units at slot s: max_a |Σ_j ρ^|s| ∂^s N_j
+  /// P_a(z_j) − ρ^|s| ∂^s T_a|, computed in S (exactly 0 in rationals), with
+  /// `diffuse` the same sums for the GMLS coefficients (Σ_j c_j P(z_j) = ∂^s T).
+  S consistency_residual(int s, bool of_diffuse = false) const {
+    using std::abs;
+    const Matrix<S>& N = of_diffuse ? diffuse_z_ : shapes_z_;
+    S worst(0);
+    for (int a = 0; a < basis_.size(); ++a) {
+      S sum(0);
+      for (int q = 0; q < N.rows(); ++q) sum += N(q, s) * P_(q, a);
+      worst = std::max(worst, S(abs(sum - rhs_[static_cast<std::size_t>(s)](a))));
+    }
+    return worst;
+  }
+
+  /// A bound on consistency_residual(s) from the rounding errors of this
+  /// computation (0 in rationals). With γ(c) = cε/(1 − cε), the computed
+  /// M̂ = Σ ŵ_j P̂_j P̂_jᵀ + E, |E| ≤ γ(n + 2) A, A = Σ|ŵ_j||P̂_j||P̂_j|ᵀ (the
+  /// P̂_j are the evaluated monomials the residual is taken with); the LU
+  /// solve's (M̂ + F) α̂ = r̂, |F| ≤ γ(3L) Pᵀ|L̂||Û| (Higham, Thm 9.4); each
+  /// product ŵ P̂ᵀα̂ with γ(L + 1); r̂ = T − Σ M̂^(u) α̂^(t) with γ(L + 4); the
+  /// residual's own sum with γ(n + 1). The residual then obeys, entry by
+  /// entry, |R| ≤ γ(c) (Pᵀ|L̂||Û| |α̂^(s)| + Σ_(u,t) A^(u)|α̂^(t)| + |T^(s)|
+  /// + Σ_j |N̂_j^(s)||P̂_j|) with c = 3L + n + 2L + 8, and twice that covers
+  /// the rounding of the bound's own evaluation.
+  S consistency_allowance(int s, bool of_diffuse = false) const {
+    using std::abs;
+    if constexpr (is_exact_v<S>) {
+      return S(0);
+    } else {
+      const int L = basis_.size(), n = static_cast<int>(neighbours_.size());
+      const S eps = ScalarTraits<S>::epsilon();
+      const S c = S(3 * L + n + 2 * L + 8) * eps;
+      const S gamma = c / (S(1) - c);
+      const Matrix<S>& N = of_diffuse ? diffuse_z_ : shapes_z_;
+      const Vector<S> a_s = of_diffuse ? Vector<S>(solver_.solve(rhs_[static_cast<std::size_t>(s)]))
+                                       : alpha_[static_cast<std::size_t>(s)];
+      Vector<S> bound = solver_.backward_scale() * a_s.cwiseAbs() + abs_gram_[0] * a_s.cwiseAbs() +
+                        rhs_[static_cast<std::size_t>(s)].cwiseAbs();
+      if (!of_diffuse)
+        for (const auto& [u, t] : recursion_terms(s))
+          bound += abs_gram_[static_cast<std::size_t>(u)] * alpha_[static_cast<std::size_t>(t)].cwiseAbs();
+      for (int q = 0; q < n; ++q)
+        for (int a = 0; a < L; ++a) bound(a) += abs(N(q, s)) * S(abs(P_(q, a)));
+      return S(2) * gamma * bound.maxCoeff();
+    }
+  }
+
+ private:
+  // The terms (u, t), u ≥ 1, of slot s's Leibniz sum: ∂^s(w α) minus the
+  // term w ∂^s α: (i, 0) for a gradient slot; (i, k), (k, i), (ik, 0) for a
+  // Hessian slot.
+  std::vector<std::pair<int, int>> recursion_terms(int s) const {
+    const int d = cloud_.d;
+    if (s == 0) return {};
+    if (s <= d) return {{s, 0}};
+    int i = 0, k = 0;
+    for (i = 0; i < d; ++i)
+      for (k = i; k < d; ++k)
+        if (hessian_slot(d, i, k) == s) return {{gradient_slot(i), gradient_slot(k)}, {gradient_slot(k), gradient_slot(i)}, {s, 0}};
+    throw std::logic_error("no slot " + std::to_string(s));
+  }
+  S rho_power(int s) const {
+    const int o = slot_order(cloud_.d, s);
+    return o == 0 ? S(1) : o == 1 ? cloud_.rho : S(cloud_.rho * cloud_.rho);
+  }
+
+  const Cloud<S>& cloud_;
+  MultiIndices basis_;
+  int K_, slots_ = 1;
+  bool diffuse_;
+  S x_[max_dimension];
+  std::vector<int> neighbours_;
+  Matrix<S> P_, W_, shapes_z_, diffuse_z_;
+  std::vector<Matrix<S>> gram_, abs_gram_;
+  std::vector<Vector<S>> rhs_, alpha_;
+  GramSolver<S> solver_;
+  bool singular_ = false;
+};
+
+}  // namespace enrich

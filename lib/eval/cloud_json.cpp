@@ -1,0 +1,113 @@
+#include "eval/cloud_json.hpp"
+
+#include "arith/engine_dispatch.hpp"
+#include "core/cloud_degeneracy.hpp"
+#include "core/cloud_evaluator.hpp"
+
+namespace enrich {
+
+namespace {
+
+template <class S>
+nlohmann::json values_json(const CloudEvaluator<S>& point, int q, int K, bool of_diffuse) {
+  using T = ScalarTraits<S>;
+  const int d = point.cloud().d;
+  auto at = [&](int s) { return T::to_json(of_diffuse ? point.diffuse(q, s) : point.shape(q, s)); };
+  nlohmann::json out{{"N", at(0)}};
+  const int top = of_diffuse ? std::min(K, point.cloud().m) : K;
+  if (top >= 1) {
+    nlohmann::json g = nlohmann::json::array();
+    for (int i = 0; i < d; ++i) g.push_back(at(gradient_slot(i)));
+    out["gradient"] = g;
+  }
+  if (top >= 2) {
+    nlohmann::json h = nlohmann::json::array();
+    for (int i = 0; i < d; ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (int k = 0; k < d; ++k) row.push_back(at(hessian_slot(d, i, k)));
+      h.push_back(row);
+    }
+    out["hessian"] = h;
+  }
+  return out;
+}
+
+nlohmann::json degeneracy_json(const CloudDegeneracy& why) {
+  nlohmann::json vanishing = nlohmann::json::array();
+  for (const auto& f : why.kernel) vanishing.push_back({{"equation", f.equation}, {"curve", f.curve}, {"degree", f.degree}});
+  return {{"rank", why.rank}, {"size", why.size}, {"active", why.active}, {"reason", why.reason}, {"vanishing", vanishing}};
+}
+
+}  // namespace
+
+nlohmann::json cloud_to_json(const CloudSpec& spec, const std::vector<CloudSamplePoint>& points, const EngineSpec& engine,
+                             int K, bool diffuse) {
+  const Cloud<Rational> exact = instantiate_cloud<Rational>(spec);
+  return with_engine(engine, [&](auto tag) {
+    using S = typename decltype(tag)::type;
+    using T = ScalarTraits<S>;
+    const Cloud<S> cloud = instantiate_cloud<S>(spec);
+    CloudEvaluator<S> point(cloud, K, diffuse);
+    nlohmann::json pts = nlohmann::json::array();
+    int singular = 0, failed = 0;
+    for (const auto& pt : points) {
+      std::vector<S> x;
+      nlohmann::json xs = nlohmann::json::array();
+      for (const auto& c : pt.x) {
+        x.push_back(T::from_rational(c));
+        xs.push_back(T::to_json(x.back()));
+      }
+      nlohmann::json out{{"x", xs}, {"text", pt.text}};
+      if (!point.reinit(x.data())) {
+        // The reason, exactly, at the exact point of the scene.
+        out["singular"] = degeneracy_json(cloud_degeneracy(exact, pt.x.data()));
+        out["neighbours"] = point.neighbours().size();
+        ++singular;
+        pts.push_back(out);
+        continue;
+      }
+      nlohmann::json particles = nlohmann::json::array();
+      int active = 0;
+      for (std::size_t q = 0; q < point.neighbours().size(); ++q) {
+        const int j = point.neighbours()[q];
+        if (point.windows()(static_cast<Eigen::Index>(q), 0) > S(0)) ++active;
+        nlohmann::json pos = nlohmann::json::array();
+        for (int i = 0; i < cloud.d; ++i) pos.push_back(T::to_json(cloud.point(j)[i]));
+        nlohmann::json p{{"index", j}, {"x", pos}};
+        p.update(values_json(point, static_cast<int>(q), K, false));
+        if (diffuse) p["diffuse"] = values_json(point, static_cast<int>(q), K, true);
+        particles.push_back(p);
+      }
+      // (2.5) at every slot, for N_j and the GMLS coefficients: the worst
+      // residual against its allowance.
+      S residual(0), allowance(0);
+      bool holds = true;
+      for (int s = 0; s < point.slots(); ++s)
+        for (const bool of_diffuse : {false, true}) {
+          if (of_diffuse && (!diffuse || slot_order(cloud.d, s) > cloud.m)) continue;
+          const S r = point.consistency_residual(s, of_diffuse), a = point.consistency_allowance(s, of_diffuse);
+          holds = holds && r <= a;
+          residual = std::max(residual, r);
+          allowance = std::max(allowance, a);
+        }
+      if (!holds) ++failed;
+      out["neighbours"] = point.neighbours().size();
+      out["active"] = active;
+      out["particles"] = particles;
+      out["consistency"] = {{"residual", T::to_json(residual)}, {"allowance", T::to_json(allowance)},
+                            {"status", holds ? "pass" : "FAILS"}};
+      pts.push_back(out);
+    }
+    return nlohmann::json{{"engine", T::name()},
+                          {"dimension", spec.d},
+                          {"m", spec.m},
+                          {"basis", MultiIndices(spec.d, spec.m).size()},
+                          {"rho", rational_string(spec.rho)},
+                          {"window", spec.window.name()},
+                          {"derivatives", K},
+                          {"points", pts},
+                          {"summary", {{"points", points.size()}, {"singular", singular}, {"consistency_fails", failed}}}};
+  });
+}
+
+}  // namespace enrich
