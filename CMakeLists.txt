@@ -44,6 +44,8 @@ find_package(nlohmann_json 3.10 QUIET)
 enrich_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
 find_package(CLI11 QUIET)
 enrich_require(CLI11_FOUND libcli11-dev "CLI11")
+find_package(nanoflann QUIET)
+enrich_require(nanoflann_FOUND libnanoflann-dev "nanoflann (the k-d tree of point clouds)")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

@@ -26,7 +26,7 @@ target_include_directories(enrich_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/enrich>)
 target_link_libraries(enrich_lib PUBLIC
   Eigen3::Eigen Boost::headers PkgConfig::MPFR PkgConfig::GMP
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json nanoflann::nanoflann)
 set_target_properties(enrich_lib PROPERTIES OUTPUT_NAME enrich)
 # Position-independent, so that the Python module (a shared object) can link
 # the static library; without semantic interposition GCC inlines and

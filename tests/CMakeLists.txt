@@ -77,6 +77,11 @@ add_test(NAME python_import_elsewhere COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/pyt
 add_test(NAME reference_shapes COMMAND ${ENRICH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/reference/check_shapes.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(reference_shapes PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>" TIMEOUT 300)
+# Point clouds: every value of `eval --engine exact` on data/scenes/cloud against
+# tests/reference/clouds.py's own MLS in the global monomials (no code shared).
+add_test(NAME reference_clouds COMMAND ${ENRICH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/reference/clouds.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reference_clouds PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>" TIMEOUT 300)
 
 # Convergence studies (issue 4).
 enrich_test(test_converge)

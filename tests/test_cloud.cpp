@@ -405,7 +405,7 @@ TEST_CASE("a CSV cloud in 3D: the reader and the tensor-product window's support
   CHECK(spec.points[2].x[0] == Rational(3, 10));  // "0.3" read exactly
   const Cloud<Rational> cloud = instantiate_cloud<Rational>(spec);
   // The box support: max |x_i − x_j,i| ≤ ρ, not the ball.
-  const auto near = cloud_neighbours(cloud, spec.points[0].x.data());
+  const auto near = cloud_neighbours(cloud, CloudSearch::of(cloud), spec.points[0].x.data());
   int box = 0;
   for (int j = 0; j < cloud.size(); ++j) {
     bool inside = true;

@@ -19,28 +19,12 @@ struct Options {
   int K = -1, diffuse = -2;
 };
 
-/// A point-cloud scene: the scene's sample points or --x "x,y[,z]"; the GMLS
-/// coefficients (--diffuse D ≥ 0, or sample.diffuse) of the orders K asks for.
+/// A point-cloud scene: eval/cloud_json.hpp's request.
 ExitCode eval_cloud(const Options& opt) {
   const CloudSpec cloud = read_cloud_scene(opt.scene);
   if (!opt.grids.empty())
     throw BadInput("--grid", opt.grids.front(), "a point cloud takes its grid from sample.grid, or points --x \"x,y\"");
-  const auto engine = EngineSpec::parse_or_throw("--engine", opt.engine);
-  if (engine.exact() && !cloud.window.is_rational())
-    throw BadInput("--engine", opt.engine, "the " + cloud.window.name() + " window is not rational, so the exact engine cannot evaluate it");
-  const int K = opt.K < 0 ? cloud.K : opt.K;
-  if (K > 2 || K > cloud.window.derivative_limit())
-    throw BadInput("--derivatives", std::to_string(K),
-                   "a point cloud gives orders 0..2 (gradient, Hessian), at most the window's smoothness " +
-                       std::to_string(cloud.window.window().smoothness()));
-  if (opt.diffuse < -2 || opt.diffuse > 2)
-    throw BadInput("--diffuse", std::to_string(opt.diffuse), "outside -1..2");
-  const bool diffuse = opt.diffuse == -2 ? cloud.diffuse : opt.diffuse >= 0;
-  std::vector<CloudSamplePoint> points;
-  for (const auto& x : opt.xs) points.push_back(parse_cloud_point(cloud, x, "--x"));
-  if (points.empty()) points = cloud.points;
-  if (points.empty()) throw BadInput("--x", "(none)", "the scene has no sample points: give --x \"x,y\"");
-  const std::string out = cloud_to_json(cloud, points, engine, K, diffuse).dump(2);
+  const std::string out = evaluate_cloud_request(cloud, opt.xs, opt.engine, opt.K, opt.diffuse).dump(2);
   std::cout << out << "\n";
   return exit_ok;
 }

@@ -35,13 +35,14 @@ void audit_in(const CloudSpec& spec, CloudAudit& out) {
   const Cloud<Rational> exact = instantiate_cloud<Rational>(spec);
   const Cloud<R> reference = instantiate_cloud<R>(spec);
   const Cloud<double> dbl = instantiate_cloud<double>(spec);
+  const CloudSearch search = CloudSearch::of(exact);
   CloudEvaluator<R> ref(reference, spec.K);
   CloudEvaluator<double> fast(dbl, spec.K);
   const double eps = ScalarTraits<double>::epsilon();
   for (const auto& pt : spec.points) {
     CloudAuditPoint p;
     p.text = pt.text;
-    p.exact = cloud_degeneracy(exact, pt.x.data());
+    p.exact = cloud_degeneracy(exact, search, pt.x.data());
     std::vector<R> xr;
     std::vector<double> xd;
     for (const auto& c : pt.x) {

@@ -1,6 +1,6 @@
 #include "core/cloud_degeneracy.hpp"
 
-#include "model/lagrange.hpp"  // Matrix<S>
+#include "core/cloud_evaluator.hpp"  // cloud_neighbours
 
 #include <algorithm>
 
@@ -111,7 +111,7 @@ bool weighs(const CloudWindow& w, const std::vector<Rational>& z) {
 
 }  // namespace
 
-CloudDegeneracy cloud_degeneracy(const Cloud<Rational>& cloud, const Rational* x) {
+CloudDegeneracy cloud_degeneracy(const Cloud<Rational>& cloud, const CloudSearch& search, const Rational* x) {
   // M(x) = Σ_j w_j P_j P_jᵀ has the kernel of Σ_(w_j > 0) P_j P_jᵀ (the
   // polynomials of span P that vanish at those particles): the weights'
   // values do not matter, so any window, rational or not, is decided exactly.
@@ -121,7 +121,7 @@ CloudDegeneracy cloud_degeneracy(const Cloud<Rational>& cloud, const Rational* x
   out.size = L;
   Matrix<Rational> G = Matrix<Rational>::Zero(L, L);
   std::vector<Rational> z(static_cast<std::size_t>(d)), p(static_cast<std::size_t>(L));
-  for (int j = 0; j < cloud.size(); ++j) {
+  for (const int j : cloud_neighbours(cloud, search, x)) {
     for (int i = 0; i < d; ++i) z[static_cast<std::size_t>(i)] = (x[i] - cloud.point(j)[i]) / cloud.rho;
     if (!weighs(cloud.window, z)) continue;
     ++out.active;

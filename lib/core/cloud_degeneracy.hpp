@@ -10,6 +10,7 @@
 #pragma once
 
 #include "arith/scalar.hpp"
+#include "core/cloud_search.hpp"
 #include "model/cloud.hpp"
 
 #include <string>
@@ -37,7 +38,11 @@ struct CloudDegeneracy {
   bool regular() const { return rank == size; }
 };
 
-/// The exact rank of M(x) at x and, where it is short, why.
-CloudDegeneracy cloud_degeneracy(const Cloud<Rational>& cloud, const Rational* x);
+/// The exact rank of M(x) at x and, where it is short, why; `search` is the
+/// cloud's k-d tree (CloudSearch::of(cloud)), built once for many points.
+CloudDegeneracy cloud_degeneracy(const Cloud<Rational>& cloud, const CloudSearch& search, const Rational* x);
+inline CloudDegeneracy cloud_degeneracy(const Cloud<Rational>& cloud, const Rational* x) {
+  return cloud_degeneracy(cloud, CloudSearch::of(cloud), x);
+}
 
 }  // namespace enrich

@@ -18,10 +18,12 @@
 // its backward error Pᵀ|L̂||Û| enters the round-off allowance of (2.5).
 #pragma once
 
+#include "core/cloud_search.hpp"
 #include "core/gram_solver.hpp"
 #include "model/cloud.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -30,13 +32,17 @@
 namespace enrich {
 
 /// The particles whose support holds x (the support test decided in S's
-/// arithmetic, as in 1D), ascending. Every particle is tested.
+/// arithmetic, as in 1D), ascending: the candidates of the k-d tree `search`
+/// (built over `cloud`), each tested in S.
 template <class S>
-std::vector<int> cloud_neighbours(const Cloud<S>& cloud, const S* x) {
+std::vector<int> cloud_neighbours(const Cloud<S>& cloud, const CloudSearch& search, const S* x) {
   std::vector<int> out;
   const int d = cloud.d;
+  double xd[max_dimension];
+  for (int i = 0; i < d; ++i) xd[i] = to_double(x[i]);
+  const double circumradius = to_double(cloud.rho) * (cloud.window.form() == WindowForm::tensor ? std::sqrt(double(d)) : 1.0);
   S z[max_dimension];
-  for (int j = 0; j < cloud.size(); ++j) {
+  for (const int j : search.candidates(xd, circumradius)) {
     const S* p = cloud.point(j);
     for (int i = 0; i < d; ++i) z[i] = (x[i] - p[i]) / cloud.rho;
     bool inside;
@@ -63,7 +69,7 @@ class CloudEvaluator {
   /// coefficients of the same slots, for the orders ≤ m (a polynomial of
   /// degree m has no higher derivatives to reproduce).
   CloudEvaluator(const Cloud<S>& cloud, int K, bool diffuse = false)
-      : cloud_(cloud), basis_(cloud.basis()), K_(K), diffuse_(diffuse) {
+      : cloud_(cloud), search_(CloudSearch::of(cloud)), basis_(cloud.basis()), K_(K), diffuse_(diffuse) {
     if (K < 0 || K > 2) throw std::invalid_argument("derivative order " + std::to_string(K) + " is not 0, 1 or 2");
     if (K > cloud.window.derivative_limit())
       throw std::invalid_argument("the " + cloud.window.name() + " window is only C^" +
@@ -77,7 +83,7 @@ class CloudEvaluator {
   bool reinit(const S* x) {
     const int d = cloud_.d, L = basis_.size();
     std::copy(x, x + d, x_);
-    neighbours_ = cloud_neighbours(cloud_, x);
+    neighbours_ = cloud_neighbours(cloud_, search_, x);
     const int n = static_cast<int>(neighbours_.size());
     P_ = Matrix<S>::Zero(n, L);
     W_ = Matrix<S>::Zero(n, slots_);
@@ -164,6 +170,7 @@ class CloudEvaluator {
   }
 
   const Cloud<S>& cloud() const { return cloud_; }
+  const CloudSearch& search() const { return search_; }
   const MultiIndices& basis() const { return basis_; }
   int slots() const { return slots_; }
   bool singular() const { return singular_; }
@@ -254,6 +261,7 @@ class CloudEvaluator {
   }
 
   const Cloud<S>& cloud_;
+  CloudSearch search_;
   MultiIndices basis_;
   int K_, slots_ = 1;
   bool diffuse_;

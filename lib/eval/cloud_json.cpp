@@ -43,6 +43,7 @@ nlohmann::json degeneracy_json(const CloudDegeneracy& why) {
 nlohmann::json cloud_to_json(const CloudSpec& spec, const std::vector<CloudSamplePoint>& points, const EngineSpec& engine,
                              int K, bool diffuse) {
   const Cloud<Rational> exact = instantiate_cloud<Rational>(spec);
+  const CloudSearch exact_search = CloudSearch::of(exact);
   return with_engine(engine, [&](auto tag) {
     using S = typename decltype(tag)::type;
     using T = ScalarTraits<S>;
@@ -60,7 +61,7 @@ nlohmann::json cloud_to_json(const CloudSpec& spec, const std::vector<CloudSampl
       nlohmann::json out{{"x", xs}, {"text", pt.text}};
       if (!point.reinit(x.data())) {
         // The reason, exactly, at the exact point of the scene.
-        out["singular"] = degeneracy_json(cloud_degeneracy(exact, pt.x.data()));
+        out["singular"] = degeneracy_json(cloud_degeneracy(exact, exact_search, pt.x.data()));
         out["neighbours"] = point.neighbours().size();
         ++singular;
         pts.push_back(out);
@@ -108,6 +109,26 @@ nlohmann::json cloud_to_json(const CloudSpec& spec, const std::vector<CloudSampl
                           {"points", pts},
                           {"summary", {{"points", points.size()}, {"singular", singular}, {"consistency_fails", failed}}}};
   });
+}
+
+nlohmann::json evaluate_cloud_request(const CloudSpec& cloud, const std::vector<std::string>& xs,
+                                      const std::string& engine_name, int K_asked, int diffuse_asked) {
+  const auto engine = EngineSpec::parse_or_throw("--engine", engine_name);
+  if (engine.exact() && !cloud.window.is_rational())
+    throw BadInput("--engine", engine_name,
+                   "the " + cloud.window.name() + " window is not rational, so the exact engine cannot evaluate it");
+  const int K = K_asked < 0 ? cloud.K : K_asked;
+  if (K > 2 || K > cloud.window.derivative_limit())
+    throw BadInput("--derivatives", std::to_string(K),
+                   "a point cloud gives orders 0..2 (gradient, Hessian), at most the window's smoothness " +
+                       std::to_string(cloud.window.window().smoothness()));
+  if (diffuse_asked < -2 || diffuse_asked > 2) throw BadInput("--diffuse", std::to_string(diffuse_asked), "outside -1..2");
+  const bool diffuse = diffuse_asked == -2 ? cloud.diffuse : diffuse_asked >= 0;
+  std::vector<CloudSamplePoint> points;
+  for (const auto& x : xs) points.push_back(parse_cloud_point(cloud, x, "--x"));
+  if (points.empty()) points = cloud.points;
+  if (points.empty()) throw BadInput("--x", "(none)", "the scene has no sample points: give --x \"x,y\"");
+  return cloud_to_json(cloud, points, engine, K, diffuse);
 }
 
 }  // namespace enrich

@@ -20,4 +20,12 @@ namespace enrich {
 nlohmann::json cloud_to_json(const CloudSpec& cloud, const std::vector<CloudSamplePoint>& points,
                              const EngineSpec& engine, int K, bool diffuse);
 
+/// `enrich eval`'s request on a cloud, validated (BadInput naming --x,
+/// --engine, --derivatives, --diffuse): the points `xs` ("x,y[,z]", exact),
+/// or the scene's sample points when there are none; K < 0 the scene's
+/// derivatives; diffuse −2 the scene's sample.diffuse, −1 none, D ≥ 0 the
+/// GMLS coefficients of the orders K asks for. The Python module's too.
+nlohmann::json evaluate_cloud_request(const CloudSpec& cloud, const std::vector<std::string>& xs,
+                                      const std::string& engine, int K, int diffuse);
+
 }  // namespace enrich

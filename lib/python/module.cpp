@@ -12,6 +12,7 @@
 // raises ArithmeticError. Long computations release the GIL.
 #include "arith/engine_dispatch.hpp"
 #include "audit/audit_report.hpp"
+#include "audit/cloud_audit.hpp"
 #include "audit/scene_audit.hpp"
 #include "checks/runner.hpp"
 #include "converge/settings.hpp"
@@ -22,6 +23,7 @@
 #include "core/lemmas.hpp"
 #include "core/diffuse_operators.hpp"
 #include "core/sweep_points.hpp"
+#include "eval/cloud_json.hpp"
 #include "golden/check.hpp"
 #include "golden/generate.hpp"
 #include "golden/golden_file.hpp"
@@ -401,6 +403,31 @@ py::object golden_compare(const std::string& golden, const std::string& csv) {
   return json_to_python(doc);
 }
 
+// ---- point clouds ([cloud] scenes) ------------------------------------------------
+
+/// `enrich eval` on a point cloud: its JSON as Python objects.
+py::object evaluate_cloud(const std::string& path, const std::vector<std::string>& xs, const std::string& engine, int K,
+                          int diffuse) {
+  const CloudSpec spec = read_cloud_scene(path);
+  nlohmann::json doc;
+  {
+    py::gil_scoped_release release;
+    doc = evaluate_cloud_request(spec, xs, engine, K, diffuse);
+  }
+  return json_to_python(doc);
+}
+
+/// `enrich audit --report` on a point cloud.
+py::object audit_cloud(const std::string& path) {
+  const CloudSpec spec = read_cloud_scene(path);
+  nlohmann::json doc;
+  {
+    py::gil_scoped_release release;
+    doc = audit::to_json(audit::audit_cloud(spec));
+  }
+  return json_to_python(doc);
+}
+
 py::object golden_check(const std::string& golden, const std::string& engine_name) {
   const EngineSpec engine = EngineSpec::parse_or_throw("engine", engine_name);
   nlohmann::json doc;
@@ -523,6 +550,9 @@ PYBIND11_MODULE(_enrich, m) {
         py::arg("threads"), py::arg("alpha"));
   m.def("_time_sweep", &time_sweep, py::arg("scene"), py::arg("x"), py::arg("derivatives"));
   m.def("_run", &run_checks, py::arg("scene"), py::arg("engines"));
+  m.def("_evaluate_cloud", &evaluate_cloud, py::arg("path"), py::arg("x"), py::arg("engine"), py::arg("derivatives"),
+        py::arg("diffuse"));
+  m.def("_audit_cloud", &audit_cloud, py::arg("path"));
   m.def("_audit", &run_audit, py::arg("scene"), py::arg("samples"), py::arg("refine"), py::arg("basis"),
         py::arg("threads"));
   m.def(

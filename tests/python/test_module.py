@@ -310,3 +310,38 @@ def test_bad_calls_raise_value_error_naming_the_field():
         enrich.scene(d)
     with pytest.raises(ValueError, match=r"mls_m1_cubic_nonuniform.toml: enrichment\.mode = \"mls\": converge studies"):
         enrich.converge("data/scenes/golden/mls_m1_cubic_nonuniform.toml")
+
+
+# ---- point clouds ----------------------------------------------------------------------
+CLOUD = "data/scenes/cloud/scattered_2d_m3_power.toml"
+
+
+def test_cloud_evaluation_is_the_commands():
+    for engine in ("double", "exact"):
+        mine = enrich.evaluate_cloud(CLOUD, engine=engine, diffuse=True)
+        theirs = json.loads(command("eval", CLOUD, "--engine", engine, "--diffuse", "0").stdout)
+        assert len(mine["points"]) == len(theirs["points"]) == 4
+        for a, b in zip(mine["points"], theirs["points"]):
+            for p, q in zip(a["particles"], b["particles"]):
+                assert p["index"] == q["index"]
+                if engine == "exact":
+                    assert p["N"] == Fraction(q["N"])
+                    assert p["hessian"] == [[Fraction(v) for v in row] for row in q["hessian"]]
+                else:
+                    assert p["N"] == q["N"] and p["gradient"] == q["gradient"]
+            assert a["consistency"]["status"] == "pass"
+    # Reproduction in global coordinates, exactly: sum_j N_j = 1, sum_j N_j x_j = x, sum_j dN_j/dx x_j = 1.
+    point = enrich.evaluate_cloud(CLOUD, x=[Fraction(1, 3), "3/4"], engine="exact")["points"][0]
+    assert sum(p["N"] for p in point["particles"]) == 1
+    assert sum(p["N"] * p["x"][0] for p in point["particles"]) == Fraction(1, 3)
+    assert sum(p["gradient"][0] * p["x"][0] for p in point["particles"]) == 1
+    assert sum(p["hessian"][1][1] * p["x"][1] ** 2 for p in point["particles"]) == 2
+
+
+def test_cloud_singular_point_and_audit():
+    point = enrich.evaluate_cloud("data/scenes/cloud/lattice_2d_m1_wendland.toml", x="1/4,1/8")["points"][0]
+    assert point["singular"]["vanishing"][0]["equation"] == "4 x - 1 = 0"
+    report = enrich.audit_cloud("data/scenes/cloud/lattice_2d_m1_wendland.toml")
+    assert report["summary"]["singular"] == 2 and report["summary"]["goal_met"]
+    with pytest.raises(ValueError, match="coordinates"):
+        enrich.evaluate_cloud(CLOUD, x=[0.5])

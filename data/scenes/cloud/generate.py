@@ -5,6 +5,8 @@
   circle_2d_m2_power.toml         particles on the unit circle: M(x) singular everywhere
   circle_2d_m2_power_jitter.toml  one particle moved off the circle by 1/1000
   scattered_3d_m2_tensor.toml     60 scattered particles in 3D from scattered_3d_60.csv
+  scattered_2d_m3_power.toml      40 scattered particles in 2D, cubic MLS, (1 - r^2)^4
+  lattice_3d_m1_quartic.toml      a 3 x 3 x 3 lattice, the tensor-product quartic spline
 """
 import os
 import random
@@ -102,3 +104,49 @@ points = [["1/2", "1/2", "1/2"], ["1/3", "2/3", "1/4"], ["0.3", "0.45", "0.6"]]
 derivatives = 2
 diffuse = true
 ''')
+
+random.seed(7)
+scattered2 = set()
+while len(scattered2) < 40:
+    q = random.randint(1, 64)
+    scattered2.add((F(random.randint(0, q), q), F(random.randint(0, q), q)))
+write("scattered_2d_m3_power.toml", '''description = "40 scattered particles in [0, 1]^2 with denominators up to 64, cubic MLS (m = 3, 10 monomials), the radial window (1 - r^2)^4 (C^3, a polynomial in r^2: rational) with rho = 1/2, values, gradients, Hessians and the GMLS coefficients"
+
+[cloud]
+dimension = 2
+positions = [%s]
+dilation = "1/2"
+window = "power"
+form = "radial"
+
+[window]
+exponents = [2, 4]
+
+[enrichment]
+consistency = 3
+
+[sample]
+points = [["1/2", "1/2"], ["1/3", "3/4"], ["0.6", "0.35"], ["1/5", "1/5"]]
+derivatives = 2
+diffuse = true
+''' % ", ".join(fmt(p) for p in sorted(scattered2)))
+
+lattice3 = [[F(i, 2), F(j, 2), F(k, 2)] for i in range(3) for j in range(3) for k in range(3)]
+write("lattice_3d_m1_quartic.toml", '''description = "A 3 x 3 x 3 lattice of spacing 1/2 on [0, 1]^3, linear MLS (m = 1, 4 monomials), the tensor-product quartic spline with rho = 3/4 (a box of half-width 3/4): every point sees at least the 8 corners of its cell"
+
+[cloud]
+dimension = 3
+positions = [%s]
+dilation = "3/4"
+window = "quartic-spline"
+form = "tensor"
+
+[enrichment]
+consistency = 1
+
+[sample]
+grid = { lower = ["1/4", "1/4", "1/4"], upper = ["3/4", "3/4", "3/4"], counts = [2, 2, 2] }
+points = [["1/2", "1/2", "1/2"], ["1/3", "1/5", "4/5"]]
+derivatives = 2
+diffuse = true
+''' % ", ".join(fmt(p) for p in lattice3))

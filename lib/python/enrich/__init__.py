@@ -15,6 +15,7 @@ command's exit-2 line; a non-finite value of a floating engine raises NumericalB
 
 import os
 import sys
+from fractions import Fraction
 
 _BUILT_FOR = "@Python3_EXECUTABLE@"  # the interpreter the compiled module is for (lib/python/CMakeLists.txt)
 _BUILT_VERSION = "@ENRICH_PYTHON_VERSION@"
@@ -32,6 +33,7 @@ from ._enrich import NumericalBreakdown, Scene, __version__, parse_scene, read_s
 
 __all__ = ["Scene", "NumericalBreakdown", "read_scene", "parse_scene", "scene_from_dict", "scene",
            "evaluate", "shape_functions", "run", "audit", "converge", "golden_check", "golden_compare", "golden_generate",
+           "evaluate_cloud", "audit_cloud",
            "__version__"]
 
 
@@ -131,6 +133,46 @@ def converge(source, regime="", levels=0, fit_levels=0, per_element=0, engine=""
     orders, as its JSON report (0 or "" keeps the scene's [converge] value)."""
     return _enrich._converge(scene(source), regime, levels, fit_levels, per_element, engine,
                              list(targets or []), threads)
+
+
+def _coordinate(v):
+    if isinstance(v, str):
+        return v
+    return str(Fraction(v))  # a float's exact binary value, an int, a Fraction
+
+
+def _fractions(v):
+    if isinstance(v, str):
+        try:
+            return Fraction(v)
+        except ValueError:
+            return v
+    if isinstance(v, list):
+        return [_fractions(e) for e in v]
+    if isinstance(v, dict):
+        return {k: e if k in ("text", "engine", "window", "rho", "singular") else _fractions(e) for k, e in v.items()}
+    return v
+
+
+def evaluate_cloud(path, x=None, engine="double", derivatives=None, diffuse=None):
+    """`enrich eval` on a point-cloud scene ([cloud], data/README.md): N_j, gradient, Hessian,
+    the GMLS coefficients (diffuse=True) and the consistency status per point, or the exact
+    reason of a singular M(x). x: a point (d coordinates: numbers, Fractions or strings such
+    as "1/3"; or one string "x,y") or a list of points; None: the scene's sample points.
+    Exact values come as Fraction."""
+    def one_point(p):  # "x,y", or d coordinates (numbers, Fractions, strings such as "1/3")
+        return isinstance(p, str) or all(not isinstance(c, (list, tuple, np.ndarray)) and
+                                         not (isinstance(c, str) and "," in c) for c in p)
+    points = [] if x is None else [x] if one_point(x) else list(x)
+    texts = [p if isinstance(p, str) else ",".join(_coordinate(c) for c in p) for p in points]
+    D = -2 if diffuse is None else (0 if diffuse else -1)
+    out = _enrich._evaluate_cloud(os.fspath(path), texts, engine, -1 if derivatives is None else derivatives, D)
+    return _fractions(out) if engine == "exact" else out
+
+
+def audit_cloud(path):
+    """`enrich audit --report` on a point-cloud scene, as a dict."""
+    return _enrich._audit_cloud(os.fspath(path))
 
 
 def golden_check(golden, engine="double"):
