@@ -11,7 +11,7 @@ add_library(enrich_lib STATIC
   scene/window_reader.cpp scene/cloud_scene.cpp
   core/lemmas.cpp
   core/cloud_degeneracy.cpp
-  checks/runner.cpp
+  checks/runner.cpp checks/cloud_run.cpp
   output/atomic_write.cpp
   checks/run_table.cpp
   output/gnuplot_runner.cpp

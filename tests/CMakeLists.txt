@@ -38,6 +38,9 @@ enrich_test(test_cli)
 # double among them).
 file(GLOB default_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/scenes/*.toml)
 add_test(NAME default_scene_suite COMMAND enrich run ${default_scenes})
+# The point clouds through `run` (exit 0: every check passes or is n/a, never a failure).
+file(GLOB cloud_scenes ${PROJECT_SOURCE_DIR}/data/scenes/cloud/*.toml)
+add_test(NAME cloud_scene_suite COMMAND enrich run ${cloud_scenes})
 
 # Golden values (issue 6). golden_other_code stands for another EFG code: it
 # shares no source with enrich and writes a CSV for `enrich golden compare`.

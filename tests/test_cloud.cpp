@@ -7,6 +7,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
+#include "checks/cloud_run.hpp"
 #include "core/cloud_degeneracy.hpp"
 #include "core/cloud_evaluator.hpp"
 #include "scene/cloud_scene.hpp"
@@ -438,4 +439,27 @@ TEST_CASE("the circle: exactly singular (the conic found), refused in double whe
     CHECK(off.reinit(pt.x.data()));
     CHECK(off.consistency_residual(0) == 0);
   }
+}
+
+TEST_CASE("enrich run on clouds: pass where evaluated, n/a (never pass) where every point is singular") {
+  const SceneReport circle = run_cloud(read_cloud_scene("data/scenes/cloud/circle_2d_m2_power.toml"), {});
+  REQUIRE(circle.results.size() == 2);  // consistency in double and exact
+  for (const auto& r : circle.results) {
+    CHECK(r.status == CheckStatus::not_applicable);
+    CHECK(r.points == 0);
+  }
+  const SceneReport lattice = run_cloud(read_cloud_scene("data/scenes/cloud/lattice_2d_m1_wendland.toml"), {});
+  REQUIRE(lattice.results.size() == 4);  // consistency and diffuse-consistency, double and MPFR
+  for (const auto& r : lattice.results) {
+    CHECK(r.status == CheckStatus::pass);
+    CHECK(r.points == 16);
+    CHECK(r.details["singular_points"] == 2);
+  }
+  CHECK(lattice.results[0].engine == "double");
+  CHECK(*lattice.results[0].allowance_ratio < 0.01);  // measured 0.0023
+  const SceneReport jitter = run_cloud(read_cloud_scene("data/scenes/cloud/circle_2d_m2_power_jitter.toml"), {});
+  CHECK(jitter.results[0].status == CheckStatus::pass);
+  // κ∞ ≈ 2·10⁹ at its worst point: double's N_j are 10¹⁰ ε off, and (2.5) still holds.
+  CHECK(*jitter.results[0].forward_error_eps > 1e9);
+  CHECK(jitter.results[1].residual == 0);
 }

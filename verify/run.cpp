@@ -2,6 +2,7 @@
 // of each scene, a table on stdout, JSON with --report (written atomically);
 // with more than one scene a progress line per scene on stderr.
 #include "arith/errors.hpp"
+#include "checks/cloud_run.hpp"
 #include "checks/run_table.hpp"
 #include "commands.hpp"
 #include "output/atomic_write.hpp"
@@ -29,7 +30,18 @@ Action add_run(CLI::App& app) {
   return [opt] {
     // Read and validate every scene before computing anything.
     std::vector<SceneSpec> scenes;
+    std::vector<CloudSpec> clouds;
+    std::vector<EngineSpec> engines;
+    for (const auto& name : opt->engines) engines.push_back(EngineSpec::parse_or_throw("--engines", name));
     for (const auto& path : opt->scenes) {
+      if (is_cloud_scene(read_scene_text(path), path)) {
+        clouds.push_back(read_cloud_scene(path));
+        for (const auto& e : engines)
+          if (e.exact() && !clouds.back().window.is_rational())
+            throw BadInput("--engines", "exact", "the " + clouds.back().window.name() + " window of " + path +
+                                                     " is not rational, so the exact engine cannot evaluate it");
+        continue;
+      }
       scenes.push_back(read_scene(path));
       if (!opt->engines.empty()) {
         scenes.back().engines.clear();
@@ -54,6 +66,12 @@ Action add_run(CLI::App& app) {
       print_table(std::cout, report);
       summary.add(report);
       json_scenes.push_back(report.to_json(scene));
+    }
+    for (const auto& cloud : clouds) {
+      const SceneReport report = run_cloud(cloud, engines);
+      print_table(std::cout, report);
+      summary.add(report);
+      json_scenes.push_back(cloud_report_json(cloud, report));
     }
     std::cout << "summary: " << summary.line() << "\n";
     if (!opt->report.empty()) {

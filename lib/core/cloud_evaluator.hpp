@@ -198,14 +198,17 @@ class CloudEvaluator {
   /// `diffuse` the same sums for the GMLS coefficients (Σ_j c_j P(z_j) = ∂^s T).
   S consistency_residual(int s, bool of_diffuse = false) const {
     using std::abs;
-    const Matrix<S>& N = of_diffuse ? diffuse_z_ : shapes_z_;
     S worst(0);
-    for (int a = 0; a < basis_.size(); ++a) {
-      S sum(0);
-      for (int q = 0; q < N.rows(); ++q) sum += N(q, s) * P_(q, a);
-      worst = std::max(worst, S(abs(sum - rhs_[static_cast<std::size_t>(s)](a))));
-    }
+    for (int a = 0; a < basis_.size(); ++a)
+      worst = std::max(worst, S(abs(consistency_sum(s, a, of_diffuse) - rhs_[static_cast<std::size_t>(s)](a))));
     return worst;
+  }
+  /// Entry a of that sum: Σ_j ρ^|s| ∂^s N_j P_a(z_j) (or of the c_j^(s)), in S.
+  S consistency_sum(int s, int a, bool of_diffuse = false) const {
+    const Matrix<S>& N = of_diffuse ? diffuse_z_ : shapes_z_;
+    S sum(0);
+    for (int q = 0; q < N.rows(); ++q) sum += N(q, s) * P_(q, a);
+    return sum;
   }
 
   /// A bound on consistency_residual(s) from the rounding errors of this
