@@ -9,25 +9,10 @@ namespace enrich::audit {
 
 namespace {
 
-template <class R>
-double to_double(const R& v) {
-  if constexpr (is_exact_v<R>)
-    return round_to_double(v);
-  else
-    return v.template convert_to<double>();
-}
-
 /// ‖A‖∞, the largest absolute row sum.
 template <class R>
 R inf_norm(const Matrix<R>& A) {
-  using std::abs;
-  R best(0);
-  for (Eigen::Index i = 0; i < A.rows(); ++i) {
-    R row(0);
-    for (Eigen::Index j = 0; j < A.cols(); ++j) row += abs(A(i, j));
-    best = std::max(best, row);
-  }
-  return best;
+  return A.cwiseAbs().rowwise().sum().maxCoeff();
 }
 
 template <class R>

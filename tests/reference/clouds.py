@@ -4,7 +4,7 @@
     ENRICH=build/bin/enrich python3 tests/reference/clouds.py [SCENE...]
 
 Shares no code with lib/: the scene is read here (tomllib, fractions), the
-windows are written from their closed forms, and MLS is computed in the global
+windows are the textbook forms of generate.py (the window reference), and MLS is computed in the global
 monomials p(xi) = xi^a (|a| <= m), without a frozen centre (Belytschko's form):
 
     A(y) = sum_j w_j(y) p(x_j) p(x_j)^T,   v(y) = A(y)^-1 p(y),
@@ -30,51 +30,30 @@ import tomllib
 from fractions import Fraction as F
 from itertools import product
 
+from generate import CUBIC, QUARTIC, WENDLAND, poly_derivative, power_window, spline
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
-# ---- windows phi(r) as pieces (end, coefficients in r, lowest first) --------
-def poly_mul(a, b):
-    out = [F(0)] * (len(a) + len(b) - 1)
-    for i, x in enumerate(a):
-        for j, y in enumerate(b):
-            out[i + j] += x * y
-    return out
-
-
-def poly_pow(a, n):
-    out = [F(1)]
-    for _ in range(n):
-        out = poly_mul(out, a)
-    return out
-
-
+# ---- windows phi(r) as pieces (end, coefficients in r, lowest first): the textbook
+# forms of the window reference (generate.py, which test_window holds the engine to)
 def window_pieces(name, table):
-    one_minus_r = [F(1), F(-1)]
     if name == "cubic-spline":
-        return [(F(1, 2), [F(2, 3), F(0), F(-4), F(4)]), (F(1), [F(4, 3), F(-4), F(4), F(-4, 3)])]
+        return CUBIC
     if name == "quartic-spline":
-        return [(F(1), [F(1), F(0), F(-6), F(8), F(-3)])]
-    if name == "wendland-c2":
-        return [(F(1), poly_mul(poly_pow(one_minus_r, 4), [F(1), F(4)]))]
-    if name == "wendland-c4":
-        return [(F(1), poly_mul(poly_pow(one_minus_r, 6), [F(3), F(18), F(35)]))]
-    if name == "wendland-c6":
-        return [(F(1), poly_mul(poly_pow(one_minus_r, 8), [F(1), F(8), F(25), F(32)]))]
+        return QUARTIC
+    if name in WENDLAND:
+        return WENDLAND[name]
     if name == "power":
         a, b = (int(v) for v in table["window"]["exponents"])
-        return [(F(1), poly_pow([F(1)] + [F(0)] * (a - 1) + [F(-1)], b))]
+        return power_window(a, b)
     return None  # piecewise and Gaussian: not handled here
-
-
-def deriv(c):
-    return [c[n] * n for n in range(1, len(c))]
 
 
 def at(c, t):
     v = F(0)
     for a in reversed(c):
-        v = v * t + a
+        v = v * t + F(a)
     return v
 
 
@@ -87,25 +66,16 @@ class Window:
             # phi(r) = psi(s), s = r^2: only even powers of r.
             self.squares = []
             for end, c in pieces:
-                if any(c[n] != 0 for n in range(1, len(c), 2)):
+                if any(F(c[n]) != 0 for n in range(1, len(c), 2)):
                     raise ValueError("radial window not a polynomial in r^2")
-                self.squares.append((end * end, c[0::2]))
+                self.squares.append((end * end, [F(a) for a in c[0::2]]))
 
     def inside(self, t):
         return t < 1 if self.open else t <= 1
 
     def phi1(self, z, k):
         """d^k phi(|z|)/dz^k for a 1D z."""
-        r = abs(z)
-        if not self.inside(r):
-            return F(0)
-        for end, c in self.pieces:
-            if r <= end:
-                break
-        for _ in range(k):
-            c = deriv(c)
-        v = at(c, r)
-        return -v if (z < 0 and k % 2 == 1) else v
+        return spline(self.pieces, z, k)[0] if self.inside(abs(z)) else F(0)
 
     def values(self, z):
         d = len(z)
@@ -128,7 +98,7 @@ class Window:
         for end, c in self.squares:
             if s <= end:
                 break
-        p0, p1, p2 = at(c, s), at(deriv(c), s), at(deriv(deriv(c)), s)
+        p0, p1, p2 = at(c, s), at(poly_derivative(c), s), at(poly_derivative(poly_derivative(c)), s)
         g = [2 * p1 * t for t in z]
         H = [[4 * p2 * z[a] * z[b] + (2 * p1 if a == b else 0) for b in range(d)] for a in range(d)]
         return p0, g, H
