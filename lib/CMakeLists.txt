@@ -17,7 +17,7 @@ add_library(enrich_lib STATIC
   output/gnuplot_runner.cpp
   eval/eval_json.cpp
   eval/shape_plot.cpp
-  eval/cloud_json.cpp
+  eval/cloud_json.cpp eval/cloud_plot.cpp
   checks/check_result.cpp)
 # Headers include each other from lib/'s root ("core/phases.hpp"); installed,
 # they sit under include/enrich/, which is on an installed user's path too.

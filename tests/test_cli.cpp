@@ -194,6 +194,27 @@ TEST_CASE("plot draws N_i^h and N_j^rho with their derivatives, one PNG per orde
   CHECK(bad.err == "enrich: bad input: --per-element = 0: must be between 1 and 10000\n");
 }
 
+TEST_CASE("plot on a 2D cloud: one N_j and the condition of M(x), singular points blank; a 3D cloud refused") {
+  const enrich::test::Scratch s("cloud-plot");
+  const fs::path dir = s.dir / "cloud";
+  const Outcome o = run("plot data/scenes/cloud/lattice_2d_m1_wendland.toml --out '" + dir.string() + "' --per-axis 9");
+  INFO(o.err);
+  REQUIRE(o.code == 0);
+  CHECK(o.out == "wrote " + (dir / "lattice_2d_m1_wendland_shape.png").string() + "\nwrote " +
+                     (dir / "lattice_2d_m1_wendland_kappa.png").string() + "\n");
+  CHECK(slurp(dir / "lattice_2d_m1_wendland_kappa.png").substr(1, 3) == "PNG");
+  // 9 × 9 points on [0, 1]²: the lattice's own points (spacing 1/8 hits every
+  // particle, where only itself weighs) are blank ('?'); the drawn particle is
+  // number 12, (1/2, 1/2), the one nearest the centre.
+  const std::string gp = slurp(dir / "lattice_2d_m1_wendland_cloud.gp");
+  CHECK(gp.find("0.5 0.5 ?\n") != std::string::npos);
+  CHECK(gp.find("N_{12}") != std::string::npos);
+  const Outcome three = run("plot data/scenes/cloud/scattered_3d_m2_tensor.toml --out '" + dir.string() + "'");
+  CHECK(three.code == 2);
+  CHECK(three.err.find("cloud.dimension = 3: plot draws 2D clouds") != std::string::npos);
+  CHECK(run("plot data/scenes/cloud/lattice_2d_m1_wendland.toml --out '" + dir.string() + "' --particle 25").code == 2);
+}
+
 TEST_CASE("eval prints JSON with the documented keys, run writes its report atomically") {
   const Outcome o = run("eval data/scenes/p1_m2_cubic_uniform.toml --x 1/3 --x 0.5 --engine exact --derivatives 1");
   REQUIRE(o.code == 0);
