@@ -7,6 +7,7 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
+#include "audit/cloud_audit.hpp"
 #include "checks/cloud_run.hpp"
 #include "core/cloud_degeneracy.hpp"
 #include "core/cloud_evaluator.hpp"
@@ -462,4 +463,38 @@ TEST_CASE("enrich run on clouds: pass where evaluated, n/a (never pass) where ev
   // κ∞ ≈ 2·10⁹ at its worst point: double's N_j are 10¹⁰ ε off, and (2.5) still holds.
   CHECK(*jitter.results[0].forward_error_eps > 1e9);
   CHECK(jitter.results[1].residual == 0);
+}
+
+TEST_CASE("the hard clouds of data/scenes/cloud/hard: singular exactly at eps = 0 with the curve named, regular and ever worse conditioned as eps falls, never evaluated by double where singular") {
+  const std::vector<std::pair<std::string, std::string>> patterns{
+      {"line_2d_m1", "x - y = 0"}, {"ellipse_2d_m2", "x^2 + 16 y^2 - 4 = 0"}, {"plane_3d_m1", "2 z - 1 = 0"}};
+  for (const auto& [name, curve] : patterns) {
+    CAPTURE(name);
+    std::vector<double> last_kappa;
+    for (int k = 0; k <= 6; ++k) {
+      CAPTURE(k);
+      const auto a = audit::audit_cloud(read_cloud_scene("data/scenes/cloud/hard/" + name + "_eps" + std::to_string(k) + ".toml"));
+      REQUIRE(a.points.size() == 2);
+      CHECK(a.silently_evaluated == 0);
+      CHECK(a.inconsistent == 0);
+      CHECK(a.goal_met());
+      std::vector<double> kappa;
+      for (const auto& p : a.points) {
+        if (k == 0) {
+          CHECK(p.exact.rank == p.exact.size - 1);
+          REQUIRE(!p.exact.kernel.empty());
+          CHECK(p.exact.kernel[0].equation == curve);
+          CHECK(p.double_singular);
+        } else {
+          CHECK(p.exact.regular());
+          REQUIRE(p.kappa_inf);
+          kappa.push_back(*p.kappa_inf);
+        }
+      }
+      // κ∞ grows by more than 10 each time eps falls tenfold (like eps^-1 or eps^-2).
+      if (k >= 2)
+        for (std::size_t i = 0; i < kappa.size(); ++i) CHECK(kappa[i] > 10 * last_kappa[i]);
+      last_kappa = kappa;
+    }
+  }
 }

@@ -98,7 +98,7 @@ void print_cloud_audit(std::ostream& os, const CloudAudit& a) {
      << " window, reference " << a.reference << "\n";
   os << "| point | particles | w > 0 | rank | ‖M⁻¹‖∞ | κ∞ | double | forward error (ε) |\n|---|---:|---:|---:|---:|---:|---|---:|\n";
   for (const auto& p : a.points) {
-    std::string verdict = p.exact.regular() ? (p.double_singular ? "refused (zero pivot)" : p.double_consistent ? "consistent" : "INCONSISTENT")
+    std::string verdict = p.exact.regular() ? (p.double_singular ? "refused (rcond ≤ L ε)" : p.double_consistent ? "consistent" : "INCONSISTENT")
                                             : (p.double_singular ? "refused" : "EVALUATED");
     os << "| " << p.text << " | " << p.neighbours << " | " << p.exact.active << " | " << p.exact.rank << "/" << p.exact.size
        << " | " << figure(p.inv_norm_inf) << " | " << figure(p.kappa_inf) << " | " << verdict << " | "

@@ -24,7 +24,7 @@ struct CloudAuditPoint {
   CloudDegeneracy exact;                 ///< rank, active particles, reason
   std::optional<double> inv_norm_inf;    ///< ‖M⁻¹‖∞ (regular points)
   std::optional<double> kappa_inf;       ///< ‖M‖∞ ‖M⁻¹‖∞
-  bool double_singular = false;          ///< double's LU met a zero pivot
+  bool double_singular = false;          ///< double refused the point: a zero pivot, or rcond ≤ L ε
   bool double_consistent = true;         ///< every residual of (2.5) within its allowance
   double forward_error = 0;              ///< max |N̂ − N| / ((1 + |N|) ε) over particles and slots
 };

@@ -7,6 +7,9 @@
   scattered_3d_m2_tensor.toml     60 scattered particles in 3D from scattered_3d_60.csv
   scattered_2d_m3_power.toml      40 scattered particles in 2D, cubic MLS, (1 - r^2)^4
   lattice_3d_m1_quartic.toml      a 3 x 3 x 3 lattice, the tensor-product quartic spline
+  hard/                           clouds with known outcomes (data/README.md): degenerate patterns
+                                  exactly (singular, the curve named) and jittered off them by
+                                  eps = 10^-1 .. 10^-6 (regular, kappa growing as eps falls)
 """
 import os
 import random
@@ -150,3 +153,45 @@ points = [["1/2", "1/2", "1/2"], ["1/3", "1/5", "4/5"]]
 derivatives = 2
 diffuse = true
 ''' % ", ".join(fmt(p) for p in lattice3))
+
+
+# ---- hard clouds with known outcomes ------------------------------------------------
+# Each degenerate pattern exactly (eps = 0: M(x) singular at every point, the curve it lies on
+# known) and with one particle moved off it by eps = 10^-k (regular, near-singular as eps -> 0).
+os.makedirs(os.path.join(here, "hard"), exist_ok=True)
+PATTERNS = {
+    # name: (d, m, particles, the particle moved and its direction, the curve, window, rho, points)
+    "line_2d_m1": (2, 1, [(F(k, 4), F(k, 4)) for k in range(5)], 2, (F(1), F(-1)), "x - y = 0", "(1 - r^2)^3", "2",
+                   [("1/3", "1/2"), ("0", "1")]),
+    "ellipse_2d_m2": (2, 2, [(F(2 * (1 - t * t), 1 + t * t), F(2 * t, 1 + t * t) / 2) for t in
+                             [F(0), F(1, 2), F(1), F(2), F(-1, 2), F(-1), F(-2), F(1, 3), F(-1, 3)]] + [(F(-2), F(0))],
+                      0, (F(1), F(0)), "x^2 + 16 y^2 - 4 = 0", "(1 - r^2)^3", "5", [("0", "0"), ("1/2", "1/4")]),
+    "plane_3d_m1": (3, 1, [(F(i, 2), F(j, 2), F(1, 2)) for i in range(3) for j in range(3)], 4, (F(0), F(0), F(1)),
+                    "2 z - 1 = 0", "(1 - r^2)^3", "3", [("1/2", "1/2", "1/2"), ("1/4", "3/4", "1/3")]),
+}
+for name, (d, m, pts, moved, direction, curve, _, rho, points) in PATTERNS.items():
+    for k in range(0, 7):
+        eps = F(0) if k == 0 else F(1, 10 ** k)
+        cloud = [list(p) for p in pts]
+        cloud[moved] = [c + eps * u for c, u in zip(cloud[moved], direction)]
+        outcome = ("M(x) singular at every point: the particles lie on %s" % curve if k == 0 else
+                   "particle %d moved off %s by 1e-%d: M(x) regular, near-singular" % (moved, curve, k))
+        write("hard/%s_eps%d.toml" % (name, k), '''description = "Hard cloud %s, eps = %s: %s (generate.py)"
+
+[cloud]
+dimension = %d
+positions = [%s]
+dilation = "%s"
+window = "power"
+form = "radial"
+
+[window]
+exponents = [2, 3]
+
+[enrichment]
+consistency = %d
+
+[sample]
+points = [%s]
+''' % (name, "0" if k == 0 else "1e-%d" % k, outcome, d, ", ".join(fmt(p) for p in cloud), rho, m,
+         ", ".join(fmt(p) for p in points)))
