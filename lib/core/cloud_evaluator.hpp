@@ -24,7 +24,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -82,7 +81,6 @@ class CloudEvaluator {
   /// then only neighbours(), gram() and the windows are set.
   bool reinit(const S* x) {
     const int d = cloud_.d, L = basis_.size();
-    std::copy(x, x + d, x_);
     neighbours_ = cloud_neighbours(cloud_, search_, x);
     const int n = static_cast<int>(neighbours_.size());
     P_ = Matrix<S>::Zero(n, L);
@@ -175,13 +173,11 @@ class CloudEvaluator {
   int slots() const { return slots_; }
   bool singular() const { return singular_; }
   const std::vector<int>& neighbours() const { return neighbours_; }
-  /// M^(s) (z-units), the LU of M^(0), α^(s) and T^(s) (z-units).
+  /// M^(s) (z-units), the LU of M^(0) and T^(s) (z-units).
   const Matrix<S>& gram(int s = 0) const { return gram_[static_cast<std::size_t>(s)]; }
   const GramSolver<S>& gram_solver() const { return solver_; }
-  const Vector<S>& alpha(int s) const { return alpha_[static_cast<std::size_t>(s)]; }
   const Vector<S>& rhs(int s) const { return rhs_[static_cast<std::size_t>(s)]; }
-  /// The neighbours' P(z_j) (rows) and window derivatives (z-units).
-  const Matrix<S>& basis_values() const { return P_; }
+  /// The neighbours' window derivatives (z-units), a row per neighbour.
   const Matrix<S>& windows() const { return W_; }
 
   /// ∂^s N_j (x-units) of neighbour q, and the diffuse coefficient c_q^(s).
@@ -268,7 +264,6 @@ class CloudEvaluator {
   MultiIndices basis_;
   int K_, slots_ = 1;
   bool diffuse_;
-  S x_[max_dimension];
   std::vector<int> neighbours_;
   Matrix<S> P_, W_, shapes_z_, diffuse_z_;
   std::vector<Matrix<S>> gram_, abs_gram_;
