@@ -36,10 +36,7 @@ Action add_run(CLI::App& app) {
     for (const auto& path : opt->scenes) {
       if (is_cloud_scene(read_scene_text(path), path)) {
         clouds.push_back(read_cloud_scene(path));
-        for (const auto& e : engines)
-          if (e.exact() && !clouds.back().window.is_rational())
-            throw BadInput("--engines", "exact", "the " + clouds.back().window.name() + " window of " + path +
-                                                     " is not rational, so the exact engine cannot evaluate it");
+        for (const auto& e : engines) check_cloud_engine(clouds.back(), e, "--engines");
         continue;
       }
       scenes.push_back(read_scene(path));

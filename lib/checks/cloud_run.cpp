@@ -126,9 +126,8 @@ SceneReport run_cloud(const CloudSpec& spec, const std::vector<EngineSpec>& aske
   const Reference reference = with_engine(reference_engine, [&](auto tag) {
     return reference_values<typename decltype(tag)::type>(spec, spec.K);
   });
+  for (const auto& e : engines) check_cloud_engine(spec, e, "--engines");
   for (const auto& e : engines) {
-    if (e.exact() && !spec.window.is_rational())
-      throw BadInput("--engines", "exact", "the " + spec.window.name() + " window is not rational, so the exact engine cannot evaluate it");
     with_engine(e, [&](auto tag) { run_engine<typename decltype(tag)::type>(spec, reference, e, report); });
   }
   return report;

@@ -114,9 +114,7 @@ nlohmann::json cloud_to_json(const CloudSpec& spec, const std::vector<CloudSampl
 nlohmann::json evaluate_cloud_request(const CloudSpec& cloud, const std::vector<std::string>& xs,
                                       const std::string& engine_name, int K_asked, int diffuse_asked) {
   const auto engine = EngineSpec::parse_or_throw("--engine", engine_name);
-  if (engine.exact() && !cloud.window.is_rational())
-    throw BadInput("--engine", engine_name,
-                   "the " + cloud.window.name() + " window is not rational, so the exact engine cannot evaluate it");
+  check_cloud_engine(cloud, engine, "--engine");
   const int K = K_asked < 0 ? cloud.K : K_asked;
   if (K > 2 || K > cloud.window.derivative_limit())
     throw BadInput("--derivatives", std::to_string(K),

@@ -191,6 +191,12 @@ CloudSpec parse_cloud_scene(const std::string& text, const std::string& origin) 
 
 CloudSpec read_cloud_scene(const std::string& path) { return parse_cloud_scene(read_scene_text(path), path); }
 
+void check_cloud_engine(const CloudSpec& cloud, const EngineSpec& engine, const std::string& field) {
+  if (engine.exact() && !cloud.window.is_rational())
+    throw BadInput(field, engine.name(),
+                   "the " + cloud.window.name() + " window of " + cloud.path + " is not rational, so the exact engine cannot evaluate it");
+}
+
 CloudSamplePoint parse_cloud_point(const CloudSpec& cloud, const std::string& text, const std::string& field) {
   std::vector<Rational> x;
   std::stringstream cells(text);

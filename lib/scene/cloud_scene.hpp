@@ -15,6 +15,7 @@
 // skipped. Its path is relative to the scene's folder.
 #pragma once
 
+#include "arith/engine_spec.hpp"
 #include "arith/errors.hpp"
 #include "arith/scalar.hpp"
 #include "model/cloud.hpp"
@@ -48,6 +49,10 @@ bool is_cloud_scene(const std::string& text, const std::string& origin);
 /// Reads and validates a cloud scene; throws BadInput naming the field and value.
 CloudSpec read_cloud_scene(const std::string& path);
 CloudSpec parse_cloud_scene(const std::string& text, const std::string& origin);
+
+/// Throws BadInput naming `field` when `engine` cannot evaluate the cloud
+/// (the exact engine and a window that is not rational).
+void check_cloud_engine(const CloudSpec& cloud, const EngineSpec& engine, const std::string& field);
 
 /// A point "x,y[,z]" of the command line (exact numbers), d coordinates.
 CloudSamplePoint parse_cloud_point(const CloudSpec& cloud, const std::string& text, const std::string& field);
