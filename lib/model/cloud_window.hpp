@@ -3,11 +3,11 @@
 //   radial  w(z) = φ(‖z‖), support ‖z‖ ≤ 1 (a ball);
 //   tensor  w(z) = φ(z_1) ⋯ φ(z_d), support max |z_i| ≤ 1 (a box).
 // A tensor product of rational windows is rational at rational points. A
-// radial window is when φ is a polynomial in r² on every piece (the power
-// windows (1 − r^a)^b with a even, a user's pieces with even powers only):
-// it is then evaluated as ψ(s), s = ‖z‖², without a square root, and the
-// exact engine takes it; the others (splines, Wendland, Gaussian) go through
-// r = √s in the floating engines only.
+// radial window is rational when φ is a polynomial in r² on every piece (the
+// power windows (1 − r^a)^b with a even, a user's pieces with even powers
+// only): it is then evaluated as ψ(s), s = ‖z‖², without a square root, and
+// the exact engine takes it. The others (splines, Wendland, Gaussian) go
+// through r = √s, in the floating engines only.
 //
 // Derivatives are in z (the evaluator divides by ρ): the value, the gradient
 // and the Hessian's upper triangle, in the slots of derivative_slots.
