@@ -468,7 +468,9 @@ TEST_CASE("enrich run on clouds: pass where evaluated, n/a (never pass) where ev
 TEST_CASE("the hard clouds of data/scenes/cloud/hard: singular exactly at eps = 0 with the curve named, regular and ever worse conditioned as eps falls, never evaluated by double where singular") {
   const std::vector<std::pair<std::string, std::string>> patterns{
       {"line_2d_m1", "x - y = 0"}, {"ellipse_2d_m2", "x^2 + 16 y^2 - 4 = 0"}, {"plane_3d_m1", "2 z - 1 = 0"}};
-  for (const auto& [name, curve] : patterns) {
+  for (const auto& pattern : patterns) {
+    const std::string& name = pattern.first;  // not a structured binding: doctest's CAPTURE is a lambda
+    const std::string& curve = pattern.second;
     CAPTURE(name);
     std::vector<double> last_kappa;
     for (int k = 0; k <= 6; ++k) {
