@@ -1,6 +1,7 @@
 #include "audit/cloud_audit.hpp"
 
 #include "core/cloud_evaluator.hpp"
+#include "output/figure_text.hpp"
 
 #include <iomanip>
 #include <sstream>
@@ -65,13 +66,6 @@ void audit_in(const CloudSpec& spec, CloudAudit& out) {
   }
 }
 
-std::string figure(const std::optional<double>& v) {
-  if (!v) return "-";
-  std::ostringstream os;
-  os << std::setprecision(3) << *v;
-  return os.str();
-}
-
 }  // namespace
 
 CloudAudit audit_cloud(const CloudSpec& spec) {
@@ -101,8 +95,8 @@ void print_cloud_audit(std::ostream& os, const CloudAudit& a) {
     std::string verdict = p.exact.regular() ? (p.double_singular ? "refused (rcond ≤ L ε)" : p.double_consistent ? "consistent" : "INCONSISTENT")
                                             : (p.double_singular ? "refused" : "EVALUATED");
     os << "| " << p.text << " | " << p.neighbours << " | " << p.exact.active << " | " << p.exact.rank << "/" << p.exact.size
-       << " | " << figure(p.inv_norm_inf) << " | " << figure(p.kappa_inf) << " | " << verdict << " | "
-       << (p.exact.regular() && !p.double_singular ? figure(p.forward_error) : "-") << " |\n";
+       << " | " << figure_text(p.inv_norm_inf) << " | " << figure_text(p.kappa_inf) << " | " << verdict << " | "
+       << (p.exact.regular() && !p.double_singular ? figure_text(p.forward_error) : "-") << " |\n";
   }
   for (const auto& p : a.points)
     if (!p.exact.regular()) os << "  singular at " << p.text << ": " << p.exact.reason << "\n";

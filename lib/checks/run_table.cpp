@@ -1,20 +1,13 @@
 #include "checks/run_table.hpp"
 
+#include "output/figure_text.hpp"
+
 #include <algorithm>
 #include <iomanip>
 #include <optional>
 #include <sstream>
 
 namespace enrich {
-
-namespace {
-std::string fmt(const std::optional<double>& v) {
-  if (!v) return "-";
-  std::ostringstream os;
-  os << std::setprecision(3) << *v;
-  return os.str();
-}
-}  // namespace
 
 void print_table(std::ostream& os, const SceneReport& report) {
   os << "scene " << report.scene << "\n";
@@ -32,9 +25,9 @@ void print_table(std::ostream& os, const SceneReport& report) {
     os << "  " << std::left << std::setw(width) << r.check << std::setw(12) << r.engine << std::setw(8)
        << to_string(r.status) << std::right << std::setw(7) << r.points << std::setw(8) << r.values
        << "  " << std::left << std::setw(14) << r.worst_x.substr(0, 13) << std::setw(20)
-       << r.worst_at.substr(0, 19) << std::right << std::setw(10) << fmt(r.residual)
-       << std::setw(10) << fmt(r.allowance_ratio) << std::setw(10) << fmt(r.sharpness)
-       << std::setw(10) << fmt(r.forward_error_eps) << "  " << r.note << "\n";
+       << r.worst_at.substr(0, 19) << std::right << std::setw(10) << figure_text(r.residual)
+       << std::setw(10) << figure_text(r.allowance_ratio) << std::setw(10) << figure_text(r.sharpness)
+       << std::setw(10) << figure_text(r.forward_error_eps) << "  " << r.note << "\n";
   }
 }
 
