@@ -85,6 +85,10 @@ set_tests_properties(reference_shapes PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FI
 add_test(NAME reference_clouds COMMAND ${ENRICH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/reference/clouds.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(reference_clouds PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>" TIMEOUT 300)
+# The point clouds' golden files from their problem blocks alone, and `golden compare` of that CSV.
+add_test(NAME reference_cloud_golden COMMAND ${ENRICH_PYTHON} ${PROJECT_SOURCE_DIR}/tests/reference/clouds.py --golden
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reference_cloud_golden PROPERTIES ENVIRONMENT "ENRICH=$<TARGET_FILE:enrich>" TIMEOUT 300)
 
 # Convergence studies (issue 4).
 enrich_test(test_converge)

@@ -11,6 +11,7 @@
 #include "checks/cloud_run.hpp"
 #include "core/cloud_degeneracy.hpp"
 #include "core/cloud_evaluator.hpp"
+#include "golden/cloud_entries.hpp"
 #include "scene/cloud_scene.hpp"
 #include "scene/scene.hpp"
 
@@ -314,6 +315,71 @@ TEST_CASE("floating point: the residual of (2.5) within its stated allowance, an
       }
   MESSAGE("worst residual / allowance " << worst_ratio << ", worst forward error " << worst_forward);
   CHECK(worst_ratio > 0);  // the allowance is not vacuous
+}
+
+// The golden files' per-value allowances (golden/cloud_allowance.hpp) are
+// upper bounds on the floating engines' forward errors: M, every ∂^s N_j and
+// every GMLS coefficient, in double and long double, against the exact twin
+// (rational windows) or MPFR at 256 bits (a radial Wendland window in r).
+template <class S>
+void hold_allowances(const CloudWindow& w, std::mt19937& gen, double& worst) {
+  for (int d = 2; d <= 3; ++d)
+    for (int m = 1; m <= 3; ++m) {
+      const auto pts = random_cloud(gen, d, d == 2 ? 40 : 50, true);
+      const Rational rho = d == 2 ? Rational(1, 2) : Rational(3, 4);
+      const Cloud<S> fl = cloud_from<S>(d, pts, rho, w, m);
+      CloudEvaluator<S> ev(fl, 2, true);
+      const bool rational = w.is_rational();
+      const Cloud<Rational> exact = cloud_from<Rational>(d, pts, rho, rational ? w : tensor_cubic, m);
+      const Cloud<Mpfr> mp = cloud_from<Mpfr>(d, pts, rho, w, m);
+      CloudEvaluator<Rational> ex(exact, 2, true);
+      CloudEvaluator<Mpfr> em(mp, 2, true);
+      std::uniform_int_distribution<int> k(256, 768);
+      for (int t = 0; t < (d == 3 ? 1 : 3); ++t) {
+        Rational x[3];
+        S xs[3];
+        Mpfr xm[3];
+        for (int i = 0; i < d; ++i) {
+          x[i] = Rational(k(gen), 1024);
+          xs[i] = ScalarTraits<S>::from_rational(x[i]);
+          xm[i] = ScalarTraits<Mpfr>::from_rational(x[i]);
+        }
+        if (!ev.reinit(xs)) continue;
+        std::vector<golden::Entry<Rational>> ref;
+        if (rational) {
+          REQUIRE(ex.reinit(x));
+          ref = golden::cloud_point_entries<Rational>(ex, true, nullptr);
+        } else {
+          REQUIRE(em.reinit(xm));
+          for (const auto& e : golden::cloud_point_entries<Mpfr>(em, true, nullptr))
+            ref.push_back({e.quantity, e.indices, ScalarTraits<Mpfr>::to_rational(e.value), {}, {}});
+        }
+        const auto al = golden::cloud_allowances(ev, true);
+        const auto got = golden::cloud_point_entries<S>(ev, true, &al);
+        REQUIRE(got.size() == ref.size());
+        for (std::size_t i = 0; i < got.size(); ++i) {
+          CAPTURE(got[i].quantity);
+          REQUIRE(got[i].indices == ref[i].indices);
+          const Rational err = abs(Rational(ScalarTraits<S>::to_rational(got[i].value) - ref[i].value));
+          const Rational allowance = ScalarTraits<S>::to_rational(got[i].allowance);
+          CHECK(err <= allowance);
+          if (allowance > 0) worst = std::max(worst, to_double(Rational(err / allowance)));
+        }
+      }
+    }
+}
+
+TEST_CASE("the golden allowances bound the forward error of M, N_j and its derivatives, and the GMLS coefficients") {
+  std::mt19937 gen(17);
+  set_mpfr_bits(256);
+  const CloudWindow radial_wendland(Window(WindowKind::wendland_c4), WindowForm::radial);
+  double worst = 0;
+  for (const CloudWindow* w : {&tensor_cubic, &radial_power, &radial_wendland}) {
+    hold_allowances<double>(*w, gen, worst);
+    hold_allowances<long double>(*w, gen, worst);
+  }
+  MESSAGE("worst forward error / allowance " << worst);
+  CHECK(worst > 1e-3);  // not vacuous: measured 0.015 (seed 17)
 }
 
 TEST_CASE("a singular M(x) explained exactly: a line, a conic, a plane, too few particles") {

@@ -378,6 +378,7 @@ TEST_CASE("fast batch passes the golden values (data/golden) within the double a
   for (const auto& path : files("data/golden", ".json")) {
     const golden::GoldenFile g = golden::read_golden(path);
     CAPTURE(path);
+    if (g.problem.contains("dimension")) continue;  // a point cloud: no batch (golden_check_double)
     const SceneSpec scene = read_scene(std::string(ENRICH_SOURCE_DIR) + "/" + g.scene);
     if (scene.per_target()) continue;  // evaluated point by point: the batch refuses it (test_target_support)
     if (!scene.window.is_rational()) continue;  // MPFR reference values, no rational twin: golden_check_double

@@ -18,6 +18,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -69,6 +70,11 @@ const char* scenes[] = {"p1_cubic_uniform",          "p2_quartic_nonuniform",   
                         "mls_m1_dilation_rule_wendland_c2", "p1_dilations_cubic", "mls_m2_target_wendland_c2",
                         "mls_m2_target_power_1_2", "mls_m2_target_derivatives_wendland_c4",
                         "mls_m2_medusa_gaussian",    "p1_gaussian_uniform",       "mls_m3_wendland_c6"};
+// The point clouds' files (data/scenes/cloud/generate.py writes their scenes).
+const char* cloud_scenes[] = {"cloud_2d_m1_lattice_tensor_cubic",     "cloud_2d_m2_lattice_radial_power",
+                              "cloud_2d_m3_scattered_radial_power",   "cloud_2d_m2_near_circle",
+                              "cloud_3d_m2_scattered_tensor_quartic", "cloud_3d_m1_lattice_radial_wendland_c2",
+                              "cloud_2d_m2_scattered_radial_wendland_c4"};
 
 }  // namespace
 
@@ -90,7 +96,9 @@ TEST_CASE("ulps are counted at the correctly rounded value's exponent") {
 // against these files, so they must not drift); the values themselves are
 // judged by golden_other_code, a separate program, and by reference_shapes.
 TEST_CASE("regenerating the catalogue reproduces the committed files byte for byte") {
-  for (const char* name : scenes) {
+  std::vector<std::string> names(std::begin(scenes), std::end(scenes));
+  names.insert(names.end(), std::begin(cloud_scenes), std::end(cloud_scenes));
+  for (const std::string& name : names) {
     CAPTURE(name);
     const auto r = run(enrich_tool() + " golden generate data/scenes/golden/" + std::string(name) +
                        ".toml --out " + scratch().string());
@@ -235,7 +243,9 @@ TEST_CASE("a golden file of MPFR reference values is checked within its stated e
   CHECK(catalogue.code == 0);
   CHECK(catalogue.out.find("golden data/golden/mls_m2_medusa_gaussian.json: NOT CHECKED in exact") != std::string::npos);
   CHECK(catalogue.out.find("golden data/golden/p1_gaussian_uniform.json: NOT CHECKED in exact") != std::string::npos);
-  CHECK(catalogue.out.find(", 2 not checked: all values within their allowances") != std::string::npos);
+  CHECK(catalogue.out.find("golden data/golden/cloud_2d_m2_scattered_radial_wendland_c4.json: NOT CHECKED in exact") !=
+        std::string::npos);
+  CHECK(catalogue.out.find(", 4 not checked: all values within their allowances") != std::string::npos);
   auto moved = [&](const Rational& by) {
     auto h = g;
     for (auto& v : h.points[2].values)
@@ -306,6 +316,100 @@ TEST_CASE("golden check passes in double, MPFR and exact, and catches a perturbe
   const auto r = run(enrich_tool() + " golden check " + perturbed + " --engine exact");
   CHECK(r.code == 1);
   CHECK(r.out.find("PROBLEM x=11/32 N_h") != std::string::npos);
+}
+
+// The point clouds' files: x a vector, every engine within its allowances,
+// a moved value caught at its point in check and compare, another code's x
+// written as doubles matched, and a positions CSV that changed refused.
+TEST_CASE("point clouds' golden files: check in every engine, compare, and a changed positions CSV") {
+  for (const char* name : cloud_scenes) {
+    CAPTURE(name);
+    const std::string golden = "data/golden/" + std::string(name) + ".json";
+    for (const char* engine : {"double", "long-double", "mpfr:128", "exact"}) {
+      CAPTURE(engine);
+      if (std::string(engine) == "exact" && !golden::holds_exact_values(golden)) continue;
+      const auto out = golden::check_golden(golden, *EngineSpec::parse(engine));
+      CHECK_FALSE(out.failed());
+      CHECK(out.compared() > 300);
+    }
+  }
+  const std::string golden = "data/golden/cloud_2d_m2_lattice_radial_power.json";
+  auto g = golden::read_golden(golden);
+  REQUIRE(g.points[1].coords == std::vector<Rational>{Rational(1, 2), Rational(1, 2)});
+  // ∂N_12/∂x at (1/2, 1/2) moved by one part in 10^9.
+  bool done = false;
+  for (auto& v : g.points[1].values)
+    if (v.quantity == "N_rho" && v.indices == std::vector<int>{12, 1, 0}) {
+      v.exact += Rational(1, 1000000000) * (1 + abs(v.exact));
+      v.rounded = round_to_double(v.exact);
+      done = true;
+    }
+  REQUIRE(done);
+  const std::string moved = write_pair("cloud_moved", g);
+  for (const char* engine : {"double", "exact"}) {
+    const auto r = run(enrich_tool() + " golden check " + moved + " --engine " + engine);
+    CAPTURE(r.out);
+    CHECK(r.code == 1);
+    CHECK(r.out.find("EXCEEDED x=1/2;1/2 N_rho 12;1;0") != std::string::npos);
+    CHECK(r.out.find("1 over their allowance") != std::string::npos);
+  }
+  // Another code's CSV: the golden doubles with x as decimals, then one value moved.
+  std::string rows = std::string(golden::csv_header) + "\n";
+  const auto ref = golden::read_golden(golden);
+  for (const auto& pt : ref.points)
+    for (const auto& v : pt.values)
+      rows += ref.name + "," + golden::double_text(round_to_double(pt.coords[0])) + ";" +
+              golden::double_text(round_to_double(pt.coords[1])) + "," + v.quantity + "," +
+              golden::indices_text(v.indices) + ",," + golden::double_text(v.rounded) + "\n";
+  const std::string csv = (scratch() / "cloud_theirs.csv").string();
+  std::ofstream(csv) << rows;
+  const auto ok = run(enrich_tool() + " golden compare " + golden + " " + csv);
+  CAPTURE(ok.out);
+  CHECK(ok.code == 0);
+  CHECK(ok.out.find("909 values compared, 0 over their allowance") != std::string::npos);
+  const auto bad = run(enrich_tool() + " golden compare " + moved + " " + csv);
+  CHECK(bad.code == 1);
+  CHECK(bad.out.find("EXCEEDED x=1/2;1/2 N_rho 12;1;0") != std::string::npos);
+
+  // A particle exactly on the support's edge (z = (4/10 − 3/10)/(1/10) = 1,
+  // w = 0) that double's support test leaves out (z rounds to 1 + 2^-52):
+  // its golden values are 0, and so are the engine's: no problem.
+  const fs::path edge = scratch() / "cloud_edge";
+  fs::create_directories(edge);
+  std::ofstream((edge / "cloud_edge.toml").string())
+      << "[cloud]\ndimension = 2\npositions = [[\"3/10\", \"0\"], [\"4/10\", \"0\"], [\"45/100\", \"0\"], [\"4/10\", \"5/100\"]]\n"
+         "dilation = \"1/10\"\nwindow = \"power\"\nform = \"radial\"\n\n[window]\nexponents = [2, 3]\n\n"
+         "[enrichment]\nconsistency = 1\n\n[sample]\npoints = [[\"4/10\", \"0\"]]\nderivatives = 1\n";
+  REQUIRE(run(enrich_tool() + " golden generate " + (edge / "cloud_edge.toml").string() + " --out " + edge.string()).code == 0);
+  const auto edge_golden = golden::read_golden((edge / "cloud_edge.json").string());
+  long edge_values = 0;
+  for (const auto& v : edge_golden.points[0].values)
+    if (v.quantity == "N_rho" && v.indices[0] == 0) {
+      CHECK(v.exact == 0);
+      ++edge_values;
+    }
+  CHECK(edge_values == 3);
+  const auto edge_check = run(enrich_tool() + " golden check " + (edge / "cloud_edge.json").string());
+  CAPTURE(edge_check.out);
+  CHECK(edge_check.code == 0);
+  CHECK(edge_check.out.find("0 problem(s)") != std::string::npos);
+
+  // The 3D file's particles come from a CSV beside its scene: a changed CSV
+  // (the scene's own bytes unchanged) is refused, naming the particles.
+  const fs::path dir = scratch() / "cloud_csv";
+  fs::create_directories(dir);
+  fs::copy_file("data/scenes/golden/cloud_3d_m2_scattered_tensor_quartic.toml", dir / "cloud_3d_m2_scattered_tensor_quartic.toml",
+                fs::copy_options::overwrite_existing);
+  std::string positions = golden::read_bytes("data/scenes/golden/cloud_3d_40.csv");
+  positions.replace(positions.rfind("\n", positions.size() - 2) + 1, std::string::npos, "1/2,1/2,1/3\n");
+  std::ofstream((dir / "cloud_3d_40.csv").string()) << positions;
+  auto g3 = golden::read_golden("data/golden/cloud_3d_m2_scattered_tensor_quartic.json");
+  g3.scene = (dir / "cloud_3d_m2_scattered_tensor_quartic.toml").string();
+  const std::string stale = write_pair("cloud_stale", g3);
+  const auto r = run(enrich_tool() + " golden check " + stale);
+  CAPTURE(r.out);
+  CHECK(r.code == 2);
+  CHECK(r.out.find("problem.particles") != std::string::npos);
 }
 
 TEST_CASE("a golden file whose scene has changed is refused with exit 2") {

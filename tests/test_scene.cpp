@@ -2,11 +2,14 @@
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include "test_main.hpp"
 
+#include "scene/cloud_scene.hpp"
 #include "scene/gram_regularity.hpp"
 #include "scene_builder.hpp"
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <random>
 #include <set>
@@ -60,7 +63,12 @@ TEST_CASE("every shipped scene of the plain format reads and validates") {
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
       if (entry.path().extension() != ".toml") continue;
       INFO(entry.path().string());
-      CHECK_NOTHROW(read_scene(entry.path().string()));
+      std::ifstream in(entry.path());
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (is_cloud_scene(text, entry.path().string()))
+        CHECK_NOTHROW(read_cloud_scene(entry.path().string()));  // the golden catalogue's point clouds
+      else
+        CHECK_NOTHROW(read_scene(entry.path().string()));
     }
 }
 

@@ -44,19 +44,7 @@ std::vector<int> cloud_neighbours(const Cloud<S>& cloud, const CloudSearch& sear
   for (const int j : search.candidates(xd, circumradius)) {
     const S* p = cloud.point(j);
     for (int i = 0; i < d; ++i) z[i] = (x[i] - p[i]) / cloud.rho;
-    bool inside;
-    if (cloud.window.form() == WindowForm::tensor) {
-      inside = true;
-      for (int i = 0; i < d && inside; ++i) {
-        using std::abs;
-        inside = cloud.window.window().inside(S(abs(z[i])));
-      }
-    } else {
-      S s(0);
-      for (int i = 0; i < d; ++i) s += z[i] * z[i];
-      inside = cloud.window.window().inside(s);
-    }
-    if (inside) out.push_back(j);
+    if (cloud.window.contains(z, d)) out.push_back(j);
   }
   return out;
 }
@@ -81,6 +69,7 @@ class CloudEvaluator {
   /// then only neighbours(), gram() and the windows are set.
   bool reinit(const S* x) {
     const int d = cloud_.d, L = basis_.size();
+    for (int i = 0; i < d; ++i) x_[i] = x[i];
     neighbours_ = cloud_neighbours(cloud_, search_, x);
     const int n = static_cast<int>(neighbours_.size());
     P_ = Matrix<S>::Zero(n, L);
@@ -173,12 +162,18 @@ class CloudEvaluator {
   int slots() const { return slots_; }
   bool singular() const { return singular_; }
   const std::vector<int>& neighbours() const { return neighbours_; }
+  /// The point of the last reinit (d entries).
+  const S* point() const { return x_; }
   /// M^(s) (z-units), the LU of M^(0) and T^(s) (z-units).
   const Matrix<S>& gram(int s = 0) const { return gram_[static_cast<std::size_t>(s)]; }
   const GramSolver<S>& gram_solver() const { return solver_; }
   const Vector<S>& rhs(int s) const { return rhs_[static_cast<std::size_t>(s)]; }
-  /// The neighbours' window derivatives (z-units), a row per neighbour.
+  /// The neighbours' window derivatives (z-units), a row per neighbour, and
+  /// their P(z_j), a row per neighbour.
   const Matrix<S>& windows() const { return W_; }
+  const Matrix<S>& basis_values() const { return P_; }
+  /// α^(s) (z-units): M α^(s) = T^(s) − Σ_(u,t) M^(u) α^(t) over recursion_terms(s).
+  const Vector<S>& alpha(int s) const { return alpha_[static_cast<std::size_t>(s)]; }
 
   /// ∂^s N_j (x-units) of neighbour q, and the diffuse coefficient c_q^(s).
   S shape(int q, int s) const { return shapes_z_(q, s) / rho_power(s); }
@@ -240,10 +235,9 @@ class CloudEvaluator {
     }
   }
 
- private:
-  // The terms (u, t), u ≥ 1, of slot s's Leibniz sum: ∂^s(w α) minus the
-  // term w ∂^s α: (i, 0) for a gradient slot; (i, k), (k, i), (ik, 0) for a
-  // Hessian slot.
+  /// The terms (u, t), u ≥ 1, of slot s's Leibniz sum: ∂^s(w α) minus the
+  /// term w ∂^s α: (i, 0) for a gradient slot; (i, k), (k, i), (ik, 0) for a
+  /// Hessian slot.
   std::vector<std::pair<int, int>> recursion_terms(int s) const {
     const int d = cloud_.d;
     if (s == 0) return {};
@@ -254,6 +248,8 @@ class CloudEvaluator {
         if (hessian_slot(d, i, k) == s) return {{gradient_slot(i), gradient_slot(k)}, {gradient_slot(k), gradient_slot(i)}, {s, 0}};
     throw std::logic_error("no slot " + std::to_string(s));
   }
+
+ private:
   S rho_power(int s) const {
     const int o = slot_order(cloud_.d, s);
     return o == 0 ? S(1) : o == 1 ? cloud_.rho : S(cloud_.rho * cloud_.rho);
@@ -265,6 +261,7 @@ class CloudEvaluator {
   int K_, slots_ = 1;
   bool diffuse_;
   std::vector<int> neighbours_;
+  S x_[max_dimension];
   Matrix<S> P_, W_, shapes_z_, diffuse_z_;
   std::vector<Matrix<S>> gram_, abs_gram_;
   std::vector<Vector<S>> rhs_, alpha_;

@@ -3,9 +3,11 @@
 #include "arith/engine_dispatch.hpp"
 #include "core/diffuse_operators.hpp"
 #include "core/evaluation_convert.hpp"
+#include "golden/cloud_entries.hpp"
 #include "golden/entries.hpp"
 #include "golden/sha256.hpp"
 #include "golden/ulps.hpp"
+#include "scene/cloud_scene.hpp"
 #include "scene/rounded_scene.hpp"
 #include "scene/scene.hpp"
 
@@ -42,7 +44,8 @@ std::string locate_scene(const GoldenFile& g, const std::string& golden_path) {
   throw BadInput(golden_path + ": provenance.scene", g.scene, "scene file not found (run from the repository root)");
 }
 
-SceneSpec load_scene(const GoldenFile& g, const std::string& golden_path) {
+// The scene's path and bytes, which must still have the recorded SHA-256.
+std::pair<std::string, std::string> scene_bytes(const GoldenFile& g, const std::string& golden_path) {
   const std::string path = locate_scene(g, golden_path);
   const std::string bytes = read_bytes(path);
   const std::string sha = sha256_hex(bytes);
@@ -50,6 +53,11 @@ SceneSpec load_scene(const GoldenFile& g, const std::string& golden_path) {
     throw BadInput(golden_path + ": provenance.scene_sha256", g.scene_sha256,
                    "the scene " + path + " has changed since the golden file was made (its SHA-256 is now " + sha +
                        "); regenerate with: " + g.generator);
+  return {path, bytes};
+}
+
+SceneSpec load_scene(const GoldenFile& g, const std::string& golden_path) {
+  const auto [path, bytes] = scene_bytes(g, golden_path);
   SceneSpec scene = parse_scene(bytes, path);
   if (scene.points.size() != g.points.size())
     throw BadInput(golden_path + ": points", std::to_string(g.points.size()),
@@ -61,13 +69,39 @@ SceneSpec load_scene(const GoldenFile& g, const std::string& golden_path) {
   return scene;
 }
 
+// A point cloud's file (problem.dimension) and its scene, held to the
+// recorded digest, points and particles (a positions CSV that changed).
+bool is_cloud_golden(const GoldenFile& g) { return g.problem.contains("dimension"); }
+
+CloudSpec load_cloud_scene(const GoldenFile& g, const std::string& golden_path) {
+  const auto [path, bytes] = scene_bytes(g, golden_path);
+  CloudSpec spec = parse_cloud_scene(bytes, path);
+  if (spec.points.size() != g.points.size())
+    throw BadInput(golden_path + ": points", std::to_string(g.points.size()),
+                   "the scene has " + std::to_string(spec.points.size()) + " sample points");
+  for (std::size_t i = 0; i < spec.points.size(); ++i)
+    if (spec.points[i].x != g.points[i].coords)
+      throw BadInput(golden_path + ": points[" + std::to_string(i) + "].x", point_text(g.points[i]),
+                     "the scene's point is " + spec.points[i].text);
+  const auto& recorded = g.problem.at("particles");
+  bool same = recorded.size() == static_cast<std::size_t>(spec.size());
+  for (int j = 0; same && j < spec.size(); ++j)
+    for (int i = 0; same && i < spec.d; ++i)
+      same = parse_rational(recorded[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)].get<std::string>()) ==
+             spec.particles[static_cast<std::size_t>(j * spec.d + i)];
+  if (!same)
+    throw BadInput(golden_path + ": problem.particles", std::to_string(recorded.size()) + " particles",
+                   "the scene's particles differ (a positions CSV changed?); regenerate with: " + g.generator);
+  return spec;
+}
+
 // The file's own consistency: its double column is the correctly rounded
 // exact value (so a hand-edited value is noticed even where it is not compared).
 void check_doubles(const GoldenFile& g, Outcome& out) {
   for (const auto& pt : g.points)
     for (const auto& v : pt.values)
       if (v.rounded != round_to_double(v.exact))
-        out.problems.push_back("x=" + rational_string(pt.x) + " " + v.quantity + " " + indices_text(v.indices) +
+        out.problems.push_back("x=" + point_text(pt) + " " + v.quantity + " " + indices_text(v.indices) +
                                ": double " + double_text(v.rounded) + " is not the correctly rounded exact value " +
                                rational_string(v.exact) + " (" + double_text(round_to_double(v.exact)) + ")");
 }
@@ -164,17 +198,87 @@ std::vector<Recomputed> recompute(const SceneSpec& scene, Outcome& out) {
   return result;
 }
 
+// The same for a point cloud: the entries of cloud_entries.hpp with the
+// allowances of cloud_allowance.hpp. A point the engine refuses (M(x)
+// numerically singular in S) has no entries and is a problem.
+template <class S>
+std::vector<Recomputed> recompute_cloud(const CloudSpec& spec, Outcome& out) {
+  const Cloud<S> cloud = instantiate_cloud<S>(spec);
+  bool exact_inputs = representable<S>(spec.rho);
+  for (const auto& q : spec.particles) exact_inputs = exact_inputs && representable<S>(q);
+  for (const auto& p : spec.points)
+    for (const auto& q : p.x) exact_inputs = exact_inputs && representable<S>(q);
+  if (!exact_inputs && !spec.window.is_rational())
+    throw BadInput(spec.path + ": particles", "(inputs not representable in " + ScalarTraits<S>::name() + ")",
+                   "a golden file of the " + spec.window.name() + " window is checked where the engine holds its "
+                   "inputs exactly (the input shift is computed in rationals, which that window is not)");
+  // Inputs S cannot hold: the exact values at the rounded inputs, whose
+  // distance from the golden ones joins every allowance.
+  auto rounded = [](const Rational& q) { return ScalarTraits<S>::to_rational(ScalarTraits<S>::from_rational(q)); };
+  std::optional<Cloud<Rational>> rounded_cloud;
+  if (!exact_inputs) {
+    rounded_cloud.emplace(instantiate_cloud<Rational>(spec));
+    rounded_cloud->rho = rounded(spec.rho);
+    for (auto& q : rounded_cloud->points) q = rounded(q);
+    out.notes.push_back("inputs not exactly representable in " + ScalarTraits<S>::name() +
+                        ": each allowance includes the exact effect of rounding them");
+  }
+  std::optional<CloudEvaluator<Rational>> rounded_ev;
+  if (rounded_cloud) rounded_ev.emplace(*rounded_cloud, spec.K, spec.diffuse);
+  CloudEvaluator<S> ev(cloud, spec.K, spec.diffuse);
+  std::vector<Recomputed> result;
+  for (const auto& sp : spec.points) {
+    std::vector<S> x;
+    for (const auto& c : sp.x) x.push_back(ScalarTraits<S>::from_rational(c));
+    Recomputed rc;
+    if (!ev.reinit(x.data())) {
+      out.problems.push_back("x=" + sp.text + ": M(x) is numerically singular in " + ScalarTraits<S>::name() +
+                             " (rcond <= L eps): the point is not evaluated");
+      result.push_back(std::move(rc));
+      continue;
+    }
+    std::vector<Entry<S>> entries;
+    if constexpr (is_exact_v<S>) {
+      entries = cloud_point_entries<S>(ev, spec.diffuse, nullptr);
+    } else {
+      const auto al = cloud_allowances(ev, spec.diffuse);
+      entries = cloud_point_entries<S>(ev, spec.diffuse, &al);
+    }
+    for (const auto& e : entries)
+      rc.entries[{e.quantity, e.indices}] = {e.quantity, e.indices, ScalarTraits<S>::to_rational(e.value),
+                                             ScalarTraits<S>::to_rational(e.allowance),
+                                             ScalarTraits<S>::to_rational(e.scale)};
+    if (rounded_ev) {
+      std::vector<Rational> xr;
+      for (const auto& c : x) xr.push_back(ScalarTraits<S>::to_rational(c));
+      rc.shifted.emplace();
+      if (!rounded_ev->reinit(xr.data()))
+        out.problems.push_back("x=" + sp.text + ": M(x) is singular at the inputs rounded to " + ScalarTraits<S>::name());
+      else
+        for (const auto& e : cloud_point_entries<Rational>(*rounded_ev, spec.diffuse, nullptr))
+          (*rc.shifted)[{e.quantity, e.indices}] = e.value;
+    }
+    result.push_back(std::move(rc));
+  }
+  return result;
+}
+
 // Golden value v at point x against the recomputed entry: the allowance
 // (plus the exact input shift) and the computed value. A value the engine
 // does not produce (a particle outside its I_x^ρ) is computed as 0 with the
 // allowance 0: then only an exact 0 passes.
+//
+// A point cloud's floating support test may leave out a particle that lies
+// on the support's edge (the exact value is then 0, and so is the engine's):
+// with `missing_is_zero` that is no problem when the golden value is 0.
 Comparison compare_value(const GoldenPoint& pt, const GoldenValue& v, const Recomputed& rc, const Rational& reference_error,
-                         Outcome& out) {
-  Comparison c{rational_string(pt.x), v.quantity, indices_text(v.indices), v.exact, Rational(0), Rational(0), Rational(0)};
+                         Outcome& out, bool missing_is_zero = false) {
+  Comparison c{point_text(pt), v.quantity, indices_text(v.indices), v.exact, Rational(0), Rational(0), Rational(0)};
   const Key key{v.quantity, v.indices};
   auto it = rc.entries.find(key);
   if (it == rc.entries.end()) {
-    out.problems.push_back("x=" + c.x + " " + c.quantity + " " + c.indices + ": not computed by the engine");
+    if (!(missing_is_zero && v.exact == 0))
+      out.problems.push_back("x=" + c.x + " " + c.quantity + " " + c.indices + ": not computed by the engine");
     c.computed = Rational(0);
   } else {
     c.computed = it->second.value;
@@ -200,16 +304,57 @@ Rational reference_error(const GoldenFile& g) {
 
 bool holds_exact_values(const std::string& golden_path) { return !read_golden(golden_path).problem.contains("reference"); }
 
-Outcome check_golden(const std::string& golden_path, const EngineSpec& engine) {
-  const GoldenFile g = read_golden(golden_path);
-  const SceneSpec scene = load_scene(g, golden_path);
-  check_engine_allowed(scene, engine);
-  const Rational ref_error = reference_error(g);
+namespace {
+
+// The values of a point cloud's file at one point against the engine's, and
+// the engine's values the file lacks, whose exact value is 0 (a particle on
+// the support's edge that the floating test took).
+void compare_cloud_point(const GoldenPoint& pt, const Recomputed& rc, const Rational& ref_error, Outcome& out) {
+  std::map<Key, bool> in_file;
+  for (const auto& v : pt.values) {
+    out.values.push_back(compare_value(pt, v, rc, ref_error, out, true));
+    in_file[{v.quantity, v.indices}] = true;
+  }
+  for (const auto& [key, e] : rc.entries) {
+    if (in_file.count(key)) continue;
+    Rational allowance = e.allowance;
+    if (rc.shifted) {
+      auto s = rc.shifted->find(key);
+      if (s != rc.shifted->end()) allowance += abs(s->second);
+    }
+    out.values.push_back({point_text(pt), e.quantity, indices_text(e.indices), Rational(0), e.value, allowance, e.scale});
+  }
+}
+
+Outcome new_outcome(const GoldenFile& g, const std::string& golden_path, const std::string& engine) {
   Outcome out;
   out.golden = golden_path;
-  out.engine = engine.name();
+  out.engine = engine;
   out.points = static_cast<long>(g.points.size());
   check_doubles(g, out);
+  return out;
+}
+
+}  // namespace
+
+Outcome check_golden(const std::string& golden_path, const EngineSpec& engine) {
+  const GoldenFile g = read_golden(golden_path);
+  const Rational ref_error = reference_error(g);
+  Outcome out = new_outcome(g, golden_path, engine.name());
+  if (is_cloud_golden(g)) {
+    const CloudSpec spec = load_cloud_scene(g, golden_path);
+    check_cloud_engine(spec, engine, "--engine");
+    std::vector<Recomputed> rc;
+    with_engine(engine, [&](auto tag) {
+      using S = typename decltype(tag)::type;
+      out.bits = ScalarTraits<S>::bits();
+      rc = recompute_cloud<S>(spec, out);
+    });
+    for (std::size_t p = 0; p < g.points.size(); ++p) compare_cloud_point(g.points[p], rc[p], ref_error, out);
+    return out;
+  }
+  const SceneSpec scene = load_scene(g, golden_path);
+  check_engine_allowed(scene, engine);
   std::vector<Recomputed> rc;
   with_engine(engine, [&](auto tag) {
     using S = typename decltype(tag)::type;
@@ -223,7 +368,7 @@ Outcome check_golden(const std::string& golden_path, const EngineSpec& engine) {
       ++matched;
     }
     if (matched != rc[p].entries.size())
-      out.problems.push_back("x=" + rational_string(g.points[p].x) + ": the golden file has " + std::to_string(matched) +
+      out.problems.push_back("x=" + point_text(g.points[p]) + ": the golden file has " + std::to_string(matched) +
                              " values, the engine computes " + std::to_string(rc[p].entries.size()));
   }
   return out;
@@ -231,19 +376,18 @@ Outcome check_golden(const std::string& golden_path, const EngineSpec& engine) {
 
 Outcome compare_golden(const std::string& golden_path, const std::string& csv_path) {
   const GoldenFile g = read_golden(golden_path);
-  const SceneSpec scene = load_scene(g, golden_path);
+  const bool cloud = is_cloud_golden(g);
   const auto rows = read_csv(csv_path);
-  Outcome out;
-  out.golden = golden_path;
-  out.engine = csv_path;
+  Outcome out = new_outcome(g, golden_path, csv_path);
   out.bits = 53;
-  out.points = static_cast<long>(g.points.size());
-  check_doubles(g, out);
-  const auto rc = recompute<double>(scene, out);
+  const auto rc = cloud ? recompute_cloud<double>(load_cloud_scene(g, golden_path), out)
+                        : recompute<double>(load_scene(g, golden_path), out);
   const Rational ref_error = reference_error(g);
 
   // Their x matches a golden x when it is the same rational or reads back as
-  // the same double (a code that prints x with 17 digits).
+  // the same double (a code that prints x with 17 digits), coordinate by
+  // coordinate for a point cloud ("x;y").
+  auto same = [](const Rational& a, const Rational& b) { return a == b || round_to_double(a) == round_to_double(b); };
   std::map<std::pair<std::size_t, Key>, std::pair<std::string, long>> theirs;
   long other_scenes = 0, unmatched = 0;
   for (const auto& row : rows) {
@@ -251,11 +395,20 @@ Outcome compare_golden(const std::string& golden_path, const std::string& csv_pa
       ++other_scenes;
       continue;
     }
-    const auto x = parse_rational(row.x);
-    if (!x) throw BadInput(csv_path + ":" + std::to_string(row.line) + ": x", row.x, "not a number");
+    std::vector<Rational> x;
+    std::istringstream xs(row.x);
+    for (std::string part; std::getline(xs, part, ';');) {
+      const auto q = parse_rational(part);
+      if (!q) throw BadInput(csv_path + ":" + std::to_string(row.line) + ": x", row.x, cloud ? "not numbers joined by ';'" : "not a number");
+      x.push_back(*q);
+    }
     std::optional<std::size_t> point;
-    for (std::size_t p = 0; p < g.points.size() && !point; ++p)
-      if (g.points[p].x == *x || round_to_double(g.points[p].x) == round_to_double(*x)) point = p;
+    for (std::size_t p = 0; p < g.points.size() && !point; ++p) {
+      const auto& pt = g.points[p];
+      bool match = cloud ? x.size() == pt.coords.size() : x.size() == 1 && same(pt.x, x[0]);
+      for (std::size_t i = 0; cloud && match && i < x.size(); ++i) match = same(pt.coords[i], x[i]);
+      if (match) point = p;
+    }
     std::vector<int> idx;
     std::istringstream is(row.indices);
     for (std::string part; std::getline(is, part, ';');) {
@@ -274,7 +427,7 @@ Outcome compare_golden(const std::string& golden_path, const std::string& csv_pa
   long provided = 0;
   for (std::size_t p = 0; p < g.points.size(); ++p)
     for (const auto& v : g.points[p].values) {
-      Comparison c = compare_value(g.points[p], v, rc[p], ref_error, out);
+      Comparison c = compare_value(g.points[p], v, rc[p], ref_error, out, cloud);
       auto it = theirs.find({p, {v.quantity, v.indices}});
       c.provided = it != theirs.end();
       if (c.provided) {
@@ -296,7 +449,8 @@ Outcome compare_golden(const std::string& golden_path, const std::string& csv_pa
                       std::to_string(out.values.size() - static_cast<std::size_t>(provided)) + " not in " + csv_path +
                       "; " + std::to_string(unmatched) + " row(s) of " + g.name + " match no golden value; " +
                       std::to_string(other_scenes) + " row(s) of other scenes ignored");
-  out.notes.push_back("allowances: those of this tool's double engine at the same points (allowance.hpp)");
+  out.notes.push_back(std::string("allowances: those of this tool's double engine at the same points (") +
+                      (cloud ? "cloud_allowance.hpp)" : "allowance.hpp)"));
   if (provided == 0) out.problems.push_back("no value of " + csv_path + " matches a golden value of " + g.name);
   return out;
 }

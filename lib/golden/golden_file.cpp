@@ -25,6 +25,16 @@ std::string indices_text(const std::vector<int>& indices) {
   return s;
 }
 
+std::string point_text(const GoldenPoint& pt) {
+  if (pt.coords.empty()) return rational_string(pt.x);
+  std::string s;
+  for (std::size_t i = 0; i < pt.coords.size(); ++i) {
+    if (i) s += ';';
+    s += rational_string(pt.coords[i]);
+  }
+  return s;
+}
+
 std::string double_text(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
@@ -64,8 +74,15 @@ std::string to_json_text(const GoldenFile& g) {
      << "  \"points\": [";
   for (std::size_t p = 0; p < g.points.size(); ++p) {
     const auto& pt = g.points[p];
-    os << (p ? "," : "") << "\n    {\"x\": " << ojson(rational_string(pt.x)).dump()
-       << ", \"element\": " << pt.element << ", \"values\": [";
+    os << (p ? "," : "") << "\n    {\"x\": ";
+    if (pt.coords.empty()) {
+      os << ojson(rational_string(pt.x)).dump() << ", \"element\": " << pt.element;
+    } else {
+      ojson xs = ojson::array();
+      for (const auto& c : pt.coords) xs.push_back(rational_string(c));
+      os << xs.dump();
+    }
+    os << ", \"values\": [";
     for (std::size_t i = 0; i < pt.values.size(); ++i)
       os << (i ? "," : "") << "\n      " << value_json(pt.values[i]).dump();
     os << "\n    ]}";
@@ -79,7 +96,7 @@ std::string to_csv_text(const GoldenFile& g) {
   os << csv_header << "\n";
   for (const auto& pt : g.points)
     for (const auto& v : pt.values)
-      os << g.name << "," << rational_string(pt.x) << "," << v.quantity << "," << indices_text(v.indices)
+      os << g.name << "," << point_text(pt) << "," << v.quantity << "," << indices_text(v.indices)
          << "," << rational_string(v.exact) << "," << double_text(v.rounded) << "\n";
   return os.str();
 }
@@ -246,8 +263,15 @@ GoldenFile read_golden(const std::string& path) {
     for (std::size_t p = 0; p < points.size(); ++p) {
       const std::string where = "points[" + std::to_string(p) + "]";
       GoldenPoint pt;
-      pt.x = rational_field(points[p].at("x"), path, where + ".x");
-      pt.element = points[p].at("element").get<int>();
+      const auto& x = points[p].at("x");
+      if (x.is_array()) {
+        for (std::size_t i = 0; i < x.size(); ++i)
+          pt.coords.push_back(rational_field(x[i], path, where + ".x[" + std::to_string(i) + "]"));
+        if (pt.coords.empty()) throw BadInput(path + ": " + where + ".x", "[]", "a point needs its coordinates");
+      } else {
+        pt.x = rational_field(x, path, where + ".x");
+        pt.element = points[p].at("element").get<int>();
+      }
       const auto& values = points[p].at("values");
       for (std::size_t i = 0; i < values.size(); ++i) {
         const auto& v = values[i];

@@ -6,6 +6,7 @@
 //         {scene, scene_sha256, generator, version, engine}, "problem":
 //         {...}, "points": [{"x", "element", "values": [{"quantity",
 //         "indices", "exact", "double"}, ...]}, ...]}, one value per line;
+//         a point cloud's file has "x": [x_1, .., x_d] and no element;
 //   CSV   NAME.csv beside it: scene,x,quantity,indices,exact,double — one
 //         value per row, indices joined by ';', exact as a reduced rational
 //         "n/d", double as the shortest decimal that reads back as the
@@ -38,10 +39,15 @@ struct GoldenValue {
 };
 
 struct GoldenPoint {
-  Rational x;
-  int element = 0;
+  Rational x;                   ///< a 1D file's point
+  int element = 0;              ///< a 1D file's element of x
+  std::vector<Rational> coords;  ///< a point cloud's point (d entries; empty in 1D)
   std::vector<GoldenValue> values;
 };
+
+/// The point as the CSV's x column writes it: "n/d" in 1D, the coordinates
+/// joined by ';' for a point cloud ("1/4;3/8").
+std::string point_text(const GoldenPoint& pt);
 
 struct GoldenFile {
   std::string name;          ///< the scene file's stem: the CSV's scene column

@@ -36,6 +36,23 @@ inline int hessian_slot(int d, int i, int k) {
 }
 /// The derivative order of a slot (0, 1 or 2).
 inline int slot_order(int d, int s) { return s == 0 ? 0 : s <= d ? 1 : 2; }
+/// The derivative a slot holds, as exponents: (0, …), e_i, e_i + e_k.
+inline Exponent slot_exponent(int d, int s) {
+  Exponent e{};
+  if (s == 0) return e;
+  if (s <= d) {
+    ++e[static_cast<std::size_t>(s - 1)];
+    return e;
+  }
+  for (int i = 0; i < d; ++i)
+    for (int k = i; k < d; ++k)
+      if (hessian_slot(d, i, k) == s) {
+        ++e[static_cast<std::size_t>(i)];
+        ++e[static_cast<std::size_t>(k)];
+        return e;
+      }
+  return e;
+}
 
 class CloudWindow {
  public:
@@ -55,14 +72,32 @@ class CloudWindow {
   template <class S>
   bool values(const S* z, int d, int K, S* out) const;
 
- private:
-  // A radial piece in s = r², on previous end < s ≤ end: coefficients in s,
-  // or for the last piece in t = 1 − s (exactly 0 at the edge when φ is).
+  /// True when z (d entries) is in the support, decided in S's arithmetic.
+  template <class S>
+  bool contains(const S* z, int d) const;
+
+  /// A radial piece in s = r², on previous end < s ≤ end: coefficients in s,
+  /// or for the last piece in t = 1 − s (exactly 0 at the edge when φ is).
   struct SquarePiece {
     Rational end;
     bool in_t = false;
     std::vector<Rational> c;
   };
+  /// Whether the radial window is evaluated in s = r², and its piece at s.
+  bool in_squares() const { return in_squares_; }
+  template <class S>
+  const SquarePiece& square_piece(const S& s) const {
+    std::size_t p = 0;
+    while (p + 1 < squares_.size()) {
+      const Rational& e = squares_[p].end;
+      if (s * ScalarTraits<S>::from_rational(Rational(denominator(e))) <= ScalarTraits<S>::from_rational(Rational(numerator(e))))
+        break;
+      ++p;
+    }
+    return squares_[p];
+  }
+
+ private:
   template <class S>
   void radial_in_squares(const S& s, const S* z, int d, int K, S* out) const;
   template <class S>
@@ -77,20 +112,30 @@ class CloudWindow {
 };
 
 template <class S>
-bool CloudWindow::values(const S* z, int d, int K, S* out) const {
-  const int slots = derivative_slots(d, K);
-  for (int q = 0; q < slots; ++q) out[q] = S(0);
+bool CloudWindow::contains(const S* z, int d) const {
   if (form_ == WindowForm::tensor) {
     for (int i = 0; i < d; ++i) {
       using std::abs;
       if (!window_.inside(S(abs(z[i])))) return false;
     }
+    return true;
+  }
+  S s(0);
+  for (int i = 0; i < d; ++i) s += z[i] * z[i];
+  return window_.inside(s);  // s ≤ 1 ⇔ r ≤ 1
+}
+
+template <class S>
+bool CloudWindow::values(const S* z, int d, int K, S* out) const {
+  const int slots = derivative_slots(d, K);
+  for (int q = 0; q < slots; ++q) out[q] = S(0);
+  if (!contains(z, d)) return false;
+  if (form_ == WindowForm::tensor) {
     tensor(z, d, K, out);
     return true;
   }
   S s(0);
   for (int i = 0; i < d; ++i) s += z[i] * z[i];
-  if (!window_.inside(s)) return false;  // s ≤ 1 ⇔ r ≤ 1
   if (in_squares_)
     radial_in_squares(s, z, d, K, out);
   else
@@ -101,14 +146,7 @@ bool CloudWindow::values(const S* z, int d, int K, S* out) const {
 // ψ(s) and ψ′, ψ″ by Horner; ∂_i w = 2ψ′ z_i, ∂_ik w = 4ψ″ z_i z_k + 2ψ′ δ_ik.
 template <class S>
 void CloudWindow::radial_in_squares(const S& s, const S* z, int d, int K, S* out) const {
-  std::size_t p = 0;
-  while (p + 1 < squares_.size()) {
-    const Rational& e = squares_[p].end;
-    if (s * ScalarTraits<S>::from_rational(Rational(denominator(e))) <= ScalarTraits<S>::from_rational(Rational(numerator(e))))
-      break;
-    ++p;
-  }
-  const SquarePiece& piece = squares_[p];
+  const SquarePiece& piece = square_piece(s);
   const S t = piece.in_t ? S(S(1) - s) : s;
   S psi[3] = {S(0), S(0), S(0)};
   const int top = static_cast<int>(piece.c.size()) - 1;

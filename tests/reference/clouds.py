@@ -21,6 +21,15 @@ singular here (exact rank below C(m + d, d)).
 
 Default scenes: every scene of data/scenes/cloud whose window is rational.
 Exit 0 with a one-line summary, 1 naming the first mismatch.
+
+    ENRICH=build/bin/enrich python3 tests/reference/clouds.py --golden [GOLDEN.json...]
+
+holds the point clouds' golden files (default data/golden/cloud_*.json) instead, read
+from their problem block alone, as another code would: every exact value (M in the
+scaled graded basis, N_rho and diffuse per derivative exponent) must equal the
+reference, and the reference's values written as a CSV must pass `enrich golden
+compare` with every value compared. Files of MPFR reference values (a radial
+window in r) are counted as not checked here.
 """
 import json
 import os
@@ -256,8 +265,116 @@ def read_scene(path):
             "particles": particles, "points": points, "K": int(sample.get("derivatives", 0))}
 
 
+# ---- the golden files ------------------------------------------------------------
+def graded(d, m):
+    """The golden files' basis order: degree, then a_1 descending, then a_2, ..."""
+    return sorted(exponents(d, m), key=lambda e: (sum(e),) + tuple(-a for a in e))
+
+
+def golden_window(problem):
+    name = problem["window"]
+    if name.startswith("power("):
+        a, b = (int(v) for v in name[len("power("):-1].split(","))
+        pieces = power_window(a, b)
+    else:
+        pieces = window_pieces(name, {})
+    if pieces is None:
+        return None
+    try:
+        return Window(pieces, problem["form"], problem["support"] == "open")
+    except ValueError:
+        return None  # radial in r: MPFR reference values
+
+
+def golden_reference(path, enrich):
+    """Checks one golden file; returns the number of values, or None when not checked here."""
+    with open(path) as f:
+        doc = json.load(f)
+    pb = doc["problem"]
+    W = golden_window(pb)
+    if W is None or "reference" in pb:
+        return None
+    d, m, K, rho = pb["dimension"], pb["m"], pb["derivatives"], F(pb["rho"])
+    particles = [tuple(F(v) for v in p) for p in pb["particles"]]
+    scene = {"d": d, "m": m, "rho": rho, "window": W, "particles": particles}
+    E = graded(d, m)
+    rows, count = [], 0
+    for point in doc["points"]:
+        x = tuple(F(v) for v in point["x"])
+        where = "%s at x = %s" % (os.path.relpath(path, ROOT), ";".join(point["x"]))
+        ref = reference_point(scene, x, K)
+        if ref["singular"]:
+            sys.exit("%s: singular here, but the golden file has values" % where)
+        mine = {}
+        G = [[F(0)] * len(E) for _ in E]
+        for j, xj in enumerate(particles):
+            z = [(xi - xji) / rho for xi, xji in zip(x, xj)]
+            wv = W.values(z)
+            if wv is not None:
+                p = [mono(e, z, (0,) * d) for e in E]
+                for a in range(len(E)):
+                    for b in range(len(E)):
+                        G[a][b] += wv[0] * p[a] * p[b]
+        for a in range(len(E)):
+            for b in range(a, len(E)):
+                mine[("M", (a, b))] = G[a][b]
+        for j, vals in ref["particles"].items():
+            for source, q in ((vals, "N_rho"), (vals["diffuse"], "diffuse")):
+                if q == "diffuse" and not pb["diffuse"]:
+                    continue
+                for e in product(range(3), repeat=d):
+                    order = sum(e)
+                    if order > (K if q == "N_rho" else min(K, m)):
+                        continue
+                    idx = [i for i in range(d) for _ in range(e[i])]
+                    v = (source["N"] if order == 0 else source["gradient"][idx[0]] if order == 1
+                         else source["hessian"][idx[0]][idx[1]])
+                    mine[(q, (j,) + e)] = v
+        got = {(v["quantity"], tuple(v["indices"])): F(v["exact"]) for v in point["values"]}
+        if set(got) != set(mine):
+            sys.exit("%s: the golden file has %d values, the reference %d (only in the file: %s; only here: %s)" % (
+                where, len(got), len(mine), sorted(set(got) - set(mine))[:3], sorted(set(mine) - set(got))[:3]))
+        for key, v in got.items():
+            if v != mine[key]:
+                sys.exit("%s: %s %s: golden %s, reference %s" % (where, key[0], key[1], v, mine[key]))
+            rows.append("%s,%s,%s,%s,,%r\n" % (doc["name"], ";".join(point["x"]), key[0],
+                                               ";".join(str(i) for i in key[1]), float(mine[key])))
+        count += len(got)
+    # The reference's values through `golden compare`, as another code's.
+    csv = os.path.join(os.environ.get("TMPDIR", "/tmp"), "clouds_reference_%d.csv" % os.getpid())
+    with open(csv, "w") as f:
+        f.write("scene,x,quantity,indices,exact,double\n" + "".join(rows))
+    run = subprocess.run([enrich, "golden", "compare", path, csv], capture_output=True, text=True, cwd=ROOT)
+    os.remove(csv)
+    if run.returncode != 0 or ("%d values compared, 0 over their allowance" % count) not in run.stdout:
+        sys.exit("%s: golden compare of the reference's CSV: exit %d\n%s" % (path, run.returncode, run.stdout[-2000:]))
+    return count
+
+
+def main_golden(paths, enrich):
+    paths = paths or sorted(os.path.join(ROOT, "data/golden", f)
+                            for f in os.listdir(os.path.join(ROOT, "data/golden"))
+                            if f.startswith("cloud_") and f.endswith(".json"))
+    files = values = 0
+    skipped = []
+    for path in paths:
+        n = golden_reference(path, enrich)
+        if n is None:
+            skipped.append(os.path.basename(path))
+            continue
+        files += 1
+        values += n
+    if files == 0:
+        sys.exit("clouds.py --golden: no golden file with a rational window: nothing checked")
+    print("clouds.py --golden: %d golden files, %d exact values equal to the independent computation and "
+          "passed by golden compare; not checked here (MPFR reference values): %s"
+          % (files, values, ", ".join(skipped) or "none"))
+
+
 def main():
     enrich = os.environ.get("ENRICH", os.path.join(ROOT, "build/bin/enrich"))
+    if sys.argv[1:2] == ["--golden"]:
+        return main_golden(sys.argv[2:], enrich)
     paths = sys.argv[1:] or sorted(os.path.join(ROOT, "data/scenes/cloud", f)
                                    for f in os.listdir(os.path.join(ROOT, "data/scenes/cloud")) if f.endswith(".toml"))
     values = scenes = singular = 0

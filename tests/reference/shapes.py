@@ -821,11 +821,18 @@ def evaluate_gram(sc, x0):
     return d
 
 
+def is_cloud(path):
+    """A point cloud's scene ([cloud]): held by tests/reference/clouds.py, not here."""
+    with open(path, "rb") as f:
+        return "cloud" in tomllib.load(f)
+
+
 def scenes():
     out = []
     for g in SCENE_GLOBS:
         folder = os.path.join(ROOT, g)
-        out += sorted(f"{g}/{n}" for n in os.listdir(folder) if n.endswith(".toml"))
+        out += sorted(f"{g}/{n}" for n in os.listdir(folder)
+                      if n.endswith(".toml") and not is_cloud(os.path.join(folder, n)))
     return out
 
 

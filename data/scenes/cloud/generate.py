@@ -195,3 +195,84 @@ consistency = %d
 points = [%s]
 ''' % (name, "0" if k == 0 else "1e-%d" % k, outcome, d, ", ".join(fmt(p) for p in cloud), rho, m,
          ", ".join(fmt(p) for p in points)))
+
+
+# ---- the golden catalogue's point clouds (../golden/cloud_*.toml) -----------------------
+# Every input a binary fraction (a binary engine holds them exactly) except the near-circle,
+# whose Pythagorean points exercise golden check's exact input shift. Few points each: the
+# exact engine takes about a second a point in 3D.
+golden_dir = os.path.join(os.path.dirname(here), "golden")
+
+
+def golden(name, desc, d, pts, rho, window, form, m, points, K=2, diffuse=True, extra="", positions=None):
+    positions = positions or "positions = [%s]" % ", ".join(fmt(p) for p in pts)
+    with open(os.path.join(golden_dir, name + ".toml"), "w") as f:
+        f.write('''description = "%s (data/scenes/cloud/generate.py)"
+
+[cloud]
+dimension = %d
+%s
+dilation = "%s"
+window = "%s"
+form = "%s"
+%s
+[enrichment]
+consistency = %d
+
+[sample]
+points = [%s]
+derivatives = %d
+diffuse = %s
+''' % (desc, d, positions, rho, window, form, extra, m, ", ".join(fmt(p) for p in points), K,
+       "true" if diffuse else "false"))
+
+
+golden("cloud_2d_m1_lattice_tensor_cubic",
+       "5 x 5 lattice of spacing 1/4, linear MLS, the tensor-product cubic spline, rho = 3/8 (a box): "
+       "a corner, an edge, a particle, the spline's breakpoint and particles on the box's edge", 2, lattice,
+       "3/8", "cubic-spline", "tensor", 1,
+       [(F(1, 8), F(1, 8)), (F(1, 4), F(1, 4)), (F(3, 8), F(1, 2)), (F(7, 16), F(5, 8)), (F(1), F(1)),
+        (F(0), F(1, 2))])
+golden("cloud_2d_m2_lattice_radial_power",
+       "5 x 5 lattice of spacing 1/4, quadratic MLS, the radial window (1 - r^2)^4, rho = 5/8", 2, lattice,
+       "5/8", "power", "radial", 2,
+       [(F(1, 8), F(1, 8)), (F(1, 2), F(1, 2)), (F(3, 8), F(5, 16)), (F(0), F(0)), (F(15, 16), F(1, 2))],
+       extra="\n[window]\nexponents = [2, 4]\n")
+golden("cloud_2d_m3_scattered_radial_power",
+       "40 scattered particles of generate.py's scattered_2d_m3_power rounded to multiples of 1/64, cubic MLS, "
+       "(1 - r^2)^4, rho = 1/2", 2, sorted({(F(round(x * 64), 64), F(round(y * 64), 64)) for x, y in scattered2}),
+       "1/2", "power", "radial", 3,
+       [(F(1, 2), F(1, 2)), (F(5, 16), F(3, 4)), (F(19, 32), F(11, 32)), (F(1, 4), F(1, 4))],
+       extra="\n[window]\nexponents = [2, 4]\n")
+near = [list(p) for p in circle]
+near[near.index([F(1), F(0)])] = [F(1025, 1024), F(0)]
+golden("cloud_2d_m2_near_circle",
+       "Near-degenerate: the 28 rational points of the unit circle with (1, 0) moved to (1025/1024, 0), "
+       "quadratic MLS, (1 - r^2)^3, rho = 5/2 (every particle weighs): M(x) regular, kappa about 10^8; the "
+       "particles are not binary fractions, so golden check adds the exact effect of rounding them", 2, near,
+       "5/2", "power", "radial", 2, [(F(0), F(0)), (F(1, 4), F(1, 8)), (F(-1, 2), F(1, 4))], K=1,
+       extra="\n[window]\nexponents = [2, 3]\n")
+random.seed(5)
+scattered3 = set()
+while len(scattered3) < 40:
+    scattered3.add(tuple(F(random.randint(0, 16), 16) for _ in range(3)))
+with open(os.path.join(golden_dir, "cloud_3d_40.csv"), "w") as f:
+    f.write("# 40 particles in [0, 1]^3, multiples of 1/16 (data/scenes/cloud/generate.py, random.seed(5))\n" +
+            "".join(",".join(str(q) for q in p) + "\n" for p in sorted(scattered3)))
+golden("cloud_3d_m2_scattered_tensor_quartic",
+       "40 scattered particles in [0, 1]^3 read from cloud_3d_40.csv (multiples of 1/16), quadratic MLS, the "
+       "tensor-product quartic spline, rho = 1/2", 3, None, "1/2", "quartic-spline", "tensor", 2,
+       [(F(1, 2), F(1, 2), F(1, 2)), (F(1, 4), F(3, 4), F(5, 8)), (F(5, 8), F(3, 8), F(1, 4))],
+       positions='positions_csv = "cloud_3d_40.csv"')
+golden("cloud_3d_m1_lattice_radial_wendland_c2",
+       "3 x 3 x 3 lattice of spacing 1/2, linear MLS, the radial Wendland C2 window (not rational: MPFR "
+       "reference values), rho = 3/4", 3, lattice3, "3/4", "wendland-c2", "radial", 1,
+       [(F(1, 4), F(1, 4), F(1, 4)), (F(1, 2), F(1, 2), F(1, 2)), (F(5, 8), F(1, 8), F(3, 4)), (F(1), F(1), F(1))])
+random.seed(11)
+gmls = set()
+while len(gmls) < 30:
+    gmls.add((F(random.randint(0, 128), 128), F(random.randint(0, 128), 128)))
+golden("cloud_2d_m2_scattered_radial_wendland_c4",
+       "30 scattered particles in [0, 1]^2 (multiples of 1/128), quadratic MLS, the radial Wendland C4 window "
+       "(GMLS codes' usual choice; MPFR reference values), rho = 1/2", 2, sorted(gmls), "1/2", "wendland-c4",
+       "radial", 2, [(F(1, 2), F(1, 2)), (F(1, 4), F(3, 8)), (F(13, 16), F(11, 16))])
