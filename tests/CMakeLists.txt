@@ -157,6 +157,7 @@ add_test(NAME mutation_ci_subset_covers_lib COMMAND bash ${PROJECT_SOURCE_DIR}/t
 # `enrich prove` (issue 14): the certified polynomial layer and the claims.
 enrich_test(prove_polynomials enrich_prove)
 enrich_test(prove_claims enrich_prove)
+enrich_test(prove_cloud_regularity enrich_prove)
 
 # The installed package (issue 15): `cmake --install` into a fresh prefix, a
 # separate project (tests/downstream/) found through find_package(enrich),

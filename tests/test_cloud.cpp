@@ -378,7 +378,51 @@ TEST_CASE("the golden allowances bound the forward error of M, N_j and its deriv
     hold_allowances<double>(*w, gen, worst);
     hold_allowances<long double>(*w, gen, worst);
   }
-  MESSAGE("worst forward error / allowance " << worst);
+  // Near-degenerate: the unit circle's rational points (rounded to double, so
+  // that every engine sees the same inputs) with (1, 0) moved to (1 + 2^-10, 0),
+  // κ about 10^8: there the errors of α reach the derivatives through the
+  // recursion's operators A_(s,t), which the allowance must carry.
+  std::vector<Rational> circle;
+  for (const auto& [a, b, c] : std::vector<std::array<int, 3>>{{3, 4, 5}, {5, 12, 13}, {8, 15, 17}, {0, 1, 1}})
+    for (const auto& [x, y] : std::vector<std::pair<int, int>>{{a, b}, {b, a}})
+      for (const int sx : {1, -1})
+        for (const int sy : {1, -1}) {
+          circle.push_back(exact_rational(round_to_double(Rational(sx * x, c))));
+          circle.push_back(exact_rational(round_to_double(Rational(sy * y, c))));
+        }
+  {
+    std::vector<Rational> unique;  // the axes' points appear twice
+    std::set<std::pair<Rational, Rational>> seen;
+    for (std::size_t j = 0; j < circle.size(); j += 2)
+      if (seen.insert({circle[j], circle[j + 1]}).second) {
+        const bool moved = circle[j] == 1 && circle[j + 1] == 0;
+        unique.push_back(moved ? Rational(1025, 1024) : circle[j]);
+        unique.push_back(circle[j + 1]);
+      }
+    circle = unique;
+  }
+  const CloudWindow power3(Window::power(2, 3), WindowForm::radial);
+  const Cloud<Rational> exact = cloud_from<Rational>(2, circle, Rational(5, 2), power3, 2);
+  const Cloud<double> dbl = cloud_from<double>(2, circle, Rational(5, 2), power3, 2);
+  CloudEvaluator<Rational> ex(exact, 2, true);
+  CloudEvaluator<double> ev(dbl, 2, true);
+  double worst_near = 0;
+  for (const auto& [u, v] : std::vector<std::pair<int, int>>{{0, 0}, {1, 2}, {-3, 1}, {2, -3}}) {
+    const Rational x[2] = {Rational(u, 8), Rational(v, 8)};
+    const double xd[2] = {round_to_double(x[0]), round_to_double(x[1])};
+    REQUIRE(ex.reinit(x));
+    REQUIRE(ev.reinit(xd));
+    const auto ref = golden::cloud_point_entries<Rational>(ex, true, nullptr);
+    const auto al = golden::cloud_allowances(ev, true);
+    const auto got = golden::cloud_point_entries<double>(ev, true, &al);
+    REQUIRE(got.size() == ref.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      const Rational err = abs(Rational(exact_rational(got[i].value) - ref[i].value));
+      CHECK(err <= exact_rational(got[i].allowance));
+      worst_near = std::max(worst_near, to_double(Rational(err / exact_rational(got[i].allowance))));
+    }
+  }
+  MESSAGE("worst forward error / allowance " << worst << ", near the circle " << worst_near);
   CHECK(worst > 1e-3);  // not vacuous: measured 0.015 (seed 17)
 }
 
@@ -529,6 +573,54 @@ TEST_CASE("enrich run on clouds: pass where evaluated, n/a (never pass) where ev
   // κ∞ ≈ 2·10⁹ at its worst point: double's N_j are 10¹⁰ ε off, and (2.5) still holds.
   CHECK(*jitter.results[0].forward_error_eps > 1e9);
   CHECK(jitter.results[1].residual == 0);
+}
+
+// The hard clouds whose outcomes are known point by point (generate.py): the
+// 3D lattice at the minimum neighbour count, a boundary, a graded cloud (one ρ
+// cannot serve it), and clusters shrinking to points.
+TEST_CASE("hard clouds with known outcomes: the 3D lattice at its minimum neighbour count, a boundary, a graded cloud, clusters") {
+  struct Expect {
+    int rank;             // the exact rank of M(x); C(m + d, d) when regular
+    const char* reason;   // a part of the reason ("" when regular)
+  };
+  const std::vector<std::pair<std::string, std::vector<Expect>>> cases{
+      {"lattice_3d_m1_min", {{4, ""}, {3, "the plane z = 0"}, {2, "only 2 particles"}, {1, "only 1 particle"}}},
+      {"boundary_2d_m2", {{6, ""}, {5, "the conic 4 y^2 - y = 0"}, {4, "only 4 particles"}}},
+      {"graded_2d_m2", {{6, ""}, {6, ""}, {4, "only 4 particles"}}}};
+  for (const auto& c : cases) {
+    const std::string& name = c.first;
+    CAPTURE(name);
+    const auto a = audit::audit_cloud(read_cloud_scene("data/scenes/cloud/hard/" + name + ".toml"));
+    REQUIRE(a.points.size() == c.second.size());
+    CHECK(a.silently_evaluated == 0);
+    CHECK(a.goal_met());
+    for (std::size_t i = 0; i < a.points.size(); ++i) {
+      CAPTURE(i);
+      const auto& p = a.points[i];
+      CHECK(p.exact.rank == c.second[i].rank);
+      if (p.exact.regular()) {
+        CHECK(std::string(c.second[i].reason).empty());
+        CHECK_FALSE(p.double_singular);
+      } else {
+        CHECK(p.exact.reason.find(c.second[i].reason) != std::string::npos);
+        CHECK(p.double_singular);
+      }
+    }
+  }
+  // Three clusters of three, legs eps = 10^-k: regular, and κ∞ grows as they shrink.
+  std::vector<double> last;
+  for (int k = 1; k <= 4; ++k) {
+    CAPTURE(k);
+    const auto a = audit::audit_cloud(read_cloud_scene("data/scenes/cloud/hard/clustered_2d_m2_eps" + std::to_string(k) + ".toml"));
+    std::vector<double> kappa;
+    for (const auto& p : a.points) {
+      CHECK(p.exact.regular());
+      REQUIRE(p.kappa_inf);
+      kappa.push_back(*p.kappa_inf);
+    }
+    for (std::size_t i = 0; i < last.size(); ++i) CHECK(kappa[i] > 10 * last[i]);
+    last = kappa;
+  }
 }
 
 TEST_CASE("the hard clouds of data/scenes/cloud/hard: singular exactly at eps = 0 with the curve named, regular and ever worse conditioned as eps falls, never evaluated by double where singular") {

@@ -230,7 +230,7 @@ TEST_CASE("SIGKILL at any moment of a run leaves either the old report or a whol
       CHECK(now == previous);
       REQUIRE(mine.size() == 1);
       const std::string partial = slurp(mine.front());
-      CHECK(partial.size() < whole.size());
+      CHECK(partial.size() <= whole.size());  // complete, but not yet renamed, on a busy machine
       CHECK(whole.compare(0, partial.size(), partial) == 0);
     } else {
       ++before;  // killed before its temporary existed (or in the instant after its rename)

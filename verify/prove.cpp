@@ -6,9 +6,11 @@
 #include "arith/errors.hpp"
 #include "commands.hpp"
 #include "output/atomic_write.hpp"
+#include "prove/cloud_regularity.hpp"
 #include "prove/prove_report.hpp"
 #include "prove/prove_scene.hpp"
 #include "output/version.hpp"
+#include "scene/cloud_scene.hpp"
 
 #include <algorithm>
 #include <iostream>
@@ -46,17 +48,36 @@ Action add_prove(CLI::App& app) {
       throw BadInput("--threads", std::to_string(opt->threads), "must be between 1 and 256");
     if (opt->digits < 1 || opt->digits > 1000)
       throw BadInput("--digits", std::to_string(opt->digits), "must be between 1 and 1000");
-    // Every scene is read (and refused) before any is proved.
+    // Every scene is read (and refused) before any is proved. A point cloud
+    // with a tensor-product window has one claim, `regularity`, proved cell by
+    // cell on the particles' bounding box (prove/cloud_regularity.hpp).
     SceneOptions read_options;
     read_options.gram_everywhere = false;  // a singular M(x) is what `regularity` refutes
     std::vector<SceneSpec> scenes;
+    std::vector<CloudSpec> clouds;
     for (const auto& s : opt->scenes) {
+      if (is_cloud_scene(read_scene_text(s), s)) {
+        clouds.push_back(read_cloud_scene(s));
+        continue;
+      }
       scenes.push_back(read_scene(s, read_options));
       require_enriched(scenes.back(), "prove");
       require_one_dilation(scenes.back(), "prove");
     }
     nlohmann::json docs = nlohmann::json::array();
     std::map<std::string, int> counts;
+    const bool cloud_claim = opt->claims.empty() || std::find(opt->claims.begin(), opt->claims.end(), "regularity") != opt->claims.end();
+    for (const auto& cloud : clouds) {
+      if (!cloud_claim) {
+        std::cout << "prove " << cloud.path << ": point cloud: regularity not asked (n/a)\n";
+        ++counts["n/a"];
+        continue;
+      }
+      const auto r = prove::prove_cloud_regularity(cloud, 8, opt->threads);
+      prove::print_cloud_regularity(std::cout, cloud, r, !opt->no_times);
+      docs.push_back(prove::cloud_regularity_json(cloud, r, !opt->no_times));
+      ++counts[r.status == "not handled" ? "unproved" : r.status];
+    }
     for (std::size_t i = 0; i < scenes.size(); ++i) {
       if (!opt->quiet && scenes.size() > 1)
         std::cerr << "prove: scene " << i + 1 << "/" << scenes.size() << " " << scenes[i].path << "\n";
@@ -67,7 +88,7 @@ Action add_prove(CLI::App& app) {
     }
     int total = 0;
     for (const auto& [status, n] : counts) total += n;
-    std::cout << "summary: " << scenes.size() << " scene(s), " << total << " claim(s): " << counts["proved"]
+    std::cout << "summary: " << scenes.size() + clouds.size() << " scene(s), " << total << " claim(s): " << counts["proved"]
               << " proved, " << counts["refuted"] << " refuted, " << counts["unproved"] << " unproved, "
               << counts["n/a"] << " n/a\n";
     if (!opt->report.empty())

@@ -21,9 +21,9 @@ void audit_in(const CloudSpec& spec, CloudAudit& out) {
   const Cloud<Rational> exact = instantiate_cloud<Rational>(spec);
   const Cloud<R> reference = instantiate_cloud<R>(spec);
   const Cloud<double> dbl = instantiate_cloud<double>(spec);
-  const CloudSearch search = CloudSearch::of(exact);
-  CloudEvaluator<R> ref(reference, spec.K);
-  CloudEvaluator<double> fast(dbl, spec.K);
+  const CloudSearch search = CloudSearch::of(exact);  // one tree for the three engines
+  CloudEvaluator<R> ref(reference, search, spec.K);
+  CloudEvaluator<double> fast(dbl, search, spec.K);
   const double eps = ScalarTraits<double>::epsilon();
   for (const auto& pt : spec.points) {
     CloudAuditPoint p;

@@ -47,7 +47,9 @@ std::string slot_name(int d, int s) {
 }
 
 template <class S>
-void run_engine(const CloudSpec& spec, const Reference& reference, const EngineSpec& engine, SceneReport& report) {
+// `twin`: the forward error against the reference is measured (not for the
+// exact engine, nor for the reference engine itself).
+void run_engine(const CloudSpec& spec, const Reference& reference, bool twin, SceneReport& report) {
   using T = ScalarTraits<S>;
   const Cloud<S> cloud = instantiate_cloud<S>(spec);
   CloudEvaluator<S> point(cloud, spec.K, spec.diffuse);
@@ -59,7 +61,6 @@ void run_engine(const CloudSpec& spec, const Reference& reference, const EngineS
   IdentityTally<S> tally, dtally;
   long singular = 0, refused = 0;
   double forward = 0;
-  const bool twin = !engine.exact();
   for (std::size_t p = 0; p < spec.points.size(); ++p) {
     const auto& pt = spec.points[p];
     std::vector<S> x;
@@ -128,7 +129,8 @@ SceneReport run_cloud(const CloudSpec& spec, const std::vector<EngineSpec>& aske
   });
   for (const auto& e : engines) check_cloud_engine(spec, e, "--engines");
   for (const auto& e : engines) {
-    with_engine(e, [&](auto tag) { run_engine<typename decltype(tag)::type>(spec, reference, e, report); });
+    const bool twin = !e.exact() && e.name() != reference_engine.name();
+    with_engine(e, [&](auto tag) { run_engine<typename decltype(tag)::type>(spec, reference, twin, report); });
   }
   return report;
 }

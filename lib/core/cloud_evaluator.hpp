@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -56,12 +57,18 @@ class CloudEvaluator {
   /// coefficients of the same slots, for the orders ≤ m (a polynomial of
   /// degree m has no higher derivatives to reproduce).
   CloudEvaluator(const Cloud<S>& cloud, int K, bool diffuse = false)
-      : cloud_(cloud), search_(CloudSearch::of(cloud)), basis_(cloud.basis()), K_(K), diffuse_(diffuse) {
-    if (K < 0 || K > 2) throw std::invalid_argument("derivative order " + std::to_string(K) + " is not 0, 1 or 2");
-    if (K > cloud.window.derivative_limit())
-      throw std::invalid_argument("the " + cloud.window.name() + " window is only C^" +
-                                  std::to_string(cloud.window.window().smoothness()));
-    slots_ = derivative_slots(cloud.d, K);
+      : own_search_(CloudSearch::of(cloud)), cloud_(cloud), search_(*own_search_), basis_(cloud.basis()), K_(K),
+        diffuse_(diffuse) {
+    check_orders();
+  }
+  CloudEvaluator(const CloudEvaluator&) = delete;  // it may refer to its own tree
+  CloudEvaluator& operator=(const CloudEvaluator&) = delete;
+
+  /// The same with the k-d tree of another engine's instance of the same
+  /// cloud (the tree is built over the coordinates in double: one serves all).
+  CloudEvaluator(const Cloud<S>& cloud, const CloudSearch& search, int K, bool diffuse = false)
+      : cloud_(cloud), search_(search), basis_(cloud.basis()), K_(K), diffuse_(diffuse) {
+    check_orders();
   }
 
   /// Evaluates at x (d entries). Returns false where M(x) is singular in S's
@@ -250,13 +257,21 @@ class CloudEvaluator {
   }
 
  private:
+  void check_orders() {
+    if (K_ < 0 || K_ > 2) throw std::invalid_argument("derivative order " + std::to_string(K_) + " is not 0, 1 or 2");
+    if (K_ > cloud_.window.derivative_limit())
+      throw std::invalid_argument("the " + cloud_.window.name() + " window is only C^" +
+                                  std::to_string(cloud_.window.window().smoothness()));
+    slots_ = derivative_slots(cloud_.d, K_);
+  }
   S rho_power(int s) const {
     const int o = slot_order(cloud_.d, s);
     return o == 0 ? S(1) : o == 1 ? cloud_.rho : S(cloud_.rho * cloud_.rho);
   }
 
+  std::optional<CloudSearch> own_search_;
   const Cloud<S>& cloud_;
-  CloudSearch search_;
+  const CloudSearch& search_;
   MultiIndices basis_;
   int K_, slots_ = 1;
   bool diffuse_;

@@ -4,6 +4,8 @@
 #include "core/cloud_degeneracy.hpp"
 #include "core/cloud_evaluator.hpp"
 
+#include <optional>
+
 namespace enrich {
 
 namespace {
@@ -42,8 +44,9 @@ nlohmann::json degeneracy_json(const CloudDegeneracy& why) {
 
 nlohmann::json cloud_to_json(const CloudSpec& spec, const std::vector<CloudSamplePoint>& points, const EngineSpec& engine,
                              int K, bool diffuse) {
-  const Cloud<Rational> exact = instantiate_cloud<Rational>(spec);
-  const CloudSearch exact_search = CloudSearch::of(exact);
+  // The exact cloud explains a singular point; built at the first one.
+  std::optional<Cloud<Rational>> exact;
+  std::optional<CloudSearch> exact_search;
   return with_engine(engine, [&](auto tag) {
     using S = typename decltype(tag)::type;
     using T = ScalarTraits<S>;
@@ -61,7 +64,11 @@ nlohmann::json cloud_to_json(const CloudSpec& spec, const std::vector<CloudSampl
       nlohmann::json out{{"x", xs}, {"text", pt.text}};
       if (!point.reinit(x.data())) {
         // The reason, exactly, at the exact point of the scene.
-        out["singular"] = degeneracy_json(cloud_degeneracy(exact, exact_search, pt.x.data()));
+        if (!exact) {
+          exact.emplace(instantiate_cloud<Rational>(spec));
+          exact_search.emplace(CloudSearch::of(*exact));
+        }
+        out["singular"] = degeneracy_json(cloud_degeneracy(*exact, *exact_search, pt.x.data()));
         out["neighbours"] = point.neighbours().size();
         ++singular;
         pts.push_back(out);

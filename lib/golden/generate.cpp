@@ -99,6 +99,19 @@ std::vector<std::vector<Entry<Rational>>> mpfr_reference(F in_mpfr, const std::v
   return values;
 }
 
+/// A golden file's name and provenance: the scene's path (lexically
+/// normalised, as given), the SHA-256 of its bytes and the generator.
+GoldenFile provenance(const std::string& scene_path, const std::string& bytes, const std::string& version) {
+  GoldenFile g;
+  const std::filesystem::path path(scene_path);
+  g.scene = path.lexically_normal().generic_string();
+  g.name = path.stem().string();
+  g.scene_sha256 = sha256_hex(bytes);
+  g.generator = "enrich golden generate " + g.scene;
+  g.version = version;
+  return g;
+}
+
 /// Every value of a point cloud's golden file at each sample point, in S;
 /// a point where M(x) is singular has no values and is refused.
 template <class S>
@@ -120,13 +133,7 @@ std::vector<std::vector<Entry<S>>> cloud_point_values(const CloudSpec& spec) {
 GoldenFile generate_cloud_golden(const std::string& scene_path, const std::string& bytes, const std::string& version) {
   const CloudSpec spec = parse_cloud_scene(bytes, scene_path);
   if (spec.points.empty()) throw BadInput(scene_path + ": sample", "(no points)", "a golden scene needs sample points");
-  GoldenFile g;
-  const std::filesystem::path path(scene_path);
-  g.scene = path.lexically_normal().generic_string();
-  g.name = path.stem().string();
-  g.scene_sha256 = sha256_hex(bytes);
-  g.generator = "enrich golden generate " + g.scene;
-  g.version = version;
+  GoldenFile g = provenance(scene_path, bytes, version);
   g.problem["mode"] = "mls";
   g.problem["dimension"] = spec.d;
   g.problem["m"] = spec.m;
@@ -166,13 +173,7 @@ GoldenFile generate_golden(const std::string& scene_path, const std::string& ver
   if (scene.points.empty())
     throw BadInput(scene_path + ": sample", "(no points)", "a golden scene needs sample.points or sample.per_element");
 
-  GoldenFile g;
-  const std::filesystem::path path(scene_path);
-  g.scene = path.lexically_normal().generic_string();
-  g.name = path.stem().string();
-  g.scene_sha256 = sha256_hex(bytes);
-  g.generator = "enrich golden generate " + g.scene;
-  g.version = version;
+  GoldenFile g = provenance(scene_path, bytes, version);
   if (scene.mode == Mode::mls) g.problem["mode"] = mode_name(scene.mode);  // enriched files keep their bytes
   g.problem["p"] = scene.order;
   g.problem["m"] = scene.m;

@@ -7,9 +7,13 @@
   scattered_3d_m2_tensor.toml     60 scattered particles in 3D from scattered_3d_60.csv
   scattered_2d_m3_power.toml      40 scattered particles in 2D, cubic MLS, (1 - r^2)^4
   lattice_3d_m1_quartic.toml      a 3 x 3 x 3 lattice, the tensor-product quartic spline
+  rectilinear_2d_m2_tensor_100.toml  100 particles, tensor cubic spline: `enrich prove` proves M(x) regular
   hard/                           clouds with known outcomes (data/README.md): degenerate patterns
                                   exactly (singular, the curve named) and jittered off them by
-                                  eps = 10^-1 .. 10^-6 (regular, kappa growing as eps falls)
+                                  eps = 10^-1 .. 10^-6 (regular, kappa growing as eps falls); the 3D
+                                  lattice at the minimum neighbour count, a boundary, a graded
+                                  cloud, and clusters shrinking to points
+  ../golden/cloud_*.toml          the golden catalogue's point clouds (binary-fraction inputs)
 """
 import os
 import random
@@ -159,6 +163,30 @@ diffuse = true
 # Each degenerate pattern exactly (eps = 0: M(x) singular at every point, the curve it lies on
 # known) and with one particle moved off it by eps = 10^-k (regular, near-singular as eps -> 0).
 os.makedirs(os.path.join(here, "hard"), exist_ok=True)
+
+
+def hard(name, desc, d, pts, rho, m, points, K=0):
+    write("hard/%s.toml" % name, '''description = "Hard cloud %s: %s (generate.py)"
+
+[cloud]
+dimension = %d
+positions = [%s]
+dilation = "%s"
+window = "power"
+form = "radial"
+
+[window]
+exponents = [2, 3]
+
+[enrichment]
+consistency = %d
+
+[sample]
+points = [%s]
+derivatives = %d
+''' % (name, desc, d, ", ".join(fmt(p) for p in pts), rho, m, ", ".join(fmt(p) for p in points), K))
+
+
 PATTERNS = {
     # name: (d, m, particles, the particle moved and its direction, the curve, window, rho, points)
     "line_2d_m1": (2, 1, [(F(k, 4), F(k, 4)) for k in range(5)], 2, (F(1), F(-1)), "x - y = 0", "(1 - r^2)^3", "2",
@@ -176,25 +204,57 @@ for name, (d, m, pts, moved, direction, curve, _, rho, points) in PATTERNS.items
         cloud[moved] = [c + eps * u for c, u in zip(cloud[moved], direction)]
         outcome = ("M(x) singular at every point: the particles lie on %s" % curve if k == 0 else
                    "particle %d moved off %s by 1e-%d: M(x) regular, near-singular" % (moved, curve, k))
-        write("hard/%s_eps%d.toml" % (name, k), '''description = "Hard cloud %s, eps = %s: %s (generate.py)"
+        hard("%s_eps%d" % (name, k), "eps = %s: %s" % ("0" if k == 0 else "1e-%d" % k, outcome), d, cloud, rho, m,
+             [tuple(F(c) for c in p) for p in points])
+
+
+# A non-uniform rectilinear cloud of 100 particles for `enrich prove` (the certified
+# cell-by-cell regularity proof of a tensor-product window).
+axis = [F(0), F(1, 8), F(7, 32), F(11, 32), F(15, 32), F(9, 16), F(11, 16), F(25, 32), F(29, 32), F(1)]
+write("rectilinear_2d_m2_tensor_100.toml", '''description = "100 particles on a non-uniform rectilinear grid of [0, 1]^2 (gaps 3/32 to 1/8), quadratic MLS, the tensor-product cubic spline with rho = 5/16: every box of half-width 5/16 holds at least 3 x 3 particles, so M(x) is regular everywhere; `enrich prove` proves it cell by cell"
 
 [cloud]
-dimension = %d
+dimension = 2
 positions = [%s]
-dilation = "%s"
-window = "power"
-form = "radial"
-
-[window]
-exponents = [2, 3]
+dilation = "5/16"
+window = "cubic-spline"
+form = "tensor"
 
 [enrichment]
-consistency = %d
+consistency = 2
 
 [sample]
-points = [%s]
-''' % (name, "0" if k == 0 else "1e-%d" % k, outcome, d, ", ".join(fmt(p) for p in cloud), rho, m,
-         ", ".join(fmt(p) for p in points)))
+grid = { lower = ["0", "0"], upper = ["1", "1"], counts = [5, 5] }
+derivatives = 2
+diffuse = true
+''' % ", ".join(fmt((x, y)) for x in axis for y in axis))
+
+
+hard("lattice_3d_m1_min",
+     "a 3 x 3 x 3 lattice of spacing 1/2 at the minimum neighbour count, rho = 1/2: a cube's centre sees its 8 "
+     "corners (regular); a face's centre only the face's 4 corners (singular: the plane of the face); an edge's "
+     "midpoint 2 particles and a particle itself alone (Remark 2.3 (i))", 3, lattice3, "1/2", 1,
+     [(F(1, 4), F(1, 4), F(1, 4)), (F(1, 4), F(1, 4), F(0)), (F(1, 4), F(0), F(0)), (F(0), F(0), F(0))])
+lattice5 = [[F(i, 4), F(j, 4)] for i in range(5) for j in range(5)]
+hard("boundary_2d_m2",
+     "a 5 x 5 lattice of spacing 1/4, quadratic MLS, rho = 2/5: inside, 9 particles (regular); at an edge's "
+     "midpoint the half disc holds 6 particles on the two lines y = 0 and y = 1/4 (singular: that pair of lines "
+     "is a conic); at a corner 4 particles, fewer than 6 (Remark 2.3 (i))", 2, lattice5, "2/5", 2,
+     [(F(1, 2), F(1, 2)), (F(1, 2), F(0)), (F(0), F(0))])
+grades = [F(0), F(1, 16), F(1, 8), F(1, 4), F(1, 2), F(1)]
+hard("graded_2d_m2",
+     "a graded lattice, coordinates 0, 1/16, 1/8, 1/4, 1/2, 1 on each axis, quadratic MLS, one rho = 3/8: regular "
+     "near the fine corner, singular at (3/4, 3/4) where only the coarse cell's 4 corners weigh (Remark 2.3 (i)): "
+     "one dilation cannot serve a graded cloud", 2, [[x, y] for x in grades for y in grades], "3/8", 2,
+     [(F(1, 16), F(1, 16)), (F(3, 16), F(1, 8)), (F(3, 4), F(3, 4))])
+for k in range(1, 5):
+    eps = F(1, 10 ** k)
+    centres = [(F(1, 4), F(1, 4)), (F(3, 4), F(1, 4)), (F(1, 2), F(3, 4))]
+    pts = [(cx + dx * eps, cy + dy * eps) for cx, cy in centres for dx, dy in [(0, 0), (1, 0), (0, 1)]]
+    hard("clustered_2d_m2_eps%d" % k,
+         "three clusters of 3 particles, each a right triangle of legs eps = 1e-%d around the corners of a "
+         "triangle, quadratic MLS, rho = 2 (every particle weighs): regular, and as the clusters shrink towards 3 "
+         "points (fewer than 6) kappa grows" % k, 2, pts, "2", 2, [(F(1, 2), F(1, 2)), (F(1, 3), F(1, 5))])
 
 
 # ---- the golden catalogue's point clouds (../golden/cloud_*.toml) -----------------------

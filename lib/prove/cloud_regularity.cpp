@@ -1,0 +1,402 @@
+#include "prove/cloud_regularity.hpp"
+
+#include "core/cloud_degeneracy.hpp"
+#include "core/cloud_search.hpp"
+#include "core/gram_solver.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+namespace enrich::prove {
+
+namespace {
+
+using Poly = std::vector<Rational>;  // coefficients, lowest degree first
+
+/// p(t_c + u) as a polynomial in u (Horner in u + t_c).
+Poly shifted(const Poly& p, const Rational& tc) {
+  Poly q;
+  for (std::size_t n = p.size(); n-- > 0;) {
+    Poly next(q.size() + 1, Rational(0));
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      next[i] += q[i] * tc;
+      next[i + 1] += q[i];
+    }
+    next[0] += p[n];
+    q = std::move(next);
+  }
+  return q;
+}
+
+/// φ on the piece that holds z = zc, as a polynomial in z (the sign of z is
+/// fixed on a cell: 0 is one of its cuts).
+Poly piece_in_z(const Window& w, const Rational& zc) {
+  const Rational r = abs(zc);
+  const WindowPiece& piece = w.pieces()[static_cast<std::size_t>(w.piece_of(r))];
+  Poly p(piece.in_r.size());
+  for (std::size_t n = 0; n < p.size(); ++n) p[n] = (zc < 0 && n % 2 == 1) ? Rational(-piece.in_r[n]) : piece.in_r[n];
+  return p;
+}
+
+/// max_a Σ_b |A_ab|, exactly.
+Rational infinity_norm(const Matrix<Rational>& A) {
+  Rational worst(0);
+  for (Eigen::Index a = 0; a < A.rows(); ++a) {
+    Rational row(0);
+    for (Eigen::Index b = 0; b < A.cols(); ++b) row += abs(A(a, b));
+    worst = std::max(worst, row);
+  }
+  return worst;
+}
+
+/// True when the symmetric A is positive definite: an LDLᵀ without pivoting
+/// whose every pivot is > 0 (exact in rationals).
+bool positive_definite(Matrix<Rational> A) {
+  const Eigen::Index L = A.rows();
+  for (Eigen::Index k = 0; k < L; ++k) {
+    if (!(A(k, k) > 0)) return false;
+    for (Eigen::Index i = k + 1; i < L; ++i) {
+      if (A(i, k) == 0) continue;
+      const Rational f = A(i, k) / A(k, k);
+      for (Eigen::Index j = k + 1; j <= i; ++j) A(i, j) -= f * A(j, k);
+    }
+    for (Eigen::Index i = k + 1; i < L; ++i)
+      for (Eigen::Index j = k + 1; j < i; ++j) A(j, i) = A(i, j);
+  }
+  return true;
+}
+
+enum class Verdict { proved, refuted, unproved };
+
+}  // namespace
+
+GramEnclosure gram_enclosure(const CloudSpec& spec, const Cloud<Rational>& cloud, const CloudSearch& search,
+                             const CellBox& box) {
+  const int d = spec.d, top = 2 * spec.m;
+  const MultiIndices basis(d, spec.m);
+  const int L = basis.size();
+  const Rational& rho = spec.rho;
+  GramEnclosure out{Matrix<Rational>::Zero(L, L), std::vector<Matrix<Rational>>(static_cast<std::size_t>(d), Matrix<Rational>::Zero(L, L)),
+                    Matrix<Rational>::Zero(L, L)};
+  // The particles that weigh on the box: |c_i − x_j,i| < ρ on every axis.
+  double cd[max_dimension];
+  for (int i = 0; i < d; ++i) cd[i] = to_double(box.centre[static_cast<std::size_t>(i)]);
+  // Per weighing particle, axis and k = 0..2m, q_k(t_c + u) = v + l u + r(u):
+  // v, l and the bound R ≥ |r| on the box (|u| ≤ h/ρ).
+  const std::size_t per = static_cast<std::size_t>(d * (top + 1));
+  std::vector<Rational> v(per), l(per), R(per);
+  for (const int j : search.candidates(cd, to_double(rho) * std::sqrt(double(d)))) {
+    const Rational* p = cloud.point(j);
+    bool weighs = true;
+    for (int i = 0; i < d && weighs; ++i) weighs = abs(Rational(box.centre[static_cast<std::size_t>(i)] - p[i])) < rho;
+    if (!weighs) continue;
+    for (int i = 0; i < d; ++i) {
+      const Rational tc = (box.centre[static_cast<std::size_t>(i)] - p[i]) / rho;
+      const Rational hu = box.half[static_cast<std::size_t>(i)] / rho;
+      Poly q = piece_in_z(spec.window.window(), tc);
+      for (int k = 0; k <= top; ++k) {
+        if (k > 0) q.insert(q.begin(), Rational(0));  // one more factor t
+        const Poly s = shifted(q, tc);
+        const std::size_t at = static_cast<std::size_t>(i * (top + 1) + k);
+        v[at] = s[0];
+        l[at] = s.size() > 1 ? s[1] : Rational(0);
+        Rational rest(0), power = hu;
+        for (std::size_t n = 2; n < s.size(); ++n) {
+          power *= hu;
+          rest += abs(s[n]) * power;
+        }
+        R[at] = rest;
+      }
+    }
+    for (int a = 0; a < L; ++a)
+      for (int b = a; b < L; ++b) {
+        std::size_t at[max_dimension];
+        for (int i = 0; i < d; ++i)
+          at[i] = static_cast<std::size_t>(i * (top + 1) + basis[a][static_cast<std::size_t>(i)] + basis[b][static_cast<std::size_t>(i)]);
+        Rational value(1), with(1), without(1), linear(0);
+        for (int i = 0; i < d; ++i) {
+          value *= v[at[i]];
+          with *= abs(v[at[i]]) + abs(l[at[i]]) * (box.half[static_cast<std::size_t>(i)] / rho) + R[at[i]];
+          without *= abs(v[at[i]]);
+        }
+        for (int i = 0; i < d; ++i) {
+          Rational others(1), others_abs(1);
+          for (int k = 0; k < d; ++k)
+            if (k != i) {
+              others *= v[at[k]];
+              others_abs *= abs(v[at[k]]);
+            }
+          out.gradient[static_cast<std::size_t>(i)](a, b) += l[at[i]] / rho * others;  // ∂/∂x_i = ρ⁻¹ ∂/∂t
+          linear += abs(l[at[i]]) * (box.half[static_cast<std::size_t>(i)] / rho) * others_abs;
+        }
+        out.centre(a, b) += value;
+        out.remainder(a, b) += with - without - linear;
+      }
+  }
+  for (int a = 0; a < L; ++a)
+    for (int b = 0; b < a; ++b) {
+      out.centre(a, b) = out.centre(b, a);
+      out.remainder(a, b) = out.remainder(b, a);
+      for (auto& g : out.gradient) g(a, b) = g(b, a);
+    }
+  return out;
+}
+
+namespace {
+
+struct Prover {
+  const CloudSpec& spec;
+  const Cloud<Rational>& cloud;
+  const CloudSearch& search;
+  int max_depth;
+
+  // The box's verdict, bisecting it where the bound does not settle it.
+  Verdict prove(const CellBox& box, int depth, long& proved, long& splits, long& unproved, int& deepest,
+                std::vector<Rational>& refuted_at) const {
+    deepest = std::max(deepest, depth);
+    const int d = spec.d;
+    GramEnclosure g = gram_enclosure(spec, cloud, search, box);
+    Matrix<Rational>& M = g.centre;
+    if (!positive_definite(M)) {  // M ⪰ 0 always: singular at the centre
+      refuted_at = box.centre;
+      return Verdict::refuted;
+    }
+    // Equilibrated, S M S with s_a a power of two near 1/√M_aa: the norm below
+    // is that of S⁻¹ M⁻¹Δ S, a similarity of M⁻¹Δ (the same spectrum), and far
+    // smaller when M's diagonal spans powers of the scaled distances.
+    for (Eigen::Index a = 0; a < M.rows(); ++a) {
+      const long e = static_cast<long>(std::lround(std::log2(to_double(M(a, a))) / 2));
+      Rational sa(1);
+      for (long k = 0; k < std::labs(e); ++k) sa = e > 0 ? Rational(sa / 2) : Rational(sa * 2);
+      for (Matrix<Rational>* A : {&M, &g.remainder}) {
+        A->row(a) *= sa;
+        A->col(a) *= sa;
+      }
+      for (auto& G : g.gradient) {
+        G.row(a) *= sa;
+        G.col(a) *= sa;
+      }
+    }
+    // M(x) = M(c) (I + M(c)⁻¹ Δ(x)) with Δ = Σ_i ∂_i M(c)(x_i − c_i) + r(x):
+    // ‖M(c)⁻¹Δ‖∞ ≤ Σ_i h_i ‖M(c)⁻¹ ∂_i M(c)‖∞ + ‖|M(c)⁻¹| E₂‖∞ < 1 keeps M(x)
+    // regular on the box, hence positive definite (it is at c). The signed
+    // first-order products keep their cancellation.
+    const Matrix<Rational> inverse = GramSolver<Rational>(M).inverse();
+    Rational eta = infinity_norm(Matrix<Rational>(inverse.cwiseAbs() * g.remainder));
+    for (int i = 0; i < d && eta < 1; ++i)
+      eta += box.half[static_cast<std::size_t>(i)] * infinity_norm(Matrix<Rational>(inverse * g.gradient[static_cast<std::size_t>(i)]));
+    if (eta < 1) {
+      ++proved;
+      return Verdict::proved;
+    }
+    // A singular point of a lattice-like cloud is often a vertex of the
+    // arrangement: try a cell's corners exactly before bisecting it.
+    for (int corner = 0; depth == 0 && corner < (1 << d); ++corner) {
+      std::vector<Rational> x = box.centre;
+      for (int i = 0; i < d; ++i)
+        x[static_cast<std::size_t>(i)] += (corner >> i & 1) ? box.half[static_cast<std::size_t>(i)]
+                                                            : Rational(-box.half[static_cast<std::size_t>(i)]);
+      const CloudDegeneracy why = cloud_degeneracy(cloud, search, x.data());
+      if (why.rank < why.size) {
+        refuted_at = x;
+        return Verdict::refuted;
+      }
+    }
+    if (depth >= max_depth) {
+      ++unproved;
+      return Verdict::unproved;
+    }
+    ++splits;
+    Verdict worst = Verdict::proved;
+    for (int corner = 0; corner < (1 << d); ++corner) {
+      CellBox child{box.centre, box.half};
+      for (int i = 0; i < d; ++i) {
+        auto& h = child.half[static_cast<std::size_t>(i)];
+        h /= 2;
+        child.centre[static_cast<std::size_t>(i)] += (corner >> i & 1) ? h : Rational(-h);
+      }
+      const Verdict v = prove(child, depth + 1, proved, splits, unproved, deepest, refuted_at);
+      if (v == Verdict::refuted) return v;
+      if (v == Verdict::unproved) worst = v;
+    }
+    return worst;
+  }
+};
+
+}  // namespace
+
+CloudRegularity prove_cloud_regularity(const CloudSpec& spec, int max_depth, int threads) {
+  const auto start = std::chrono::steady_clock::now();
+  CloudRegularity out;
+  const int d = spec.d;
+  out.lower.assign(static_cast<std::size_t>(d), Rational(0));
+  out.upper = out.lower;
+  for (int i = 0; i < d; ++i) {
+    Rational lo = spec.particles[static_cast<std::size_t>(i)], hi = lo;
+    for (int j = 0; j < spec.size(); ++j) {
+      lo = std::min(lo, spec.particles[static_cast<std::size_t>(j * d + i)]);
+      hi = std::max(hi, spec.particles[static_cast<std::size_t>(j * d + i)]);
+    }
+    out.lower[static_cast<std::size_t>(i)] = lo;
+    out.upper[static_cast<std::size_t>(i)] = hi;
+  }
+  const Window& w = spec.window.window();
+  if (spec.window.form() != WindowForm::tensor || !w.is_rational()) {
+    out.status = "not handled";
+    out.reason = spec.window.form() != WindowForm::tensor
+                     ? "a radial window: its active sets change on circles (spheres), whose arrangement this proof "
+                       "does not cut into cells; use a tensor-product window, or audit sample points"
+                     : "the " + w.name() + " window is not a polynomial on its pieces";
+    return out;
+  }
+  // The cuts of each axis: x_j,i + ρ e, e = 0, ±(each piece's end), inside the box.
+  std::vector<Rational> offsets{Rational(0)};
+  for (const auto& piece : w.pieces()) {
+    offsets.push_back(piece.end);
+    offsets.push_back(Rational(-piece.end));
+  }
+  std::vector<std::vector<Rational>> cuts(static_cast<std::size_t>(d));
+  for (int i = 0; i < d; ++i) {
+    auto& c = cuts[static_cast<std::size_t>(i)];
+    const Rational &lo = out.lower[static_cast<std::size_t>(i)], &hi = out.upper[static_cast<std::size_t>(i)];
+    c = {lo, hi};
+    for (int j = 0; j < spec.size(); ++j)
+      for (const auto& e : offsets) {
+        const Rational y = spec.particles[static_cast<std::size_t>(j * d + i)] + spec.rho * e;
+        if (y > lo && y < hi) c.push_back(y);
+      }
+    std::sort(c.begin(), c.end());
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+    if (c.size() == 1) c.push_back(c.front());  // a flat box: one degenerate interval
+    out.axis_cells[i] = static_cast<long>(c.size()) - 1;
+  }
+  out.cells = 1;
+  for (int i = 0; i < d; ++i) out.cells *= out.axis_cells[i];
+
+  const Cloud<Rational> cloud = instantiate_cloud<Rational>(spec);
+  const CloudSearch search = CloudSearch::of(cloud);
+  const Prover prover{spec, cloud, search, max_depth};
+  std::atomic<long> next{0};
+  std::mutex lock;
+  long first_refuted = -1;
+  bool any_unproved = false;
+  auto work = [&] {
+    long proved = 0, splits = 0, unproved = 0;
+    int deepest = 0;
+    for (long cell; (cell = next.fetch_add(1)) < out.cells;) {
+      {
+        const std::lock_guard<std::mutex> g(lock);
+        if (first_refuted >= 0 && cell > first_refuted) break;
+      }
+      CellBox box{std::vector<Rational>(static_cast<std::size_t>(d)), std::vector<Rational>(static_cast<std::size_t>(d))};
+      long rest = cell;
+      for (int i = 0; i < d; ++i) {
+        const long k = rest % out.axis_cells[i];
+        rest /= out.axis_cells[i];
+        const auto& c = cuts[static_cast<std::size_t>(i)];
+        box.centre[static_cast<std::size_t>(i)] = (c[static_cast<std::size_t>(k)] + c[static_cast<std::size_t>(k + 1)]) / 2;
+        box.half[static_cast<std::size_t>(i)] = (c[static_cast<std::size_t>(k + 1)] - c[static_cast<std::size_t>(k)]) / 2;
+      }
+      std::vector<Rational> at;
+      const Verdict v = prover.prove(box, 0, proved, splits, unproved, deepest, at);
+      const std::lock_guard<std::mutex> g(lock);
+      if (v == Verdict::refuted && (first_refuted < 0 || cell < first_refuted)) {
+        first_refuted = cell;
+        out.refuted_at = at;
+      }
+      any_unproved = any_unproved || v == Verdict::unproved;
+    }
+    const std::lock_guard<std::mutex> g(lock);
+    out.proved += proved;
+    out.splits += splits;
+    out.unproved += unproved;
+    out.deepest = std::max(out.deepest, deepest);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+
+  if (first_refuted >= 0) {
+    out.status = "refuted";
+    out.reason = cloud_degeneracy(cloud, search, out.refuted_at.data()).reason;
+    // The counts of a refuted run depend on where the threads stopped.
+    out.proved = out.splits = out.unproved = 0;
+  } else if (any_unproved) {
+    out.status = "unproved";
+    out.reason = std::to_string(out.unproved) + " box(es) left at bisection depth " + std::to_string(max_depth);
+  } else {
+    out.status = "proved";
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+namespace {
+
+std::string box_text(const CloudRegularity& r) {
+  std::string s;
+  for (std::size_t i = 0; i < r.lower.size(); ++i)
+    s += (i ? " x [" : "[") + rational_string(r.lower[i]) + ", " + rational_string(r.upper[i]) + "]";
+  return s;
+}
+
+std::string point_text(const std::vector<Rational>& x) {
+  std::string s = "(";
+  for (std::size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + rational_string(x[i]);
+  return s + ")";
+}
+
+}  // namespace
+
+void print_cloud_regularity(std::ostream& out, const CloudSpec& spec, const CloudRegularity& r, bool times) {
+  out << "prove " << spec.path << ": point cloud, d = " << spec.d << ", m = " << spec.m << ", " << spec.window.name()
+      << ", rho = " << rational_string(spec.rho) << ", " << spec.size() << " particles\n";
+  if (r.status != "not handled") {
+    out << "  box " << box_text(r) << ": ";
+    for (int i = 0; i < spec.d; ++i) out << (i ? " x " : "") << r.axis_cells[i];
+    out << " = " << r.cells << " cells\n";
+  }
+  out << "  regularity (M(x) positive definite on the box): ";
+  if (r.status == "proved") {
+    out << "proved: " << r.proved << " boxes proved, " << r.splits << " bisected, deepest " << r.deepest;
+    if (times)
+      out << "; " << r.seconds << " s, " << (r.cells ? 1e3 * r.seconds / double(r.cells) : 0.0) << " ms per cell";
+    out << "\n";
+  } else if (r.status == "refuted") {
+    out << "REFUTED at x = " << point_text(r.refuted_at) << ": " << r.reason << "\n";
+  } else if (r.status == "unproved") {
+    out << "UNPROVED: " << r.reason << " (" << r.proved << " boxes proved)\n";
+  } else {
+    out << "NOT HANDLED: " << r.reason << "\n";
+  }
+}
+
+nlohmann::json cloud_regularity_json(const CloudSpec& spec, const CloudRegularity& r, bool times) {
+  nlohmann::json lower = nlohmann::json::array(), upper = nlohmann::json::array(), axes = nlohmann::json::array();
+  for (int i = 0; i < spec.d; ++i) {
+    lower.push_back(rational_string(r.lower[static_cast<std::size_t>(i)]));
+    upper.push_back(rational_string(r.upper[static_cast<std::size_t>(i)]));
+    axes.push_back(r.axis_cells[i]);
+  }
+  nlohmann::json claim{{"claim", "regularity"}, {"status", r.status}, {"reason", r.reason},
+                       {"cells", r.cells},      {"axis_cells", axes},   {"boxes_proved", r.proved},
+                       {"bisected", r.splits},  {"unproved", r.unproved}, {"deepest", r.deepest}};
+  if (!r.refuted_at.empty()) {
+    nlohmann::json at = nlohmann::json::array();
+    for (const auto& q : r.refuted_at) at.push_back(rational_string(q));
+    claim["refuted_at"] = at;
+  }
+  if (times) {
+    claim["seconds"] = r.seconds;
+    claim["seconds_per_cell"] = r.cells ? r.seconds / double(r.cells) : 0.0;
+  }
+  return {{"scene", spec.path}, {"kind", "cloud"}, {"dimension", spec.d}, {"box", {{"lower", lower}, {"upper", upper}}},
+          {"claims", nlohmann::json::array({claim})}};
+}
+
+}  // namespace enrich::prove
