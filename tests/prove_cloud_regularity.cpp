@@ -77,7 +77,7 @@ TEST_CASE("the cell-by-cell regularity proof: the enclosure holds, proved where 
     }
 
   const CloudSpec tight = lattice("1/4");
-  const auto refuted = prove::prove_cloud_regularity(tight, 8, 1);
+  const auto refuted = prove::prove_cloud_regularity(tight, 3, 1);  // refuted at a vertex, before any depth
   CHECK(refuted.status == "refuted");
   REQUIRE(refuted.refuted_at.size() == 2);
   const Cloud<Rational> tight_cloud = instantiate_cloud<Rational>(tight);

@@ -441,8 +441,8 @@ SceneSpec parse_scene(const Reader& in, const SceneOptions& options) {
   const SceneLimits& limits = options.limits;
   if (in.has_table("cloud"))
     in.fail("cloud", "[cloud]",
-            "a point-cloud scene (plain MLS in d dimensions): `enrich eval`, `run`, `audit` and `plot` read it, this "
-            "command studies the 1D basis");
+            "a point-cloud scene (plain MLS in d dimensions): `enrich eval`, `run`, `audit`, `plot`, `golden` and "
+            "`prove` read it, this command studies the 1D basis");
   in.allow({{"description", {}},
             {"mesh", {"domain", "elements", "nodes", "order"}},
             {"particles", {"spacing", "positions", "dilation", "dilations", "dilation_factor", "dilation_neighbour",
