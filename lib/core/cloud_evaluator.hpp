@@ -242,6 +242,12 @@ class CloudEvaluator {
     }
   }
 
+  /// ρ^|s|, the factor between slot s's z-units and x-units.
+  S rho_power(int s) const {
+    const int o = slot_order(cloud_.d, s);
+    return o == 0 ? S(1) : o == 1 ? cloud_.rho : S(cloud_.rho * cloud_.rho);
+  }
+
   /// The terms (u, t), u ≥ 1, of slot s's Leibniz sum: ∂^s(w α) minus the
   /// term w ∂^s α: (i, 0) for a gradient slot; (i, k), (k, i), (ik, 0) for a
   /// Hessian slot.
@@ -263,10 +269,6 @@ class CloudEvaluator {
       throw std::invalid_argument("the " + cloud_.window.name() + " window is only C^" +
                                   std::to_string(cloud_.window.window().smoothness()));
     slots_ = derivative_slots(cloud_.d, K_);
-  }
-  S rho_power(int s) const {
-    const int o = slot_order(cloud_.d, s);
-    return o == 0 ? S(1) : o == 1 ? cloud_.rho : S(cloud_.rho * cloud_.rho);
   }
 
   std::optional<CloudSearch> own_search_;

@@ -221,8 +221,7 @@ CloudAllowances<S> cloud_allowances(const CloudEvaluator<S>& ev, bool diffuse) {
   for (int s = 0; s < slots; ++s) {
     auto terms = ev.recursion_terms(s);
     terms.insert(terms.begin(), {0, s});
-    const int order = slot_order(d, s);
-    const S scale_x = order == 0 ? S(1) : order == 1 ? cloud.rho : S(cloud.rho * cloud.rho);
+    const S scale_x = ev.rho_power(s);
     for (int q = 0; q < n; ++q) {
       S propagated(0), spread(0), direct(0);
       for (int tp = 0; tp <= s; ++tp) {
@@ -242,8 +241,7 @@ CloudAllowances<S> cloud_allowances(const CloudEvaluator<S>& ev, bool diffuse) {
       if (slot_order(d, s) > m) continue;
       const Vector<S> beta = ev.gram_solver().solve(ev.rhs(s));
       const Vector<S> eb = E0 * beta.cwiseAbs();
-      const int order = slot_order(d, s);
-      const S scale_x = order == 0 ? S(1) : order == 1 ? cloud.rho : S(cloud.rho * cloud.rho);
+      const S scale_x = ev.rho_power(s);
       for (int q = 0; q < n; ++q) {
         const Matrix<S> r = ev.windows()(q, 0) * (P.row(q) * Minv);
         const S direct = Omega(q, 0) * Pabs.row(q).dot(beta.cwiseAbs());

@@ -1,27 +1,9 @@
 #include "model/cloud_window.hpp"
 
+#include "model/compose_linear.hpp"
+
 namespace enrich {
 
-namespace {
-
-/// q(t) = p(1 − t) for p given lowest degree first, by Horner in the
-/// polynomial 1 − t: q = (⋯(p_n (1 − t) + p_(n−1))(1 − t) + ⋯) + p_0.
-std::vector<Rational> at_one_minus(const std::vector<Rational>& p) {
-  std::vector<Rational> q;
-  for (std::size_t n = p.size(); n-- > 0;) {
-    std::vector<Rational> next(q.size() + 1, Rational(0));
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      next[i] += q[i];
-      next[i + 1] -= q[i];
-    }
-    next[0] += p[n];
-    q = std::move(next);
-  }
-  while (!q.empty() && q.back() == 0) q.pop_back();
-  return q;
-}
-
-}  // namespace
 
 CloudWindow::CloudWindow(Window window, WindowForm form) : window_(std::move(window)), form_(form) {
   if (form_ != WindowForm::radial || !window_.is_rational()) return;
@@ -39,7 +21,8 @@ CloudWindow::CloudWindow(Window window, WindowForm form) : window_(std::move(win
     squares.push_back(std::move(sp));
   }
   squares.back().in_t = true;
-  squares.back().c = at_one_minus(squares.back().c);
+  squares.back().c = compose_linear(squares.back().c, Rational(1), Rational(-1));  // in t = 1 − s
+  while (!squares.back().c.empty() && squares.back().c.back() == 0) squares.back().c.pop_back();
   if (squares.back().c.empty()) squares.back().c.push_back(Rational(0));
   squares_ = std::move(squares);
   in_squares_ = true;

@@ -3,6 +3,7 @@
 #include "core/cloud_degeneracy.hpp"
 #include "core/cloud_search.hpp"
 #include "core/gram_solver.hpp"
+#include "model/compose_linear.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -17,21 +18,6 @@ namespace {
 
 using Poly = std::vector<Rational>;  // coefficients, lowest degree first
 
-/// p(t_c + u) as a polynomial in u (Horner in u + t_c).
-Poly shifted(const Poly& p, const Rational& tc) {
-  Poly q;
-  for (std::size_t n = p.size(); n-- > 0;) {
-    Poly next(q.size() + 1, Rational(0));
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      next[i] += q[i] * tc;
-      next[i + 1] += q[i];
-    }
-    next[0] += p[n];
-    q = std::move(next);
-  }
-  return q;
-}
-
 /// φ on the piece that holds z = zc, as a polynomial in z (the sign of z is
 /// fixed on a cell: 0 is one of its cuts).
 Poly piece_in_z(const Window& w, const Rational& zc) {
@@ -40,17 +26,6 @@ Poly piece_in_z(const Window& w, const Rational& zc) {
   Poly p(piece.in_r.size());
   for (std::size_t n = 0; n < p.size(); ++n) p[n] = (zc < 0 && n % 2 == 1) ? Rational(-piece.in_r[n]) : piece.in_r[n];
   return p;
-}
-
-/// max_a Σ_b |A_ab|, exactly.
-Rational infinity_norm(const Matrix<Rational>& A) {
-  Rational worst(0);
-  for (Eigen::Index a = 0; a < A.rows(); ++a) {
-    Rational row(0);
-    for (Eigen::Index b = 0; b < A.cols(); ++b) row += abs(A(a, b));
-    worst = std::max(worst, row);
-  }
-  return worst;
 }
 
 /// True when the symmetric A is positive definite: an LDLᵀ without pivoting
@@ -100,7 +75,7 @@ GramEnclosure gram_enclosure(const CloudSpec& spec, const Cloud<Rational>& cloud
       Poly q = piece_in_z(spec.window.window(), tc);
       for (int k = 0; k <= top; ++k) {
         if (k > 0) q.insert(q.begin(), Rational(0));  // one more factor t
-        const Poly s = shifted(q, tc);
+        const Poly s = compose_linear(q, tc, Rational(1));  // q(t_c + u) in u
         const std::size_t at = static_cast<std::size_t>(i * (top + 1) + k);
         v[at] = s[0];
         l[at] = s.size() > 1 ? s[1] : Rational(0);
@@ -186,9 +161,10 @@ struct Prover {
     // regular on the box, hence positive definite (it is at c). The signed
     // first-order products keep their cancellation.
     const Matrix<Rational> inverse = GramSolver<Rational>(M).inverse();
-    Rational eta = infinity_norm(Matrix<Rational>(inverse.cwiseAbs() * g.remainder));
+    Rational eta = Matrix<Rational>(inverse.cwiseAbs() * g.remainder).cwiseAbs().rowwise().sum().maxCoeff();  // ‖·‖∞
     for (int i = 0; i < d && eta < 1; ++i)
-      eta += box.half[static_cast<std::size_t>(i)] * infinity_norm(Matrix<Rational>(inverse * g.gradient[static_cast<std::size_t>(i)]));
+      eta += box.half[static_cast<std::size_t>(i)] *
+             Matrix<Rational>(inverse * g.gradient[static_cast<std::size_t>(i)]).cwiseAbs().rowwise().sum().maxCoeff();
     if (eta < 1) {
       ++proved;
       return Verdict::proved;
@@ -345,12 +321,6 @@ std::string box_text(const CloudRegularity& r) {
   return s;
 }
 
-std::string point_text(const std::vector<Rational>& x) {
-  std::string s = "(";
-  for (std::size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + rational_string(x[i]);
-  return s + ")";
-}
-
 }  // namespace
 
 void print_cloud_regularity(std::ostream& out, const CloudSpec& spec, const CloudRegularity& r, bool times) {
@@ -368,7 +338,7 @@ void print_cloud_regularity(std::ostream& out, const CloudSpec& spec, const Clou
       out << "; " << r.seconds << " s, " << (r.cells ? 1e3 * r.seconds / double(r.cells) : 0.0) << " ms per cell";
     out << "\n";
   } else if (r.status == "refuted") {
-    out << "REFUTED at x = " << point_text(r.refuted_at) << ": " << r.reason << "\n";
+    out << "REFUTED at x = " << cloud_point_text(r.refuted_at) << ": " << r.reason << "\n";
   } else if (r.status == "unproved") {
     out << "UNPROVED: " << r.reason << " (" << r.proved << " boxes proved)\n";
   } else {

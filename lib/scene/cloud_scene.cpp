@@ -17,12 +17,6 @@ using Reader = TomlReader;
 
 constexpr int max_cloud_consistency = 10;  // C(13, 3) = 286 entries of P in 3D
 
-std::string point_text(const std::vector<Rational>& x) {
-  std::string s = "(";
-  for (std::size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + rational_string(x[i]);
-  return s + ")";
-}
-
 /// A list of d-vectors [[x, y], …] at `field`.
 std::vector<std::vector<Rational>> vectors(const Reader& in, const toml::node& node, const std::string& field, int d,
                                            long max_count) {
@@ -94,7 +88,7 @@ void read_cloud(const Reader& in, const SceneLimits& limits, CloudSpec& s) {
   std::set<std::vector<Rational>> seen;
   for (std::size_t j = 0; j < particles.size(); ++j) {
     if (!seen.insert(particles[j]).second)
-      in.fail("cloud.positions[" + std::to_string(j) + "]", point_text(particles[j]), "repeats an earlier particle");
+      in.fail("cloud.positions[" + std::to_string(j) + "]", cloud_point_text(particles[j]), "repeats an earlier particle");
     s.particles.insert(s.particles.end(), particles[j].begin(), particles[j].end());
   }
   s.rho = in.number(in.require("cloud", "dilation"), "cloud.dilation");
@@ -117,7 +111,7 @@ void read_cloud_sample(const Reader& in, const SceneLimits& limits, CloudSpec& s
   }
   s.diffuse = in.boolean("sample", "diffuse").value_or(false);
   for (auto& x : point_list(in, "sample", "points", s.d, limits.max_points)) {
-    const std::string text = point_text(x);
+    const std::string text = cloud_point_text(x);
     s.points.push_back({std::move(x), text});
   }
   if (const auto* g = in.find("sample", "grid")) {
@@ -156,7 +150,7 @@ void read_cloud_sample(const Reader& in, const SceneLimits& limits, CloudSpec& s
         const auto u = static_cast<std::size_t>(i);
         x[u] = n[u] == 1 ? lower[u] : lower[u] + (upper[u] - lower[u]) * Rational(k, n[u] - 1);
       }
-      const std::string text = point_text(x);
+      const std::string text = cloud_point_text(x);
       s.points.push_back({std::move(x), text});
     }
   }
@@ -165,6 +159,12 @@ void read_cloud_sample(const Reader& in, const SceneLimits& limits, CloudSpec& s
 }
 
 }  // namespace
+
+std::string cloud_point_text(const std::vector<Rational>& x) {
+  std::string s = "(";
+  for (std::size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + rational_string(x[i]);
+  return s + ")";
+}
 
 bool is_cloud_scene(const std::string& text, const std::string& origin) {
   return parse_toml(text, origin).contains("cloud");
@@ -207,7 +207,7 @@ CloudSamplePoint parse_cloud_point(const CloudSpec& cloud, const std::string& te
   }
   if (static_cast<int>(x.size()) != cloud.d)
     throw BadInput(field, text, "has " + std::to_string(x.size()) + " coordinates, the cloud's dimension is " + std::to_string(cloud.d));
-  const std::string shown = point_text(x);
+  const std::string shown = cloud_point_text(x);
   return {std::move(x), shown};
 }
 

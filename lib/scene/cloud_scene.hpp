@@ -54,6 +54,9 @@ CloudSpec parse_cloud_scene(const std::string& text, const std::string& origin);
 /// (the exact engine and a window that is not rational).
 void check_cloud_engine(const CloudSpec& cloud, const EngineSpec& engine, const std::string& field);
 
+/// "(1/4, 1/2)": a point as the scene's texts and the commands print it.
+std::string cloud_point_text(const std::vector<Rational>& x);
+
 /// A point "x,y[,z]" of the command line (exact numbers), d coordinates.
 CloudSamplePoint parse_cloud_point(const CloudSpec& cloud, const std::string& text, const std::string& field);
 
