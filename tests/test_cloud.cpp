@@ -106,14 +106,14 @@ TEST_CASE("cloud windows: tensor products and (1 - r^2)^3 with their derivatives
   const int d = 3;
   const Rational z[] = {Rational(1, 3), Rational(-1, 4), Rational(1, 2)};
   Rational w[10];
-  REQUIRE(radial_power.values(z, d, 2, w));
+  REQUIRE(CloudWindowTables<Rational>(radial_power).values(z, d, 2, w));
   const Rational s = z[0] * z[0] + z[1] * z[1] + z[2] * z[2], u = 1 - s;
   CHECK(w[0] == u * u * u);
   for (int i = 0; i < d; ++i) {
     CHECK(w[gradient_slot(i)] == -6 * z[i] * u * u);
     for (int k = i; k < d; ++k) CHECK(w[hessian_slot(d, i, k)] == 24 * z[i] * z[k] * u - (i == k ? 6 * u * u : Rational(0)));
   }
-  REQUIRE(tensor_cubic.values(z, d, 2, w));
+  REQUIRE(CloudWindowTables<Rational>(tensor_cubic).values(z, d, 2, w));
   Rational f[3][3];
   for (int i = 0; i < d; ++i) Window(WindowKind::cubic_spline).derivatives(z[i], 2, f[i]);
   CHECK(w[0] == f[0][0] * f[1][0] * f[2][0]);
@@ -122,10 +122,10 @@ TEST_CASE("cloud windows: tensor products and (1 - r^2)^3 with their derivatives
   CHECK(w[hessian_slot(d, 2, 2)] == f[0][0] * f[1][0] * f[2][2]);
   // Outside: the ball misses (1/2, 1/2, 3/4) (s = 17/16), the box holds it.
   const Rational corner[] = {Rational(1, 2), Rational(1, 2), Rational(3, 4)};
-  CHECK_FALSE(radial_power.values(corner, d, 0, w));
-  CHECK(tensor_cubic.values(corner, d, 0, w));
+  CHECK_FALSE(CloudWindowTables<Rational>(radial_power).values(corner, d, 0, w));
+  CHECK(CloudWindowTables<Rational>(tensor_cubic).values(corner, d, 0, w));
   const Rational edge[] = {Rational(1), Rational(0), Rational(0)};
-  CHECK(radial_power.values(edge, d, 2, w));
+  CHECK(CloudWindowTables<Rational>(radial_power).values(edge, d, 2, w));
   CHECK(w[0] == 0);
 }
 
@@ -135,7 +135,8 @@ TEST_CASE("a radial window through r = sqrt(s): gradient and Hessian against cen
   gaussian.set_one_sided(true);  // C⁰ at the edge only; smooth at the points below
   for (const Window& phi : {Window(WindowKind::cubic_spline), Window(WindowKind::wendland_c4), gaussian}) {
     CAPTURE(phi.name());
-    const CloudWindow w(phi, WindowForm::radial);
+    const CloudWindow cw(phi, WindowForm::radial);
+    const CloudWindowTables<Mpfr> w(cw);
     const Mpfr h("1e-25");
     for (const auto& [a, b] : {std::pair{"0.3", "-0.2"}, std::pair{"0.05", "0.61"}, std::pair{"-0.4", "0.4"}}) {
       const Mpfr z[] = {Mpfr(a), Mpfr(b)};

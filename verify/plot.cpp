@@ -14,7 +14,7 @@ namespace enrich::cli {
 Action add_plot(CLI::App& app) {
   struct Options {
     std::string scene, out;
-    int per_element = 64, K = -1, per_axis = 121, particle = -1;
+    int per_element = 64, K = -1, per_axis = 121, particle = -1, threads = 1;
   };
   auto opt = std::make_shared<Options>();
   auto* sub = app.add_subcommand("plot", "draw N_i^h and N_j^rho with their derivatives over the scene (PNG, gnuplot)");
@@ -24,9 +24,11 @@ Action add_plot(CLI::App& app) {
   sub->add_option("--derivatives", opt->K, "highest derivative order drawn (default: the scene's)");
   sub->add_option("--per-axis", opt->per_axis, "a 2D point cloud: grid points on each side (default 121)");
   sub->add_option("--particle", opt->particle, "a 2D point cloud: the particle whose N_j is drawn (default: nearest the centre)");
+  sub->add_option("--threads", opt->threads, "a 2D point cloud: threads for the grid (default 1; the figures do not depend on it)");
   return [opt] {
+    if (opt->threads < 1 || opt->threads > 256) throw BadInput("--threads", std::to_string(opt->threads), "must be between 1 and 256");
     if (is_cloud_scene(read_scene_text(opt->scene), opt->scene)) {
-      for (const auto& png : plot_cloud(read_cloud_scene(opt->scene), {opt->per_axis, opt->particle}, opt->out))
+      for (const auto& png : plot_cloud(read_cloud_scene(opt->scene), {opt->per_axis, opt->particle, opt->threads}, opt->out))
         std::cout << "wrote " << png << "\n";
       return exit_ok;
     }

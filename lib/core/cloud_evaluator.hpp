@@ -19,6 +19,7 @@
 #pragma once
 
 #include "core/cloud_search.hpp"
+#include "core/cloud_window_tables.hpp"
 #include "core/gram_solver.hpp"
 #include "model/cloud.hpp"
 
@@ -32,21 +33,30 @@
 namespace enrich {
 
 /// The particles whose support holds x (the support test decided in S's
-/// arithmetic, as in 1D), ascending: the candidates of the k-d tree `search`
-/// (built over `cloud`), each tested in S.
+/// arithmetic, as in 1D), ascending, into `out`: the candidates of the k-d
+/// tree `search` (built over `cloud`), each tested in S. `candidates` and
+/// `found` are scratch that keeps its capacity.
 template <class S>
-std::vector<int> cloud_neighbours(const Cloud<S>& cloud, const CloudSearch& search, const S* x) {
-  std::vector<int> out;
+void cloud_neighbours(const Cloud<S>& cloud, const CloudSearch& search, const S* x, std::vector<int>& out,
+                      std::vector<int>& candidates, CloudSearch::Found& found) {
   const int d = cloud.d;
   double xd[max_dimension];
   for (int i = 0; i < d; ++i) xd[i] = to_double(x[i]);
   const double circumradius = to_double(cloud.rho) * (cloud.window.form() == WindowForm::tensor ? std::sqrt(double(d)) : 1.0);
+  search.candidates(xd, circumradius, candidates, found);
+  out.clear();
   S z[max_dimension];
-  for (const int j : search.candidates(xd, circumradius)) {
+  for (const int j : candidates) {
     const S* p = cloud.point(j);
     for (int i = 0; i < d; ++i) z[i] = (x[i] - p[i]) / cloud.rho;
     if (cloud.window.contains(z, d)) out.push_back(j);
   }
+}
+template <class S>
+std::vector<int> cloud_neighbours(const Cloud<S>& cloud, const CloudSearch& search, const S* x) {
+  std::vector<int> out, candidates;
+  CloudSearch::Found found;
+  cloud_neighbours(cloud, search, x, out, candidates, found);
   return out;
 }
 
@@ -57,9 +67,9 @@ class CloudEvaluator {
   /// coefficients of the same slots, for the orders ≤ m (a polynomial of
   /// degree m has no higher derivatives to reproduce).
   CloudEvaluator(const Cloud<S>& cloud, int K, bool diffuse = false)
-      : own_search_(CloudSearch::of(cloud)), cloud_(cloud), search_(*own_search_), basis_(cloud.basis()), K_(K),
-        diffuse_(diffuse) {
-    check_orders();
+      : own_search_(CloudSearch::of(cloud)), cloud_(cloud), search_(*own_search_), windows_(cloud.window),
+        basis_(cloud.basis()), K_(K), diffuse_(diffuse) {
+    set_up();
   }
   CloudEvaluator(const CloudEvaluator&) = delete;  // it may refer to its own tree
   CloudEvaluator& operator=(const CloudEvaluator&) = delete;
@@ -67,8 +77,8 @@ class CloudEvaluator {
   /// The same with the k-d tree of another engine's instance of the same
   /// cloud (the tree is built over the coordinates in double: one serves all).
   CloudEvaluator(const Cloud<S>& cloud, const CloudSearch& search, int K, bool diffuse = false)
-      : cloud_(cloud), search_(search), basis_(cloud.basis()), K_(K), diffuse_(diffuse) {
-    check_orders();
+      : cloud_(cloud), search_(search), windows_(cloud.window), basis_(cloud.basis()), K_(K), diffuse_(diffuse) {
+    set_up();
   }
 
   /// Evaluates at x (d entries). Returns false where M(x) is singular in S's
@@ -77,46 +87,39 @@ class CloudEvaluator {
   bool reinit(const S* x) {
     const int d = cloud_.d, L = basis_.size();
     for (int i = 0; i < d; ++i) x_[i] = x[i];
-    neighbours_ = cloud_neighbours(cloud_, search_, x);
+    cloud_neighbours(cloud_, search_, x, neighbours_, candidates_, found_);
     const int n = static_cast<int>(neighbours_.size());
-    P_ = Matrix<S>::Zero(n, L);
-    W_ = Matrix<S>::Zero(n, slots_);
-    std::vector<S> pv(static_cast<std::size_t>(L)), wv(static_cast<std::size_t>(slots_));
+    if (P_.rows() != n) {
+      P_.resize(n, L);
+      W_.resize(n, slots_);
+      shapes_z_.resize(n, slots_);
+      product_.resize(n);
+    }
+    abs_ready_ = false;
     S z[max_dimension];
     for (int q = 0; q < n; ++q) {
       const S* p = cloud_.point(neighbours_[static_cast<std::size_t>(q)]);
       for (int i = 0; i < d; ++i) z[i] = (x[i] - p[i]) / cloud_.rho;
-      cloud_.window.values(z, d, K_, wv.data());
-      basis_.values(z, pv.data());
-      for (int a = 0; a < L; ++a) P_(q, a) = pv[static_cast<std::size_t>(a)];
-      for (int s = 0; s < slots_; ++s) W_(q, s) = wv[static_cast<std::size_t>(s)];
+      windows_.values(z, d, K_, wv_.data());
+      basis_.values(z, pv_.data());
+      for (int a = 0; a < L; ++a) P_(q, a) = pv_[static_cast<std::size_t>(a)];
+      for (int s = 0; s < slots_; ++s) W_(q, s) = wv_[static_cast<std::size_t>(s)];
     }
-    // M^(s) = Σ_j ∂^s w_j P_j P_jᵀ (z-units), and A^(s) = Σ_j |∂^s w_j| |P_j||P_j|ᵀ.
-    gram_.assign(static_cast<std::size_t>(slots_), Matrix<S>::Zero(L, L));
-    abs_gram_.assign(static_cast<std::size_t>(slots_), Matrix<S>::Zero(L, L));
-    for (int q = 0; q < n; ++q)
-      for (int s = 0; s < slots_; ++s) {
-        using std::abs;
+    // M^(s) = Σ_j ∂^s w_j P_j P_jᵀ (z-units).
+    for (int s = 0; s < slots_; ++s) {
+      Matrix<S>& G = gram_[static_cast<std::size_t>(s)];
+      G.setZero();
+      for (int q = 0; q < n; ++q) {
         const S w = W_(q, s);
         if (w == S(0)) continue;
         for (int a = 0; a < L; ++a) {
           const S wa = w * P_(q, a);
-          for (int b = a; b < L; ++b) gram_[static_cast<std::size_t>(s)](a, b) += wa * P_(q, b);
-        }
-        if constexpr (!is_exact_v<S>) {  // A^(s) enters only the floating allowance
-          const S aw = abs(w);
-          for (int a = 0; a < L; ++a) {
-            const S awa = aw * S(abs(P_(q, a)));
-            for (int b = a; b < L; ++b) abs_gram_[static_cast<std::size_t>(s)](a, b) += awa * S(abs(P_(q, b)));
-          }
+          for (int b = a; b < L; ++b) G(a, b) += wa * P_(q, b);
         }
       }
-    for (int s = 0; s < slots_; ++s)  // the lower triangles, by symmetry
-      for (int a = 0; a < L; ++a)
-        for (int b = 0; b < a; ++b) {
-          gram_[static_cast<std::size_t>(s)](a, b) = gram_[static_cast<std::size_t>(s)](b, a);
-          abs_gram_[static_cast<std::size_t>(s)](a, b) = abs_gram_[static_cast<std::size_t>(s)](b, a);
-        }
+      for (int a = 0; a < L; ++a)  // the lower triangle, by symmetry
+        for (int b = 0; b < a; ++b) G(a, b) = G(b, a);
+    }
     solver_.compute(gram_[0]);
     singular_ = solver_.info() != Eigen::Success;
     // A floating M(x) whose reciprocal condition (Eigen's estimate from the
@@ -125,39 +128,29 @@ class CloudEvaluator {
     if constexpr (!is_exact_v<S>)
       if (!singular_) singular_ = !(solver_.rcond() > S(L) * ScalarTraits<S>::epsilon());
     if (singular_) return false;
-    // T^(s) in z-units.
-    rhs_.assign(static_cast<std::size_t>(slots_), Vector<S>::Zero(L));
-    rhs_[0](0) = S(1);
-    if (K_ >= 1)
-      for (int i = 0; i < d; ++i)
-        if (const int a = basis_.linear(i); a >= 0) rhs_[static_cast<std::size_t>(gradient_slot(i))](a) = S(-1);
-    if (K_ >= 2)
-      for (int i = 0; i < d; ++i)
-        for (int k = i; k < d; ++k)
-          if (const int a = basis_.quadratic(i, k); a >= 0)
-            rhs_[static_cast<std::size_t>(hessian_slot(d, i, k))](a) = S(i == k ? 2 : 1);
     // α^(s): the recursion above, each right-hand side once.
-    alpha_.assign(static_cast<std::size_t>(slots_), Vector<S>::Zero(L));
     for (int s = 0; s < slots_; ++s) {
-      Vector<S> r = rhs_[static_cast<std::size_t>(s)];
-      for (const auto& [u, t] : recursion_terms(s)) r -= gram_[static_cast<std::size_t>(u)] * alpha_[static_cast<std::size_t>(t)];
-      alpha_[static_cast<std::size_t>(s)] = solver_.solve(r);
+      residual_ = rhs_[static_cast<std::size_t>(s)];
+      for (const auto& [u, t] : terms_[static_cast<std::size_t>(s)])
+        residual_.noalias() -= gram_[static_cast<std::size_t>(u)] * alpha_[static_cast<std::size_t>(t)];
+      alpha_[static_cast<std::size_t>(s)] = solver_.solve(residual_);
     }
     // ∂^s N_j = Σ over the terms (u, t) of s and (0, s): ∂^u w_j P_jᵀ α^(t).
-    shapes_z_ = Matrix<S>::Zero(n, slots_);
+    shapes_z_.setZero();
     for (int s = 0; s < slots_; ++s) {
-      const Vector<S> pa = P_ * alpha_[static_cast<std::size_t>(s)];
-      for (int q = 0; q < n; ++q) shapes_z_(q, s) += W_(q, 0) * pa(q);
-      for (const auto& [u, t] : recursion_terms(s)) {
-        const Vector<S> pt = P_ * alpha_[static_cast<std::size_t>(t)];
-        for (int q = 0; q < n; ++q) shapes_z_(q, s) += W_(q, u) * pt(q);
+      product_.noalias() = P_ * alpha_[static_cast<std::size_t>(s)];
+      for (int q = 0; q < n; ++q) shapes_z_(q, s) += W_(q, 0) * product_(q);
+      for (const auto& [u, t] : terms_[static_cast<std::size_t>(s)]) {
+        product_.noalias() = P_ * alpha_[static_cast<std::size_t>(t)];
+        for (int q = 0; q < n; ++q) shapes_z_(q, s) += W_(q, u) * product_(q);
       }
     }
     if (diffuse_) {
-      diffuse_z_ = Matrix<S>::Zero(n, slots_);
+      diffuse_z_.resize(n, slots_);
       for (int s = 0; s < slots_; ++s) {
-        const Vector<S> pb = P_ * solver_.solve(rhs_[static_cast<std::size_t>(s)]);
-        for (int q = 0; q < n; ++q) diffuse_z_(q, s) = W_(q, 0) * pb(q);
+        residual_ = solver_.solve(rhs_[static_cast<std::size_t>(s)]);
+        product_.noalias() = P_ * residual_;
+        for (int q = 0; q < n; ++q) diffuse_z_(q, s) = W_(q, 0) * product_(q);
       }
     }
     return true;
@@ -209,6 +202,26 @@ class CloudEvaluator {
     return sum;
   }
 
+  /// (2.5) at every slot, and for the GMLS coefficients of the orders ≤ m
+  /// when they are kept: the worst residual, the largest allowance, and
+  /// whether every residual is within its own allowance.
+  struct Consistency {
+    S residual, allowance;
+    bool holds;
+  };
+  Consistency consistency() const {
+    Consistency c{S(0), S(0), true};
+    for (int s = 0; s < slots_; ++s)
+      for (const bool of_diffuse : {false, true}) {
+        if (of_diffuse && (!diffuse_ || slot_order(cloud_.d, s) > cloud_.m)) continue;
+        const S r = consistency_residual(s, of_diffuse), a = consistency_allowance(s, of_diffuse);
+        c.holds = c.holds && r <= a;
+        c.residual = std::max(c.residual, r);
+        c.allowance = std::max(c.allowance, a);
+      }
+    return c;
+  }
+
   /// A bound on consistency_residual(s) from the rounding errors of this
   /// computation (0 in rationals). With γ(c) = cε/(1 − cε), the computed
   /// M̂ = Σ ŵ_j P̂_j P̂_jᵀ + E, |E| ≤ γ(n + 2) A, A = Σ|ŵ_j||P̂_j||P̂_j|ᵀ (the
@@ -231,11 +244,12 @@ class CloudEvaluator {
       const Matrix<S>& N = of_diffuse ? diffuse_z_ : shapes_z_;
       const Vector<S> a_s = of_diffuse ? Vector<S>(solver_.solve(rhs_[static_cast<std::size_t>(s)]))
                                        : alpha_[static_cast<std::size_t>(s)];
-      Vector<S> bound = solver_.backward_scale() * a_s.cwiseAbs() + abs_gram_[0] * a_s.cwiseAbs() +
+      const std::vector<Matrix<S>>& abs_gram = absolute_grams();
+      Vector<S> bound = solver_.backward_scale() * a_s.cwiseAbs() + abs_gram[0] * a_s.cwiseAbs() +
                         rhs_[static_cast<std::size_t>(s)].cwiseAbs();
       if (!of_diffuse)
-        for (const auto& [u, t] : recursion_terms(s))
-          bound += abs_gram_[static_cast<std::size_t>(u)] * alpha_[static_cast<std::size_t>(t)].cwiseAbs();
+        for (const auto& [u, t] : terms_[static_cast<std::size_t>(s)])
+          bound += abs_gram[static_cast<std::size_t>(u)] * alpha_[static_cast<std::size_t>(t)].cwiseAbs();
       for (int q = 0; q < n; ++q)
         for (int a = 0; a < L; ++a) bound(a) += abs(N(q, s)) * S(abs(P_(q, a)));
       return S(2) * gamma * bound.maxCoeff();
@@ -251,37 +265,87 @@ class CloudEvaluator {
   /// The terms (u, t), u ≥ 1, of slot s's Leibniz sum: ∂^s(w α) minus the
   /// term w ∂^s α: (i, 0) for a gradient slot; (i, k), (k, i), (ik, 0) for a
   /// Hessian slot.
-  std::vector<std::pair<int, int>> recursion_terms(int s) const {
-    const int d = cloud_.d;
-    if (s == 0) return {};
-    if (s <= d) return {{s, 0}};
-    int i = 0, k = 0;
-    for (i = 0; i < d; ++i)
-      for (k = i; k < d; ++k)
-        if (hessian_slot(d, i, k) == s) return {{gradient_slot(i), gradient_slot(k)}, {gradient_slot(k), gradient_slot(i)}, {s, 0}};
-    throw std::logic_error("no slot " + std::to_string(s));
-  }
+  const std::vector<std::pair<int, int>>& recursion_terms(int s) const { return terms_.at(static_cast<std::size_t>(s)); }
 
  private:
-  void check_orders() {
+  void set_up() {
     if (K_ < 0 || K_ > 2) throw std::invalid_argument("derivative order " + std::to_string(K_) + " is not 0, 1 or 2");
     if (K_ > cloud_.window.derivative_limit())
       throw std::invalid_argument("the " + cloud_.window.name() + " window is only C^" +
                                   std::to_string(cloud_.window.window().smoothness()));
-    slots_ = derivative_slots(cloud_.d, K_);
+    const int d = cloud_.d, L = basis_.size();
+    slots_ = derivative_slots(d, K_);
+    pv_.resize(static_cast<std::size_t>(L));
+    wv_.resize(static_cast<std::size_t>(slots_));
+    gram_.assign(static_cast<std::size_t>(slots_), Matrix<S>::Zero(L, L));
+    alpha_.assign(static_cast<std::size_t>(slots_), Vector<S>::Zero(L));
+    residual_ = Vector<S>::Zero(L);
+    // T^(s) in z-units.
+    rhs_.assign(static_cast<std::size_t>(slots_), Vector<S>::Zero(L));
+    rhs_[0](0) = S(1);
+    if (K_ >= 1)
+      for (int i = 0; i < d; ++i)
+        if (const int a = basis_.linear(i); a >= 0) rhs_[static_cast<std::size_t>(gradient_slot(i))](a) = S(-1);
+    if (K_ >= 2)
+      for (int i = 0; i < d; ++i)
+        for (int k = i; k < d; ++k)
+          if (const int a = basis_.quadratic(i, k); a >= 0)
+            rhs_[static_cast<std::size_t>(hessian_slot(d, i, k))](a) = S(i == k ? 2 : 1);
+    terms_.assign(static_cast<std::size_t>(slots_), {});
+    for (int s = 1; s < slots_; ++s) {
+      auto& t = terms_[static_cast<std::size_t>(s)];
+      if (s <= d) {
+        t = {{s, 0}};
+        continue;
+      }
+      for (int i = 0; i < d; ++i)
+        for (int k = i; k < d; ++k)
+          if (hessian_slot(d, i, k) == s) t = {{gradient_slot(i), gradient_slot(k)}, {gradient_slot(k), gradient_slot(i)}, {s, 0}};
+    }
+  }
+
+  /// A^(s) = Σ_j |∂^s w_j| |P_j||P_j|ᵀ, for the floating allowance only:
+  /// made on the first request after a reinit.
+  const std::vector<Matrix<S>>& absolute_grams() const {
+    using std::abs;
+    if (abs_ready_) return abs_gram_;
+    const int L = basis_.size(), n = static_cast<int>(neighbours_.size());
+    abs_gram_.assign(static_cast<std::size_t>(slots_), Matrix<S>::Zero(L, L));
+    for (int s = 0; s < slots_; ++s) {
+      Matrix<S>& A = abs_gram_[static_cast<std::size_t>(s)];
+      for (int q = 0; q < n; ++q) {
+        const S aw = abs(W_(q, s));
+        if (aw == S(0)) continue;
+        for (int a = 0; a < L; ++a) {
+          const S awa = aw * S(abs(P_(q, a)));
+          for (int b = a; b < L; ++b) A(a, b) += awa * S(abs(P_(q, b)));
+        }
+      }
+      for (int a = 0; a < L; ++a)
+        for (int b = 0; b < a; ++b) A(a, b) = A(b, a);
+    }
+    abs_ready_ = true;
+    return abs_gram_;
   }
 
   std::optional<CloudSearch> own_search_;
   const Cloud<S>& cloud_;
   const CloudSearch& search_;
+  CloudWindowTables<S> windows_;
   MultiIndices basis_;
   int K_, slots_ = 1;
   bool diffuse_;
-  std::vector<int> neighbours_;
+  std::vector<int> neighbours_, candidates_;
+  CloudSearch::Found found_;
   S x_[max_dimension];
+  std::vector<S> pv_, wv_;
   Matrix<S> P_, W_, shapes_z_, diffuse_z_;
-  std::vector<Matrix<S>> gram_, abs_gram_;
+  std::vector<Matrix<S>> gram_;
+  mutable std::vector<Matrix<S>> abs_gram_;
+  mutable bool abs_ready_ = false;
   std::vector<Vector<S>> rhs_, alpha_;
+  Vector<S> residual_, product_;
+  std::vector<std::vector<std::pair<int, int>>> terms_;
   GramSolver<S> solver_;
   bool singular_ = false;
 };

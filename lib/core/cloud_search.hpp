@@ -37,18 +37,24 @@ class CloudSearch {
 
   /// The particles within (1 + pad) · `radius` of x, ascending.
   std::vector<int> candidates(const double* x, double radius) const {
+    std::vector<int> out;
+    Found found;
+    candidates(x, radius, out, found);
+    return out;
+  }
+  /// The same into `out`, with `found` the tree's scratch (both keep their
+  /// capacity from call to call: a sweep allocates nothing per point).
+  using Found = std::vector<std::pair<unsigned, double>>;
+  void candidates(const double* x, double radius, std::vector<int>& out, Found& found) const {
     double far = 0;
     for (int i = 0; i < data_->d; ++i) far = std::max(far, std::abs(x[i]));
     const double r = radius + 1e-10 * (radius + std::max(scale_, far));
-    std::vector<std::pair<unsigned, double>> found;
     nanoflann::SearchParams params;
     params.sorted = false;
     tree_->radiusSearch(x, r * r, found, params);
-    std::vector<int> out;
-    out.reserve(found.size());
+    out.clear();
     for (const auto& f : found) out.push_back(static_cast<int>(f.first));
     std::sort(out.begin(), out.end());
-    return out;
   }
 
  private:

@@ -88,16 +88,7 @@ nlohmann::json cloud_to_json(const CloudSpec& spec, const std::vector<CloudSampl
       }
       // (2.5) at every slot, for N_j and the GMLS coefficients: the worst
       // residual against its allowance.
-      S residual(0), allowance(0);
-      bool holds = true;
-      for (int s = 0; s < point.slots(); ++s)
-        for (const bool of_diffuse : {false, true}) {
-          if (of_diffuse && (!diffuse || slot_order(cloud.d, s) > cloud.m)) continue;
-          const S r = point.consistency_residual(s, of_diffuse), a = point.consistency_allowance(s, of_diffuse);
-          holds = holds && r <= a;
-          residual = std::max(residual, r);
-          allowance = std::max(allowance, a);
-        }
+      const auto [residual, allowance, holds] = point.consistency();
       if (!holds) ++failed;
       out["neighbours"] = point.neighbours().size();
       out["active"] = active;
@@ -118,15 +109,20 @@ nlohmann::json cloud_to_json(const CloudSpec& spec, const std::vector<CloudSampl
   });
 }
 
+int cloud_derivatives(const CloudSpec& cloud, int K_asked, const std::string& field) {
+  const int K = K_asked < 0 ? cloud.K : K_asked;
+  if (K > 2 || K > cloud.window.derivative_limit())
+    throw BadInput(field, std::to_string(K),
+                   "a point cloud gives orders 0..2 (gradient, Hessian), at most the window's smoothness " +
+                       std::to_string(cloud.window.window().smoothness()));
+  return K;
+}
+
 nlohmann::json evaluate_cloud_request(const CloudSpec& cloud, const std::vector<std::string>& xs,
                                       const std::string& engine_name, int K_asked, int diffuse_asked) {
   const auto engine = EngineSpec::parse_or_throw("--engine", engine_name);
   check_cloud_engine(cloud, engine, "--engine");
-  const int K = K_asked < 0 ? cloud.K : K_asked;
-  if (K > 2 || K > cloud.window.derivative_limit())
-    throw BadInput("--derivatives", std::to_string(K),
-                   "a point cloud gives orders 0..2 (gradient, Hessian), at most the window's smoothness " +
-                       std::to_string(cloud.window.window().smoothness()));
+  const int K = cloud_derivatives(cloud, K_asked, "--derivatives");
   if (diffuse_asked < -2 || diffuse_asked > 2) throw BadInput("--diffuse", std::to_string(diffuse_asked), "outside -1..2");
   const bool diffuse = diffuse_asked == -2 ? cloud.diffuse : diffuse_asked >= 0;
   std::vector<CloudSamplePoint> points;

@@ -20,6 +20,10 @@ namespace enrich {
 nlohmann::json cloud_to_json(const CloudSpec& cloud, const std::vector<CloudSamplePoint>& points,
                              const EngineSpec& engine, int K, bool diffuse);
 
+/// The derivative order asked of a cloud (K < 0: the scene's), refused with
+/// BadInput naming `field` above 2 or above the window's smoothness.
+int cloud_derivatives(const CloudSpec& cloud, int K, const std::string& field);
+
 /// `enrich eval`'s request on a cloud, validated (BadInput naming --x,
 /// --engine, --derivatives, --diffuse): the points `xs` ("x,y[,z]", exact),
 /// or the scene's sample points when there are none; K < 0 the scene's

@@ -1,7 +1,7 @@
 #include "eval/cloud_plot.hpp"
 
 #include "arith/errors.hpp"
-#include "core/cloud_evaluator.hpp"
+#include "core/cloud_sweep.hpp"
 #include "output/atomic_write.hpp"
 #include "output/gnuplot_runner.hpp"
 
@@ -35,22 +35,32 @@ std::vector<std::string> plot_cloud(const CloudSpec& spec, const CloudPlotOption
       if (dx * dx + dy * dy < best) best = dx * dx + dy * dy, J = j;
     }
   }
-  CloudEvaluator<double> point(cloud, 0);
-  std::ostringstream shape, kappa, particles;
   const int n = options.per_axis;
+  std::vector<double> grid;
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      grid.push_back(lo[0] + (hi[0] - lo[0]) * a / (n - 1));
+      grid.push_back(lo[1] + (hi[1] - lo[1]) * b / (n - 1));
+    }
+  // N_J and log10 1/rcond per grid point; NaN where M is singular (or numerically so): blank.
+  std::vector<double> shape_at(grid.size() / 2, NAN), kappa_at(grid.size() / 2, NAN);
+  core::sweep_cloud<double>(
+      cloud, CloudSearch::of(cloud), 0, false, grid,
+      [&](int, std::size_t i, const CloudEvaluator<double>& point, bool evaluated) {
+        if (!evaluated) return;
+        const auto& near = point.neighbours();
+        const auto it = std::find(near.begin(), near.end(), J);
+        shape_at[i] = it == near.end() ? 0.0 : point.shape(static_cast<int>(it - near.begin()), 0);
+        kappa_at[i] = std::log10(1 / point.gram_solver().rcond());
+      },
+      options.threads);
+  std::ostringstream shape, kappa, particles;
   for (int a = 0; a < n; ++a) {
     for (int b = 0; b < n; ++b) {
-      const double x[2] = {lo[0] + (hi[0] - lo[0]) * a / (n - 1), lo[1] + (hi[1] - lo[1]) * b / (n - 1)};
-      const std::string at = gnuplot_number(x[0]) + " " + gnuplot_number(x[1]) + " ";
-      if (!point.reinit(x)) {  // singular (or numerically so): blank
-        shape << at << "?\n";
-        kappa << at << "?\n";
-        continue;
-      }
-      const auto& near = point.neighbours();
-      const auto it = std::find(near.begin(), near.end(), J);
-      shape << at << gnuplot_number(it == near.end() ? 0.0 : point.shape(static_cast<int>(it - near.begin()), 0)) << "\n";
-      kappa << at << gnuplot_number(std::log10(1 / point.gram_solver().rcond())) << "\n";
+      const std::size_t i = static_cast<std::size_t>(a * n + b);
+      const std::string at = gnuplot_number(grid[2 * i]) + " " + gnuplot_number(grid[2 * i + 1]) + " ";
+      shape << at << (std::isnan(shape_at[i]) ? std::string("?") : gnuplot_number(shape_at[i])) << "\n";
+      kappa << at << (std::isnan(kappa_at[i]) ? std::string("?") : gnuplot_number(kappa_at[i])) << "\n";
     }
     shape << "\n";
     kappa << "\n";

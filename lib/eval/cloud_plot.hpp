@@ -14,6 +14,7 @@ namespace enrich {
 struct CloudPlotOptions {
   int per_axis = 121;  ///< grid points on each side of the particles' bounding box
   int particle = -1;   ///< the particle drawn; −1: the one nearest the box's centre
+  int threads = 1;     ///< threads for the grid (the figures do not depend on it)
 };
 
 /// Draws DIR/<scene>_shape.png and DIR/<scene>_kappa.png (double engine),

@@ -18,6 +18,7 @@
 #include "converge/settings.hpp"
 #include "converge/sweep.hpp"
 #include "converge/sweep_report.hpp"
+#include "core/cloud_sweep.hpp"
 #include "core/evaluator.hpp"
 #include "core/evaluation_convert.hpp"
 #include "core/lemmas.hpp"
@@ -417,6 +418,119 @@ py::object evaluate_cloud(const std::string& path, const std::vector<std::string
   return json_to_python(doc);
 }
 
+/// N_j and its derivatives at many points of a cloud (core/cloud_sweep.hpp),
+/// in double or long double, as numpy arrays in compressed rows:
+///   offsets (n + 1,), particles (nnz,): point i's particles are
+///   particles[offsets[i]:offsets[i + 1]] (ascending; none where M is singular);
+///   N (nnz, slots) in x-units, slot order value, ∂_x_i, ∂²_x_i x_k (i ≤ k);
+///   diffuse (nnz, slots) the GMLS coefficients, 0 in the slots above m;
+///   singular (n,); with `check`, consistent (n,) (2.5) within its allowance
+///   at every slot.
+std::string shape_text(const py::array& a) {
+  std::string t = "(";
+  for (py::ssize_t k = 0; k < a.ndim(); ++k) t += (k ? ", " : "") + std::to_string(a.shape(k));
+  return t + ")";
+}
+
+template <class S>
+py::dict cloud_sweep_arrays(const CloudSpec& spec, py::array_t<double, py::array::c_style | py::array::forcecast> xs,
+                            int K, bool diffuse, bool check, int threads) {
+  const int d = spec.d;
+  if (xs.ndim() != 2 || xs.shape(1) != d)
+    throw BadInput("x", "(an array of shape " + shape_text(xs) + ")", "give an (n, " + std::to_string(d) + ") array");
+  const auto n = static_cast<std::size_t>(xs.shape(0));
+  const double* xd = xs.data();
+  std::vector<S> x(n * static_cast<std::size_t>(d));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(xd[i]))
+      throw BadInput("x[" + std::to_string(i / static_cast<std::size_t>(d)) + "]", "non-finite", "give finite coordinates");
+    x[i] = static_cast<S>(xd[i]);
+  }
+  const Cloud<S> cloud = instantiate_cloud<S>(spec);
+  const CloudSearch search = CloudSearch::of(cloud);
+  const int slots = derivative_slots(d, K);
+  // Each part appends its points' rows in order: the parts concatenated are the rows.
+  struct Part {
+    std::vector<int> particles;
+    std::vector<S> N, G;
+  };
+  std::vector<Part> parts(static_cast<std::size_t>(core::sweep_parts(threads, n)));
+  std::vector<long> count(n);
+  std::vector<char> singular(n), consistent(n, 1);
+  {
+    py::gil_scoped_release release;
+    core::sweep_cloud<S>(
+        cloud, search, K, diffuse, std::span<const S>(x),
+        [&](int part, std::size_t i, const CloudEvaluator<S>& point, bool evaluated) {
+          singular[i] = !evaluated;
+          if (!evaluated) return;
+          Part& p = parts[static_cast<std::size_t>(part)];
+          const int nb = static_cast<int>(point.neighbours().size());
+          count[i] = nb;
+          for (int q = 0; q < nb; ++q) {
+            p.particles.push_back(point.neighbours()[static_cast<std::size_t>(q)]);
+            for (int s = 0; s < slots; ++s) p.N.push_back(point.shape(q, s));
+            if (diffuse)
+              for (int s = 0; s < slots; ++s) p.G.push_back(slot_order(d, s) <= spec.m ? point.diffuse(q, s) : S(0));
+          }
+          if (check) consistent[i] = point.consistency().holds;
+        },
+        threads);
+  }
+  std::size_t nnz = 0;
+  for (const Part& p : parts) nnz += p.particles.size();
+  py::array_t<long> offsets(static_cast<py::ssize_t>(n + 1));
+  py::array_t<int> particles(static_cast<py::ssize_t>(nnz));
+  py::array_t<S> N({static_cast<py::ssize_t>(nnz), static_cast<py::ssize_t>(slots)});
+  py::array_t<S> G({static_cast<py::ssize_t>(diffuse ? nnz : 0), static_cast<py::ssize_t>(slots)});
+  long* o = offsets.mutable_data();
+  o[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) o[i + 1] = o[i] + count[i];
+  int* pj = particles.mutable_data();
+  S* Nd = N.mutable_data();
+  S* Gd = G.mutable_data();
+  for (const Part& p : parts) {
+    pj = std::copy(p.particles.begin(), p.particles.end(), pj);
+    Nd = std::copy(p.N.begin(), p.N.end(), Nd);
+    Gd = std::copy(p.G.begin(), p.G.end(), Gd);
+  }
+  py::array_t<bool> sing(static_cast<py::ssize_t>(n)), cons(static_cast<py::ssize_t>(check ? n : 0));
+  std::copy(singular.begin(), singular.end(), sing.mutable_data());
+  if (check) std::copy(consistent.begin(), consistent.end(), cons.mutable_data());
+  py::list names;
+  static const char* const axes[] = {"x", "y", "z"};
+  for (int s = 0; s < slots; ++s) {
+    const Exponent e = slot_exponent(d, s);
+    std::string name = s == 0 ? "N" : "d";
+    for (int i = 0; i < d; ++i)
+      for (int r = 0; r < e[static_cast<std::size_t>(i)]; ++r) name += axes[i];
+    names.append(name);
+  }
+  py::dict out;
+  out["offsets"] = offsets;
+  out["particles"] = particles;
+  out["N"] = N;
+  if (diffuse) out["diffuse"] = G;
+  out["singular"] = sing;
+  if (check) out["consistent"] = cons;
+  out["slots"] = names;
+  return out;
+}
+
+py::dict cloud_shape_functions(const std::string& path, py::array_t<double, py::array::c_style | py::array::forcecast> xs,
+                               const std::string& engine_name, int K_asked, bool diffuse, bool check, int threads) {
+  const CloudSpec spec = read_cloud_scene(path);
+  const EngineSpec engine = EngineSpec::parse_or_throw("engine", engine_name);
+  check_cloud_engine(spec, engine, "engine");
+  const int K = cloud_derivatives(spec, K_asked, "derivatives");
+  if (threads < 1 || threads > 256) throw BadInput("threads", std::to_string(threads), "must be between 1 and 256");
+  if (engine.kind == EngineSpec::Kind::double_) return cloud_sweep_arrays<double>(spec, xs, K, diffuse, check, threads);
+  if (engine.kind == EngineSpec::Kind::long_double)
+    return cloud_sweep_arrays<long double>(spec, xs, K, diffuse, check, threads);
+  throw BadInput("engine", engine.name(),
+                 "arrays of points take double or long-double (evaluate_cloud takes points one by one in exact or MPFR)");
+}
+
 /// `enrich audit --report` on a point cloud.
 py::object audit_cloud(const std::string& path) {
   const CloudSpec spec = read_cloud_scene(path);
@@ -553,6 +667,8 @@ PYBIND11_MODULE(_enrich, m) {
   m.def("_evaluate_cloud", &evaluate_cloud, py::arg("path"), py::arg("x"), py::arg("engine"), py::arg("derivatives"),
         py::arg("diffuse"));
   m.def("_audit_cloud", &audit_cloud, py::arg("path"));
+  m.def("_cloud_shape_functions", &cloud_shape_functions, py::arg("path"), py::arg("x"), py::arg("engine"),
+        py::arg("derivatives"), py::arg("diffuse"), py::arg("check"), py::arg("threads"));
   m.def("_audit", &run_audit, py::arg("scene"), py::arg("samples"), py::arg("refine"), py::arg("basis"),
         py::arg("threads"));
   m.def(

@@ -345,3 +345,57 @@ def test_cloud_singular_point_and_audit():
     assert report["summary"]["singular"] == 2 and report["summary"]["goal_met"]
     with pytest.raises(ValueError, match="coordinates"):
         enrich.evaluate_cloud(CLOUD, x=[0.5])
+
+
+def test_cloud_arrays_are_the_point_evaluations():
+    rng = np.random.default_rng(7)
+    x = rng.uniform(0.1, 0.9, size=(300, 2))
+    one = enrich.cloud_shape_functions(CLOUD, x, derivatives=2, diffuse=True, check=True)
+    two = enrich.cloud_shape_functions(CLOUD, x, derivatives=2, diffuse=True, check=True, threads=2)
+    for key in ("offsets", "particles", "N", "diffuse", "singular", "consistent"):
+        assert np.array_equal(one[key], two[key]), key  # the split does not change a bit
+    assert one["slots"] == ["N", "dx", "dy", "dxx", "dxy", "dyy"]
+    assert not one["singular"].any() and one["consistent"].all()
+    off, parts, N = one["offsets"], one["particles"], one["N"]
+    assert off[0] == 0 and off[-1] == len(parts) == len(N)
+    # The same bits as enrich.evaluate_cloud (the commands' per-point path) at a few points.
+    for i in (0, 17, 299):
+        point = enrich.evaluate_cloud(CLOUD, x=[repr(v) for v in x[i]], derivatives=2, diffuse=True)["points"][0]
+        rows = slice(off[i], off[i + 1])
+        assert [p["index"] for p in point["particles"]] == list(parts[rows])
+        assert [p["N"] for p in point["particles"]] == list(N[rows, 0])
+        assert [p["hessian"][0][1] for p in point["particles"]] == list(N[rows, 4])
+        assert [p["diffuse"]["gradient"][1] for p in point["particles"]] == list(one["diffuse"][rows, 2])
+    # Reproduction in global coordinates: sum_j N_j = 1, sum_j N_j x_j = x, sum_j d2N_j/dxdy x_j y_j = 1,
+    # to about 5x the worst measured here (1.2e-11, 1.8e-11, 4.3e-7; kappa_inf(M) reaches 1e4 on this
+    # scene, and the Hessian's sum cancels terms of size 1/rho^2): a sanity bound for gross errors; the
+    # certified statement is `consistent`, (2.5) within its allowance.
+    pos = np.array([[float(Fraction(c)) for c in p] for p in _cloud_positions()])
+    for i in range(len(x)):
+        rows = slice(off[i], off[i + 1])
+        xj = pos[parts[rows]]
+        assert abs(N[rows, 0].sum() - 1) < 1e-10
+        assert np.abs(N[rows, 0] @ xj - x[i]).max() < 1e-10
+        assert abs(N[rows, 4] @ (xj[:, 0] * xj[:, 1]) - 1) < 2e-6
+
+
+def _cloud_positions():
+    """The scene's particles, from its TOML (inline positions)."""
+    import tomllib
+    with open(CLOUD, "rb") as f:
+        return tomllib.load(f)["cloud"]["positions"]
+
+
+def test_cloud_arrays_flag_singular_points_and_refuse_bad_arrays():
+    lattice = "data/scenes/cloud/lattice_2d_m1_wendland.toml"
+    out = enrich.cloud_shape_functions(lattice, [[0.25, 0.125], [0.375, 0.4375]])
+    assert list(out["singular"]) == [True, False]  # 1/4, 1/8: the line 4x - 1 = 0 (evaluate_cloud names it)
+    assert out["offsets"][1] == 0 and out["offsets"][2] > 0
+    with pytest.raises(ValueError, match=r"^x = \(an array of shape \(2, 3\)\)"):
+        enrich.cloud_shape_functions(CLOUD, np.zeros((2, 3)))
+    with pytest.raises(ValueError, match=r"^x\[1\] = non-finite"):
+        enrich.cloud_shape_functions(CLOUD, [[0.5, 0.5], [np.nan, 0.5]])
+    with pytest.raises(ValueError, match=r"^engine = exact"):
+        enrich.cloud_shape_functions(CLOUD, [[0.5, 0.5]], engine="exact")
+    with pytest.raises(ValueError, match=r"^derivatives = 3"):
+        enrich.cloud_shape_functions(CLOUD, [[0.5, 0.5]], derivatives=3)

@@ -8,6 +8,12 @@
 // batch call with its error bound, FE values, the interpolant's error) and
 // the batch call lib/core/ alone over that scalar (for double both also on
 // `--threads` threads).
+// Point clouds (--no-clouds leaves them out): 2D, m = 2 (6 monomials), a
+// 1000 × 1000 lattice (10⁶ particles), the radial Wendland C2 window with
+// ρ = 1.95 × spacing (about 12 neighbours), at random points, k = 0 and 2:
+// core::sweep_cloud, the loop of `enrich plot` and of Python's
+// cloud_shape_functions, on 1 and `--threads` threads; the cost per
+// neighbour-term (neighbours × monomials) is compared with the 1D fast batch's.
 // Each side evaluates the same ascending points once per repetition (Google
 // Benchmark, one iteration per repetition; CPU time of the process, except
 // the thread comparison in wall-clock time); the table gives
@@ -21,6 +27,7 @@
 #include "converge/sweep.hpp"
 #include "converge/target.hpp"
 #include "core/batch_evaluator.hpp"
+#include "core/cloud_sweep.hpp"
 #include "core/evaluator.hpp"
 
 #include <CLI/CLI.hpp>
@@ -236,6 +243,84 @@ void print_agreement(const bench::ProblemSpec& spec, int K, long n) {
               "(relative to max_j |N_j^ρ(k)|)\n", K, n, worst_fast, worst_base);
 }
 
+/// The 2D cloud of the cloud rows and its tree.
+struct CloudCase {
+  Cloud<double> cloud;
+  CloudSearch search;
+  std::vector<double> points;  ///< d per point
+};
+
+CloudCase make_cloud_case(long n) {
+  const int side = 1000;
+  const double h = 1.0 / (side - 1);
+  Cloud<double> cloud{2, {}, 1.95 * h, CloudWindow(Window(WindowKind::wendland_c2), WindowForm::radial), 2};
+  cloud.points.reserve(2 * side * side);
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j) {
+      cloud.points.push_back(i * h);
+      cloud.points.push_back(j * h);
+    }
+  CloudSearch search = CloudSearch::of(cloud);
+  std::vector<double> points;
+  std::uint64_t state = 12345;  // a fixed LCG: the same points in every run
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return 0.05 + 0.9 * static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (long q = 0; q < 2 * n; ++q) points.push_back(uniform());
+  return {std::move(cloud), std::move(search), std::move(points)};
+}
+
+void add_cloud_rows(std::vector<Row>& rows, Store& store, long n, int repetitions, int threads) {
+  const auto& c = store.keep(std::make_shared<CloudCase>(make_cloud_case(n)));
+  for (int K : {0, 2}) {
+    const std::string scase = "cloud2d_m2_k" + std::to_string(K), base = scase + "/double/";
+    auto body = [&c, K](int t) {
+      double sink = 0;
+      core::sweep_cloud<double>(
+          c->cloud, c->search, K, false, c->points,
+          [&sink](int part, std::size_t, const CloudEvaluator<double>& ev, bool ok) {
+            if (ok && part == 0) sink += ev.shape(0, 0);
+          },
+          t);
+      benchmark::DoNotOptimize(sink);
+    };
+    add(rows, {base + "sweep1", scase, "double", "cloud sweep (core::sweep_cloud), 1 thread", n, "-"}, repetitions,
+        [body] { body(1); });
+    if (threads > 1) add_thread_rows(rows, base + "sweep", scase, "double", "cloud sweep", n, repetitions, threads, body);
+  }
+}
+
+/// Cost per neighbour-term: the cloud sweep against the 1D fast batch, 1 thread each.
+void print_cloud_terms(const bench::ProblemSpec& spec, long n_double) {
+  const std::string one_d[2] = {"m3_k0/double/fast1", "m3_k2/double/fast1"};
+  if (!median_rate.count("cloud2d_m2_k0/double/sweep1")) return;
+  const CloudCase c = make_cloud_case(std::min(n_double, 20000L));
+  long neighbours = 0, points = 0;
+  core::sweep_cloud<double>(c.cloud, c.search, 0, false, c.points,
+                            [&](int, std::size_t, const CloudEvaluator<double>& ev, bool) {
+                              neighbours += static_cast<long>(ev.neighbours().size());
+                              ++points;
+                            });
+  const double cloud_terms = 6.0 * static_cast<double>(neighbours) / static_cast<double>(points);
+  const auto pb = bench::make_problem<double>(spec);
+  const auto x = bench::make_points<double>(std::min(n_double, 20000L));
+  core::Batch out;
+  core::BatchEvaluator(pb, 0).evaluate(x, out, 1);
+  double mean = 0;
+  for (std::size_t q = 0; q < x.size(); ++q) mean += out.count[q];
+  const double line_terms = (spec.m + 1) * mean / static_cast<double>(x.size());
+  std::printf("\n| case | neighbour-terms per point (neighbours × monomials) | 1 thread: neighbour-terms/s | "
+              "1D fast batch (same k): neighbour-terms/s | ratio |\n|---|---:|---:|---:|---:|\n");
+  for (int K : {0, 2}) {
+    const std::string name = "cloud2d_m2_k" + std::to_string(K) + "/double/sweep1";
+    if (!median_rate.count(name) || !median_rate.count(one_d[K / 2])) continue;
+    const double cloud_rate = cloud_terms * median_rate[name], line_rate = line_terms * median_rate[one_d[K / 2]];
+    std::printf("| cloud2d_m2_k%d | %.1f | %.3g | %.3g | %.2f× |\n", K, cloud_terms, cloud_rate, line_rate,
+                cloud_rate / line_rate);
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -320,7 +405,7 @@ int main(int argc, char** argv) {
   CLI::App app{"enrich-bench: enrich's engines against the straightforward baseline (issue 7)"};
   long n_double = 200000, n_mpfr = 2000, n_exact = 500;
   int repetitions = 5, threads = 2;
-  bool smoke = false, skip_twins = false, sweep = false;
+  bool smoke = false, skip_twins = false, sweep = false, no_clouds = false;
   std::string filter;
   app.add_option("--points-double", n_double, "points per double benchmark")->check(CLI::PositiveNumber);
   app.add_option("--points-mpfr", n_mpfr, "points per MPFR benchmark")->check(CLI::PositiveNumber);
@@ -329,6 +414,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads of the multi-threaded fast row")->check(CLI::Range(1, 64));
   app.add_option("--filter", filter, "Google Benchmark filter (regex on names like m3_k0/double/fast1)");
   app.add_flag("--no-twins", skip_twins, "double only");
+  app.add_flag("--no-clouds", no_clouds, "leave out the 2D cloud rows");
   app.add_flag("--sweep", sweep, "also m = 2..12, ρ/spacing = 2.5..12.5 and 10³..10⁷ points (double)");
   app.add_flag("--smoke", smoke, "tiny counts, one repetition (the ctest smoke run)");
   CLI11_PARSE(app, argc, argv);
@@ -352,6 +438,7 @@ int main(int argc, char** argv) {
       add_fast_sides<Rational>(rows, store, scase, "exact", spec, K, n_exact, repetitions, 1);
     }
   }
+  if (!no_clouds) add_cloud_rows(rows, store, n_double, repetitions, threads);
   if (sweep) add_sweep_rows(rows, store, spec, n_double, repetitions);
   if (filter.empty()) {
     for (int K : {0, 2}) print_agreement(spec, K, std::min(n_double, 20000L));
@@ -363,5 +450,6 @@ int main(int argc, char** argv) {
   run_benchmarks(argv[0], filter);
   print_rates(rows, repetitions);
   print_flops(spec, n_double, peak_flops);
+  print_cloud_terms(spec, n_double);
   return 0;
 }

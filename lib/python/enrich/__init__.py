@@ -33,7 +33,7 @@ from ._enrich import NumericalBreakdown, Scene, __version__, parse_scene, read_s
 
 __all__ = ["Scene", "NumericalBreakdown", "read_scene", "parse_scene", "scene_from_dict", "scene",
            "evaluate", "shape_functions", "run", "audit", "converge", "golden_check", "golden_compare", "golden_generate",
-           "evaluate_cloud", "audit_cloud",
+           "evaluate_cloud", "cloud_shape_functions", "audit_cloud",
            "__version__"]
 
 
@@ -168,6 +168,19 @@ def evaluate_cloud(path, x=None, engine="double", derivatives=None, diffuse=None
     D = -2 if diffuse is None else (0 if diffuse else -1)
     out = _enrich._evaluate_cloud(os.fspath(path), texts, engine, -1 if derivatives is None else derivatives, D)
     return _fractions(out) if engine == "exact" else out
+
+
+def cloud_shape_functions(path, x, engine="double", derivatives=None, diffuse=False, check=False, threads=1):
+    """N_j, its gradient and Hessian (and with diffuse=True the GMLS coefficients) at many points
+    of a point-cloud scene, in double or long double, from the sweep the commands use
+    (core/cloud_sweep.hpp). x: an (n, d) array. Returns a dict of numpy arrays in compressed rows:
+    offsets (n+1,) and particles (nnz,), point i's particles being particles[offsets[i]:offsets[i+1]]
+    (none where M(x) is singular); N (nnz, slots) and diffuse (nnz, slots) in x-units, the slots
+    named by "slots" ("N", "dx", "dy", "dxx", "dxy", ...); singular (n,); with check=True,
+    consistent (n,): (2.5) within its round-off allowance at every slot."""
+    K = -1 if derivatives is None else derivatives
+    return _enrich._cloud_shape_functions(os.fspath(path), np.asarray(x, dtype=np.float64), engine, K,
+                                          bool(diffuse), bool(check), threads)
 
 
 def audit_cloud(path):
