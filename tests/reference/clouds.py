@@ -287,46 +287,41 @@ class Intervals:
     def solve(self, A, b):
         """Gauss-Jordan with the pivot of largest magnitude in intervals; None (singular or
         undecided) when every candidate pivot holds 0."""
-        n = len(A)
-        M = [row[:] + [b[i]] for i, row in enumerate(A)]
-        for col in range(n):
+        def largest(M, col):
             piv, best = None, None
-            for r in range(col, n):
+            for r in range(col, len(M)):
                 low = abs(M[r][col]).a  # the smallest magnitude in the interval
                 if low > 0 and (best is None or low > best):
                     piv, best = r, low
-            if piv is None:
-                return None
-            M[col], M[piv] = M[piv], M[col]
-            inv = 1 / M[col][col]
-            M[col] = [v * inv for v in M[col]]
-            for r in range(n):
-                if r != col:
-                    f = M[r][col]
-                    M[r] = [a - f * c for a, c in zip(M[r], M[col])]
-        return [M[i][n] for i in range(n)]
+            return piv
+        return gauss_jordan(A, b, largest)
 
 
 EXACT = Rationals()
 
 
 # ---- exact linear algebra ----------------------------------------------------
-def solve(A, b):
-    """A x = b by Gauss-Jordan in Fractions; None if A is singular."""
+def gauss_jordan(A, b, pivot):
+    """A x = b by Gauss-Jordan, pivot(M, col) choosing the pivot row (None: singular)."""
     n = len(A)
     M = [row[:] + [b[i]] for i, row in enumerate(A)]
     for col in range(n):
-        piv = next((r for r in range(col, n) if M[r][col] != 0), None)
+        piv = pivot(M, col)
         if piv is None:
             return None
         M[col], M[piv] = M[piv], M[col]
         inv = 1 / M[col][col]
         M[col] = [v * inv for v in M[col]]
         for r in range(n):
-            if r != col and M[r][col] != 0:
+            if r != col:
                 f = M[r][col]
                 M[r] = [a - f * c for a, c in zip(M[r], M[col])]
     return [M[i][n] for i in range(n)]
+
+
+def solve(A, b):
+    """A x = b by Gauss-Jordan in Fractions; None if A is singular."""
+    return gauss_jordan(A, b, lambda M, col: next((r for r in range(col, len(M)) if M[r][col] != 0), None))
 
 
 def exponents(d, m):
