@@ -449,8 +449,10 @@ py::dict cloud_sweep_arrays(const CloudSpec& spec, py::array_t<double, py::array
   const Cloud<S> cloud = instantiate_cloud<S>(spec);
   const CloudSearch search = CloudSearch::of(cloud);
   const int slots = derivative_slots(d, K);
-  // Each part appends its points' rows in order: the parts concatenated are the rows.
+  // Each part appends its points' rows as it visits them, noting where each
+  // point's rows start; they are placed by point afterwards.
   struct Part {
+    std::vector<std::pair<std::size_t, std::size_t>> starts;  ///< (point, its first row here)
     std::vector<int> particles;
     std::vector<S> N, G;
   };
@@ -467,6 +469,7 @@ py::dict cloud_sweep_arrays(const CloudSpec& spec, py::array_t<double, py::array
           Part& p = parts[static_cast<std::size_t>(part)];
           const int nb = static_cast<int>(point.neighbours().size());
           count[i] = nb;
+          p.starts.emplace_back(i, p.particles.size());
           for (int q = 0; q < nb; ++q) {
             p.particles.push_back(point.neighbours()[static_cast<std::size_t>(q)]);
             for (int s = 0; s < slots; ++s) p.N.push_back(point.shape(q, s));
@@ -489,11 +492,14 @@ py::dict cloud_sweep_arrays(const CloudSpec& spec, py::array_t<double, py::array
   int* pj = particles.mutable_data();
   S* Nd = N.mutable_data();
   S* Gd = G.mutable_data();
-  for (const Part& p : parts) {
-    pj = std::copy(p.particles.begin(), p.particles.end(), pj);
-    Nd = std::copy(p.N.begin(), p.N.end(), Nd);
-    Gd = std::copy(p.G.begin(), p.G.end(), Gd);
-  }
+  const auto w = static_cast<std::size_t>(slots);
+  for (const Part& p : parts)
+    for (const auto& [i, start] : p.starts) {
+      const auto c = static_cast<std::size_t>(count[i]), at = static_cast<std::size_t>(o[i]);
+      std::copy_n(p.particles.begin() + static_cast<std::ptrdiff_t>(start), c, pj + at);
+      std::copy_n(p.N.begin() + static_cast<std::ptrdiff_t>(start * w), c * w, Nd + at * w);
+      if (diffuse) std::copy_n(p.G.begin() + static_cast<std::ptrdiff_t>(start * w), c * w, Gd + at * w);
+    }
   py::array_t<bool> sing(static_cast<py::ssize_t>(n)), cons(static_cast<py::ssize_t>(check ? n : 0));
   std::copy(singular.begin(), singular.end(), sing.mutable_data());
   if (check) std::copy(consistent.begin(), consistent.end(), cons.mutable_data());
