@@ -591,7 +591,9 @@ TEST_CASE("hard clouds with known outcomes: the 3D lattice at its minimum neighb
   for (const auto& c : cases) {
     const std::string& name = c.first;
     CAPTURE(name);
-    const auto a = audit::audit_cloud(read_cloud_scene("data/scenes/cloud/hard/" + name + ".toml"));
+    const CloudSpec spec = read_cloud_scene("data/scenes/cloud/hard/" + name + ".toml");
+    const auto a = audit::audit_cloud(spec);
+    CHECK(audit::to_json(audit::audit_cloud(spec, 3)) == audit::to_json(a));  // the threads change nothing
     REQUIRE(a.points.size() == c.second.size());
     CHECK(a.silently_evaluated == 0);
     CHECK(a.goal_met());

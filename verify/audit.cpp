@@ -80,7 +80,7 @@ Action add_audit(CLI::App& app) {
     // Point clouds: the exact rank and its reason at every sample point
     // (--samples, --refine, --basis and --plot are the 1D audit's).
     for (const auto& cloud : clouds) {
-      cloud_audits.push_back(audit::audit_cloud(cloud));
+      cloud_audits.push_back(audit::audit_cloud(cloud, opt->threads));
       audit::print_cloud_audit(std::cout, cloud_audits.back());
       goal = goal && cloud_audits.back().goal_met();
     }

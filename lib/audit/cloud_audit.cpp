@@ -1,8 +1,11 @@
 #include "audit/cloud_audit.hpp"
 
+#include "arith/parallel.hpp"
 #include "core/cloud_evaluator.hpp"
 #include "output/figure_text.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <iomanip>
 #include <sstream>
 
@@ -16,59 +19,81 @@ R inf_norm(const Matrix<R>& A) {
   return A.cwiseAbs().rowwise().sum().maxCoeff();
 }
 
+/// One sample point: the exact rank and reason, the reference's ‖M⁻¹‖∞ and
+/// κ∞, and double's verdict and forward error.
 template <class R>
-void audit_in(const CloudSpec& spec, CloudAudit& out) {
+CloudAuditPoint audit_point(const CloudSamplePoint& pt, const Cloud<Rational>& exact, const CloudSearch& search,
+                            CloudEvaluator<R>& ref, CloudEvaluator<double>& fast) {
+  const double eps = ScalarTraits<double>::epsilon();
+  CloudAuditPoint p;
+  p.text = pt.text;
+  p.exact = cloud_degeneracy(exact, search, pt.x.data());
+  std::vector<R> xr;
+  std::vector<double> xd;
+  for (const auto& c : pt.x) {
+    xr.push_back(ScalarTraits<R>::from_rational(c));
+    xd.push_back(round_to_double(c));
+  }
+  const bool evaluated = fast.reinit(xd.data());
+  p.double_singular = !evaluated;
+  p.neighbours = static_cast<int>(fast.neighbours().size());
+  if (!p.exact.regular()) return p;
+  if (ref.reinit(xr.data())) {
+    const Matrix<R> inv = ref.gram_solver().inverse();
+    p.inv_norm_inf = to_double(inf_norm(inv));
+    p.kappa_inf = to_double(R(inf_norm(ref.gram(0)) * inf_norm(inv)));
+  }
+  if (evaluated) {
+    for (int s = 0; s < fast.slots(); ++s) p.double_consistent = p.double_consistent && fast.consistency_residual(s) <= fast.consistency_allowance(s);
+    // The same particles in both (the double point is the rounded exact one).
+    if (fast.neighbours() == ref.neighbours())
+      for (std::size_t q = 0; q < fast.neighbours().size(); ++q)
+        for (int s = 0; s < fast.slots(); ++s) {
+          const double e = to_double(ref.shape(static_cast<int>(q), s));
+          const double err = std::abs(fast.shape(static_cast<int>(q), s) - e) / ((1 + std::abs(e)) * eps);
+          p.forward_error = std::max(p.forward_error, err);
+        }
+  }
+  return p;
+}
+
+/// Every sample point on `threads` workers, each with its own evaluators over
+/// one tree (the three engines share it); the figures do not depend on it.
+template <class R>
+void audit_in(const CloudSpec& spec, int threads, CloudAudit& out) {
   const Cloud<Rational> exact = instantiate_cloud<Rational>(spec);
   const Cloud<R> reference = instantiate_cloud<R>(spec);
   const Cloud<double> dbl = instantiate_cloud<double>(spec);
-  const CloudSearch search = CloudSearch::of(exact);  // one tree for the three engines
-  CloudEvaluator<R> ref(reference, search, spec.K);
-  CloudEvaluator<double> fast(dbl, search, spec.K);
-  const double eps = ScalarTraits<double>::epsilon();
-  for (const auto& pt : spec.points) {
-    CloudAuditPoint p;
-    p.text = pt.text;
-    p.exact = cloud_degeneracy(exact, search, pt.x.data());
-    std::vector<R> xr;
-    std::vector<double> xd;
-    for (const auto& c : pt.x) {
-      xr.push_back(ScalarTraits<R>::from_rational(c));
-      xd.push_back(round_to_double(c));
+  const CloudSearch search = CloudSearch::of(exact);
+  const std::size_t n = spec.points.size();
+  out.points.assign(n, {});
+  std::atomic<std::size_t> next{0};
+  const std::size_t workers = std::clamp<std::size_t>(static_cast<std::size_t>(threads), 1, std::max<std::size_t>(n, 1));
+  run_workers(workers, [&](std::size_t) {
+    CloudEvaluator<R> ref(reference, search, spec.K);
+    CloudEvaluator<double> fast(dbl, search, spec.K);
+    try {
+      for (std::size_t i = next++; i < n; i = next++) out.points[i] = audit_point(spec.points[i], exact, search, ref, fast);
+    } catch (...) {
+      next = n;  // the others stop at their next point
+      throw;
     }
-    const bool evaluated = fast.reinit(xd.data());
-    p.double_singular = !evaluated;
-    p.neighbours = static_cast<int>(fast.neighbours().size());
+  });
+  for (const auto& p : out.points) {
     if (!p.exact.regular()) {
       ++out.singular;
-      if (evaluated) ++out.silently_evaluated;
-      out.points.push_back(std::move(p));
-      continue;
+      if (!p.double_singular) ++out.silently_evaluated;
+    } else if (p.double_singular) {
+      ++out.double_refused;
+    } else if (!p.double_consistent) {
+      ++out.inconsistent;
     }
-    if (!evaluated) ++out.double_refused;
-    if (ref.reinit(xr.data())) {
-      const Matrix<R> inv = ref.gram_solver().inverse();
-      p.inv_norm_inf = to_double(inf_norm(inv));
-      p.kappa_inf = to_double(R(inf_norm(ref.gram(0)) * inf_norm(inv)));
-    }
-    if (evaluated) {
-      for (int s = 0; s < fast.slots(); ++s) p.double_consistent = p.double_consistent && fast.consistency_residual(s) <= fast.consistency_allowance(s);
-      if (!p.double_consistent) ++out.inconsistent;
-      // The same particles in both (the double point is the rounded exact one).
-      if (fast.neighbours() == ref.neighbours())
-        for (std::size_t q = 0; q < fast.neighbours().size(); ++q)
-          for (int s = 0; s < fast.slots(); ++s) {
-            const double e = to_double(ref.shape(static_cast<int>(q), s));
-            const double err = std::abs(fast.shape(static_cast<int>(q), s) - e) / ((1 + std::abs(e)) * eps);
-            p.forward_error = std::max(p.forward_error, err);
-          }
-    }
-    out.points.push_back(std::move(p));
   }
 }
 
 }  // namespace
 
-CloudAudit audit_cloud(const CloudSpec& spec) {
+CloudAudit audit_cloud(const CloudSpec& spec, int threads) {
   CloudAudit out;
   out.path = spec.path;
   out.window = spec.window.name();
@@ -78,11 +103,11 @@ CloudAudit audit_cloud(const CloudSpec& spec) {
   out.basis = MultiIndices(spec.d, spec.m).size();
   if (spec.window.is_rational()) {
     out.reference = "exact";
-    audit_in<Rational>(spec, out);
+    audit_in<Rational>(spec, threads, out);
   } else {
     MpfrPrecisionScope scope(256);
     out.reference = "mpfr:256";
-    audit_in<Mpfr>(spec, out);
+    audit_in<Mpfr>(spec, threads, out);
   }
   return out;
 }

@@ -39,7 +39,8 @@ struct CloudAudit {
   bool goal_met() const { return silently_evaluated == 0 && inconsistent == 0 && !points.empty(); }
 };
 
-CloudAudit audit_cloud(const CloudSpec& cloud);
+/// The audit at every sample point, on `threads` threads (the figures do not depend on it).
+CloudAudit audit_cloud(const CloudSpec& cloud, int threads = 1);
 void print_cloud_audit(std::ostream& out, const CloudAudit& audit);
 nlohmann::json to_json(const CloudAudit& audit);
 

@@ -538,12 +538,13 @@ py::dict cloud_shape_functions(const std::string& path, py::array_t<double, py::
 }
 
 /// `enrich audit --report` on a point cloud.
-py::object audit_cloud(const std::string& path) {
+py::object audit_cloud(const std::string& path, int threads) {
+  if (threads < 1 || threads > 256) throw BadInput("threads", std::to_string(threads), "must be between 1 and 256");
   const CloudSpec spec = read_cloud_scene(path);
   nlohmann::json doc;
   {
     py::gil_scoped_release release;
-    doc = audit::to_json(audit::audit_cloud(spec));
+    doc = audit::to_json(audit::audit_cloud(spec, threads));
   }
   return json_to_python(doc);
 }
@@ -672,7 +673,7 @@ PYBIND11_MODULE(_enrich, m) {
   m.def("_run", &run_checks, py::arg("scene"), py::arg("engines"));
   m.def("_evaluate_cloud", &evaluate_cloud, py::arg("path"), py::arg("x"), py::arg("engine"), py::arg("derivatives"),
         py::arg("diffuse"));
-  m.def("_audit_cloud", &audit_cloud, py::arg("path"));
+  m.def("_audit_cloud", &audit_cloud, py::arg("path"), py::arg("threads"));
   m.def("_cloud_shape_functions", &cloud_shape_functions, py::arg("path"), py::arg("x"), py::arg("engine"),
         py::arg("derivatives"), py::arg("diffuse"), py::arg("check"), py::arg("threads"));
   m.def("_audit", &run_audit, py::arg("scene"), py::arg("samples"), py::arg("refine"), py::arg("basis"),

@@ -183,9 +183,9 @@ def cloud_shape_functions(path, x, engine="double", derivatives=None, diffuse=Fa
                                           bool(diffuse), bool(check), threads)
 
 
-def audit_cloud(path):
-    """`enrich audit --report` on a point-cloud scene, as a dict."""
-    return _enrich._audit_cloud(os.fspath(path))
+def audit_cloud(path, threads=1):
+    """`enrich audit --report` on a point-cloud scene, as a dict (threads: the figures do not depend on it)."""
+    return _enrich._audit_cloud(os.fspath(path), threads)
 
 
 def golden_check(golden, engine="double"):
