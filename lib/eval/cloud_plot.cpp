@@ -42,7 +42,9 @@ std::vector<std::string> plot_cloud(const CloudSpec& spec, const CloudPlotOption
       grid.push_back(lo[0] + (hi[0] - lo[0]) * a / (n - 1));
       grid.push_back(lo[1] + (hi[1] - lo[1]) * b / (n - 1));
     }
-  // N_J and log10 1/rcond per grid point; NaN where M is singular (or numerically so): blank.
+  // N_J and log10 κ∞(M) = log10 ‖M‖∞‖M⁻¹‖∞ (the inverse from the LU, in
+  // double: the figure `audit` gives exactly, to a few digits while κ ≪ 1/ε)
+  // per grid point; NaN where M is singular (or numerically so): blank.
   std::vector<double> shape_at(grid.size() / 2, NAN), kappa_at(grid.size() / 2, NAN);
   core::sweep_cloud<double>(
       cloud, CloudSearch::of(cloud), 0, false, grid,
@@ -51,7 +53,8 @@ std::vector<std::string> plot_cloud(const CloudSpec& spec, const CloudPlotOption
         const auto& near = point.neighbours();
         const auto it = std::find(near.begin(), near.end(), J);
         shape_at[i] = it == near.end() ? 0.0 : point.shape(static_cast<int>(it - near.begin()), 0);
-        kappa_at[i] = std::log10(1 / point.gram_solver().rcond());
+        const auto norm = [](const Matrix<double>& A) { return A.cwiseAbs().rowwise().sum().maxCoeff(); };
+        kappa_at[i] = std::log10(norm(point.gram(0)) * norm(point.gram_solver().inverse()));
       },
       options.threads);
   std::ostringstream shape, kappa, particles;
@@ -89,7 +92,7 @@ std::vector<std::string> plot_cloud(const CloudSpec& spec, const CloudPlotOption
                                 "\nset cblabel 'N_j (blank: M singular)'\nsplot $shape using 1:2:3 with pm3d, " + dots + "\n"});
   script.figures.push_back({dir + "/" + stem + "_kappa.png",
                             "set title " + gnuplot_quoted(title + ": conditioning of M") +
-                                "\nset cblabel 'log_{10} 1/rcond(M), an estimate (blank: M singular)'\nsplot $kappa using 1:2:3 with pm3d, " + dots + "\n"});
+                                "\nset cblabel 'log_{10} κ_∞(M) (double; blank: M singular)'\nsplot $kappa using 1:2:3 with pm3d, " + dots + "\n"});
   run_gnuplot(script);
   return {script.figures[0].png, script.figures[1].png};
 }

@@ -1,6 +1,6 @@
 // `enrich plot` on a 2D point cloud: one particle's N_j over the cloud's box,
-// and the condition of M(x) there (log₁₀ of Eigen's estimate 1/rcond of the
-// LU, an estimate: `audit` gives κ∞ exactly at chosen points), as heat maps
+// and the condition of M(x) there (log₁₀ κ∞(M) = ‖M‖∞‖M⁻¹‖∞ computed in
+// double from the LU's inverse; `audit` gives κ∞ exactly at chosen points), as heat maps
 // with the particles drawn; points where M(x) is singular are left blank.
 #pragma once
 
