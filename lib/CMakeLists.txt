@@ -109,7 +109,7 @@ endif()
 enrich_require(ENRICH_ARB_INCLUDE_DIR libflint-arb-dev "Arb (ball arithmetic and root isolation for enrich prove)")
 enrich_require(ENRICH_FLINT_INCLUDE_DIR libflint-dev "FLINT (exact polynomials for enrich prove)")
 add_library(enrich_prove STATIC prove/exact_poly.cpp prove/inverse_norm.cpp prove/prove_scene.cpp prove/prove_report.cpp
-            prove/cloud_regularity.cpp)
+            prove/cloud_regularity.cpp prove/cloud_radial.cpp)
 target_include_directories(enrich_prove PUBLIC ${ENRICH_ARB_INCLUDE_DIR} ${ENRICH_FLINT_INCLUDE_DIR})
 target_link_libraries(enrich_prove PUBLIC enrich_lib ${ENRICH_ARB_LIBRARY} ${ENRICH_FLINT_LIBRARY})
 

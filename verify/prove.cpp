@@ -49,8 +49,9 @@ Action add_prove(CLI::App& app) {
     if (opt->digits < 1 || opt->digits > 1000)
       throw BadInput("--digits", std::to_string(opt->digits), "must be between 1 and 1000");
     // Every scene is read (and refused) before any is proved. A point cloud
-    // with a tensor-product window has one claim, `regularity`, proved cell by
-    // cell on the particles' bounding box (prove/cloud_regularity.hpp).
+    // has one claim, `regularity`, proved box by box on the particles'
+    // bounding box for a tensor-product window and for a radial window that is
+    // a polynomial in ‖z‖² (prove/cloud_regularity.hpp).
     SceneOptions read_options;
     read_options.gram_everywhere = false;  // a singular M(x) is what `regularity` refutes
     std::vector<SceneSpec> scenes;

@@ -4,12 +4,15 @@
 #include "core/cloud_search.hpp"
 #include "core/gram_solver.hpp"
 #include "model/compose_linear.hpp"
+#include "prove/cloud_radial.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace enrich::prove {
@@ -46,6 +49,22 @@ bool positive_definite(Matrix<Rational> A) {
 }
 
 enum class Verdict { proved, refuted, unproved };
+
+std::string box_text(const std::vector<Rational>& lower, const std::vector<Rational>& upper) {
+  std::string s;
+  for (std::size_t i = 0; i < lower.size(); ++i)
+    s += (i ? " x [" : "[") + rational_string(lower[i]) + ", " + rational_string(upper[i]) + "]";
+  return s;
+}
+std::string box_text(const CloudRegularity& r) { return box_text(r.lower, r.upper); }
+std::string box_text(const CellBox& b) {
+  std::vector<Rational> lo = b.centre, hi = b.centre;
+  for (std::size_t i = 0; i < lo.size(); ++i) {
+    lo[i] -= b.half[i];
+    hi[i] += b.half[i];
+  }
+  return box_text(lo, hi);
+}
 
 }  // namespace
 
@@ -123,54 +142,98 @@ GramEnclosure gram_enclosure(const CloudSpec& spec, const Cloud<Rational>& cloud
 
 namespace {
 
+/// The criterion on an enclosure (see the header): whether K(c) ≻ 0, and
+/// then whether η < 1 proves K regular on the box.
+struct Settled {
+  bool centre_definite = false, proved = false;
+};
+Settled settle(GramEnclosure g, const CellBox& box) {
+  Matrix<Rational>& M = g.centre;
+  if (!positive_definite(M)) return {};  // M ⪰ 0 always: singular at the centre
+  // Equilibrated, S M S with s_a a power of two near 1/√M_aa: the norm below
+  // is that of S⁻¹ M⁻¹Δ S, a similarity of M⁻¹Δ (the same spectrum), and far
+  // smaller when M's diagonal spans powers of the scaled distances.
+  for (Eigen::Index a = 0; a < M.rows(); ++a) {
+    const long e = static_cast<long>(std::lround(std::log2(to_double(M(a, a))) / 2));
+    Rational sa(1);
+    for (long k = 0; k < std::labs(e); ++k) sa = e > 0 ? Rational(sa / 2) : Rational(sa * 2);
+    for (Matrix<Rational>* A : {&M, &g.remainder}) {
+      A->row(a) *= sa;
+      A->col(a) *= sa;
+    }
+    for (auto& G : g.gradient) {
+      G.row(a) *= sa;
+      G.col(a) *= sa;
+    }
+  }
+  // M(x) = M(c) (I + M(c)⁻¹ Δ(x)) with Δ = Σ_i ∂_i M(c)(x_i − c_i) + r(x):
+  // ‖M(c)⁻¹Δ‖∞ ≤ Σ_i h_i ‖M(c)⁻¹ ∂_i M(c)‖∞ + ‖|M(c)⁻¹| E₂‖∞ < 1 keeps M(x)
+  // regular on the box, hence positive definite (it is at c). The signed
+  // first-order products keep their cancellation.
+  const Matrix<Rational> inverse = GramSolver<Rational>(M).inverse();
+  Rational eta = Matrix<Rational>(inverse.cwiseAbs() * g.remainder).cwiseAbs().rowwise().sum().maxCoeff();  // ‖·‖∞
+  for (std::size_t i = 0; i < g.gradient.size() && eta < 1; ++i)
+    eta += box.half[i] * Matrix<Rational>(inverse * g.gradient[i]).cwiseAbs().rowwise().sum().maxCoeff();
+  return {true, eta < 1};
+}
+
+/// What one first-level box and its parts came to.
+struct Tally {
+  long proved = 0, lowered = 0, splits = 0, unproved = 0;
+  int deepest = 0;
+  std::vector<UnprovedBox> first;  ///< the first unproved parts, in the order met (at most `keep`)
+  std::vector<Rational> lo, hi;    ///< the hull of every unproved part
+  static constexpr std::size_t keep = 10;
+
+  void add_unproved(const CellBox& box, std::string cause) {
+    ++unproved;
+    if (lo.empty()) {
+      lo = hi = box.centre;
+      for (std::size_t i = 0; i < lo.size(); ++i) {
+        lo[i] -= box.half[i];
+        hi[i] += box.half[i];
+      }
+    }
+    for (std::size_t i = 0; i < box.centre.size(); ++i) {
+      lo[i] = std::min(lo[i], Rational(box.centre[i] - box.half[i]));
+      hi[i] = std::max(hi[i], Rational(box.centre[i] + box.half[i]));
+    }
+    if (first.size() < keep) first.push_back({box, std::move(cause)});
+  }
+};
+
+/// The bisection over one first-level box, with the window's enclosure.
 struct Prover {
-  const CloudSpec& spec;
   const Cloud<Rational>& cloud;
   const CloudSearch& search;
   int max_depth;
+  std::function<GramEnclosure(const CellBox&)> enclose;
 
   // The box's verdict, bisecting it where the bound does not settle it.
-  Verdict prove(const CellBox& box, int depth, long& proved, long& splits, long& unproved, int& deepest,
-                std::vector<Rational>& refuted_at) const {
-    deepest = std::max(deepest, depth);
-    const int d = spec.d;
-    GramEnclosure g = gram_enclosure(spec, cloud, search, box);
-    Matrix<Rational>& M = g.centre;
-    if (!positive_definite(M)) {  // M ⪰ 0 always: singular at the centre
-      refuted_at = box.centre;
-      return Verdict::refuted;
-    }
-    // Equilibrated, S M S with s_a a power of two near 1/√M_aa: the norm below
-    // is that of S⁻¹ M⁻¹Δ S, a similarity of M⁻¹Δ (the same spectrum), and far
-    // smaller when M's diagonal spans powers of the scaled distances.
-    for (Eigen::Index a = 0; a < M.rows(); ++a) {
-      const long e = static_cast<long>(std::lround(std::log2(to_double(M(a, a))) / 2));
-      Rational sa(1);
-      for (long k = 0; k < std::labs(e); ++k) sa = e > 0 ? Rational(sa / 2) : Rational(sa * 2);
-      for (Matrix<Rational>* A : {&M, &g.remainder}) {
-        A->row(a) *= sa;
-        A->col(a) *= sa;
-      }
-      for (auto& G : g.gradient) {
-        G.row(a) *= sa;
-        G.col(a) *= sa;
-      }
-    }
-    // M(x) = M(c) (I + M(c)⁻¹ Δ(x)) with Δ = Σ_i ∂_i M(c)(x_i − c_i) + r(x):
-    // ‖M(c)⁻¹Δ‖∞ ≤ Σ_i h_i ‖M(c)⁻¹ ∂_i M(c)‖∞ + ‖|M(c)⁻¹| E₂‖∞ < 1 keeps M(x)
-    // regular on the box, hence positive definite (it is at c). The signed
-    // first-order products keep their cancellation.
-    const Matrix<Rational> inverse = GramSolver<Rational>(M).inverse();
-    Rational eta = Matrix<Rational>(inverse.cwiseAbs() * g.remainder).cwiseAbs().rowwise().sum().maxCoeff();  // ‖·‖∞
-    for (int i = 0; i < d && eta < 1; ++i)
-      eta += box.half[static_cast<std::size_t>(i)] *
-             Matrix<Rational>(inverse * g.gradient[static_cast<std::size_t>(i)]).cwiseAbs().rowwise().sum().maxCoeff();
-    if (eta < 1) {
-      ++proved;
+  Verdict prove(const CellBox& box, int depth, Tally& tally, std::vector<Rational>& refuted_at) const {
+    tally.deepest = std::max(tally.deepest, depth);
+    const int d = cloud.d;
+    GramEnclosure g = enclose(box);
+    const int dropped = g.dropped;
+    const Settled s = settle(std::move(g), box);
+    if (s.proved) {
+      ++tally.proved;
+      if (dropped > 0) ++tally.lowered;
       return Verdict::proved;
     }
+    std::string cause = "eta >= 1: the Taylor bound does not settle it";
+    if (!s.centre_definite) {
+      // K(c) is M(c) when no particle was dropped; else M(c) ⪰ K(c) may still be regular.
+      if (dropped == 0 || !cloud_degeneracy(cloud, search, box.centre.data()).regular()) {
+        refuted_at = box.centre;
+        return Verdict::refuted;
+      }
+      cause = "M_A singular at the centre (M is regular there): " + std::to_string(dropped) +
+              " particle(s) dropped, their support circles crossing the box";
+    }
     // A singular point of a lattice-like cloud is often a vertex of the
-    // arrangement: try a cell's corners exactly before bisecting it.
+    // arrangement (or a node of the grid): try a first-level box's corners
+    // exactly before bisecting it.
     for (int corner = 0; depth == 0 && corner < (1 << d); ++corner) {
       std::vector<Rational> x = box.centre;
       for (int i = 0; i < d; ++i)
@@ -183,10 +246,10 @@ struct Prover {
       }
     }
     if (depth >= max_depth) {
-      ++unproved;
+      tally.add_unproved(box, std::move(cause));
       return Verdict::unproved;
     }
-    ++splits;
+    ++tally.splits;
     Verdict worst = Verdict::proved;
     for (int corner = 0; corner < (1 << d); ++corner) {
       CellBox child{box.centre, box.half};
@@ -195,13 +258,138 @@ struct Prover {
         h /= 2;
         child.centre[static_cast<std::size_t>(i)] += (corner >> i & 1) ? h : Rational(-h);
       }
-      const Verdict v = prove(child, depth + 1, proved, splits, unproved, deepest, refuted_at);
+      const Verdict v = prove(child, depth + 1, tally, refuted_at);
       if (v == Verdict::refuted) return v;
       if (v == Verdict::unproved) worst = v;
     }
     return worst;
   }
 };
+
+/// Every first-level box of the cuts (the cells between consecutive cuts of
+/// each axis) through the prover, on `threads` threads; fills the counts, the
+/// refutation and the unproved boxes of `out` (none of it depends on threads
+/// but the counts of a refuted run, which are cleared).
+void run_cells(const std::vector<std::vector<Rational>>& cuts, const Prover& prover, int threads, CloudRegularity& out) {
+  const int d = static_cast<int>(cuts.size());
+  out.cells = 1;
+  for (int i = 0; i < d; ++i) {
+    out.axis_cells[i] = static_cast<long>(cuts[static_cast<std::size_t>(i)].size()) - 1;
+    out.cells *= out.axis_cells[i];
+  }
+  std::atomic<long> next{0};
+  std::mutex lock;
+  long first_refuted = -1;
+  bool any_unproved = false;
+  std::vector<std::pair<long, Tally>> unproved_cells;  // the cells with unproved parts, their tallies
+  auto work = [&] {
+    Tally total;
+    for (long cell; (cell = next.fetch_add(1)) < out.cells;) {
+      {
+        const std::lock_guard<std::mutex> g(lock);
+        if (first_refuted >= 0 && cell > first_refuted) break;
+      }
+      CellBox box{std::vector<Rational>(static_cast<std::size_t>(d)), std::vector<Rational>(static_cast<std::size_t>(d))};
+      long rest = cell;
+      for (int i = 0; i < d; ++i) {
+        const long k = rest % out.axis_cells[i];
+        rest /= out.axis_cells[i];
+        const auto& c = cuts[static_cast<std::size_t>(i)];
+        box.centre[static_cast<std::size_t>(i)] = (c[static_cast<std::size_t>(k)] + c[static_cast<std::size_t>(k + 1)]) / 2;
+        box.half[static_cast<std::size_t>(i)] = (c[static_cast<std::size_t>(k + 1)] - c[static_cast<std::size_t>(k)]) / 2;
+      }
+      std::vector<Rational> at;
+      Tally here;
+      const Verdict v = prover.prove(box, 0, here, at);
+      total.proved += here.proved;
+      total.lowered += here.lowered;
+      total.splits += here.splits;
+      total.unproved += here.unproved;
+      total.deepest = std::max(total.deepest, here.deepest);
+      const std::lock_guard<std::mutex> g(lock);
+      if (v == Verdict::refuted && (first_refuted < 0 || cell < first_refuted)) {
+        first_refuted = cell;
+        out.refuted_at = at;
+      }
+      if (v == Verdict::unproved) {
+        any_unproved = true;
+        unproved_cells.emplace_back(cell, std::move(here));
+      }
+    }
+    const std::lock_guard<std::mutex> g(lock);
+    out.proved += total.proved;
+    out.lowered += total.lowered;
+    out.splits += total.splits;
+    out.unproved += total.unproved;
+    out.deepest = std::max(out.deepest, total.deepest);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+
+  if (first_refuted >= 0) {
+    // The counts of a refuted run depend on where the threads stopped.
+    out.proved = out.lowered = out.splits = out.unproved = 0;
+    return;
+  }
+  if (!any_unproved) return;
+  std::sort(unproved_cells.begin(), unproved_cells.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  out.unproved_lower = unproved_cells.front().second.lo;
+  out.unproved_upper = unproved_cells.front().second.hi;
+  for (const auto& [cell, tally] : unproved_cells) {
+    for (std::size_t i = 0; i < tally.lo.size(); ++i) {
+      out.unproved_lower[i] = std::min(out.unproved_lower[i], tally.lo[i]);
+      out.unproved_upper[i] = std::max(out.unproved_upper[i], tally.hi[i]);
+    }
+    for (const auto& b : tally.first)
+      if (out.unproved_boxes.size() < Tally::keep) out.unproved_boxes.push_back(b);
+  }
+}
+
+/// The cuts of each axis where a tensor window changes its piece: x_j,i + ρ e,
+/// e = 0, ±(each piece's end), inside the box.
+std::vector<std::vector<Rational>> arrangement_cuts(const CloudSpec& spec, const CloudRegularity& out) {
+  std::vector<Rational> offsets{Rational(0)};
+  for (const auto& piece : spec.window.window().pieces()) {
+    offsets.push_back(piece.end);
+    offsets.push_back(Rational(-piece.end));
+  }
+  const int d = spec.d;
+  std::vector<std::vector<Rational>> cuts(static_cast<std::size_t>(d));
+  for (int i = 0; i < d; ++i) {
+    auto& c = cuts[static_cast<std::size_t>(i)];
+    const Rational &lo = out.lower[static_cast<std::size_t>(i)], &hi = out.upper[static_cast<std::size_t>(i)];
+    c = {lo, hi};
+    for (int j = 0; j < spec.size(); ++j)
+      for (const auto& e : offsets) {
+        const Rational y = spec.particles[static_cast<std::size_t>(j * d + i)] + spec.rho * e;
+        if (y > lo && y < hi) c.push_back(y);
+      }
+    std::sort(c.begin(), c.end());
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+    if (c.size() == 1) c.push_back(c.front());  // a flat box: one degenerate interval
+  }
+  return cuts;
+}
+
+/// The radial window's grid: ⌈cells_per_rho · L_i/ρ⌉ equal intervals on axis i
+/// (the header says why).
+constexpr int cells_per_rho = 4;
+std::vector<std::vector<Rational>> grid_cuts(const CloudSpec& spec, const CloudRegularity& out) {
+  std::vector<std::vector<Rational>> cuts(static_cast<std::size_t>(spec.d));
+  for (int i = 0; i < spec.d; ++i) {
+    const Rational &lo = out.lower[static_cast<std::size_t>(i)], &hi = out.upper[static_cast<std::size_t>(i)];
+    const Rational ratio = (hi - lo) * cells_per_rho / spec.rho;
+    Integer n = numerator(ratio) / denominator(ratio);
+    if (n * denominator(ratio) < numerator(ratio)) ++n;  // the ceiling
+    if (n < 1) n = 1;
+    auto& c = cuts[static_cast<std::size_t>(i)];
+    for (Integer k = 0; k <= n; ++k) c.push_back(lo + (hi - lo) * Rational(k) / Rational(n));
+  }
+  return cuts;
+}
 
 }  // namespace
 
@@ -221,90 +409,40 @@ CloudRegularity prove_cloud_regularity(const CloudSpec& spec, int max_depth, int
     out.upper[static_cast<std::size_t>(i)] = hi;
   }
   const Window& w = spec.window.window();
-  if (spec.window.form() != WindowForm::tensor || !w.is_rational()) {
-    out.status = "not handled";
-    out.reason = spec.window.form() != WindowForm::tensor
-                     ? "a radial window: its active sets change on circles (spheres), whose arrangement this proof "
-                       "does not cut into cells; use a tensor-product window, or audit sample points"
-                     : "the " + w.name() + " window is not a polynomial on its pieces";
-    return out;
+  std::optional<RadialPieces> radial;
+  if (spec.window.form() == WindowForm::tensor) {
+    if (!w.is_rational()) {
+      out.status = "not handled";
+      out.reason = "the " + w.name() + " window is not a polynomial on its pieces";
+      return out;
+    }
+  } else {
+    radial = RadialPieces::of(spec.window, out.reason);
+    if (!radial) {
+      out.status = "not handled";
+      return out;
+    }
+    out.grid = true;
   }
-  // The cuts of each axis: x_j,i + ρ e, e = 0, ±(each piece's end), inside the box.
-  std::vector<Rational> offsets{Rational(0)};
-  for (const auto& piece : w.pieces()) {
-    offsets.push_back(piece.end);
-    offsets.push_back(Rational(-piece.end));
-  }
-  std::vector<std::vector<Rational>> cuts(static_cast<std::size_t>(d));
-  for (int i = 0; i < d; ++i) {
-    auto& c = cuts[static_cast<std::size_t>(i)];
-    const Rational &lo = out.lower[static_cast<std::size_t>(i)], &hi = out.upper[static_cast<std::size_t>(i)];
-    c = {lo, hi};
-    for (int j = 0; j < spec.size(); ++j)
-      for (const auto& e : offsets) {
-        const Rational y = spec.particles[static_cast<std::size_t>(j * d + i)] + spec.rho * e;
-        if (y > lo && y < hi) c.push_back(y);
-      }
-    std::sort(c.begin(), c.end());
-    c.erase(std::unique(c.begin(), c.end()), c.end());
-    if (c.size() == 1) c.push_back(c.front());  // a flat box: one degenerate interval
-    out.axis_cells[i] = static_cast<long>(c.size()) - 1;
-  }
-  out.cells = 1;
-  for (int i = 0; i < d; ++i) out.cells *= out.axis_cells[i];
+  const auto cuts = radial ? grid_cuts(spec, out) : arrangement_cuts(spec, out);
 
   const Cloud<Rational> cloud = instantiate_cloud<Rational>(spec);
   const CloudSearch search = CloudSearch::of(cloud);
-  const Prover prover{spec, cloud, search, max_depth};
-  std::atomic<long> next{0};
-  std::mutex lock;
-  long first_refuted = -1;
-  bool any_unproved = false;
-  auto work = [&] {
-    long proved = 0, splits = 0, unproved = 0;
-    int deepest = 0;
-    for (long cell; (cell = next.fetch_add(1)) < out.cells;) {
-      {
-        const std::lock_guard<std::mutex> g(lock);
-        if (first_refuted >= 0 && cell > first_refuted) break;
-      }
-      CellBox box{std::vector<Rational>(static_cast<std::size_t>(d)), std::vector<Rational>(static_cast<std::size_t>(d))};
-      long rest = cell;
-      for (int i = 0; i < d; ++i) {
-        const long k = rest % out.axis_cells[i];
-        rest /= out.axis_cells[i];
-        const auto& c = cuts[static_cast<std::size_t>(i)];
-        box.centre[static_cast<std::size_t>(i)] = (c[static_cast<std::size_t>(k)] + c[static_cast<std::size_t>(k + 1)]) / 2;
-        box.half[static_cast<std::size_t>(i)] = (c[static_cast<std::size_t>(k + 1)] - c[static_cast<std::size_t>(k)]) / 2;
-      }
-      std::vector<Rational> at;
-      const Verdict v = prover.prove(box, 0, proved, splits, unproved, deepest, at);
-      const std::lock_guard<std::mutex> g(lock);
-      if (v == Verdict::refuted && (first_refuted < 0 || cell < first_refuted)) {
-        first_refuted = cell;
-        out.refuted_at = at;
-      }
-      any_unproved = any_unproved || v == Verdict::unproved;
-    }
-    const std::lock_guard<std::mutex> g(lock);
-    out.proved += proved;
-    out.splits += splits;
-    out.unproved += unproved;
-    out.deepest = std::max(out.deepest, deepest);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  std::function<GramEnclosure(const CellBox&)> enclose;
+  if (radial)
+    enclose = [&](const CellBox& box) { return radial_enclosure(spec, radial_gram(spec, cloud, search, *radial, box), box); };
+  else
+    enclose = [&](const CellBox& box) { return gram_enclosure(spec, cloud, search, box); };
+  run_cells(cuts, Prover{cloud, search, max_depth, enclose}, threads, out);
 
-  if (first_refuted >= 0) {
+  if (!out.refuted_at.empty()) {
     out.status = "refuted";
     out.reason = cloud_degeneracy(cloud, search, out.refuted_at.data()).reason;
-    // The counts of a refuted run depend on where the threads stopped.
-    out.proved = out.splits = out.unproved = 0;
-  } else if (any_unproved) {
+  } else if (out.unproved > 0) {
     out.status = "unproved";
-    out.reason = std::to_string(out.unproved) + " box(es) left at bisection depth " + std::to_string(max_depth);
+    out.reason = std::to_string(out.unproved) + " box(es) left at bisection depth " + std::to_string(max_depth) +
+                 ", all within " + box_text(out.unproved_lower, out.unproved_upper) + "; the first, " +
+                 box_text(out.unproved_boxes.front().box) + ": " + out.unproved_boxes.front().cause;
   } else {
     out.status = "proved";
   }
@@ -312,16 +450,6 @@ CloudRegularity prove_cloud_regularity(const CloudSpec& spec, int max_depth, int
   return out;
 }
 
-namespace {
-
-std::string box_text(const CloudRegularity& r) {
-  std::string s;
-  for (std::size_t i = 0; i < r.lower.size(); ++i)
-    s += (i ? " x [" : "[") + rational_string(r.lower[i]) + ", " + rational_string(r.upper[i]) + "]";
-  return s;
-}
-
-}  // namespace
 
 void print_cloud_regularity(std::ostream& out, const CloudSpec& spec, const CloudRegularity& r, bool times) {
   out << "prove " << spec.path << ": point cloud, d = " << spec.d << ", m = " << spec.m << ", " << spec.window.name()
@@ -329,11 +457,13 @@ void print_cloud_regularity(std::ostream& out, const CloudSpec& spec, const Clou
   if (r.status != "not handled") {
     out << "  box " << box_text(r) << ": ";
     for (int i = 0; i < spec.d; ++i) out << (i ? " x " : "") << r.axis_cells[i];
-    out << " = " << r.cells << " cells\n";
+    out << " = " << r.cells << " cells" << (r.grid ? " (a grid of side <= rho/4)" : "") << "\n";
   }
   out << "  regularity (M(x) positive definite on the box): ";
   if (r.status == "proved") {
-    out << "proved: " << r.proved << " boxes proved, " << r.splits << " bisected, deepest " << r.deepest;
+    out << "proved: " << r.proved << " boxes proved, ";
+    if (r.grid) out << r.lowered << " of them with particles dropped, ";
+    out << r.splits << " bisected, deepest " << r.deepest;
     if (times)
       out << "; " << r.seconds << " s, " << (r.cells ? 1e3 * r.seconds / double(r.cells) : 0.0) << " ms per cell";
     out << "\n";
@@ -354,12 +484,31 @@ nlohmann::json cloud_regularity_json(const CloudSpec& spec, const CloudRegularit
     axes.push_back(r.axis_cells[i]);
   }
   nlohmann::json claim{{"claim", "regularity"}, {"status", r.status}, {"reason", r.reason},
-                       {"cells", r.cells},      {"axis_cells", axes},   {"boxes_proved", r.proved},
+                       {"first_level", r.grid ? "grid" : "arrangement"}, {"cells", r.cells},      {"axis_cells", axes},   {"boxes_proved", r.proved},
                        {"bisected", r.splits},  {"unproved", r.unproved}, {"deepest", r.deepest}};
   if (!r.refuted_at.empty()) {
     nlohmann::json at = nlohmann::json::array();
     for (const auto& q : r.refuted_at) at.push_back(rational_string(q));
     claim["refuted_at"] = at;
+  }
+  if (r.grid) claim["boxes_lowered"] = r.lowered;
+  if (!r.unproved_boxes.empty()) {
+    auto point = [](const std::vector<Rational>& x) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& q : x) a.push_back(rational_string(q));
+      return a;
+    };
+    nlohmann::json boxes = nlohmann::json::array();
+    for (const auto& b : r.unproved_boxes) {
+      std::vector<Rational> lo = b.box.centre, hi = b.box.centre;
+      for (std::size_t i = 0; i < lo.size(); ++i) {
+        lo[i] -= b.box.half[i];
+        hi[i] += b.box.half[i];
+      }
+      boxes.push_back({{"lower", point(lo)}, {"upper", point(hi)}, {"cause", b.cause}});
+    }
+    claim["unproved_boxes"] = boxes;
+    claim["unproved_hull"] = {{"lower", point(r.unproved_lower)}, {"upper", point(r.unproved_upper)}};
   }
   if (times) {
     claim["seconds"] = r.seconds;
