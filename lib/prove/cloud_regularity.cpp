@@ -2,9 +2,12 @@
 
 #include "core/cloud_degeneracy.hpp"
 #include "core/cloud_search.hpp"
-#include "core/gram_solver.hpp"
 #include "model/compose_linear.hpp"
 #include "prove/cloud_radial.hpp"
+
+#include <boost/multiprecision/integer.hpp>
+#include <flint/fmpz.h>
+#include <flint/fmpz_mat.h>
 
 #include <algorithm>
 #include <atomic>
@@ -19,33 +22,16 @@ namespace enrich::prove {
 
 namespace {
 
-using Poly = std::vector<Rational>;  // coefficients, lowest degree first
+using Coefficients = std::vector<Rational>;  // coefficients, lowest degree first
 
 /// φ on the piece that holds z = zc, as a polynomial in z (the sign of z is
 /// fixed on a cell: 0 is one of its cuts).
-Poly piece_in_z(const Window& w, const Rational& zc) {
+Coefficients piece_in_z(const Window& w, const Rational& zc) {
   const Rational r = abs(zc);
   const WindowPiece& piece = w.pieces()[static_cast<std::size_t>(w.piece_of(r))];
-  Poly p(piece.in_r.size());
+  Coefficients p(piece.in_r.size());
   for (std::size_t n = 0; n < p.size(); ++n) p[n] = (zc < 0 && n % 2 == 1) ? Rational(-piece.in_r[n]) : piece.in_r[n];
   return p;
-}
-
-/// True when the symmetric A is positive definite: an LDLᵀ without pivoting
-/// whose every pivot is > 0 (exact in rationals).
-bool positive_definite(Matrix<Rational> A) {
-  const Eigen::Index L = A.rows();
-  for (Eigen::Index k = 0; k < L; ++k) {
-    if (!(A(k, k) > 0)) return false;
-    for (Eigen::Index i = k + 1; i < L; ++i) {
-      if (A(i, k) == 0) continue;
-      const Rational f = A(i, k) / A(k, k);
-      for (Eigen::Index j = k + 1; j <= i; ++j) A(i, j) -= f * A(j, k);
-    }
-    for (Eigen::Index i = k + 1; i < L; ++i)
-      for (Eigen::Index j = k + 1; j < i; ++j) A(j, i) = A(i, j);
-  }
-  return true;
 }
 
 enum class Verdict { proved, refuted, unproved };
@@ -91,10 +77,10 @@ GramEnclosure gram_enclosure(const CloudSpec& spec, const Cloud<Rational>& cloud
     for (int i = 0; i < d; ++i) {
       const Rational tc = (box.centre[static_cast<std::size_t>(i)] - p[i]) / rho;
       const Rational hu = box.half[static_cast<std::size_t>(i)] / rho;
-      Poly q = piece_in_z(spec.window.window(), tc);
+      Coefficients q = piece_in_z(spec.window.window(), tc);
       for (int k = 0; k <= top; ++k) {
         if (k > 0) q.insert(q.begin(), Rational(0));  // one more factor t
-        const Poly s = compose_linear(q, tc, Rational(1));  // q(t_c + u) in u
+        const Coefficients s = compose_linear(q, tc, Rational(1));  // q(t_c + u) in u
         const std::size_t at = static_cast<std::size_t>(i * (top + 1) + k);
         v[at] = s[0];
         l[at] = s.size() > 1 ? s[1] : Rational(0);
@@ -142,38 +128,123 @@ GramEnclosure gram_enclosure(const CloudSpec& spec, const Cloud<Rational>& cloud
 
 namespace {
 
+/// A = Â / λ with Â an integer matrix (FLINT) and λ the least common
+/// denominator of A's entries.
+struct IntegerMatrix {
+  fmpz_mat_t m;
+  Integer lambda{1};
+  explicit IntegerMatrix(const Matrix<Rational>& A) {
+    fmpz_mat_init(m, A.rows(), A.cols());
+    for (Eigen::Index i = 0; i < A.rows(); ++i)
+      for (Eigen::Index j = 0; j < A.cols(); ++j)
+        if (A(i, j) != 0) lambda = boost::multiprecision::lcm(lambda, Integer(denominator(A(i, j))));
+    Integer v;
+    for (Eigen::Index i = 0; i < A.rows(); ++i)
+      for (Eigen::Index j = 0; j < A.cols(); ++j) {
+        v = Integer(numerator(A(i, j))) * (lambda / Integer(denominator(A(i, j))));
+        fmpz_set_mpz(fmpz_mat_entry(m, i, j), v.backend().data());
+      }
+  }
+  IntegerMatrix(long rows, long cols) { fmpz_mat_init(m, rows, cols); }
+  IntegerMatrix(const IntegerMatrix&) = delete;
+  IntegerMatrix& operator=(const IntegerMatrix&) = delete;
+  ~IntegerMatrix() { fmpz_mat_clear(m); }
+};
+
+Integer to_integer(const fmpz_t v) {
+  Integer out;
+  fmpz_get_mpz(out.backend().data(), v);
+  return out;
+}
+
+/// True when the symmetric integer Â is positive definite: every leading
+/// principal minor > 0, the pivots of Bareiss's fraction-free elimination
+/// without pivoting (the LDLᵀ pivots are their ratios).
+bool positive_definite(const fmpz_mat_t A) {
+  const long L = fmpz_mat_nrows(A);
+  IntegerMatrix W(L, L);
+  fmpz_mat_set(W.m, A);
+  fmpz_t previous, a, b;
+  fmpz_init_set_ui(previous, 1);
+  fmpz_init(a);
+  fmpz_init(b);
+  bool definite = true;
+  for (long k = 0; k < L && definite; ++k) {
+    const fmpz* pivot = fmpz_mat_entry(W.m, k, k);
+    definite = fmpz_sgn(pivot) > 0;
+    for (long i = k + 1; i < L && definite; ++i)
+      for (long j = k + 1; j < L; ++j) {
+        fmpz_mul(a, fmpz_mat_entry(W.m, i, j), pivot);
+        fmpz_mul(b, fmpz_mat_entry(W.m, i, k), fmpz_mat_entry(W.m, k, j));
+        fmpz_sub(a, a, b);
+        fmpz_divexact(fmpz_mat_entry(W.m, i, j), a, previous);
+      }
+    fmpz_set(previous, pivot);
+  }
+  fmpz_clear(previous);
+  fmpz_clear(a);
+  fmpz_clear(b);
+  return definite;
+}
+
 /// The criterion on an enclosure (see the header): whether K(c) ≻ 0, and
-/// then whether η < 1 proves K regular on the box.
+/// then whether η < 1 proves K regular on the box. Exact, in integers: with
+/// K = K̂/λ_K, K̂⁻¹ = B/δ (FLINT), a term X = Â/λ_A (∂_i K or E₂) gives
+/// K⁻¹X = λ_K B Â/(δ λ_A), and its equilibrated row sums (S = diag 2^(−e_a),
+/// e_a = round(log2(K_aa)/2), the norm of S⁻¹K⁻¹XS) are
+///   Σ_b |(B Â)_ab| 2^(e_a − e_b) · λ_K/(|δ| λ_A),
+/// integers up to that one factor and 2^(e_max − e_min).
 struct Settled {
   bool centre_definite = false, proved = false;
 };
-Settled settle(GramEnclosure g, const CellBox& box) {
-  Matrix<Rational>& M = g.centre;
-  if (!positive_definite(M)) return {};  // M ⪰ 0 always: singular at the centre
-  // Equilibrated, S M S with s_a a power of two near 1/√M_aa: the norm below
-  // is that of S⁻¹ M⁻¹Δ S, a similarity of M⁻¹Δ (the same spectrum), and far
-  // smaller when M's diagonal spans powers of the scaled distances.
-  for (Eigen::Index a = 0; a < M.rows(); ++a) {
-    const long e = static_cast<long>(std::lround(std::log2(to_double(M(a, a))) / 2));
-    Rational sa(1);
-    for (long k = 0; k < std::labs(e); ++k) sa = e > 0 ? Rational(sa / 2) : Rational(sa * 2);
-    for (Matrix<Rational>* A : {&M, &g.remainder}) {
-      A->row(a) *= sa;
-      A->col(a) *= sa;
+Settled settle(const GramEnclosure& g, const CellBox& box) {
+  const IntegerMatrix K(g.centre);
+  if (!positive_definite(K.m)) return {};  // K ⪰ 0 always: singular at the centre
+  const long L = fmpz_mat_nrows(K.m);
+  std::vector<long> e(static_cast<std::size_t>(L));
+  for (long a = 0; a < L; ++a) e[static_cast<std::size_t>(a)] = std::lround(std::log2(to_double(g.centre(a, a))) / 2);
+  const long emin = *std::min_element(e.begin(), e.end()), emax = *std::max_element(e.begin(), e.end());
+  IntegerMatrix B(L, L), product(L, L);
+  fmpz_t delta, row, weighted, largest;
+  fmpz_init(delta);
+  fmpz_init(row);
+  fmpz_init(weighted);
+  fmpz_init(largest);
+  fmpz_mat_inv(B.m, delta, K.m);  // K̂ is regular: it is positive definite
+  fmpz_abs(delta, delta);
+  // max_a of the equilibrated row sums of K⁻¹X, times |δ| λ_A 2^(e_max − e_min) / λ_K.
+  auto norm = [&](const IntegerMatrix& X, bool absolute) {
+    if (absolute) {
+      IntegerMatrix absB(L, L);
+      for (long a = 0; a < L; ++a)
+        for (long b = 0; b < L; ++b) fmpz_abs(fmpz_mat_entry(absB.m, a, b), fmpz_mat_entry(B.m, a, b));
+      fmpz_mat_mul(product.m, absB.m, X.m);
+    } else {
+      fmpz_mat_mul(product.m, B.m, X.m);
     }
-    for (auto& G : g.gradient) {
-      G.row(a) *= sa;
-      G.col(a) *= sa;
+    fmpz_zero(largest);
+    for (long a = 0; a < L; ++a) {
+      fmpz_zero(row);
+      for (long b = 0; b < L; ++b) {
+        fmpz_abs(weighted, fmpz_mat_entry(product.m, a, b));
+        fmpz_mul_2exp(weighted, weighted, static_cast<ulong>(emax - e[static_cast<std::size_t>(b)]));
+        fmpz_add(row, row, weighted);
+      }
+      fmpz_mul_2exp(row, row, static_cast<ulong>(e[static_cast<std::size_t>(a)] - emin));
+      if (fmpz_cmp(row, largest) > 0) fmpz_set(largest, row);
     }
-  }
-  // M(x) = M(c) (I + M(c)⁻¹ Δ(x)) with Δ = Σ_i ∂_i M(c)(x_i − c_i) + r(x):
-  // ‖M(c)⁻¹Δ‖∞ ≤ Σ_i h_i ‖M(c)⁻¹ ∂_i M(c)‖∞ + ‖|M(c)⁻¹| E₂‖∞ < 1 keeps M(x)
+    return Rational(to_integer(largest) * K.lambda, to_integer(delta) * X.lambda * (Integer(1) << (emax - emin)));
+  };
+  // K(x) = K(c) (I + K(c)⁻¹ Δ(x)) with Δ = Σ_i ∂_i K(c)(x_i − c_i) + r(x):
+  // ‖K(c)⁻¹Δ‖ ≤ Σ_i h_i ‖K(c)⁻¹ ∂_i K(c)‖ + ‖|K(c)⁻¹| E₂‖ < 1 keeps K(x)
   // regular on the box, hence positive definite (it is at c). The signed
   // first-order products keep their cancellation.
-  const Matrix<Rational> inverse = GramSolver<Rational>(M).inverse();
-  Rational eta = Matrix<Rational>(inverse.cwiseAbs() * g.remainder).cwiseAbs().rowwise().sum().maxCoeff();  // ‖·‖∞
-  for (std::size_t i = 0; i < g.gradient.size() && eta < 1; ++i)
-    eta += box.half[i] * Matrix<Rational>(inverse * g.gradient[i]).cwiseAbs().rowwise().sum().maxCoeff();
+  Rational eta = norm(IntegerMatrix(g.remainder), true);
+  for (std::size_t i = 0; i < g.gradient.size() && eta < 1; ++i) eta += box.half[i] * norm(IntegerMatrix(g.gradient[i]), false);
+  fmpz_clear(delta);
+  fmpz_clear(row);
+  fmpz_clear(weighted);
+  fmpz_clear(largest);
   return {true, eta < 1};
 }
 
@@ -213,9 +284,9 @@ struct Prover {
   Verdict prove(const CellBox& box, int depth, Tally& tally, std::vector<Rational>& refuted_at) const {
     tally.deepest = std::max(tally.deepest, depth);
     const int d = cloud.d;
-    GramEnclosure g = enclose(box);
+    const GramEnclosure g = enclose(box);
     const int dropped = g.dropped;
-    const Settled s = settle(std::move(g), box);
+    const Settled s = settle(g, box);
     if (s.proved) {
       ++tally.proved;
       if (dropped > 0) ++tally.lowered;
