@@ -8,6 +8,7 @@
   scattered_2d_m3_power.toml      40 scattered particles in 2D, cubic MLS, (1 - r^2)^4
   lattice_3d_m1_quartic.toml      a 3 x 3 x 3 lattice, the tensor-product quartic spline
   rectilinear_2d_m2_tensor_100.toml  100 particles, tensor cubic spline: `enrich prove` proves M(x) regular
+  jittered_2d_m2_radial_100.toml     100 jittered particles, radial (1 - r^2)^3: proved too (Loewner bound)
   hard/                           clouds with known outcomes (data/README.md): degenerate patterns
                                   exactly (singular, the curve named) and jittered off them by
                                   eps = 10^-1 .. 10^-6 (regular, kappa growing as eps falls); the 3D
@@ -228,6 +229,34 @@ grid = { lower = ["0", "0"], upper = ["1", "1"], counts = [5, 5] }
 derivatives = 2
 diffuse = true
 ''' % ", ".join(fmt((x, y)) for x in axis for y in axis))
+
+
+# The same size with a radial window: a 10 x 10 lattice of spacing 1/9 jittered by up to 2/64 on
+# each interior coordinate (multiples of 1/64; the boundary rows stay on x, y = 0, 1), for the
+# radial cell-by-cell proof (the Loewner bound on boxes crossed by support circles).
+random.seed(13)
+coordinate = lambda k: F(0) if k == 0 else F(1) if k == 9 else F(round(F(64 * k, 9)) + random.randint(-2, 2), 64)
+jittered = [(coordinate(i), coordinate(j)) for i in range(10) for j in range(10)]
+write("jittered_2d_m2_radial_100.toml", '''description = "100 particles: a 10 x 10 lattice of spacing 1/9 jittered by up to 2/64 (multiples of 1/64, the boundary rows on the box's edges), quadratic MLS, the radial window (1 - r^2)^3 with rho = 5/16 (2.8 spacings, the dilation of the tensor benchmark rectilinear_2d_m2_tensor_100): `enrich prove` proves M(x) regular box by box. With rho = 1/4 it leaves boxes unproved at depth 8 near the corner (1, 1), where M is regular but nearly singular (6 particles weigh, two below 2e-3); with rho = 2/9 it is refuted at (17/18, 0), where 5 particles weigh"
+
+[cloud]
+dimension = 2
+positions = [%s]
+dilation = "5/16"
+window = "power"
+form = "radial"
+
+[window]
+exponents = [2, 3]
+
+[enrichment]
+consistency = 2
+
+[sample]
+grid = { lower = ["0", "0"], upper = ["1", "1"], counts = [5, 5] }
+derivatives = 2
+diffuse = true
+''' % ", ".join(fmt(p) for p in jittered))
 
 
 hard("lattice_3d_m1_min",
