@@ -235,18 +235,18 @@ TEST_CASE("radial windows: the Taylor polynomial is M_A exactly, the enclosure h
 }
 
 TEST_CASE("radial windows: proved, refuted, unproved where nearly singular, not handled where not polynomial") {
-  // 5 x 5 lattice of spacing 1/4, linear MLS, (1 − r²)³, ρ = 3/8: ⌈4/ρ⌉ = 11 grid cells per axis.
+  // 5 x 5 lattice of spacing 1/4, linear MLS, (1 − r²)³, ρ = 3/8: ⌈1/ρ⌉ = 3 grid cells per axis.
   const CloudSpec roomy = radial_lattice("3/8", 1, 3);
   const auto proof = prove::prove_cloud_regularity(roomy, 8, 2);
   CHECK(proof.status == "proved");
   CHECK(proof.grid);
-  CHECK(proof.axis_cells[0] == 11);
-  CHECK(proof.cells == 11 * 11);
+  CHECK(proof.axis_cells[0] == 3);
+  CHECK(proof.cells == 3 * 3);
   CHECK(proof.unproved == 0);
-  CHECK(proof.proved == 820);
-  CHECK(proof.lowered == 452);  // proved with particles dropped (the Loewner bound at work)
-  CHECK(proof.splits == 233);
-  CHECK(proof.deepest == 2);
+  CHECK(proof.proved == 636);
+  CHECK(proof.lowered == 448);  // proved with particles dropped (the Loewner bound at work)
+  CHECK(proof.splits == 209);
+  CHECK(proof.deepest == 4);
   const auto one_thread = prove::prove_cloud_regularity(roomy, 8, 1);
   CHECK(one_thread.proved == proof.proved);
   CHECK(one_thread.lowered == proof.lowered);

@@ -445,14 +445,13 @@ std::vector<std::vector<Rational>> arrangement_cuts(const CloudSpec& spec, const
   return cuts;
 }
 
-/// The radial window's grid: ⌈cells_per_rho · L_i/ρ⌉ equal intervals on axis i
+/// The radial window's grid: ⌈L_i/ρ⌉ equal intervals on axis i, side ≤ ρ
 /// (the header says why).
-constexpr int cells_per_rho = 4;
 std::vector<std::vector<Rational>> grid_cuts(const CloudSpec& spec, const CloudRegularity& out) {
   std::vector<std::vector<Rational>> cuts(static_cast<std::size_t>(spec.d));
   for (int i = 0; i < spec.d; ++i) {
     const Rational &lo = out.lower[static_cast<std::size_t>(i)], &hi = out.upper[static_cast<std::size_t>(i)];
-    const Rational ratio = (hi - lo) * cells_per_rho / spec.rho;
+    const Rational ratio = (hi - lo) / spec.rho;
     Integer n = numerator(ratio) / denominator(ratio);
     if (n * denominator(ratio) < numerator(ratio)) ++n;  // the ceiling
     if (n < 1) n = 1;
@@ -528,7 +527,7 @@ void print_cloud_regularity(std::ostream& out, const CloudSpec& spec, const Clou
   if (r.status != "not handled") {
     out << "  box " << box_text(r) << ": ";
     for (int i = 0; i < spec.d; ++i) out << (i ? " x " : "") << r.axis_cells[i];
-    out << " = " << r.cells << " cells" << (r.grid ? " (a grid of side <= rho/4)" : "") << "\n";
+    out << " = " << r.cells << " cells" << (r.grid ? " (a grid of side <= rho)" : "") << "\n";
   }
   out << "  regularity (M(x) positive definite on the box): ";
   if (r.status == "proved") {

@@ -73,14 +73,16 @@
 //     circle crosses and may leave K singular there however small the box:
 //     such boxes are unproved too, never wrongly proved.
 //   * Grid. The first-level boxes are a grid of the bounding box with
-//     ⌈4 L_i/ρ⌉ cells on axis i (side ≤ ρ/4). The size hardly changes the
-//     cost: bisection finds the scale the bound needs (on the shipped
-//     100-particle scene, sides from ρ to ρ/16 all end at 8.5 to 9.9 thousand
-//     boxes), and a first level one step too coarse costs at most 1/(2^d − 1)
-//     more boxes (each level has 2^d times as many). ρ/4 puts the grid's
-//     nodes, the refutation probes, at most ρ/4 apart, and keeps a first-level
-//     box, crossed by the circles of the particles in an annulus of width
-//     ≤ ρ√d/4 around it, from dropping most of the ≈ π(ρ/spacing)² that weigh.
+//     ⌈L_i/ρ⌉ cells on axis i (side ≤ ρ). Bisection finds the scale the bound
+//     needs, region by region, and a first level one step too coarse costs
+//     at most 1/(2^d − 1) more boxes (each level has 2^d times as many),
+//     while one too fine forces its side where larger boxes would do: on the
+//     shipped 100-particle scene the proof takes 11.9, 15.0, 16.6, 16.4 and
+//     15.8 thousand boxes from sides ρ, ρ/2, ρ/4, ρ/8, ρ/16, and sides ρ and
+//     ρ/2 were the cheapest on three lattices too. Coarser than ρ is not
+//     worth trying: such a box is crossed by most of the support circles of
+//     the particles that weigh on it. The grid's nodes are the refutation
+//     probes (the bounding box's corners among them).
 //
 // Radial windows that are not polynomials in s (splines and Wendland's in r,
 // the Gaussian) make M(x) no polynomial in the coordinates on any box: they
