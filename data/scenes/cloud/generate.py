@@ -237,7 +237,7 @@ diffuse = true
 random.seed(13)
 coordinate = lambda k: F(0) if k == 0 else F(1) if k == 9 else F(round(F(64 * k, 9)) + random.randint(-2, 2), 64)
 jittered = [(coordinate(i), coordinate(j)) for i in range(10) for j in range(10)]
-write("jittered_2d_m2_radial_100.toml", '''description = "100 particles: a 10 x 10 lattice of spacing 1/9 jittered by up to 2/64 (multiples of 1/64, the boundary rows on the box's edges), quadratic MLS, the radial window (1 - r^2)^3 with rho = 5/16 (2.8 spacings, the dilation of the tensor benchmark rectilinear_2d_m2_tensor_100): `enrich prove` proves M(x) regular box by box. With rho = 1/4 it leaves boxes unproved at depth 8 near the corner (1, 1), where M is regular but nearly singular (6 particles weigh, two below 2e-3); with rho = 2/9 it is refuted at (17/18, 0), where 5 particles weigh"
+write("jittered_2d_m2_radial_100.toml", '''description = "100 particles: a 10 x 10 lattice of spacing 1/9 jittered by up to 2/64 (multiples of 1/64, the boundary rows on the box's edges), quadratic MLS, the radial window (1 - r^2)^3 with rho = 5/16 (2.8 spacings, the dilation of the tensor benchmark rectilinear_2d_m2_tensor_100): `enrich prove` proves M(x) regular box by box. With rho = 1/4 it leaves boxes unproved at depth 8 along the edge x = 1, where M is regular but nearly singular (kappa_inf = 4e7 at the corner (1, 1), where 6 particles weigh, two below 2e-3); with rho = 2/9 it is refuted at (591/640, 1/640), where the 6 particles that weigh lie on the lines y = 0 and y = 3/32"
 
 [cloud]
 dimension = 2
