@@ -149,7 +149,7 @@ TEST_CASE("the cell-by-cell regularity proof: the enclosure holds, proved where 
   CHECK(not_handled.reason.find("not a polynomial in the coordinates") != std::string::npos);
 }
 
-TEST_CASE("radial windows: ψ's pieces in s, their ends, and the nonnegativity check") {
+TEST_CASE("prove on radial windows: ψ's pieces in s, their ends, and the nonnegativity check") {
   std::string why;
   // (1 − r²)³: the window holds it as two pieces split at r = 1/2; here one, (1 − s)³.
   const auto power = prove::RadialPieces::of(CloudWindow(Window::power(2, 3), WindowForm::radial), why);
@@ -182,7 +182,7 @@ TEST_CASE("radial windows: ψ's pieces in s, their ends, and the nonnegativity c
                                       Rational(1), 0));  // without halvings it is not shown
 }
 
-TEST_CASE("radial windows: the Taylor polynomial is M_A exactly, the enclosure holds, and M − M_A ⪰ 0") {
+TEST_CASE("prove on radial windows: the Taylor polynomial is M_A exactly, the enclosure holds, and M − M_A ⪰ 0") {
   const CloudSpec spec = radial_lattice("5/8", 2, 3);
   const Cloud<Rational> cloud = instantiate_cloud<Rational>(spec);
   const CloudSearch search = CloudSearch::of(cloud);
@@ -234,7 +234,7 @@ TEST_CASE("radial windows: the Taylor polynomial is M_A exactly, the enclosure h
   CHECK(tightest > 0.1);
 }
 
-TEST_CASE("radial windows: proved, refuted, unproved where nearly singular, not handled where not polynomial") {
+TEST_CASE("prove on radial windows: proved, refuted, unproved where nearly singular, not handled where not polynomial") {
   // 5 x 5 lattice of spacing 1/4, linear MLS, (1 − r²)³, ρ = 3/8: ⌈1/ρ⌉ = 3 grid cells per axis.
   const CloudSpec roomy = radial_lattice("3/8", 1, 3);
   const auto proof = prove::prove_cloud_regularity(roomy, 8, 2);
