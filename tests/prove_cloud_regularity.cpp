@@ -76,7 +76,7 @@ Matrix<Rational> weighed(const Cloud<Rational>& cloud, const std::vector<int>& s
       z[i] = (x[i] - cloud.point(j)[i]) / cloud.rho;
       y[i] = (c[i] - cloud.point(j)[i]) / cloud.rho;
     }
-    cloud.window.values(z, d, 0, &w);
+    CloudWindowTables<Rational>(cloud.window).values(z, d, 0, &w);
     basis.values(y, P.data());
     for (int a = 0; a < L; ++a)
       for (int b = 0; b < L; ++b) K(a, b) += w * P[static_cast<std::size_t>(a)] * P[static_cast<std::size_t>(b)];
