@@ -11,7 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <numeric>
+#include <utility>
 #include <span>
 #include <vector>
 
@@ -32,17 +32,20 @@ std::vector<std::size_t> locality_order(std::span<const S> xyz, int d) {
       lo[i] = std::min(lo[i], v);
       hi[i] = std::max(hi[i], v);
     }
-  std::vector<std::uint64_t> code(n, 0);
-  for (std::size_t q = 0; q < n; ++q)
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed(n);  // (code, index): sorted in place, in cache
+  for (std::size_t q = 0; q < n; ++q) {
+    std::uint64_t code = 0;
     for (int i = 0; i < d; ++i) {
       const double v = to_double(xyz[q * static_cast<std::size_t>(d) + static_cast<std::size_t>(i)]);
       const double t = hi[i] > lo[i] ? (v - lo[i]) / (hi[i] - lo[i]) : 0.0;
-      const auto cell = static_cast<std::uint64_t>(std::clamp(t, 0.0, 1.0) * 2097151.0);  // 2^21 − 1
-      for (int b = 0; b < 21; ++b) code[q] |= ((cell >> b) & 1u) << (b * d + i);
+      const auto cell = static_cast<std::uint64_t>((t > 0 ? std::min(t, 1.0) : 0.0) * 2097151.0);  // 2^21 − 1; NaN: 0
+      for (int b = 0; b < 21; ++b) code |= ((cell >> b) & 1u) << (b * d + i);
     }
+    keyed[q] = {code, q};
+  }
+  std::sort(keyed.begin(), keyed.end());
   std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return code[a] != code[b] ? code[a] < code[b] : a < b; });
+  for (std::size_t q = 0; q < n; ++q) order[q] = keyed[q].second;
   return order;
 }
 
