@@ -1,11 +1,13 @@
 #include "prove/cloud_regularity.hpp"
 
+#include "arith/parallel.hpp"
 #include "core/cloud_degeneracy.hpp"
 #include "core/cloud_search.hpp"
 #include "model/compose_linear.hpp"
 #include "prove/cloud_radial.hpp"
 
 #include <boost/multiprecision/integer.hpp>
+#include <flint/flint.h>
 #include <flint/fmpz.h>
 #include <flint/fmpz_mat.h>
 
@@ -16,7 +18,6 @@
 #include <functional>
 #include <mutex>
 #include <optional>
-#include <thread>
 
 namespace enrich::prove {
 
@@ -394,10 +395,8 @@ void run_cells(const std::vector<std::vector<Rational>>& cuts, const Prover& pro
     out.unproved += total.unproved;
     out.deepest = std::max(out.deepest, total.deepest);
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  // Each worker frees FLINT's per-thread caches (pooled integers) before it ends.
+  run_workers(static_cast<std::size_t>(std::max(threads, 1)), [&](std::size_t) { work(); }, flint_cleanup);
 
   if (first_refuted >= 0) {
     // The counts of a refuted run depend on where the threads stopped.
