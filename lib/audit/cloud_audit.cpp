@@ -2,6 +2,7 @@
 
 #include "arith/parallel.hpp"
 #include "core/cloud_evaluator.hpp"
+#include "model/matrix_norms.hpp"
 #include "output/figure_text.hpp"
 
 #include <algorithm>
@@ -12,12 +13,6 @@
 namespace enrich::audit {
 
 namespace {
-
-/// ‖A‖∞, the largest absolute row sum.
-template <class R>
-R inf_norm(const Matrix<R>& A) {
-  return A.cwiseAbs().rowwise().sum().maxCoeff();
-}
 
 /// One sample point: the exact rank and reason, the reference's ‖M⁻¹‖∞ and
 /// κ∞, and double's verdict and forward error.

@@ -2,6 +2,7 @@
 
 #include "arith/engine_spec.hpp"
 #include "core/gram_solver.hpp"
+#include "model/matrix_norms.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -9,23 +10,6 @@
 namespace enrich::audit {
 
 namespace {
-
-template <class R>
-R inf_norm(const Matrix<R>& A) {
-  using std::abs;
-  R best(0);
-  for (Eigen::Index i = 0; i < A.rows(); ++i) {
-    R row(0);
-    for (Eigen::Index j = 0; j < A.cols(); ++j) row += abs(A(i, j));
-    if (row > best) best = row;
-  }
-  return best;
-}
-
-template <class R>
-R one_norm(const Matrix<R>& A) {
-  return inf_norm<R>(A.transpose());
-}
 
 // κ₂ = σ_max/σ_min by Jacobi SVD in MPFR, in the current precision.
 double kappa2_mpfr(const Matrix<Mpfr>& M) {

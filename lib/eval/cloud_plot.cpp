@@ -2,6 +2,7 @@
 
 #include "arith/errors.hpp"
 #include "core/cloud_sweep.hpp"
+#include "model/matrix_norms.hpp"
 #include "output/atomic_write.hpp"
 #include "output/gnuplot_runner.hpp"
 
@@ -53,8 +54,7 @@ std::vector<std::string> plot_cloud(const CloudSpec& spec, const CloudPlotOption
         const auto& near = point.neighbours();
         const auto it = std::find(near.begin(), near.end(), J);
         shape_at[i] = it == near.end() ? 0.0 : point.shape(static_cast<int>(it - near.begin()), 0);
-        const auto norm = [](const Matrix<double>& A) { return A.cwiseAbs().rowwise().sum().maxCoeff(); };
-        kappa_at[i] = std::log10(norm(point.gram(0)) * norm(point.gram_solver().inverse()));
+        kappa_at[i] = std::log10(inf_norm(point.gram(0)) * inf_norm(point.gram_solver().inverse()));
       },
       options.threads);
   std::ostringstream shape, kappa, particles;
