@@ -84,6 +84,31 @@ Matrix<Rational> weighed(const Cloud<Rational>& cloud, const std::vector<int>& s
   return K;
 }
 
+/// A proof's claim held at points: M(x) of `spec` has rank `rank` at every
+/// x of the exact 33 × 33 grid of [0, 1]².
+void check_grid_rank(const CloudSpec& spec, int rank) {
+  const Cloud<Rational> cloud = instantiate_cloud<Rational>(spec);
+  const CloudSearch search = CloudSearch::of(cloud);
+  for (int a = 0; a <= 32; ++a)
+    for (int b = 0; b <= 32; ++b) {
+      const Rational x[2] = {Rational(a, 32), Rational(b, 32)};
+      CHECK(cloud_degeneracy(cloud, search, x).rank == rank);
+    }
+}
+
+/// The proof of `spec` (depth 3, `threads`) refutes regularity at a 2D point
+/// where the exact M is singular, with that point's reason; returns it.
+prove::CloudRegularity check_refuted(const CloudSpec& spec, int threads) {
+  const auto refuted = prove::prove_cloud_regularity(spec, 3, threads);
+  CHECK(refuted.status == "refuted");
+  REQUIRE(refuted.refuted_at.size() == 2);
+  const Cloud<Rational> cloud = instantiate_cloud<Rational>(spec);
+  const auto why = cloud_degeneracy(cloud, refuted.refuted_at.data());
+  CHECK(why.rank < why.size);
+  CHECK(refuted.reason == why.reason);
+  return refuted;
+}
+
 }  // namespace
 TEST_CASE("the cell-by-cell regularity proof: the enclosure holds, proved where regular, refuted where singular") {
   const CloudSpec roomy = lattice("3/8");
@@ -127,20 +152,9 @@ TEST_CASE("the cell-by-cell regularity proof: the enclosure holds, proved where 
   CHECK(proof.status == "proved");
   CHECK(proof.cells == 16 * 16);  // cuts at the multiples of 1/16 on each axis
   CHECK(proof.unproved == 0);
-  for (int a = 0; a <= 32; ++a)
-    for (int b = 0; b <= 32; ++b) {
-      const Rational x[2] = {Rational(a, 32), Rational(b, 32)};
-      CHECK(cloud_degeneracy(cloud, search, x).rank == 3);
-    }
+  check_grid_rank(roomy, 3);
 
-  const CloudSpec tight = lattice("1/4");
-  const auto refuted = prove::prove_cloud_regularity(tight, 3, 1);  // refuted at a vertex, before any depth
-  CHECK(refuted.status == "refuted");
-  REQUIRE(refuted.refuted_at.size() == 2);
-  const Cloud<Rational> tight_cloud = instantiate_cloud<Rational>(tight);
-  const auto why = cloud_degeneracy(tight_cloud, refuted.refuted_at.data());
-  CHECK(why.rank < why.size);
-  CHECK(refuted.reason == why.reason);
+  check_refuted(lattice("1/4"), 1);  // refuted at a vertex, before any depth
 
   CloudSpec radial = roomy;
   radial.window = CloudWindow(Window(WindowKind::cubic_spline), WindowForm::radial);
@@ -251,23 +265,10 @@ TEST_CASE("prove on radial windows: proved, refuted, unproved where nearly singu
   CHECK(one_thread.proved == proof.proved);
   CHECK(one_thread.lowered == proof.lowered);
   CHECK(one_thread.splits == proof.splits);
-  const Cloud<Rational> cloud = instantiate_cloud<Rational>(roomy);
-  const CloudSearch search = CloudSearch::of(cloud);
-  for (int a = 0; a <= 32; ++a)
-    for (int b = 0; b <= 32; ++b) {
-      const Rational x[2] = {Rational(a, 32), Rational(b, 32)};
-      CHECK(cloud_degeneracy(cloud, search, x).rank == 3);
-    }
+  check_grid_rank(roomy, 3);
 
   // ρ = h, linear MLS: at a particle its neighbours sit on the support's edge, where w = 0.
-  const CloudSpec tight = radial_lattice("1/4", 1, 3);
-  const auto refuted = prove::prove_cloud_regularity(tight, 3, 2);
-  CHECK(refuted.status == "refuted");
-  REQUIRE(refuted.refuted_at.size() == 2);
-  const Cloud<Rational> tight_cloud = instantiate_cloud<Rational>(tight);
-  const auto why = cloud_degeneracy(tight_cloud, refuted.refuted_at.data());
-  CHECK(why.rank < why.size);
-  CHECK(refuted.reason == why.reason);
+  const auto refuted = check_refuted(radial_lattice("1/4", 1, 3), 2);
   CHECK(refuted.refuted_at == std::vector<Rational>{Rational(0), Rational(0)});  // the first cell's corner
 
   // Linear MLS with ρ = 7/25 just above √5/8: on the boundary's edge midpoints
